@@ -1,0 +1,155 @@
+//! Two-state skyhook MR damper: full field (c_max) while the strut
+//! compresses, field off (c_min) otherwise.
+//!
+//! With the ground inertial, the skyhook demand on the body reduces to the
+//! sign of the stroke rate, which is the study's rule.
+
+use super::{DamperKind, DamperLaw, StrutSizing, StrutState};
+use crate::description::field::{Bound, Field, conflict};
+use crate::error::{InputError, Origin};
+use serde::{Deserialize, Serialize};
+
+pub const C_MIN: Field =
+    Field::new("damper.mr.c_min_ns_per_m", "--c-min", "N s/m").min(Bound::Closed(0.0));
+pub const ZETA: Field = Field::new("damper.mr.zeta", "--zeta", "fraction of critical damping")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(10.0));
+pub const C_MAX: Field =
+    Field::new("damper.mr.c_max_ns_per_m", "--c-max", "N s/m").min(Bound::Open(0.0));
+
+/// Which stiffness "critical damping" refers to when c_max is sized.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+pub enum CmaxBasis {
+    /// c_max = zeta 2 sqrt(m k_eff): depends on the ground; reproduces the
+    /// study's Table 2.
+    #[default]
+    #[serde(rename = "k-eff")]
+    #[value(name = "k-eff")]
+    KEff,
+    /// c_max = zeta 2 sqrt(m k): the leg alone; the study's printed
+    /// 46,556 N s/m (its erratum: Table 2 was not made with it).
+    #[serde(rename = "k")]
+    #[value(name = "k")]
+    K,
+}
+
+impl CmaxBasis {
+    pub fn name(self) -> &'static str {
+        match self {
+            CmaxBasis::KEff => "k-eff",
+            CmaxBasis::K => "k",
+        }
+    }
+}
+
+/// `[damper.mr]` in a vehicle file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SkyhookSettings {
+    /// Field-off coefficient (N s/m); the study's is 500.
+    pub c_min_ns_per_m: f64,
+    /// Field-on coefficient as a fraction of critical damping; the study's is 0.85.
+    pub zeta: f64,
+    #[serde(default)]
+    pub cmax_basis: CmaxBasis,
+    /// An explicit field-on coefficient (N s/m); overrides zeta and basis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub c_max_ns_per_m: Option<f64>,
+}
+
+impl SkyhookSettings {
+    pub fn validate(&self, origin: &Origin) -> Result<(), InputError> {
+        C_MIN.check(self.c_min_ns_per_m, origin)?;
+        ZETA.check(self.zeta, origin)?;
+        if let Some(c_max) = C_MAX.check_opt(self.c_max_ns_per_m, origin)?
+            && c_max < self.c_min_ns_per_m
+        {
+            return Err(conflict(
+                origin,
+                C_MAX.name(origin),
+                &format!("= {c_max} is below c_min = {}", self.c_min_ns_per_m),
+                "c_max >= c_min",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The field-on coefficient for a strut (N s/m).
+    pub fn c_max(&self, strut: &StrutSizing) -> f64 {
+        self.c_max_ns_per_m.unwrap_or_else(|| {
+            let k = match self.cmax_basis {
+                CmaxBasis::KEff => strut.effective_stiffness_n_per_m,
+                CmaxBasis::K => strut.stiffness_n_per_m,
+            };
+            self.zeta * 2.0 * (strut.mass_kg * k).sqrt()
+        })
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SkyhookMr {
+    c_min: f64,
+    c_max: f64,
+}
+
+impl SkyhookMr {
+    pub fn new(settings: &SkyhookSettings, strut: &StrutSizing) -> Self {
+        SkyhookMr {
+            c_min: settings.c_min_ns_per_m,
+            // A c_max below c_min (possible from zeta on a soft strut) would
+            // make field-on softer than field-off: the field can only add damping.
+            c_max: settings.c_max(strut).max(settings.c_min_ns_per_m),
+        }
+    }
+}
+
+impl DamperLaw for SkyhookMr {
+    fn kind(&self) -> DamperKind {
+        DamperKind::Mr
+    }
+    fn coefficient(&mut self, strut: &StrutState) -> f64 {
+        if strut.stroke_rate > 0.0 {
+            self.c_max
+        } else {
+            self.c_min
+        }
+    }
+    fn bounds(&self) -> (f64, f64) {
+        (self.c_min, self.c_max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn study() -> SkyhookSettings {
+        SkyhookSettings {
+            c_min_ns_per_m: 500.0,
+            zeta: 0.85,
+            cmax_basis: CmaxBasis::K,
+            c_max_ns_per_m: None,
+        }
+    }
+
+    #[test]
+    fn k_basis_gives_the_studys_printed_c_max() {
+        let strut = StrutSizing {
+            mass_kg: 5000.0,
+            stiffness_n_per_m: 150_000.0,
+            effective_stiffness_n_per_m: 126_315.8,
+        };
+        // The study prints 46,556 N s/m = 0.85 * 2 sqrt(5000 * 150000).
+        assert!((study().c_max(&strut) - 46_556.0).abs() < 0.5);
+        let law = SkyhookMr::new(&study(), &strut);
+        let mut law2 = law;
+        assert_eq!(
+            law2.coefficient(&StrutState { stroke: 0.1, stroke_rate: 0.2 }),
+            law.bounds().1
+        );
+        assert_eq!(
+            law2.coefficient(&StrutState { stroke: 0.1, stroke_rate: 0.0 }),
+            500.0
+        );
+    }
+}

@@ -1,0 +1,141 @@
+//! One descriptor per numeric input, so that a TOML file and a command-line
+//! flag are checked against the same range and named the way the user wrote
+//! them.
+
+use crate::error::{InputError, Origin};
+
+/// One end of an allowed range.
+#[derive(Debug, Clone, Copy)]
+pub enum Bound {
+    Open(f64),
+    Closed(f64),
+    Unbounded,
+}
+
+/// A numeric input: its TOML key, its flag, its unit and its allowed range.
+#[derive(Debug, Clone, Copy)]
+pub struct Field {
+    pub key: &'static str,
+    pub flag: &'static str,
+    pub unit: &'static str,
+    pub min: Bound,
+    pub max: Bound,
+}
+
+impl Field {
+    pub const fn new(key: &'static str, flag: &'static str, unit: &'static str) -> Self {
+        Field {
+            key,
+            flag,
+            unit,
+            min: Bound::Unbounded,
+            max: Bound::Unbounded,
+        }
+    }
+
+    pub const fn min(mut self, b: Bound) -> Self {
+        self.min = b;
+        self
+    }
+
+    pub const fn max(mut self, b: Bound) -> Self {
+        self.max = b;
+        self
+    }
+
+    /// The name the user knows this field by, given where the value came from.
+    pub fn name(&self, origin: &Origin) -> &'static str {
+        match origin {
+            Origin::File(_) => self.key,
+            Origin::CommandLine => self.flag,
+        }
+    }
+
+    /// The allowed range, written out, e.g. `0 < mass_kg (kg)`.
+    pub fn allowed(&self, origin: &Origin) -> String {
+        let name = self.name(origin);
+        let lo = match self.min {
+            Bound::Open(v) => format!("{v} < "),
+            Bound::Closed(v) => format!("{v} <= "),
+            Bound::Unbounded => String::new(),
+        };
+        let hi = match self.max {
+            Bound::Open(v) => format!(" < {v}"),
+            Bound::Closed(v) => format!(" <= {v}"),
+            Bound::Unbounded => String::new(),
+        };
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", self.unit)
+        };
+        format!("finite number, {lo}{name}{hi}{unit}")
+    }
+
+    fn error(&self, origin: &Origin, problem: String) -> InputError {
+        InputError {
+            origin: origin.clone(),
+            field: self.name(origin).to_string(),
+            problem,
+            allowed: self.allowed(origin),
+        }
+    }
+
+    /// Accept `value` if it is finite and inside the range.
+    pub fn check(&self, value: f64, origin: &Origin) -> Result<f64, InputError> {
+        if !value.is_finite() {
+            return Err(self.error(origin, format!("= {value} is not a finite number")));
+        }
+        let above_min = match self.min {
+            Bound::Open(v) => value > v,
+            Bound::Closed(v) => value >= v,
+            Bound::Unbounded => true,
+        };
+        let below_max = match self.max {
+            Bound::Open(v) => value < v,
+            Bound::Closed(v) => value <= v,
+            Bound::Unbounded => true,
+        };
+        if above_min && below_max {
+            Ok(value)
+        } else {
+            Err(self.error(origin, format!("= {value} is out of range")))
+        }
+    }
+
+    /// Check an optional value; `None` passes.
+    pub fn check_opt(&self, value: Option<f64>, origin: &Origin) -> Result<Option<f64>, InputError> {
+        value.map(|v| self.check(v, origin)).transpose()
+    }
+}
+
+/// A cross-field error (two fields that cannot both hold).
+pub fn conflict(origin: &Origin, field: &str, problem: &str, allowed: &str) -> InputError {
+    InputError {
+        origin: origin.clone(),
+        field: field.to_string(),
+        problem: problem.to_string(),
+        allowed: allowed.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const F: Field = Field::new("mass_kg", "--mass", "kg").min(Bound::Open(0.0));
+
+    #[test]
+    fn names_follow_the_origin() {
+        let file = Origin::File("v.toml".into());
+        let e = F.check(-1.0, &file).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "v.toml: mass_kg = -1 is out of range; allowed: finite number, 0 < mass_kg (kg)"
+        );
+        let e = F.check(f64::NAN, &Origin::CommandLine).unwrap_err();
+        assert!(e.to_string().contains("--mass = NaN is not a finite number"), "{e}");
+        assert_eq!(F.check(0.5, &file).unwrap(), 0.5);
+        assert!(F.check(0.0, &file).is_err());
+    }
+}

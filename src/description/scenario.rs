@@ -1,0 +1,228 @@
+//! The landing scenario: how fast, how tilted, on what ground.
+
+use super::field::{Bound, Field, conflict};
+use super::{Shipped, parse_toml, resolve};
+use crate::error::{Error, Origin};
+use serde::{Deserialize, Serialize};
+
+pub const VELOCITY: Field = Field::new("velocity_mps", "--velocity", "m/s")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Closed(100.0));
+pub const TILT: Field = Field::new("tilt_deg", "--tilt", "deg")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Open(90.0));
+pub const GROUND_STIFFNESS: Field =
+    Field::new("ground_stiffness_n_per_m", "--ground-stiffness", "N/m").min(Bound::Open(0.0));
+pub const DT: Field = Field::new("sim.dt_s", "--dt", "s")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(0.1));
+pub const DURATION: Field = Field::new("sim.duration_s", "--duration", "s")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(3600.0));
+
+/// More steps than this would not fit a trace in memory comfortably.
+pub const MAX_STEPS: usize = 50_000_000;
+
+macro_rules! shipped {
+    ($($id:literal),*) => {
+        &[$(Shipped {
+            name: $id,
+            file: concat!("scenarios/", $id, ".toml"),
+            text: include_str!(concat!("../../scenarios/", $id, ".toml")),
+        }),*]
+    };
+}
+
+/// The nine scenarios of the study's Table 1.
+const SHIPPED: &[Shipped] = shipped!("S1", "S2", "S3", "S4", "S5", "S6", "S7", "S8", "S9");
+
+/// The study's ground presets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Surface {
+    /// 200,000 N/m
+    Soft,
+    /// 800,000 N/m
+    Medium,
+    /// 2,000,000 N/m
+    Hard,
+}
+
+impl Surface {
+    pub fn stiffness_n_per_m(self) -> f64 {
+        match self {
+            Surface::Soft => 2e5,
+            Surface::Medium => 8e5,
+            Surface::Hard => 2e6,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Surface::Soft => "soft",
+            Surface::Medium => "medium",
+            Surface::Hard => "hard",
+        }
+    }
+}
+
+/// Time step and duration of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimSettings {
+    /// Fixed time step (s); the study's is 1 ms.
+    #[serde(default = "SimSettings::default_dt")]
+    pub dt_s: f64,
+    /// Simulated time from touchdown (s); the study's is 3 s.
+    #[serde(default = "SimSettings::default_duration")]
+    pub duration_s: f64,
+}
+
+impl Default for SimSettings {
+    fn default() -> Self {
+        SimSettings {
+            dt_s: Self::default_dt(),
+            duration_s: Self::default_duration(),
+        }
+    }
+}
+
+impl SimSettings {
+    fn default_dt() -> f64 {
+        1e-3
+    }
+    fn default_duration() -> f64 {
+        3.0
+    }
+
+    /// Number of steps: the duration rounded to whole steps.
+    pub fn steps(&self) -> usize {
+        (self.duration_s / self.dt_s).round() as usize
+    }
+
+    pub fn validate(&self, origin: &Origin) -> Result<(), Error> {
+        DT.check(self.dt_s, origin)?;
+        DURATION.check(self.duration_s, origin)?;
+        if self.steps() == 0 {
+            return Err(conflict(
+                origin,
+                DURATION.name(origin),
+                &format!("= {} s is shorter than one step", self.duration_s),
+                "duration >= dt",
+            )
+            .into());
+        }
+        if self.steps() > MAX_STEPS {
+            return Err(conflict(
+                origin,
+                DT.name(origin),
+                &format!("gives {} steps", self.steps()),
+                &format!("duration / dt <= {MAX_STEPS}"),
+            )
+            .into());
+        }
+        Ok(())
+    }
+}
+
+/// A scenario file (`scenarios/*.toml`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    pub id: String,
+    #[serde(default)]
+    pub name: String,
+    /// Touchdown speed (m/s), along the vehicle axis.
+    pub velocity_mps: f64,
+    /// Tilt of the vehicle axis from the vertical (deg).
+    #[serde(default)]
+    pub tilt_deg: f64,
+    /// Ground preset; or give `ground_stiffness_n_per_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface: Option<Surface>,
+    /// Ground stiffness (N/m); instead of `surface`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground_stiffness_n_per_m: Option<f64>,
+    #[serde(default)]
+    pub sim: SimSettings,
+}
+
+impl Scenario {
+    /// The study's nominal scenario, S2.
+    pub fn nominal() -> Scenario {
+        Scenario::load("S2").expect("the shipped S2 scenario is valid")
+    }
+
+    /// The nine scenarios of Table 1, in order.
+    pub fn study_scenarios() -> Vec<Scenario> {
+        SHIPPED
+            .iter()
+            .map(|s| Scenario::load(s.name).expect("shipped scenarios are valid"))
+            .collect()
+    }
+
+    /// Load a shipped scenario by id (`S1`..`S9`) or a scenario file by path.
+    pub fn load(spec: &str) -> Result<Scenario, Error> {
+        let (text, origin) = resolve(spec, SHIPPED, "scenario")?;
+        Scenario::from_toml(&text, &origin)
+    }
+
+    pub fn from_toml(text: &str, origin: &Origin) -> Result<Scenario, Error> {
+        let scenario: Scenario = parse_toml(text, origin)?;
+        scenario.validate(origin)?;
+        Ok(scenario)
+    }
+
+    pub fn validate(&self, origin: &Origin) -> Result<(), Error> {
+        VELOCITY.check(self.velocity_mps, origin)?;
+        TILT.check(self.tilt_deg, origin)?;
+        GROUND_STIFFNESS.check_opt(self.ground_stiffness_n_per_m, origin)?;
+        let (surface_name, stiffness_name) = match origin {
+            Origin::File(_) => ("surface", GROUND_STIFFNESS.key),
+            Origin::CommandLine => ("--ground", GROUND_STIFFNESS.flag),
+        };
+        match (self.surface, self.ground_stiffness_n_per_m) {
+            (Some(_), Some(_)) => {
+                return Err(conflict(
+                    origin,
+                    stiffness_name,
+                    &format!("is given together with {surface_name}"),
+                    &format!("one of {surface_name} (soft|medium|hard) or {stiffness_name}"),
+                )
+                .into());
+            }
+            (None, None) => {
+                return Err(conflict(
+                    origin,
+                    surface_name,
+                    "is missing",
+                    &format!("one of {surface_name} (soft|medium|hard) or {stiffness_name}"),
+                )
+                .into());
+            }
+            _ => {}
+        }
+        self.sim.validate(origin)
+    }
+
+    /// Ground stiffness (N/m), from the preset or the explicit value.
+    pub fn ground_stiffness_n_per_m(&self) -> f64 {
+        self.ground_stiffness_n_per_m
+            .or(self.surface.map(Surface::stiffness_n_per_m))
+            .expect("a validated scenario has a ground")
+    }
+
+    /// The ground's name for reports: the preset, or "custom".
+    pub fn ground_name(&self) -> &'static str {
+        self.surface.map_or("custom", Surface::name)
+    }
+
+    /// Vertical touchdown speed (m/s): in 1-DOF, tilt only reduces it.
+    pub fn vertical_velocity_mps(&self) -> f64 {
+        self.velocity_mps * self.tilt_deg.to_radians().cos()
+    }
+
+    pub fn shipped_ids() -> impl Iterator<Item = &'static str> {
+        SHIPPED.iter().map(|s| s.name)
+    }
+}

@@ -1,0 +1,15 @@
+//! touchdown: rocket boosters landing on legs.
+//!
+//! The pipeline, one module each:
+//! static description ([`description`]: vehicle, scenario) -> model
+//! ([`model`]: 1-DOF reference, stepping a state under a [`damper`] law) ->
+//! samples ([`trace`]) -> figures ([`metrics`], [`study`]) -> sinks
+//! ([`sink`]: terminal tables, JSON, CSV).
+
+pub mod damper;
+pub mod description;
+pub mod error;
+pub mod metrics;
+pub mod model;
+pub mod trace;
+pub mod units;

@@ -1,0 +1,46 @@
+//! Models: a static description turned into something that steps a state
+//! and emits samples.
+//!
+//! - [`one_dof`]: the study's 1-DOF leg, integrated with RK4: the reference.
+
+pub mod one_dof;
+
+use crate::damper::DamperKind;
+use crate::metrics::LegMetrics;
+
+/// The outcome of one landing with one damper law.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LandingRun {
+    pub damper: DamperKind,
+    /// The law's smallest and largest coefficient (N s/m).
+    pub c_min_ns_per_m: f64,
+    pub c_max_ns_per_m: f64,
+    /// Per-leg figures, leg 0 first.
+    pub legs: Vec<LegMetrics>,
+}
+
+impl LandingRun {
+    fn max_over_legs(&self, f: impl Fn(&LegMetrics) -> f64) -> f64 {
+        self.legs.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    pub fn peak_spring_n(&self) -> f64 {
+        self.max_over_legs(|l| l.peak_spring_n)
+    }
+
+    pub fn peak_total_n(&self) -> f64 {
+        self.max_over_legs(|l| l.peak_total_n)
+    }
+
+    pub fn max_stroke_m(&self) -> f64 {
+        self.max_over_legs(|l| l.max_stroke_m)
+    }
+
+    /// The vehicle has settled when its last leg has.
+    pub fn settle_s(&self) -> Option<f64> {
+        self.legs
+            .iter()
+            .map(|l| l.settle_s)
+            .try_fold(f64::NEG_INFINITY, |acc, s| s.map(|s| acc.max(s)))
+    }
+}

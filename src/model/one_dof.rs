@@ -1,0 +1,350 @@
+//! The study's 1-DOF landing leg, integrated with classic RK4.
+//!
+//! `m x'' = -F_leg + m g`, with `F_leg = k_eff x + c x'` while `x >= 0` and 0
+//! while the leg is off the ground (the contact clamp: the leg never pulls).
+//! x is downward positive from first contact. The damping coefficient is
+//! chosen at the start of each step and held through its four stages.
+//!
+//! Two integrators give the same numbers to rounding:
+//! - [`Integrator::Stages`], the four RK4 stages as written: the reference;
+//! - [`Integrator::StepMap`], the default: with c held, a step that stays in
+//!   contact is linear, so RK4 is a fixed affine map of (x, x') per
+//!   coefficient, precomputed once. Steps that touch the clamp fall back to
+//!   the stages.
+
+use crate::damper::{DamperKind, DamperLaw, DamperSettings, StrutSizing, StrutState};
+use crate::description::{Scenario, Vehicle};
+use crate::metrics::LegMetricsAccumulator;
+use crate::model::LandingRun;
+use crate::trace::{LegSample, Observer, Trace};
+use crate::units::{GRAVITY, series_stiffness};
+
+/// The state the 1-DOF model steps: leg displacement and rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    /// Displacement (m), downward positive from first contact.
+    pub x: f64,
+    /// Rate (m/s), positive while compressing.
+    pub v: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Integrator {
+    /// RK4 stage by stage.
+    Stages,
+    /// RK4 as a precomputed affine map per coefficient.
+    #[default]
+    StepMap,
+}
+
+/// The static 1-DOF model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OneDof {
+    pub mass_kg: f64,
+    /// The spring the mass feels (N/m): leg and ground in series.
+    pub stiffness_n_per_m: f64,
+    /// Gravity (m/s^2); 0 for free-vibration checks.
+    pub gravity: f64,
+    /// Whether the leg force drops to 0 while x < 0. Off only for the
+    /// free-vibration checks, which swing through x = 0.
+    pub contact_clamp: bool,
+    pub dt_s: f64,
+    pub steps: usize,
+    pub integrator: Integrator,
+}
+
+/// Stage positions within this far of the clamp are done by the stages, so
+/// rounding in the map can never put a stage on the wrong side (m).
+const CLAMP_MARGIN_M: f64 = 1e-9;
+
+impl OneDof {
+    #[inline(always)]
+    fn leg_force(&self, x: f64, v: f64, c: f64, clamp: bool) -> f64 {
+        if clamp && x < 0.0 {
+            0.0
+        } else {
+            self.stiffness_n_per_m * x + c * v
+        }
+    }
+
+    /// One RK4 step with coefficient `c`; also returns the positions at
+    /// which stages 2, 3 and 4 evaluated the force.
+    #[inline(always)]
+    fn rk4(&self, s: State, c: f64, clamp: bool, g: f64) -> (State, [f64; 3]) {
+        let h = self.dt_s;
+        let m = self.mass_kg;
+        let accel = |x: f64, v: f64| g - self.leg_force(x, v, c, clamp) / m;
+        let (x1, v1) = (s.x, s.v);
+        let a1 = accel(x1, v1);
+        let (x2, v2) = (s.x + 0.5 * h * v1, s.v + 0.5 * h * a1);
+        let a2 = accel(x2, v2);
+        let (x3, v3) = (s.x + 0.5 * h * v2, s.v + 0.5 * h * a2);
+        let a3 = accel(x3, v3);
+        let (x4, v4) = (s.x + h * v3, s.v + h * a3);
+        let a4 = accel(x4, v4);
+        let next = State {
+            x: s.x + h / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4),
+            v: s.v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
+        };
+        (next, [x2, x3, x4])
+    }
+
+    /// One reference RK4 step with coefficient `c` held through it.
+    pub fn step(&self, s: State, c: f64) -> State {
+        self.rk4(s, c, self.contact_clamp, self.gravity).0
+    }
+
+    /// Leg force on the mass (N) in state `s` under coefficient `c`.
+    pub fn force(&self, s: State, c: f64) -> f64 {
+        self.leg_force(s.x, s.v, c, self.contact_clamp)
+    }
+
+    /// Static equilibrium displacement m g / k (m).
+    pub fn static_stroke_m(&self) -> f64 {
+        self.mass_kg * self.gravity / self.stiffness_n_per_m
+    }
+
+    fn sample(&self, i: usize, s: State, c: f64) -> LegSample {
+        let off_ground = self.contact_clamp && s.x < 0.0;
+        LegSample {
+            t_s: i as f64 * self.dt_s,
+            stroke_m: s.x,
+            stroke_rate_mps: s.v,
+            c_ns_per_m: c,
+            spring_n: if off_ground {
+                0.0
+            } else {
+                self.stiffness_n_per_m * s.x
+            },
+            total_n: self.force(s, c),
+        }
+    }
+
+    /// Run from `initial` for `steps` steps under `law`, handing sample 0
+    /// and every step's sample to `observer`. Returns the final state.
+    pub fn run<D, O>(&self, law: &mut D, initial: State, observer: &mut O) -> State
+    where
+        D: DamperLaw + ?Sized,
+        O: Observer + ?Sized,
+    {
+        let mut maps = StepMapCache::default();
+        let mut s = initial;
+        let mut c = law.coefficient(&strut(s));
+        observer.observe(&self.sample(0, s, c));
+        for i in 1..=self.steps {
+            s = match self.integrator {
+                Integrator::Stages => self.step(s, c),
+                Integrator::StepMap => match maps.get(self, c) {
+                    Some(map) if !self.contact_clamp || map.stays_in_contact(s) => map.apply(s),
+                    _ => self.step(s, c),
+                },
+            };
+            observer.observe(&self.sample(i, s, c));
+            c = law.coefficient(&strut(s));
+        }
+        s
+    }
+}
+
+#[inline(always)]
+fn strut(s: State) -> StrutState {
+    StrutState {
+        stroke: s.x,
+        stroke_rate: s.v,
+    }
+}
+
+/// RK4 for one coefficient as an affine map, valid while no stage of the
+/// step reaches the contact clamp.
+#[derive(Debug, Clone, Copy)]
+struct StepMap {
+    c: f64,
+    /// next = m * (x, v) + d
+    m: [[f64; 2]; 2],
+    d: [f64; 2],
+    /// Stage positions 2..4 as rows (a_x, a_v, b): x_j = a_x x + a_v v + b.
+    stages: [[f64; 3]; 3],
+}
+
+impl StepMap {
+    /// Built from the stage-by-stage step itself, applied to the basis
+    /// vectors of the linear (unclamped) system: the same arithmetic, so it
+    /// cannot drift from the reference.
+    fn new(model: &OneDof, c: f64) -> Self {
+        let lin = |x: f64, v: f64| model.rk4(State { x, v }, c, false, 0.0);
+        let (ex, sx) = lin(1.0, 0.0);
+        let (ev, sv) = lin(0.0, 1.0);
+        let (d, sd) = model.rk4(State { x: 0.0, v: 0.0 }, c, false, model.gravity);
+        let row = |j: usize| [sx[j], sv[j], sd[j]];
+        StepMap {
+            c,
+            m: [[ex.x, ev.x], [ex.v, ev.v]],
+            d: [d.x, d.v],
+            stages: [row(0), row(1), row(2)],
+        }
+    }
+
+    #[inline(always)]
+    fn apply(&self, s: State) -> State {
+        State {
+            x: self.m[0][0] * s.x + self.m[0][1] * s.v + self.d[0],
+            v: self.m[1][0] * s.x + self.m[1][1] * s.v + self.d[1],
+        }
+    }
+
+    #[inline(always)]
+    fn stays_in_contact(&self, s: State) -> bool {
+        let at = |r: &[f64; 3]| r[0] * s.x + r[1] * s.v + r[2];
+        (s.x >= CLAMP_MARGIN_M)
+            & (at(&self.stages[0]) >= CLAMP_MARGIN_M)
+            & (at(&self.stages[1]) >= CLAMP_MARGIN_M)
+            & (at(&self.stages[2]) >= CLAMP_MARGIN_M)
+    }
+}
+
+/// Maps for the first two coefficients a run uses (the two states of a
+/// skyhook, or one passive c). A law that varies c continuously finds its
+/// coefficient here rarely and steps by stages.
+#[derive(Debug, Default)]
+struct StepMapCache {
+    slots: [Option<StepMap>; 2],
+}
+
+impl StepMapCache {
+    #[inline(always)]
+    fn get(&mut self, model: &OneDof, c: f64) -> Option<&StepMap> {
+        let hit = self
+            .slots
+            .iter()
+            .position(|m| m.is_some_and(|m| m.c.to_bits() == c.to_bits()));
+        let i = match hit {
+            Some(i) => i,
+            None => {
+                let free = self.slots.iter().position(Option::is_none)?;
+                self.slots[free] = Some(StepMap::new(model, c));
+                free
+            }
+        };
+        self.slots[i].as_ref()
+    }
+}
+
+/// A 1-DOF landing: the model and initial state for one vehicle leg in one
+/// scenario.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OneDofLanding {
+    pub model: OneDof,
+    pub initial: State,
+    pub sizing: StrutSizing,
+}
+
+impl OneDofLanding {
+    /// x(0) = 0 at first contact, x'(0) = v cos(tilt); the ground in series
+    /// with the leg.
+    pub fn new(vehicle: &Vehicle, scenario: &Scenario) -> Self {
+        let k = vehicle.leg.stiffness_n_per_m;
+        let k_eff = series_stiffness(k, scenario.ground_stiffness_n_per_m());
+        OneDofLanding {
+            model: OneDof {
+                mass_kg: vehicle.leg.mass_kg,
+                stiffness_n_per_m: k_eff,
+                gravity: GRAVITY,
+                contact_clamp: true,
+                dt_s: scenario.sim.dt_s,
+                steps: scenario.sim.steps(),
+                integrator: Integrator::default(),
+            },
+            initial: State {
+                x: 0.0,
+                v: scenario.vertical_velocity_mps(),
+            },
+            sizing: StrutSizing {
+                mass_kg: vehicle.leg.mass_kg,
+                stiffness_n_per_m: k,
+                effective_stiffness_n_per_m: k_eff,
+            },
+        }
+    }
+
+    /// Land with the `kind` law of `dampers`, passing every sample to
+    /// `observer` too.
+    pub fn run_observed<O: Observer + ?Sized>(
+        &self,
+        dampers: &DamperSettings,
+        kind: DamperKind,
+        observer: &mut O,
+    ) -> LandingRun {
+        let mut law = dampers.build(kind, &self.sizing);
+        let (c_min, c_max) = law.bounds();
+        let mut metrics = LegMetricsAccumulator::new(
+            self.model.stiffness_n_per_m,
+            self.model.static_stroke_m(),
+        );
+        self.model
+            .run(&mut law, self.initial, &mut (&mut metrics, observer));
+        LandingRun {
+            damper: kind,
+            c_min_ns_per_m: c_min,
+            c_max_ns_per_m: c_max,
+            legs: vec![metrics.finish()],
+        }
+    }
+
+    pub fn run(&self, dampers: &DamperSettings, kind: DamperKind) -> LandingRun {
+        self.run_observed(dampers, kind, &mut NoObserver)
+    }
+
+    /// Land and keep the trace.
+    pub fn run_traced(&self, dampers: &DamperSettings, kind: DamperKind) -> (LandingRun, Trace) {
+        let mut trace = Trace::with_capacity(self.model.steps + 1);
+        let run = self.run_observed(dampers, kind, &mut trace);
+        (run, trace)
+    }
+}
+
+/// Discards samples.
+pub struct NoObserver;
+
+impl Observer for NoObserver {
+    #[inline(always)]
+    fn observe(&mut self, _: &LegSample) {}
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn landing(integrator: Integrator) -> OneDofLanding {
+        let mut l = OneDofLanding::new(&Vehicle::study_leg(), &Scenario::nominal());
+        l.model.integrator = integrator;
+        l
+    }
+
+    /// The step map and the stages agree sample by sample, to rounding, for
+    /// both laws, including a bouncing run that crosses the clamp.
+    #[test]
+    fn step_map_matches_the_stages() {
+        let dampers = Vehicle::study_leg().damper;
+        for v0 in [3.0, 40.0] {
+            for kind in [DamperKind::Mr, DamperKind::Passive] {
+                let mut fast = landing(Integrator::StepMap);
+                let mut reference = landing(Integrator::Stages);
+                fast.initial.v = v0;
+                reference.initial.v = v0;
+                let (_, a) = fast.run_traced(&dampers, kind);
+                let (_, b) = reference.run_traced(&dampers, kind);
+                let mut left_ground = false;
+                for (p, q) in a.samples.iter().zip(&b.samples) {
+                    left_ground |= q.stroke_m < 0.0;
+                    assert!((p.stroke_m - q.stroke_m).abs() < 1e-12, "{p:?} vs {q:?}");
+                    assert!((p.stroke_rate_mps - q.stroke_rate_mps).abs() < 1e-11);
+                    assert_eq!(p.c_ns_per_m, q.c_ns_per_m);
+                }
+                // 40 m/s on the MR damper bounces off: the clamp path is exercised.
+                if v0 == 40.0 && kind == DamperKind::Mr {
+                    assert!(left_ground, "expected a bounce at {v0} m/s");
+                }
+            }
+        }
+    }
+}
