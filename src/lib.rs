@@ -6,10 +6,14 @@
 //! samples ([`trace`]) -> figures ([`metrics`], [`study`]) -> sinks
 //! ([`sink`]: terminal tables, JSON, CSV).
 
+pub mod cli;
 pub mod damper;
 pub mod description;
 pub mod error;
 pub mod metrics;
 pub mod model;
+pub mod report;
+pub mod sink;
+pub mod study;
 pub mod trace;
 pub mod units;

@@ -1,1 +1,15 @@
-fn main() {}
+//! `touchdown`: parse the command line, run it, map errors to exit code 2.
+
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = touchdown::cli::Cli::parse();
+    match touchdown::cli::run(&cli) {
+        Ok(code) => ExitCode::from(code as u8),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}

@@ -144,11 +144,17 @@ mod tests {
         let law = SkyhookMr::new(&study(), &strut);
         let mut law2 = law;
         assert_eq!(
-            law2.coefficient(&StrutState { stroke: 0.1, stroke_rate: 0.2 }),
+            law2.coefficient(&StrutState {
+                stroke: 0.1,
+                stroke_rate: 0.2
+            }),
             law.bounds().1
         );
         assert_eq!(
-            law2.coefficient(&StrutState { stroke: 0.1, stroke_rate: 0.0 }),
+            law2.coefficient(&StrutState {
+                stroke: 0.1,
+                stroke_rate: 0.0
+            }),
             500.0
         );
     }

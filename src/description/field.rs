@@ -104,7 +104,11 @@ impl Field {
     }
 
     /// Check an optional value; `None` passes.
-    pub fn check_opt(&self, value: Option<f64>, origin: &Origin) -> Result<Option<f64>, InputError> {
+    pub fn check_opt(
+        &self,
+        value: Option<f64>,
+        origin: &Origin,
+    ) -> Result<Option<f64>, InputError> {
         value.map(|v| self.check(v, origin)).transpose()
     }
 }
@@ -134,7 +138,11 @@ mod tests {
             "v.toml: mass_kg = -1 is out of range; allowed: finite number, 0 < mass_kg (kg)"
         );
         let e = F.check(f64::NAN, &Origin::CommandLine).unwrap_err();
-        assert!(e.to_string().contains("--mass = NaN is not a finite number"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("--mass = NaN is not a finite number"),
+            "{e}"
+        );
         assert_eq!(F.check(0.5, &file).unwrap(), 0.5);
         assert!(F.check(0.0, &file).is_err());
     }

@@ -276,10 +276,8 @@ impl OneDofLanding {
     ) -> LandingRun {
         let mut law = dampers.build(kind, &self.sizing);
         let (c_min, c_max) = law.bounds();
-        let mut metrics = LegMetricsAccumulator::new(
-            self.model.stiffness_n_per_m,
-            self.model.static_stroke_m(),
-        );
+        let mut metrics =
+            LegMetricsAccumulator::new(self.model.stiffness_n_per_m, self.model.static_stroke_m());
         self.model
             .run(&mut law, self.initial, &mut (&mut metrics, observer));
         LandingRun {

@@ -1,0 +1,461 @@
+//! The command line: parse, hand to the library, print. Every number a flag
+//! takes is checked against the same range as its TOML key.
+
+use crate::damper::{CmaxBasis, DamperKind};
+use crate::description::field::{Bound, Field};
+use crate::description::{Scenario, Surface, Vehicle};
+use crate::error::{Error, Origin};
+use crate::model::one_dof::OneDofLanding;
+use crate::report::{
+    LandReport, Reductions, RunReport, ScenarioReport, SensitivityReport, SweepReport, TableReport,
+    ValidateReport,
+};
+use crate::sink::{self, Destination};
+use crate::study::{self, Comparison};
+use crate::trace::Trace;
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "touchdown",
+    version,
+    about = "Rocket boosters landing on legs: skyhook MR vs passive dampers",
+    long_about = "Rocket boosters landing on legs: the study's 1-DOF MR vs passive damper model, \
+                  reproduced exactly.\n\nUnits: SI inside and in flags; tables print kN, cm, ms \
+                  as the study does. Exit codes: 0 ok, 1 a validation check failed, 2 bad input \
+                  or unwritable output."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Land one scenario with the MR and/or passive damper.
+    Land(LandArgs),
+    /// The study's Table 2: nine scenarios, MR vs passive, with reductions.
+    Table(TableArgs),
+    /// Passive coefficient sweep under one scenario, with the MR point.
+    Sweep(SweepArgs),
+    /// MR vs passive reductions over carried mass and over leg stiffness.
+    Sensitivity(SensitivityArgs),
+    /// The integrator's validation checks against closed forms (exit 1 on failure).
+    Validate(ValidateArgs),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelKind {
+    /// The study's 1-DOF leg, RK4.
+    #[value(name = "1dof")]
+    OneDof,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DamperChoice {
+    Mr,
+    Passive,
+    Both,
+}
+
+impl DamperChoice {
+    fn kinds(self) -> &'static [DamperKind] {
+        match self {
+            DamperChoice::Mr => &[DamperKind::Mr],
+            DamperChoice::Passive => &[DamperKind::Passive],
+            DamperChoice::Both => &[DamperKind::Mr, DamperKind::Passive],
+        }
+    }
+}
+
+/// Which scenario, and changes to it.
+#[derive(Debug, Clone, Default, Args)]
+pub struct ScenarioArgs {
+    /// A shipped scenario id (S1..S9) or a scenario TOML file [default: S2].
+    #[arg(long, short = 's', value_name = "ID|FILE")]
+    pub scenario: Option<String>,
+    /// Touchdown speed along the vehicle axis (m/s).
+    #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
+    pub velocity: Option<f64>,
+    /// Tilt of the vehicle axis from vertical (deg), 0 <= tilt < 90.
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub tilt: Option<f64>,
+    /// Ground preset: soft, medium, hard = 2e5, 8e5, 2e6 N/m.
+    #[arg(long, value_enum, conflicts_with = "ground_stiffness")]
+    pub ground: Option<Surface>,
+    /// Ground stiffness (N/m), instead of a preset.
+    #[arg(long, value_name = "N_PER_M", allow_negative_numbers = true)]
+    pub ground_stiffness: Option<f64>,
+    #[command(flatten)]
+    pub sim: SimArgs,
+}
+
+/// Time stepping.
+#[derive(Debug, Clone, Default, Args)]
+pub struct SimArgs {
+    /// Time step (s) [default: the scenario's, 0.001].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub dt: Option<f64>,
+    /// Simulated time from touchdown (s) [default: the scenario's, 3].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub duration: Option<f64>,
+}
+
+/// Which vehicle, and changes to it.
+#[derive(Debug, Clone, Default, Args)]
+pub struct VehicleArgs {
+    /// A shipped vehicle name (study-leg) or a vehicle TOML file.
+    #[arg(long, value_name = "NAME|FILE", default_value = "study-leg")]
+    pub vehicle: String,
+    /// Mass carried by one leg (kg).
+    #[arg(long, value_name = "KG", allow_negative_numbers = true)]
+    pub mass: Option<f64>,
+    /// Leg (strut) spring stiffness (N/m).
+    #[arg(long, value_name = "N_PER_M", allow_negative_numbers = true)]
+    pub leg_stiffness: Option<f64>,
+    /// Passive damping coefficient (N s/m).
+    #[arg(long, value_name = "NS_PER_M", allow_negative_numbers = true)]
+    pub c_passive: Option<f64>,
+    /// MR field-off coefficient (N s/m).
+    #[arg(long, value_name = "NS_PER_M", allow_negative_numbers = true)]
+    pub c_min: Option<f64>,
+    /// MR field-on coefficient as a fraction of critical damping.
+    #[arg(long, allow_negative_numbers = true)]
+    pub zeta: Option<f64>,
+    /// MR field-on coefficient (N s/m); overrides --zeta and --cmax-basis.
+    #[arg(long, value_name = "NS_PER_M", allow_negative_numbers = true)]
+    pub c_max: Option<f64>,
+    /// Stiffness that critical damping refers to: k-eff (reproduces Table 2) or k (the study's printed 46,556 N s/m).
+    #[arg(long, value_enum)]
+    pub cmax_basis: Option<CmaxBasis>,
+}
+
+/// How to print.
+#[derive(Debug, Clone, Default, Args)]
+pub struct OutputArgs {
+    /// Print one JSON document instead of a table.
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+    /// Print CSV instead of a table.
+    #[arg(long)]
+    pub csv: bool,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct LandArgs {
+    /// The model to land with.
+    #[arg(long, value_enum, default_value = "1dof")]
+    pub model: ModelKind,
+    /// Which damper law(s) to land with.
+    #[arg(long, value_enum, default_value = "both")]
+    pub damper: DamperChoice,
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    /// With --csv: the time histories (one row per sample) of each run.
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct TableArgs {
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    #[command(flatten)]
+    pub sim: SimArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Passive coefficients to sweep (N s/m), comma-separated [default: the study's six].
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "NS_PER_M,...",
+        allow_negative_numbers = true
+    )]
+    pub coefficients: Option<Vec<f64>>,
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct SensitivityArgs {
+    /// Carried masses (kg), comma-separated [default: 3000..8000 by 1000].
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "KG,...",
+        allow_negative_numbers = true
+    )]
+    pub masses: Option<Vec<f64>>,
+    /// Leg stiffnesses (N/m), comma-separated [default: 75000,100000,150000,200000,250000,300000].
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "N_PER_M,...",
+        allow_negative_numbers = true
+    )]
+    pub stiffnesses: Option<Vec<f64>>,
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+const CLI: Origin = Origin::CommandLine;
+
+impl SimArgs {
+    fn apply(&self, scenario: &mut Scenario, changed: &mut Vec<String>) {
+        set(&mut scenario.sim.dt_s, self.dt, "dt", changed);
+        set(
+            &mut scenario.sim.duration_s,
+            self.duration,
+            "duration",
+            changed,
+        );
+    }
+}
+
+fn set<T>(slot: &mut T, value: Option<T>, name: &str, changed: &mut Vec<String>) {
+    if let Some(v) = value {
+        *slot = v;
+        changed.push(name.to_string());
+    }
+}
+
+impl ScenarioArgs {
+    /// The scenario with the flags applied, and the names of the flags
+    /// that changed it.
+    pub fn resolve(&self) -> Result<(Scenario, Vec<String>), Error> {
+        let mut s = Scenario::load(self.scenario.as_deref().unwrap_or("S2"))?;
+        let mut changed = Vec::new();
+        set(&mut s.velocity_mps, self.velocity, "velocity", &mut changed);
+        set(&mut s.tilt_deg, self.tilt, "tilt", &mut changed);
+        if let Some(surface) = self.ground {
+            s.surface = Some(surface);
+            s.ground_stiffness_n_per_m = None;
+            changed.push("ground".into());
+        }
+        if let Some(kg) = self.ground_stiffness {
+            s.surface = None;
+            s.ground_stiffness_n_per_m = Some(kg);
+            changed.push("ground-stiffness".into());
+        }
+        self.sim.apply(&mut s, &mut changed);
+        if !changed.is_empty() {
+            s.validate(&CLI)?;
+        }
+        Ok((s, changed))
+    }
+}
+
+impl VehicleArgs {
+    pub fn resolve(&self, changed: &mut Vec<String>) -> Result<Vehicle, Error> {
+        let mut v = Vehicle::load(&self.vehicle)?;
+        let before = changed.len();
+        set(&mut v.leg.mass_kg, self.mass, "mass", changed);
+        set(
+            &mut v.leg.stiffness_n_per_m,
+            self.leg_stiffness,
+            "leg-stiffness",
+            changed,
+        );
+        set(
+            &mut v.damper.passive.c_ns_per_m,
+            self.c_passive,
+            "c-passive",
+            changed,
+        );
+        set(
+            &mut v.damper.mr.c_min_ns_per_m,
+            self.c_min,
+            "c-min",
+            changed,
+        );
+        set(&mut v.damper.mr.zeta, self.zeta, "zeta", changed);
+        set(
+            &mut v.damper.mr.cmax_basis,
+            self.cmax_basis,
+            "cmax-basis",
+            changed,
+        );
+        if let Some(c) = self.c_max {
+            v.damper.mr.c_max_ns_per_m = Some(c);
+            changed.push("c-max".into());
+        }
+        if changed.len() > before {
+            v.validate(&CLI)?;
+        }
+        Ok(v)
+    }
+}
+
+impl OutputArgs {
+    fn destination(&self) -> Destination {
+        self.output
+            .clone()
+            .map_or(Destination::Stdout, Destination::File)
+    }
+
+    /// Emit the JSON, CSV or table form of a report, as asked.
+    fn emit<T: serde::Serialize>(
+        &self,
+        report: &T,
+        table: impl FnOnce(&T) -> String,
+        csv: impl FnOnce(&T) -> String,
+    ) -> Result<(), Error> {
+        let text = if self.json {
+            sink::json(report)
+        } else if self.csv {
+            csv(report)
+        } else {
+            table(report)
+        };
+        self.destination().emit(&text)
+    }
+}
+
+/// Check every value of a list flag against `field`.
+fn check_list(values: &[f64], field: &Field) -> Result<(), Error> {
+    if values.is_empty() {
+        return Err(Error::Usage(format!(
+            "{} needs at least one value",
+            field.flag
+        )));
+    }
+    for &v in values {
+        field.check(v, &CLI)?;
+    }
+    Ok(())
+}
+
+const COEFFICIENTS: Field = Field::new("", "--coefficients", "N s/m").min(Bound::Closed(0.0));
+const MASSES: Field = Field::new("", "--masses", "kg").min(Bound::Open(0.0));
+const STIFFNESSES: Field = Field::new("", "--stiffnesses", "N/m").min(Bound::Open(0.0));
+
+fn land(args: &LandArgs) -> Result<(), Error> {
+    let (scenario, mut changed) = args.scenario.resolve()?;
+    let vehicle = args.vehicle.resolve(&mut changed)?;
+    let landing = match args.model {
+        ModelKind::OneDof => OneDofLanding::new(&vehicle, &scenario),
+    };
+    let runs: Vec<(DamperKind, crate::model::LandingRun, Trace)> = args
+        .damper
+        .kinds()
+        .iter()
+        .map(|&kind| {
+            let (run, trace) = landing.run_traced(&vehicle.damper, kind);
+            (kind, run, trace)
+        })
+        .collect();
+    let reductions = match runs.as_slice() {
+        [(_, mr, _), (_, passive, _)] => Some(Reductions::from(&Comparison {
+            mr: mr.clone(),
+            passive: passive.clone(),
+        })),
+        _ => None,
+    };
+    let report = LandReport {
+        model: "1dof",
+        scenario: ScenarioReport::new(&vehicle, &scenario, changed),
+        runs: runs.iter().map(|(_, r, _)| RunReport::from(r)).collect(),
+        reductions,
+    };
+    args.output.emit(&report, sink::terminal::land, |_| {
+        sink::csv::traces(runs.iter().map(|(k, _, t)| (k.name(), t)))
+    })
+}
+
+fn table(args: &TableArgs) -> Result<(), Error> {
+    let mut changed = Vec::new();
+    let vehicle = args.vehicle.resolve(&mut changed)?;
+    let mut scenarios = Scenario::study_scenarios();
+    for s in &mut scenarios {
+        args.sim.apply(s, &mut Vec::new());
+        s.sim.validate(&CLI)?;
+    }
+    let rows = study::table::table(&vehicle, &scenarios);
+    let report = TableReport::new(&vehicle, &rows);
+    args.output
+        .emit(&report, sink::terminal::table, sink::csv::table)
+}
+
+fn sweep(args: &SweepArgs) -> Result<(), Error> {
+    let coefficients = args
+        .coefficients
+        .clone()
+        .unwrap_or_else(|| study::sweep::STUDY_COEFFICIENTS.to_vec());
+    check_list(&coefficients, &COEFFICIENTS)?;
+    let (scenario, mut changed) = args.scenario.resolve()?;
+    let vehicle = args.vehicle.resolve(&mut changed)?;
+    let sweep = study::sweep::sweep(&vehicle, &scenario, &coefficients);
+    let report = SweepReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &sweep);
+    args.output
+        .emit(&report, sink::terminal::sweep, sink::csv::sweep)
+}
+
+fn sensitivity(args: &SensitivityArgs) -> Result<(), Error> {
+    let masses = args
+        .masses
+        .clone()
+        .unwrap_or_else(|| study::sensitivity::DEFAULT_MASSES.to_vec());
+    let stiffnesses = args
+        .stiffnesses
+        .clone()
+        .unwrap_or_else(|| study::sensitivity::DEFAULT_STIFFNESSES.to_vec());
+    check_list(&masses, &MASSES)?;
+    check_list(&stiffnesses, &STIFFNESSES)?;
+    let (scenario, mut changed) = args.scenario.resolve()?;
+    let vehicle = args.vehicle.resolve(&mut changed)?;
+    let s = study::sensitivity::sensitivity(&vehicle, &scenario, &masses, &stiffnesses);
+    let report = SensitivityReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &s);
+    args.output
+        .emit(&report, sink::terminal::sensitivity, sink::csv::sensitivity)
+}
+
+fn validate(args: &ValidateArgs) -> Result<bool, Error> {
+    let vehicle = args.vehicle.resolve(&mut Vec::new())?;
+    if args.output.csv {
+        return Err(Error::Usage(
+            "validate prints a table or --json; --csv is not offered".into(),
+        ));
+    }
+    let report = ValidateReport::new(study::validation::validate(&vehicle, &Scenario::nominal()));
+    args.output
+        .emit(&report, sink::terminal::validate, |_| unreachable!())?;
+    Ok(report.pass)
+}
+
+/// Run a parsed command. `Ok(code)` is the exit code of a run that went
+/// through: 0, or 1 when a validation check failed.
+pub fn run(cli: &Cli) -> Result<i32, Error> {
+    match &cli.command {
+        Command::Land(a) => land(a).map(|_| 0),
+        Command::Table(a) => table(a).map(|_| 0),
+        Command::Sweep(a) => sweep(a).map(|_| 0),
+        Command::Sensitivity(a) => sensitivity(a).map(|_| 0),
+        Command::Validate(a) => validate(a).map(|pass| if pass { 0 } else { 1 }),
+    }
+}

@@ -1,0 +1,286 @@
+//! The stable report documents: what `--json` prints, what the terminal
+//! tables and CSV files show. SI, or the unit in the key's name; full
+//! precision (rounding only happens in terminal tables).
+
+use crate::description::{Scenario, Vehicle};
+use crate::metrics::LegMetrics;
+use crate::model::LandingRun;
+use crate::model::one_dof::OneDofLanding;
+use crate::study::Comparison;
+use crate::study::sensitivity::Sensitivity;
+use crate::study::sweep::Sweep;
+use crate::study::table::TableRow;
+use crate::study::validation::Check;
+use crate::units::{cm, kn};
+use serde::Serialize;
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LegReport {
+    pub leg: usize,
+    pub peak_spring_kn: f64,
+    pub peak_total_kn: f64,
+    pub max_stroke_cm: f64,
+    pub settle_s: Option<f64>,
+}
+
+impl LegReport {
+    fn new(leg: usize, m: &LegMetrics) -> Self {
+        LegReport {
+            leg,
+            peak_spring_kn: kn(m.peak_spring_n),
+            peak_total_kn: kn(m.peak_total_n),
+            max_stroke_cm: cm(m.max_stroke_m),
+            settle_s: m.settle_s,
+        }
+    }
+}
+
+/// One landing with one law; the figures are the maxima over legs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunReport {
+    pub damper: &'static str,
+    pub c_min_ns_per_m: f64,
+    pub c_max_ns_per_m: f64,
+    pub peak_spring_kn: f64,
+    pub peak_total_kn: f64,
+    pub max_disp_cm: f64,
+    pub settle_s: Option<f64>,
+    pub legs: Vec<LegReport>,
+}
+
+impl From<&LandingRun> for RunReport {
+    fn from(run: &LandingRun) -> Self {
+        RunReport {
+            damper: run.damper.name(),
+            c_min_ns_per_m: run.c_min_ns_per_m,
+            c_max_ns_per_m: run.c_max_ns_per_m,
+            peak_spring_kn: kn(run.peak_spring_n()),
+            peak_total_kn: kn(run.peak_total_n()),
+            max_disp_cm: cm(run.max_stroke_m()),
+            settle_s: run.settle_s(),
+            legs: run
+                .legs
+                .iter()
+                .enumerate()
+                .map(|(i, m)| LegReport::new(i, m))
+                .collect(),
+        }
+    }
+}
+
+/// The MR law's reductions against passive (%), positive when MR is lower.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Reductions {
+    pub spring_reduction_pct: f64,
+    pub total_reduction_pct: f64,
+    pub disp_reduction_pct: f64,
+}
+
+impl From<&Comparison> for Reductions {
+    fn from(c: &Comparison) -> Self {
+        Reductions {
+            spring_reduction_pct: c.spring_reduction_pct(),
+            total_reduction_pct: c.total_reduction_pct(),
+            disp_reduction_pct: c.disp_reduction_pct(),
+        }
+    }
+}
+
+/// The resolved inputs of a landing.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ScenarioReport {
+    pub id: String,
+    pub name: String,
+    /// Flags that changed the scenario or vehicle after it was loaded.
+    pub overrides: Vec<String>,
+    pub velocity_mps: f64,
+    pub tilt_deg: f64,
+    pub vertical_velocity_mps: f64,
+    pub ground: &'static str,
+    pub ground_stiffness_n_per_m: f64,
+    pub vehicle: String,
+    pub mass_kg: f64,
+    pub leg_stiffness_n_per_m: f64,
+    pub effective_stiffness_n_per_m: f64,
+    pub cmax_basis: &'static str,
+    pub dt_s: f64,
+    pub duration_s: f64,
+}
+
+impl ScenarioReport {
+    pub fn new(vehicle: &Vehicle, scenario: &Scenario, overrides: Vec<String>) -> Self {
+        let landing = OneDofLanding::new(vehicle, scenario);
+        ScenarioReport {
+            id: scenario.id.clone(),
+            name: scenario.name.clone(),
+            overrides,
+            velocity_mps: scenario.velocity_mps,
+            tilt_deg: scenario.tilt_deg,
+            vertical_velocity_mps: scenario.vertical_velocity_mps(),
+            ground: scenario.ground_name(),
+            ground_stiffness_n_per_m: scenario.ground_stiffness_n_per_m(),
+            vehicle: vehicle.name.clone(),
+            mass_kg: vehicle.leg.mass_kg,
+            leg_stiffness_n_per_m: vehicle.leg.stiffness_n_per_m,
+            effective_stiffness_n_per_m: landing.sizing.effective_stiffness_n_per_m,
+            cmax_basis: vehicle.damper.mr.cmax_basis.name(),
+            dt_s: scenario.sim.dt_s,
+            duration_s: scenario.sim.duration_s,
+        }
+    }
+}
+
+/// `touchdown land`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LandReport {
+    pub model: &'static str,
+    pub scenario: ScenarioReport,
+    pub runs: Vec<RunReport>,
+    /// Present when both laws ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reductions: Option<Reductions>,
+}
+
+/// One row of `touchdown table`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TableScenarioReport {
+    pub id: String,
+    pub velocity_mps: f64,
+    pub tilt_deg: f64,
+    pub ground_stiffness_n_per_m: f64,
+    pub mr: RunReport,
+    pub passive: RunReport,
+    #[serde(flatten)]
+    pub reductions: Reductions,
+    /// Largest difference from the study's printed Table 2 (kN or cm).
+    pub study_max_deviation: Option<f64>,
+}
+
+/// `touchdown table`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TableReport {
+    pub vehicle: String,
+    pub cmax_basis: &'static str,
+    pub scenarios: Vec<TableScenarioReport>,
+}
+
+impl TableReport {
+    pub fn new(vehicle: &Vehicle, rows: &[TableRow]) -> Self {
+        TableReport {
+            vehicle: vehicle.name.clone(),
+            cmax_basis: vehicle.damper.mr.cmax_basis.name(),
+            scenarios: rows
+                .iter()
+                .map(|r| TableScenarioReport {
+                    id: r.scenario.id.clone(),
+                    velocity_mps: r.scenario.velocity_mps,
+                    tilt_deg: r.scenario.tilt_deg,
+                    ground_stiffness_n_per_m: r.scenario.ground_stiffness_n_per_m(),
+                    mr: (&r.comparison.mr).into(),
+                    passive: (&r.comparison.passive).into(),
+                    reductions: (&r.comparison).into(),
+                    study_max_deviation: r.max_deviation_from_study(),
+                })
+                .collect(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepPointReport {
+    pub c_ns_per_m: f64,
+    pub peak_spring_kn: f64,
+    pub peak_total_kn: f64,
+    pub max_disp_cm: f64,
+}
+
+/// `touchdown sweep`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepReport {
+    pub scenario: ScenarioReport,
+    pub points: Vec<SweepPointReport>,
+    pub mr: RunReport,
+}
+
+impl SweepReport {
+    pub fn new(scenario: ScenarioReport, sweep: &Sweep) -> Self {
+        SweepReport {
+            scenario,
+            points: sweep
+                .points
+                .iter()
+                .map(|p| SweepPointReport {
+                    c_ns_per_m: p.c_ns_per_m,
+                    peak_spring_kn: kn(p.run.peak_spring_n()),
+                    peak_total_kn: kn(p.run.peak_total_n()),
+                    max_disp_cm: cm(p.run.max_stroke_m()),
+                })
+                .collect(),
+            mr: (&sweep.mr).into(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MassPointReport {
+    pub mass_kg: f64,
+    pub c_max_ns_per_m: f64,
+    #[serde(flatten)]
+    pub reductions: Reductions,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StiffnessPointReport {
+    pub leg_stiffness_n_per_m: f64,
+    pub c_max_ns_per_m: f64,
+    #[serde(flatten)]
+    pub reductions: Reductions,
+}
+
+/// `touchdown sensitivity`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SensitivityReport {
+    pub scenario: ScenarioReport,
+    pub mass: Vec<MassPointReport>,
+    pub stiffness: Vec<StiffnessPointReport>,
+}
+
+impl SensitivityReport {
+    pub fn new(scenario: ScenarioReport, s: &Sensitivity) -> Self {
+        SensitivityReport {
+            scenario,
+            mass: s
+                .mass
+                .iter()
+                .map(|p| MassPointReport {
+                    mass_kg: p.value,
+                    c_max_ns_per_m: p.comparison.mr.c_max_ns_per_m,
+                    reductions: (&p.comparison).into(),
+                })
+                .collect(),
+            stiffness: s
+                .stiffness
+                .iter()
+                .map(|p| StiffnessPointReport {
+                    leg_stiffness_n_per_m: p.value,
+                    c_max_ns_per_m: p.comparison.mr.c_max_ns_per_m,
+                    reductions: (&p.comparison).into(),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// `touchdown validate`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ValidateReport {
+    pub checks: Vec<Check>,
+    pub pass: bool,
+}
+
+impl ValidateReport {
+    pub fn new(checks: Vec<Check>) -> Self {
+        let pass = checks.iter().all(|c| c.pass);
+        ValidateReport { checks, pass }
+    }
+}

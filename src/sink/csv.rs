@@ -1,0 +1,121 @@
+//! CSV: one flat row per scenario, point or sample, SI or the unit in the
+//! column name.
+
+use crate::report::{SensitivityReport, SweepReport, TableReport};
+use crate::trace::Trace;
+use serde::Serialize;
+
+fn to_csv<R: Serialize>(rows: impl IntoIterator<Item = R>) -> String {
+    let mut w = ::csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).expect("rows serialise");
+    }
+    String::from_utf8(w.into_inner().expect("in-memory writer")).expect("csv is UTF-8")
+}
+
+#[derive(Serialize)]
+struct TableCsvRow<'a> {
+    id: &'a str,
+    velocity_mps: f64,
+    tilt_deg: f64,
+    ground_stiffness_n_per_m: f64,
+    mr_c_max_ns_per_m: f64,
+    mr_peak_spring_kn: f64,
+    passive_peak_spring_kn: f64,
+    spring_reduction_pct: f64,
+    mr_peak_total_kn: f64,
+    passive_peak_total_kn: f64,
+    total_reduction_pct: f64,
+    mr_max_disp_cm: f64,
+    passive_max_disp_cm: f64,
+    disp_reduction_pct: f64,
+    mr_settle_s: Option<f64>,
+    passive_settle_s: Option<f64>,
+}
+
+pub fn table(report: &TableReport) -> String {
+    to_csv(report.scenarios.iter().map(|s| TableCsvRow {
+        id: &s.id,
+        velocity_mps: s.velocity_mps,
+        tilt_deg: s.tilt_deg,
+        ground_stiffness_n_per_m: s.ground_stiffness_n_per_m,
+        mr_c_max_ns_per_m: s.mr.c_max_ns_per_m,
+        mr_peak_spring_kn: s.mr.peak_spring_kn,
+        passive_peak_spring_kn: s.passive.peak_spring_kn,
+        spring_reduction_pct: s.reductions.spring_reduction_pct,
+        mr_peak_total_kn: s.mr.peak_total_kn,
+        passive_peak_total_kn: s.passive.peak_total_kn,
+        total_reduction_pct: s.reductions.total_reduction_pct,
+        mr_max_disp_cm: s.mr.max_disp_cm,
+        passive_max_disp_cm: s.passive.max_disp_cm,
+        disp_reduction_pct: s.reductions.disp_reduction_pct,
+        mr_settle_s: s.mr.settle_s,
+        passive_settle_s: s.passive.settle_s,
+    }))
+}
+
+pub fn sweep(report: &SweepReport) -> String {
+    to_csv(&report.points)
+}
+
+#[derive(Serialize)]
+struct SensitivityCsvRow {
+    parameter: &'static str,
+    value: f64,
+    c_max_ns_per_m: f64,
+    spring_reduction_pct: f64,
+    total_reduction_pct: f64,
+    disp_reduction_pct: f64,
+}
+
+pub fn sensitivity(report: &SensitivityReport) -> String {
+    let mass = report
+        .mass
+        .iter()
+        .map(|p| ("mass_kg", p.mass_kg, p.c_max_ns_per_m, p.reductions));
+    let stiffness = report.stiffness.iter().map(|p| {
+        (
+            "leg_stiffness_n_per_m",
+            p.leg_stiffness_n_per_m,
+            p.c_max_ns_per_m,
+            p.reductions,
+        )
+    });
+    to_csv(
+        mass.chain(stiffness)
+            .map(|(parameter, value, c_max, r)| SensitivityCsvRow {
+                parameter,
+                value,
+                c_max_ns_per_m: c_max,
+                spring_reduction_pct: r.spring_reduction_pct,
+                total_reduction_pct: r.total_reduction_pct,
+                disp_reduction_pct: r.disp_reduction_pct,
+            }),
+    )
+}
+
+#[derive(Serialize)]
+struct TraceCsvRow<'a> {
+    damper: &'a str,
+    t_s: f64,
+    stroke_m: f64,
+    stroke_rate_mps: f64,
+    c_ns_per_m: f64,
+    spring_n: f64,
+    total_n: f64,
+}
+
+/// Time histories, one row per sample, the runs one after the other.
+pub fn traces<'a>(runs: impl IntoIterator<Item = (&'a str, &'a Trace)>) -> String {
+    to_csv(runs.into_iter().flat_map(|(damper, trace)| {
+        trace.samples.iter().map(move |s| TraceCsvRow {
+            damper,
+            t_s: s.t_s,
+            stroke_m: s.stroke_m,
+            stroke_rate_mps: s.stroke_rate_mps,
+            c_ns_per_m: s.c_ns_per_m,
+            spring_n: s.spring_n,
+            total_n: s.total_n,
+        })
+    }))
+}

@@ -1,0 +1,316 @@
+//! Terminal tables: aligned, with a units row, rounded for reading.
+
+use crate::report::{
+    LandReport, RunReport, ScenarioReport, SensitivityReport, SweepReport, TableReport,
+    ValidateReport,
+};
+use std::fmt::Write;
+
+/// An aligned text table: a header row, a units row (left out when no
+/// column has a unit), then data rows. The first column and those marked
+/// with [`TextTable::left`] are left-aligned, the others right-aligned.
+#[derive(Debug, Clone, Default)]
+pub struct TextTable {
+    header: Vec<String>,
+    units: Vec<String>,
+    left: Vec<bool>,
+    rows: Vec<Vec<String>>,
+}
+
+impl TextTable {
+    /// Columns as (name, unit).
+    pub fn new(columns: &[(&str, &str)]) -> Self {
+        TextTable {
+            header: columns.iter().map(|c| c.0.to_string()).collect(),
+            units: columns.iter().map(|c| c.1.to_string()).collect(),
+            left: (0..columns.len()).map(|i| i == 0).collect(),
+            rows: Vec::new(),
+        }
+    }
+
+    /// Left-align these columns (text rather than numbers).
+    pub fn left(mut self, columns: &[usize]) -> Self {
+        for &i in columns {
+            self.left[i] = true;
+        }
+        self
+    }
+
+    pub fn row(&mut self, cells: Vec<String>) {
+        debug_assert_eq!(cells.len(), self.header.len());
+        self.rows.push(cells);
+    }
+
+    pub fn render(&self) -> String {
+        let has_units = self.units.iter().any(|u| !u.is_empty());
+        let head = if has_units { 2 } else { 1 };
+        let all = || {
+            std::iter::once(&self.header)
+                .chain(has_units.then_some(&self.units))
+                .chain(&self.rows)
+        };
+        let widths: Vec<usize> = (0..self.header.len())
+            .map(|i| all().map(|r| r[i].chars().count()).max().unwrap_or(0))
+            .collect();
+        let mut out = String::new();
+        for (n, row) in all().enumerate() {
+            let mut line = String::new();
+            for (i, cell) in row.iter().enumerate() {
+                let w = widths[i];
+                let sep = if i == 0 { "" } else { "  " };
+                if self.left[i] {
+                    let _ = write!(line, "{sep}{cell:<w$}");
+                } else {
+                    let _ = write!(line, "{sep}{cell:>w$}");
+                }
+            }
+            out.push_str(line.trim_end());
+            out.push('\n');
+            if n + 1 == head {
+                let total = widths.iter().sum::<usize>() + 2 * (widths.len() - 1);
+                out.push_str(&"-".repeat(total));
+                out.push('\n');
+            }
+        }
+        out
+    }
+}
+
+fn f1(v: f64) -> String {
+    format!("{v:.1}")
+}
+
+fn f0(v: f64) -> String {
+    format!("{v:.0}")
+}
+
+fn settle(s: Option<f64>) -> String {
+    s.map_or_else(|| "no".to_string(), |t| format!("{t:.3}"))
+}
+
+fn scenario_line(s: &ScenarioReport) -> String {
+    let overrides = if s.overrides.is_empty() {
+        String::new()
+    } else {
+        format!(" (changed: {})", s.overrides.join(", "))
+    };
+    format!(
+        "scenario {}{}{overrides}: v = {} m/s at tilt {} deg (v0 = {:.3} m/s), ground {} {:.0} kN/m\n\
+         vehicle {}: m = {} kg per leg, k = {:.1} kN/m, k_eff = {:.1} kN/m, c_max basis {}; dt {} ms, {} s\n",
+        s.id,
+        if s.name.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", s.name)
+        },
+        s.velocity_mps,
+        s.tilt_deg,
+        s.vertical_velocity_mps,
+        s.ground,
+        s.ground_stiffness_n_per_m / 1e3,
+        s.vehicle,
+        s.mass_kg,
+        s.leg_stiffness_n_per_m / 1e3,
+        s.effective_stiffness_n_per_m / 1e3,
+        s.cmax_basis,
+        s.dt_s * 1e3,
+        s.duration_s,
+    )
+}
+
+fn model_name(model: &str) -> &str {
+    match model {
+        "1dof" => "1-DOF",
+        other => other,
+    }
+}
+
+fn run_row(run: &RunReport) -> Vec<String> {
+    vec![
+        run.damper.to_string(),
+        f0(run.c_min_ns_per_m),
+        f0(run.c_max_ns_per_m),
+        f1(run.peak_spring_kn),
+        f1(run.peak_total_kn),
+        f1(run.max_disp_cm),
+        settle(run.settle_s),
+    ]
+}
+
+pub fn land(r: &LandReport) -> String {
+    let mut t = TextTable::new(&[
+        ("damper", ""),
+        ("c_min", "N s/m"),
+        ("c_max", "N s/m"),
+        ("peak spring", "kN"),
+        ("peak total", "kN"),
+        ("max disp", "cm"),
+        ("settles", "s"),
+    ]);
+    for run in &r.runs {
+        t.row(run_row(run));
+    }
+    if let Some(red) = &r.reductions {
+        t.row(vec![
+            "reduction %".into(),
+            String::new(),
+            String::new(),
+            f1(red.spring_reduction_pct),
+            f1(red.total_reduction_pct),
+            f1(red.disp_reduction_pct),
+            String::new(),
+        ]);
+    }
+    format!(
+        "{} landing\n{}\n{}",
+        model_name(r.model),
+        scenario_line(&r.scenario),
+        t.render()
+    )
+}
+
+pub fn table(r: &TableReport) -> String {
+    let mut t = TextTable::new(&[
+        ("id", ""),
+        ("v", "m/s"),
+        ("tilt", "deg"),
+        ("ground", "kN/m"),
+        ("spring MR", "kN"),
+        ("spring pas", "kN"),
+        ("red", "%"),
+        ("total MR", "kN"),
+        ("total pas", "kN"),
+        ("red", "%"),
+        ("disp MR", "cm"),
+        ("disp pas", "cm"),
+        ("red", "%"),
+        ("vs study", "max |d|"),
+    ]);
+    for s in &r.scenarios {
+        t.row(vec![
+            s.id.clone(),
+            f1(s.velocity_mps),
+            f0(s.tilt_deg),
+            f0(s.ground_stiffness_n_per_m / 1e3),
+            f1(s.mr.peak_spring_kn),
+            f1(s.passive.peak_spring_kn),
+            f1(s.reductions.spring_reduction_pct),
+            f1(s.mr.peak_total_kn),
+            f1(s.passive.peak_total_kn),
+            f1(s.reductions.total_reduction_pct),
+            f1(s.mr.max_disp_cm),
+            f1(s.passive.max_disp_cm),
+            f1(s.reductions.disp_reduction_pct),
+            s.study_max_deviation
+                .map_or_else(|| "-".into(), |d| format!("{d:.2}")),
+        ]);
+    }
+    format!(
+        "Table 2, 1-DOF RK4: skyhook MR vs passive (vehicle {}, c_max basis {})\n\
+         red = reduction by MR; vs study = largest difference from the printed table\n\n{}",
+        r.vehicle,
+        r.cmax_basis,
+        t.render()
+    )
+}
+
+pub fn sweep(r: &SweepReport) -> String {
+    let mut t = TextTable::new(&[
+        ("damper", ""),
+        ("c", "N s/m"),
+        ("peak spring", "kN"),
+        ("peak total", "kN"),
+        ("max disp", "cm"),
+    ]);
+    for p in &r.points {
+        t.row(vec![
+            "passive".into(),
+            f0(p.c_ns_per_m),
+            f1(p.peak_spring_kn),
+            f1(p.peak_total_kn),
+            f1(p.max_disp_cm),
+        ]);
+    }
+    t.row(vec![
+        "mr".into(),
+        format!("{:.0}/{:.0}", r.mr.c_min_ns_per_m, r.mr.c_max_ns_per_m),
+        f1(r.mr.peak_spring_kn),
+        f1(r.mr.peak_total_kn),
+        f1(r.mr.max_disp_cm),
+    ]);
+    format!(
+        "passive coefficient sweep (1-DOF), with the MR law for comparison\n{}\n{}",
+        scenario_line(&r.scenario),
+        t.render()
+    )
+}
+
+pub fn sensitivity(r: &SensitivityReport) -> String {
+    let columns = |name| {
+        TextTable::new(&[
+            (name, ""),
+            ("MR c_max", "N s/m"),
+            ("spring red", "%"),
+            ("total red", "%"),
+            ("disp red", "%"),
+        ])
+    };
+    let mut mass = columns("mass (kg)");
+    for p in &r.mass {
+        mass.row(vec![
+            f0(p.mass_kg),
+            f0(p.c_max_ns_per_m),
+            f1(p.reductions.spring_reduction_pct),
+            f1(p.reductions.total_reduction_pct),
+            f1(p.reductions.disp_reduction_pct),
+        ]);
+    }
+    let mut stiffness = columns("leg k (kN/m)");
+    for p in &r.stiffness {
+        stiffness.row(vec![
+            f1(p.leg_stiffness_n_per_m / 1e3),
+            f0(p.c_max_ns_per_m),
+            f1(p.reductions.spring_reduction_pct),
+            f1(p.reductions.total_reduction_pct),
+            f1(p.reductions.disp_reduction_pct),
+        ]);
+    }
+    format!(
+        "sensitivity of the MR reductions vs passive (1-DOF); c_max follows m and k\n{}\n\
+         mass varied, leg stiffness fixed:\n{}\nleg stiffness varied, mass fixed:\n{}",
+        scenario_line(&r.scenario),
+        mass.render(),
+        stiffness.render()
+    )
+}
+
+pub fn validate(r: &ValidateReport) -> String {
+    let mut t = TextTable::new(&[
+        ("check", ""),
+        ("compares", ""),
+        ("error", ""),
+        ("bound", ""),
+        ("unit", ""),
+        ("result", ""),
+    ])
+    .left(&[1, 4, 5]);
+    for c in &r.checks {
+        t.row(vec![
+            c.name.into(),
+            c.what.into(),
+            format!("{:.3e}", c.error),
+            format!("{:.0e}", c.bound),
+            c.unit.into(),
+            if c.pass { "pass" } else { "FAIL" }.into(),
+        ]);
+    }
+    format!(
+        "validation of the 1-DOF RK4 integrator against closed forms\n\n{}{}\n",
+        t.render(),
+        if r.pass {
+            "all checks pass"
+        } else {
+            "SOME CHECKS FAIL"
+        }
+    )
+}
