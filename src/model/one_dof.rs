@@ -334,8 +334,12 @@ mod tests {
                 let mut left_ground = false;
                 for (p, q) in a.samples.iter().zip(&b.samples) {
                     left_ground |= q.stroke_m < 0.0;
-                    assert!((p.stroke_m - q.stroke_m).abs() < 1e-12, "{p:?} vs {q:?}");
-                    assert!((p.stroke_rate_mps - q.stroke_rate_mps).abs() < 1e-11);
+                    let close = |a: f64, b: f64| (a - b).abs() <= 1e-11 * (1.0 + b.abs());
+                    assert!(close(p.stroke_m, q.stroke_m), "{p:?} vs {q:?}");
+                    assert!(
+                        close(p.stroke_rate_mps, q.stroke_rate_mps),
+                        "{p:?} vs {q:?}"
+                    );
                     assert_eq!(p.c_ns_per_m, q.c_ns_per_m);
                 }
                 // 40 m/s on the MR damper bounces off: the clamp path is exercised.

@@ -1,0 +1,365 @@
+//! The command line as a user meets it: outputs, the JSON contract, and
+//! bad input (exit code 2, a message that names the field).
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn touchdown(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = touchdown(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON document")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Each bad input exits with 2 and says which field, in the user's words.
+#[test]
+fn bad_input_exits_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let vehicle = std::fs::read_to_string("vehicles/study-leg.toml").unwrap();
+    let unknown_key = file(
+        "unknown.toml",
+        "id = \"X\"\nvelocity = 3.0\nsurface = \"medium\"\n",
+    );
+    let wrong_unit = file(
+        "units.toml",
+        "id = \"X\"\nvelocity_kmh = 10.8\nsurface = \"medium\"\n",
+    );
+    let string_value = file(
+        "string.toml",
+        "id = \"X\"\nvelocity_mps = \"3 m/s\"\nsurface = \"medium\"\n",
+    );
+    let nan = file(
+        "nan.toml",
+        "id = \"X\"\nvelocity_mps = nan\nsurface = \"medium\"\n",
+    );
+    let tilt = file(
+        "tilt.toml",
+        "id = \"X\"\nvelocity_mps = 3.0\ntilt_deg = 95.0\nsurface = \"medium\"\n",
+    );
+    let no_ground = file("noground.toml", "id = \"X\"\nvelocity_mps = 3.0\n");
+    let neg_mass = file(
+        "negmass.toml",
+        &vehicle.replace("mass_kg = 5000.0", "mass_kg = -5000.0"),
+    );
+    let zero_k = file(
+        "zerok.toml",
+        &vehicle.replace("stiffness_n_per_m = 150000.0", "stiffness_n_per_m = 0.0"),
+    );
+    let missing = file("missing.toml", &vehicle.replace("c_ns_per_m = 15000.0", ""));
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["land", "--mass", "-5000"], "--mass"),
+        (vec!["land", "--mass", "0"], "--mass"),
+        (vec!["land", "--velocity", "NaN"], "--velocity"),
+        (vec!["land", "--velocity", "-1"], "--velocity"),
+        (vec!["land", "--tilt", "90"], "--tilt"),
+        (vec!["land", "--tilt", "-5"], "--tilt"),
+        (
+            vec!["land", "--ground-stiffness", "0"],
+            "--ground-stiffness",
+        ),
+        (vec!["land", "--leg-stiffness", "-1"], "--leg-stiffness"),
+        (vec!["land", "--c-passive", "-1"], "--c-passive"),
+        (vec!["land", "--zeta", "0"], "--zeta"),
+        (vec!["land", "--c-max", "100"], "--c-max"),
+        (vec!["land", "--dt", "0"], "--dt"),
+        (vec!["land", "--duration", "inf"], "--duration"),
+        (vec!["land", "--ground", "mud"], "--ground"),
+        (vec!["land", "--damper", "spring"], "--damper"),
+        (vec!["land", "--scenario", "S10"], "S10"),
+        (
+            vec!["land", "--scenario", &unknown_key],
+            "unknown field `velocity`",
+        ),
+        (
+            vec!["land", "--scenario", &wrong_unit],
+            "unknown field `velocity_kmh`",
+        ),
+        (vec!["land", "--scenario", &string_value], "velocity_mps"),
+        (vec!["land", "--scenario", &nan], "velocity_mps = NaN"),
+        (vec!["land", "--scenario", &tilt], "tilt_deg = 95"),
+        (vec!["land", "--scenario", &no_ground], "surface is missing"),
+        (vec!["land", "--vehicle", &neg_mass], "leg.mass_kg = -5000"),
+        (
+            vec!["land", "--vehicle", &zero_k],
+            "leg.stiffness_n_per_m = 0",
+        ),
+        (
+            vec!["land", "--vehicle", &missing],
+            "missing field `c_ns_per_m`",
+        ),
+        (
+            vec!["land", "--vehicle", "no/such/vehicle.toml"],
+            "no vehicle named",
+        ),
+        (
+            vec!["sweep", "--coefficients", "15000,-1"],
+            "--coefficients",
+        ),
+        (vec!["sensitivity", "--masses", "0"], "--masses"),
+        (
+            vec!["sensitivity", "--stiffnesses", "1e5,nan"],
+            "--stiffnesses",
+        ),
+        (
+            vec!["table", "--json", "-o", "no/such/folder/t.json"],
+            "cannot write no/such/folder/t.json",
+        ),
+    ];
+    for (args, needle) in cases {
+        let out = touchdown(&args);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{args:?} should exit 2: {err}");
+        assert!(
+            err.contains(needle),
+            "{args:?}: expected `{needle}` in: {err}"
+        );
+        assert!(out.stdout.is_empty(), "{args:?} printed a result anyway");
+    }
+    // Errors name the file and give the allowed range.
+    let out = touchdown(&["land", "--scenario", &tilt]);
+    let err = stderr(&out);
+    assert!(
+        err.contains("tilt.toml") && err.contains("0 <= tilt_deg < 90 (deg)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn land_json_contract() {
+    let doc = json(&["land", "--model", "1dof", "--scenario", "S2", "--json"]);
+    assert_eq!(doc["model"], "1dof");
+    assert_eq!(doc["scenario"]["id"], "S2");
+    assert_eq!(doc["scenario"]["ground_stiffness_n_per_m"], 800000.0);
+    let runs = doc["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0]["damper"], "mr");
+    assert_eq!(runs[1]["damper"], "passive");
+    for run in runs {
+        for key in [
+            "c_max_ns_per_m",
+            "peak_spring_kn",
+            "peak_total_kn",
+            "max_disp_cm",
+        ] {
+            assert!(run[key].is_f64(), "{key}");
+        }
+        assert!(run["settle_s"].is_f64() || run["settle_s"].is_null());
+        let legs = run["legs"].as_array().unwrap();
+        assert_eq!(legs.len(), 1);
+        assert_eq!(legs[0]["leg"], 0);
+        assert_eq!(legs[0]["peak_spring_kn"], run["peak_spring_kn"]);
+        assert_eq!(legs[0]["max_stroke_cm"], run["max_disp_cm"]);
+    }
+    // Full precision, and the study's numbers: 55.1 kN / 128.2 kN / 43.6 cm.
+    let mr = &runs[0];
+    assert!((mr["peak_spring_kn"].as_f64().unwrap() - 55.088).abs() < 1e-3);
+    assert!((mr["peak_total_kn"].as_f64().unwrap() - 128.169).abs() < 1e-3);
+    assert!((mr["max_disp_cm"].as_f64().unwrap() - 43.611).abs() < 1e-3);
+    assert!(
+        runs[1]["settle_s"].is_null(),
+        "passive does not settle in 3 s"
+    );
+}
+
+#[test]
+fn flags_override_the_scenario_and_say_so() {
+    let doc = json(&[
+        "land",
+        "--scenario",
+        "S2",
+        "--velocity",
+        "6",
+        "--damper",
+        "passive",
+        "--json",
+    ]);
+    assert_eq!(
+        doc["scenario"]["overrides"],
+        serde_json::json!(["velocity"])
+    );
+    let s3 = json(&["land", "--scenario", "S3", "--damper", "passive", "--json"]);
+    assert_eq!(doc["runs"], s3["runs"], "S2 at 6 m/s is S3");
+    let custom = json(&["land", "--ground-stiffness", "2e6", "--json"]);
+    let s4 = json(&["land", "--scenario", "S4", "--json"]);
+    assert_eq!(custom["runs"], s4["runs"], "S2 on 2e6 N/m is S4");
+    assert_eq!(custom["scenario"]["ground"], "custom");
+}
+
+#[test]
+fn table_json_and_csv() {
+    let doc = json(&["table", "--json"]);
+    let rows = doc["scenarios"].as_array().unwrap();
+    assert_eq!(rows.len(), 9);
+    for row in rows {
+        for key in [
+            "id",
+            "velocity_mps",
+            "tilt_deg",
+            "ground_stiffness_n_per_m",
+            "spring_reduction_pct",
+            "total_reduction_pct",
+            "disp_reduction_pct",
+        ] {
+            assert!(!row[key].is_null(), "{key}");
+        }
+        assert!(row["mr"]["peak_total_kn"].is_f64() && row["passive"]["peak_total_kn"].is_f64());
+        assert!(row["study_max_deviation"].as_f64().unwrap() < 0.06);
+    }
+    // The table's S2 is the land command's S2.
+    let land = json(&["land", "--json"]);
+    assert_eq!(rows[1]["mr"], land["runs"][0]);
+    let csv = touchdown(&["table", "--csv"]);
+    let text = String::from_utf8(csv.stdout).unwrap();
+    let mut lines = text.lines();
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .starts_with("id,velocity_mps,tilt_deg,ground_stiffness_n_per_m,")
+    );
+    assert_eq!(lines.count(), 9);
+}
+
+#[test]
+fn sweep_is_u_shaped_in_total_force() {
+    let doc = json(&["sweep", "--json"]);
+    let points = doc["points"].as_array().unwrap();
+    let c: Vec<f64> = points
+        .iter()
+        .map(|p| p["c_ns_per_m"].as_f64().unwrap())
+        .collect();
+    assert_eq!(c, [500.0, 5000.0, 15000.0, 25000.0, 35000.0, 46556.0]);
+    let total: Vec<f64> = points
+        .iter()
+        .map(|p| p["peak_total_kn"].as_f64().unwrap())
+        .collect();
+    let spring: Vec<f64> = points
+        .iter()
+        .map(|p| p["peak_spring_kn"].as_f64().unwrap())
+        .collect();
+    // Spring force falls with c; total force falls, then rises (U-shaped).
+    assert!(spring.windows(2).all(|w| w[1] < w[0]), "{spring:?}");
+    let min = total.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(min < total[0] && min < total[5], "{total:?}");
+    // c = 15,000 is the study's passive damper: Table 2's S2 passive figures.
+    assert!((spring[2] - 91.1).abs() < 0.06 && (total[2] - 99.8).abs() < 0.06);
+    assert!((doc["mr"]["peak_total_kn"].as_f64().unwrap() - 128.2).abs() < 0.06);
+}
+
+#[test]
+fn sensitivity_covers_both_ends() {
+    let doc = json(&["sensitivity", "--json"]);
+    let mass: Vec<f64> = doc["mass"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["mass_kg"].as_f64().unwrap())
+        .collect();
+    let k: Vec<f64> = doc["stiffness"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["leg_stiffness_n_per_m"].as_f64().unwrap())
+        .collect();
+    assert_eq!((mass[0], *mass.last().unwrap()), (3000.0, 8000.0));
+    assert_eq!((k[0], *k.last().unwrap()), (75000.0, 300000.0));
+    for p in doc["mass"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .chain(doc["stiffness"].as_array().unwrap())
+    {
+        assert!(p["spring_reduction_pct"].is_f64() && p["total_reduction_pct"].is_f64());
+    }
+    // At the nominal point (5,000 kg, 150 kN/m) both lists give Table 2's S2 reduction.
+    let nominal = &doc["mass"][2];
+    assert_eq!(nominal["mass_kg"], 5000.0);
+    assert_eq!(
+        nominal["spring_reduction_pct"],
+        doc["stiffness"][2]["spring_reduction_pct"]
+    );
+    assert!(
+        (nominal["spring_reduction_pct"].as_f64().unwrap() - (91.1 - 55.1) / 91.1 * 100.0).abs()
+            < 0.1
+    );
+    // c_max follows the mass: sqrt(m) scaling.
+    let c = |i: usize| doc["mass"][i]["c_max_ns_per_m"].as_f64().unwrap();
+    assert!((c(5) / c(0) - (8000.0f64 / 3000.0).sqrt()).abs() < 1e-12);
+}
+
+#[test]
+fn validate_passes_and_reports_each_check() {
+    let out = touchdown(&["validate", "--json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let checks = doc["checks"].as_array().unwrap();
+    assert_eq!(checks.len(), 5);
+    for c in checks {
+        assert!(c["name"].is_string() && c["error"].is_f64() && c["bound"].is_f64());
+        assert_eq!(c["pass"], true, "{c}");
+    }
+}
+
+#[test]
+fn same_command_same_bytes() {
+    for args in [
+        &["land", "--json"][..],
+        &["table", "--json"],
+        &["land", "--csv"],
+    ] {
+        let a = touchdown(args).stdout;
+        let b = touchdown(args).stdout;
+        assert!(!a.is_empty());
+        assert_eq!(a, b, "{args:?}");
+    }
+}
+
+#[test]
+fn output_file_is_written_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("table.csv");
+    let out = touchdown(&["table", "--csv", "-o", path.to_str().unwrap()]);
+    assert!(out.status.success() && out.stdout.is_empty());
+    let written = std::fs::read(&path).unwrap();
+    assert_eq!(written, touchdown(&["table", "--csv"]).stdout);
+    // A path that is a folder fails and leaves the folder as it was.
+    let out = touchdown(&["land", "-o", dir.path().to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, [Path::new("table.csv").as_os_str()]);
+}
+
+#[test]
+fn land_csv_has_every_sample_of_both_runs() {
+    let out = touchdown(&["land", "--csv", "--duration", "0.5"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "damper,t_s,stroke_m,stroke_rate_mps,c_ns_per_m,spring_n,total_n"
+    );
+    assert_eq!(lines.count(), 2 * 501);
+}
