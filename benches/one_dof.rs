@@ -1,1 +1,39 @@
-fn main() {}
+//! 1-DOF speed: one 3 s landing (stage-by-stage RK4 as the baseline, the
+//! step map as shipped) and the whole of Table 2.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use touchdown::damper::DamperKind;
+use touchdown::description::{Scenario, Vehicle};
+use touchdown::model::one_dof::{Integrator, OneDofLanding};
+use touchdown::study::table::table;
+
+fn landing(c: &mut Criterion) {
+    let vehicle = Vehicle::study_leg();
+    let scenario = Scenario::nominal();
+    let mut group = c.benchmark_group("one_dof_landing_3s");
+    for (name, integrator) in [
+        ("stages", Integrator::Stages),
+        ("step_map", Integrator::StepMap),
+    ] {
+        let mut l = OneDofLanding::new(&vehicle, &scenario);
+        l.model.integrator = integrator;
+        for kind in [DamperKind::Mr, DamperKind::Passive] {
+            group.bench_function(format!("{name}/{}", kind.name()), |b| {
+                b.iter(|| black_box(&l).run(&vehicle.damper, kind))
+            });
+        }
+    }
+    group.finish();
+}
+
+fn whole_table(c: &mut Criterion) {
+    let vehicle = Vehicle::study_leg();
+    let scenarios = Scenario::study_scenarios();
+    c.bench_function("table_2_all_18_landings", |b| {
+        b.iter(|| table(black_box(&vehicle), black_box(&scenarios)))
+    });
+}
+
+criterion_group!(benches, landing, whole_table);
+criterion_main!(benches);

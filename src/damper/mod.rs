@@ -3,8 +3,8 @@
 //! One small trait, one file per law, shared by every model. A model asks
 //! its law for a coefficient at the start of each step, from the strut's
 //! state at that moment, and holds it through the step (the study's rule).
-//! A new law is one new file here plus its entry in [`DamperKind`] and
-//! [`DamperSettings`].
+//! A new law is one new file here plus its entry in [`DamperKind`],
+//! [`DamperSettings`] and [`Damper`].
 
 mod passive;
 mod skyhook;
@@ -79,22 +79,41 @@ impl DamperSettings {
     }
 
     /// The law of `kind`, sized for `strut`.
-    pub fn build(&self, kind: DamperKind, strut: &StrutSizing) -> Box<dyn DamperLaw + Send> {
+    pub fn build(&self, kind: DamperKind, strut: &StrutSizing) -> Damper {
         match kind {
-            DamperKind::Mr => Box::new(SkyhookMr::new(&self.mr, strut)),
-            DamperKind::Passive => Box::new(Passive::new(&self.passive)),
+            DamperKind::Mr => Damper::Mr(SkyhookMr::new(&self.mr, strut)),
+            DamperKind::Passive => Damper::Passive(Passive::new(&self.passive)),
         }
     }
 }
 
-impl<D: DamperLaw + ?Sized> DamperLaw for Box<D> {
+/// Any of the laws, chosen at run time. An enum rather than a trait object
+/// so that the law inlines into the models' step loops (a virtual call per
+/// step cost a third of a 1-DOF landing).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Damper {
+    Mr(SkyhookMr),
+    Passive(Passive),
+}
+
+impl DamperLaw for Damper {
     fn kind(&self) -> DamperKind {
-        (**self).kind()
+        match self {
+            Damper::Mr(d) => d.kind(),
+            Damper::Passive(d) => d.kind(),
+        }
     }
+    #[inline(always)]
     fn coefficient(&mut self, strut: &StrutState) -> f64 {
-        (**self).coefficient(strut)
+        match self {
+            Damper::Mr(d) => d.coefficient(strut),
+            Damper::Passive(d) => d.coefficient(strut),
+        }
     }
     fn bounds(&self) -> (f64, f64) {
-        (**self).bounds()
+        match self {
+            Damper::Mr(d) => d.bounds(),
+            Damper::Passive(d) => d.bounds(),
+        }
     }
 }

@@ -39,6 +39,7 @@ impl DamperLaw for Passive {
     fn kind(&self) -> DamperKind {
         DamperKind::Passive
     }
+    #[inline(always)]
     fn coefficient(&mut self, _strut: &StrutState) -> f64 {
         self.c
     }

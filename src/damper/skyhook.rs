@@ -107,6 +107,7 @@ impl DamperLaw for SkyhookMr {
     fn kind(&self) -> DamperKind {
         DamperKind::Mr
     }
+    #[inline(always)]
     fn coefficient(&mut self, strut: &StrutState) -> f64 {
         if strut.stroke_rate > 0.0 {
             self.c_max

@@ -9,8 +9,8 @@
 //! - [`Integrator::Stages`], the four RK4 stages as written: the reference;
 //! - [`Integrator::StepMap`], the default: with c held, a step that stays in
 //!   contact is linear, so RK4 is a fixed affine map of (x, x') per
-//!   coefficient, precomputed once. Steps that touch the clamp fall back to
-//!   the stages.
+//!   coefficient, precomputed once and applied with fused multiply-adds.
+//!   Steps that touch the clamp fall back to the stages.
 
 use crate::damper::{DamperKind, DamperLaw, DamperSettings, StrutSizing, StrutState};
 use crate::description::{Scenario, Vehicle};
@@ -72,8 +72,9 @@ impl OneDof {
     #[inline(always)]
     fn rk4(&self, s: State, c: f64, clamp: bool, g: f64) -> (State, [f64; 3]) {
         let h = self.dt_s;
-        let m = self.mass_kg;
-        let accel = |x: f64, v: f64| g - self.leg_force(x, v, c, clamp) / m;
+        // One division per step, not four on the dependency chain.
+        let inv_m = 1.0 / self.mass_kg;
+        let accel = |x: f64, v: f64| g - self.leg_force(x, v, c, clamp) * inv_m;
         let (x1, v1) = (s.x, s.v);
         let a1 = accel(x1, v1);
         let (x2, v2) = (s.x + 0.5 * h * v1, s.v + 0.5 * h * a1);
@@ -127,6 +128,33 @@ impl OneDof {
         D: DamperLaw + ?Sized,
         O: Observer + ?Sized,
     {
+        #[cfg(target_arch = "x86_64")]
+        if self.integrator == Integrator::StepMap && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has FMA, checked just above.
+            return unsafe { self.run_fma(law, initial, observer) };
+        }
+        self.run_loop(law, initial, observer)
+    }
+
+    /// The same loop compiled with hardware FMA. The step map's `mul_add`
+    /// is exactly rounded with or without it, so results are the same bits
+    /// on every machine; only the speed differs.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    unsafe fn run_fma<D, O>(&self, law: &mut D, initial: State, observer: &mut O) -> State
+    where
+        D: DamperLaw + ?Sized,
+        O: Observer + ?Sized,
+    {
+        self.run_loop(law, initial, observer)
+    }
+
+    #[inline(always)]
+    fn run_loop<D, O>(&self, law: &mut D, initial: State, observer: &mut O) -> State
+    where
+        D: DamperLaw + ?Sized,
+        O: Observer + ?Sized,
+    {
         let mut maps = StepMapCache::default();
         let mut s = initial;
         let mut c = law.coefficient(&strut(s));
@@ -162,8 +190,9 @@ struct StepMap {
     /// next = m * (x, v) + d
     m: [[f64; 2]; 2],
     d: [f64; 2],
-    /// Stage positions 2..4 as rows (a_x, a_v, b): x_j = a_x x + a_v v + b.
-    stages: [[f64; 3]; 3],
+    /// A lower bound on the positions of stages 2..4, x_j = a_x x + a_v v + b,
+    /// as (min a_x, max |a_v|, min b): one check instead of three.
+    stage_floor: [f64; 3],
 }
 
 impl StepMap {
@@ -175,30 +204,31 @@ impl StepMap {
         let (ex, sx) = lin(1.0, 0.0);
         let (ev, sv) = lin(0.0, 1.0);
         let (d, sd) = model.rk4(State { x: 0.0, v: 0.0 }, c, false, model.gravity);
-        let row = |j: usize| [sx[j], sv[j], sd[j]];
+        let min = |a: [f64; 3]| a.into_iter().fold(f64::INFINITY, f64::min);
+        let max_abs = |a: [f64; 3]| a.into_iter().map(f64::abs).fold(0.0, f64::max);
         StepMap {
             c,
             m: [[ex.x, ev.x], [ex.v, ev.v]],
             d: [d.x, d.v],
-            stages: [row(0), row(1), row(2)],
+            stage_floor: [min(sx), max_abs(sv), min(sd)],
         }
     }
 
     #[inline(always)]
     fn apply(&self, s: State) -> State {
         State {
-            x: self.m[0][0] * s.x + self.m[0][1] * s.v + self.d[0],
-            v: self.m[1][0] * s.x + self.m[1][1] * s.v + self.d[1],
+            x: self.m[0][0].mul_add(s.x, self.m[0][1].mul_add(s.v, self.d[0])),
+            v: self.m[1][0].mul_add(s.x, self.m[1][1].mul_add(s.v, self.d[1])),
         }
     }
 
+    /// True when every stage of the step from `s` is clear of the clamp.
+    /// Conservative: for x >= 0, every stage position is at least
+    /// min(a_x) x - max|a_v| |v| + min(b).
     #[inline(always)]
     fn stays_in_contact(&self, s: State) -> bool {
-        let at = |r: &[f64; 3]| r[0] * s.x + r[1] * s.v + r[2];
-        (s.x >= CLAMP_MARGIN_M)
-            & (at(&self.stages[0]) >= CLAMP_MARGIN_M)
-            & (at(&self.stages[1]) >= CLAMP_MARGIN_M)
-            & (at(&self.stages[2]) >= CLAMP_MARGIN_M)
+        let [ax, av, b] = self.stage_floor;
+        (s.x >= CLAMP_MARGIN_M) & (ax.mul_add(s.x, (-av).mul_add(s.v.abs(), b)) >= CLAMP_MARGIN_M)
     }
 }
 
@@ -207,25 +237,26 @@ impl StepMap {
 /// coefficient here rarely and steps by stages.
 #[derive(Debug, Default)]
 struct StepMapCache {
-    slots: [Option<StepMap>; 2],
+    maps: [Option<StepMap>; 2],
+    /// The slot that hit last: a skyhook stays in one state for many steps.
+    last: usize,
 }
 
 impl StepMapCache {
     #[inline(always)]
     fn get(&mut self, model: &OneDof, c: f64) -> Option<&StepMap> {
-        let hit = self
-            .slots
-            .iter()
-            .position(|m| m.is_some_and(|m| m.c.to_bits() == c.to_bits()));
-        let i = match hit {
-            Some(i) => i,
-            None => {
-                let free = self.slots.iter().position(Option::is_none)?;
-                self.slots[free] = Some(StepMap::new(model, c));
-                free
+        let hits = |m: &Option<StepMap>| m.as_ref().is_some_and(|m| m.c.to_bits() == c.to_bits());
+        if !hits(&self.maps[self.last]) {
+            let other = 1 - self.last;
+            if !hits(&self.maps[other]) {
+                let free = self.maps.iter().position(Option::is_none)?;
+                self.maps[free] = Some(StepMap::new(model, c));
+                self.last = free;
+            } else {
+                self.last = other;
             }
-        };
-        self.slots[i].as_ref()
+        }
+        self.maps[self.last].as_ref()
     }
 }
 
