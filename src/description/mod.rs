@@ -5,8 +5,8 @@ pub mod field;
 pub mod scenario;
 pub mod vehicle;
 
-pub use scenario::{Scenario, SimSettings, Surface};
-pub use vehicle::{Leg, Vehicle};
+pub use scenario::{Scenario, SimSettings, Surface, VelocityFrame};
+pub use vehicle::{Body, Gear, GroundModel, GroundSettings, Leg, Vehicle};
 
 use crate::error::{Error, Origin};
 use serde::de::DeserializeOwned;

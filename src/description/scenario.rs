@@ -11,6 +11,12 @@ pub const VELOCITY: Field = Field::new("velocity_mps", "--velocity", "m/s")
 pub const TILT: Field = Field::new("tilt_deg", "--tilt", "deg")
     .min(Bound::Closed(0.0))
     .max(Bound::Open(90.0));
+pub const TILT_AZIMUTH: Field = Field::new("tilt_azimuth_deg", "--tilt-azimuth", "deg")
+    .min(Bound::Closed(-360.0))
+    .max(Bound::Closed(360.0));
+pub const MU: Field = Field::new("mu", "--mu", "friction coefficient")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Closed(10.0));
 pub const GROUND_STIFFNESS: Field =
     Field::new("ground_stiffness_n_per_m", "--ground-stiffness", "N/m").min(Bound::Open(0.0));
 pub const DT: Field = Field::new("sim.dt_s", "--dt", "s")
@@ -62,6 +68,27 @@ impl Surface {
             Surface::Soft => "soft",
             Surface::Medium => "medium",
             Surface::Hard => "hard",
+        }
+    }
+}
+
+/// The direction of the touchdown velocity (3D model; the 1-DOF model
+/// always lands with v cos(tilt)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum VelocityFrame {
+    /// Magnitude v along the vehicle axis: vertical part v cos(tilt), as in the study.
+    #[default]
+    Body,
+    /// Magnitude v straight down.
+    Vertical,
+}
+
+impl VelocityFrame {
+    pub fn name(self) -> &'static str {
+        match self {
+            VelocityFrame::Body => "body",
+            VelocityFrame::Vertical => "vertical",
         }
     }
 }
@@ -143,6 +170,18 @@ pub struct Scenario {
     /// Ground stiffness (N/m); instead of `surface`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ground_stiffness_n_per_m: Option<f64>,
+    /// Azimuth of the tilt about the vertical, from leg 0 (deg): 0 puts
+    /// leg 0 down first (3D model).
+    #[serde(default)]
+    pub tilt_azimuth_deg: f64,
+    #[serde(default)]
+    pub velocity_frame: VelocityFrame,
+    /// Ground model; the vehicle's `[ground]` when absent (3D model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground_model: Option<crate::description::GroundModel>,
+    /// Friction coefficient; the vehicle's `[ground]` when absent (3D model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu: Option<f64>,
     #[serde(default)]
     pub sim: SimSettings,
 }
@@ -176,6 +215,8 @@ impl Scenario {
     pub fn validate(&self, origin: &Origin) -> Result<(), Error> {
         VELOCITY.check(self.velocity_mps, origin)?;
         TILT.check(self.tilt_deg, origin)?;
+        TILT_AZIMUTH.check(self.tilt_azimuth_deg, origin)?;
+        MU.check_opt(self.mu, origin)?;
         GROUND_STIFFNESS.check_opt(self.ground_stiffness_n_per_m, origin)?;
         let (surface_name, stiffness_name) = match origin {
             Origin::File(_) => ("surface", GROUND_STIFFNESS.key),

@@ -1,6 +1,9 @@
-//! The vehicle: what one leg carries and how its strut is sprung and damped.
+//! The vehicle: what one leg carries and how its strut is sprung and damped
+//! (`[leg]`, `[damper.*]`: all the 1-DOF model needs), and for the 3D model
+//! the body, the landing gear's geometry and the ground it expects
+//! (`[body]`, `[gear]`, `[ground]`).
 
-use super::field::{Bound, Field};
+use super::field::{Bound, Field, conflict};
 use super::{Shipped, parse_toml, resolve};
 use crate::damper::DamperSettings;
 use crate::error::{Error, Origin};
@@ -10,11 +13,42 @@ pub const MASS: Field = Field::new("leg.mass_kg", "--mass", "kg").min(Bound::Ope
 pub const LEG_STIFFNESS: Field =
     Field::new("leg.stiffness_n_per_m", "--leg-stiffness", "N/m").min(Bound::Open(0.0));
 
-const SHIPPED: &[Shipped] = &[Shipped {
-    name: "study-leg",
-    file: "vehicles/study-leg.toml",
-    text: include_str!("../../vehicles/study-leg.toml"),
-}];
+pub const BODY_RADIUS: Field = Field::new("body.radius_m", "", "m").min(Bound::Open(0.0));
+pub const BODY_HEIGHT: Field = Field::new("body.height_m", "", "m").min(Bound::Open(0.0));
+pub const COM_HEIGHT: Field = Field::new("body.com_height_m", "", "m");
+pub const LEG_COUNT: Field = Field::new("gear.legs", "--legs", "")
+    .min(Bound::Closed(3.0))
+    .max(Bound::Closed(16.0));
+pub const HIP_RADIUS: Field = Field::new("gear.hip_radius_m", "", "m").min(Bound::Closed(0.0));
+pub const SPLAY: Field = Field::new("gear.splay_deg", "", "deg")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Open(80.0));
+pub const EXTENDED_LENGTH: Field =
+    Field::new("gear.extended_length_m", "", "m").min(Bound::Open(0.0));
+pub const STROKE_LIMIT: Field = Field::new("gear.stroke_limit_m", "", "m").min(Bound::Open(0.0));
+pub const FOOT_RADIUS: Field = Field::new("gear.foot_radius_m", "", "m").min(Bound::Open(0.0));
+pub const FOOT_MASS: Field = Field::new("gear.foot_mass_kg", "", "kg").min(Bound::Open(0.0));
+pub const MU: Field = Field::new("ground.mu", "--mu", "")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Closed(10.0));
+
+const SHIPPED: &[Shipped] = &[
+    Shipped {
+        name: "booster",
+        file: "vehicles/booster.toml",
+        text: include_str!("../../vehicles/booster.toml"),
+    },
+    Shipped {
+        name: "paper-leg",
+        file: "vehicles/paper-leg.toml",
+        text: include_str!("../../vehicles/paper-leg.toml"),
+    },
+    Shipped {
+        name: "study-leg",
+        file: "vehicles/study-leg.toml",
+        text: include_str!("../../vehicles/study-leg.toml"),
+    },
+];
 
 /// A vehicle file (`vehicles/*.toml`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -25,6 +59,157 @@ pub struct Vehicle {
     pub description: String,
     pub leg: Leg,
     pub damper: DamperSettings,
+    /// The rigid body (3D model only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<Body>,
+    /// The landing gear's layout (3D model only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gear: Option<Gear>,
+    /// The ground this vehicle is meant for (3D model only).
+    #[serde(default)]
+    pub ground: GroundSettings,
+}
+
+/// The booster's rigid body: a solid uniform cylinder standing on the hip
+/// plane. Its mass is `gear.legs x leg.mass_kg`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    pub radius_m: f64,
+    pub height_m: f64,
+    /// Centre of mass above the hip plane, on the axis (m).
+    pub com_height_m: f64,
+}
+
+/// The landing gear: N legs equally spaced in azimuth, leg 0 on body +x,
+/// counter-clockwise seen from above.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gear {
+    pub legs: usize,
+    /// Hips on the hip plane at this radius from the axis (m).
+    pub hip_radius_m: f64,
+    /// Strut axis angle from the body axis, outward in the leg's radial plane (deg).
+    pub splay_deg: f64,
+    /// Hip to foot centre along the strut, fully extended (m).
+    pub extended_length_m: f64,
+    /// Stroke at the hard end stop (m).
+    pub stroke_limit_m: f64,
+    pub foot_radius_m: f64,
+    pub foot_mass_kg: f64,
+}
+
+/// How the ground is modelled under the feet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum GroundModel {
+    /// The study's: ground stiffness folded into the strut (k_eff), rigid
+    /// ground under the feet (a Rapier contact).
+    Series,
+    /// Each foot on its own ground spring (kg x penetration, never pulling),
+    /// in series with the strut through the foot, with Coulomb friction.
+    #[default]
+    Contact,
+}
+
+impl GroundModel {
+    pub fn name(self) -> &'static str {
+        match self {
+            GroundModel::Series => "series",
+            GroundModel::Contact => "contact",
+        }
+    }
+}
+
+/// `[ground]`: the vehicle's default ground model and friction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroundSettings {
+    #[serde(default)]
+    pub model: GroundModel,
+    /// Coulomb friction coefficient of foot on ground.
+    #[serde(default = "GroundSettings::default_mu")]
+    pub mu: f64,
+}
+
+impl Default for GroundSettings {
+    fn default() -> Self {
+        GroundSettings {
+            model: GroundModel::default(),
+            mu: Self::default_mu(),
+        }
+    }
+}
+
+impl GroundSettings {
+    fn default_mu() -> f64 {
+        0.6
+    }
+}
+
+impl Gear {
+    /// Azimuth of leg `i` about the body axis, from body +x (rad).
+    pub fn azimuth_rad(&self, i: usize) -> f64 {
+        (i as f64) * std::f64::consts::TAU / self.legs as f64
+    }
+
+    /// Radius of the circle the foot centres stand on, fully extended (m).
+    pub fn foot_circle_radius_m(&self) -> f64 {
+        self.hip_radius_m + self.extended_length_m * self.splay_deg.to_radians().sin()
+    }
+
+    pub fn validate(&self, origin: &Origin) -> Result<(), Error> {
+        LEG_COUNT.check(self.legs as f64, origin)?;
+        HIP_RADIUS.check(self.hip_radius_m, origin)?;
+        SPLAY.check(self.splay_deg, origin)?;
+        EXTENDED_LENGTH.check(self.extended_length_m, origin)?;
+        STROKE_LIMIT.check(self.stroke_limit_m, origin)?;
+        FOOT_RADIUS.check(self.foot_radius_m, origin)?;
+        FOOT_MASS.check(self.foot_mass_kg, origin)?;
+        let key = |k: &'static str| match origin {
+            Origin::File(_) => k,
+            Origin::CommandLine => "--legs",
+        };
+        if self.stroke_limit_m >= self.extended_length_m {
+            return Err(conflict(
+                origin,
+                "gear.stroke_limit_m",
+                &format!(
+                    "= {} m reaches the hip (extended length {} m)",
+                    self.stroke_limit_m, self.extended_length_m
+                ),
+                "stroke_limit_m < extended_length_m",
+            )
+            .into());
+        }
+        // Neighbouring feet, fully extended, must not overlap.
+        let gap =
+            2.0 * self.foot_circle_radius_m() * (std::f64::consts::PI / self.legs as f64).sin();
+        if gap <= 2.0 * self.foot_radius_m {
+            return Err(conflict(
+                origin,
+                key("gear.legs"),
+                &format!(
+                    "= {} puts neighbouring feet {:.3} m apart, closer than a foot diameter ({} m): the feet overlap",
+                    self.legs,
+                    gap,
+                    2.0 * self.foot_radius_m
+                ),
+                "fewer legs, a wider foot circle or smaller feet",
+            )
+            .into());
+        }
+        Ok(())
+    }
+}
+
+impl Body {
+    pub fn validate(&self, origin: &Origin) -> Result<(), Error> {
+        BODY_RADIUS.check(self.radius_m, origin)?;
+        BODY_HEIGHT.check(self.height_m, origin)?;
+        COM_HEIGHT.check(self.com_height_m, origin)?;
+        Ok(())
+    }
 }
 
 /// One landing leg as the study models it.
@@ -59,7 +244,35 @@ impl Vehicle {
         MASS.check(self.leg.mass_kg, origin)?;
         LEG_STIFFNESS.check(self.leg.stiffness_n_per_m, origin)?;
         self.damper.validate(origin)?;
+        if let Some(body) = &self.body {
+            body.validate(origin)?;
+        }
+        if let Some(gear) = &self.gear {
+            gear.validate(origin)?;
+        }
+        MU.check(self.ground.mu, origin)?;
+        if self.body.is_some() != self.gear.is_some() {
+            return Err(conflict(
+                origin,
+                if self.body.is_some() { "gear" } else { "body" },
+                "is missing",
+                "both [body] and [gear] for a 3D vehicle, or neither for a 1-DOF leg",
+            )
+            .into());
+        }
         Ok(())
+    }
+
+    /// The body and gear of a 3D vehicle, or an error that says this one is
+    /// a 1-DOF leg.
+    pub fn three_d(&self) -> Result<(&Body, &Gear), Error> {
+        match (&self.body, &self.gear) {
+            (Some(b), Some(g)) => Ok((b, g)),
+            _ => Err(Error::Usage(format!(
+                "vehicle `{}` has no [body] and [gear]: it is a 1-DOF leg; land it with --model 1dof, or use --vehicle booster or paper-leg",
+                self.name
+            ))),
+        }
     }
 
     pub fn shipped_names() -> impl Iterator<Item = &'static str> {

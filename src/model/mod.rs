@@ -4,6 +4,7 @@
 //! - [`one_dof`]: the study's 1-DOF leg, integrated with RK4: the reference.
 
 pub mod one_dof;
+pub mod three_d;
 
 use crate::damper::DamperKind;
 use crate::metrics::LegMetrics;
