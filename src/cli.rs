@@ -3,16 +3,19 @@
 
 use crate::damper::{CmaxBasis, DamperKind};
 use crate::description::field::{Bound, Field};
-use crate::description::{Scenario, Surface, Vehicle};
+use crate::description::{GroundModel, Scenario, Surface, Vehicle, VelocityFrame};
 use crate::error::{Error, Origin};
+use crate::model::LandingRun;
 use crate::model::one_dof::OneDofLanding;
+use crate::model::three_d::{self, Frame, ThreeDModel};
 use crate::report::{
     LandReport, Reductions, RunReport, ScenarioReport, SensitivityReport, SweepReport, TableReport,
-    ValidateReport,
+    ThreeDSetupReport, ValidateReport,
 };
 use crate::sink::{self, Destination};
 use crate::study::{self, Comparison};
 use crate::trace::Trace;
+
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
@@ -50,6 +53,9 @@ pub enum ModelKind {
     /// The study's 1-DOF leg, RK4.
     #[value(name = "1dof")]
     OneDof,
+    /// A rigid booster on N prismatic-joint legs in Rapier.
+    #[value(name = "3d")]
+    ThreeD,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -87,6 +93,18 @@ pub struct ScenarioArgs {
     /// Ground stiffness (N/m), instead of a preset.
     #[arg(long, value_name = "N_PER_M", allow_negative_numbers = true)]
     pub ground_stiffness: Option<f64>,
+    /// 3D: azimuth of the tilt from leg 0 (deg); 0 puts leg 0 down first.
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub tilt_azimuth: Option<f64>,
+    /// 3D: touchdown velocity along the vehicle axis (body) or straight down (vertical).
+    #[arg(long, value_enum)]
+    pub velocity_frame: Option<VelocityFrame>,
+    /// 3D: ground model [default: the vehicle's].
+    #[arg(long, value_enum)]
+    pub ground_model: Option<GroundModel>,
+    /// 3D: friction coefficient of foot on ground [default: the vehicle's, 0.6].
+    #[arg(long, allow_negative_numbers = true)]
+    pub mu: Option<f64>,
     #[command(flatten)]
     pub sim: SimArgs,
 }
@@ -105,9 +123,13 @@ pub struct SimArgs {
 /// Which vehicle, and changes to it.
 #[derive(Debug, Clone, Default, Args)]
 pub struct VehicleArgs {
-    /// A shipped vehicle name (study-leg) or a vehicle TOML file.
-    #[arg(long, value_name = "NAME|FILE", default_value = "study-leg")]
-    pub vehicle: String,
+    /// A shipped vehicle (booster, paper-leg, study-leg) or a vehicle TOML file
+    /// [default: booster for land, study-leg for the study's commands].
+    #[arg(long, value_name = "NAME|FILE")]
+    pub vehicle: Option<String>,
+    /// 3D: number of legs, overriding the vehicle's (3..16).
+    #[arg(long, value_name = "N")]
+    pub legs: Option<usize>,
     /// Mass carried by one leg (kg).
     #[arg(long, value_name = "KG", allow_negative_numbers = true)]
     pub mass: Option<f64>,
@@ -148,7 +170,7 @@ pub struct OutputArgs {
 #[derive(Debug, Args)]
 pub struct LandArgs {
     /// The model to land with.
-    #[arg(long, value_enum, default_value = "1dof")]
+    #[arg(long, value_enum, default_value = "3d")]
     pub model: ModelKind,
     /// Which damper law(s) to land with.
     #[arg(long, value_enum, default_value = "both")]
@@ -253,6 +275,26 @@ impl ScenarioArgs {
         let mut changed = Vec::new();
         set(&mut s.velocity_mps, self.velocity, "velocity", &mut changed);
         set(&mut s.tilt_deg, self.tilt, "tilt", &mut changed);
+        set(
+            &mut s.tilt_azimuth_deg,
+            self.tilt_azimuth,
+            "tilt-azimuth",
+            &mut changed,
+        );
+        set(
+            &mut s.velocity_frame,
+            self.velocity_frame,
+            "velocity-frame",
+            &mut changed,
+        );
+        if let Some(g) = self.ground_model {
+            s.ground_model = Some(g);
+            changed.push("ground-model".into());
+        }
+        if let Some(mu) = self.mu {
+            s.mu = Some(mu);
+            changed.push("mu".into());
+        }
         if let Some(surface) = self.ground {
             s.surface = Some(surface);
             s.ground_stiffness_n_per_m = None;
@@ -272,9 +314,23 @@ impl ScenarioArgs {
 }
 
 impl VehicleArgs {
-    pub fn resolve(&self, changed: &mut Vec<String>) -> Result<Vehicle, Error> {
-        let mut v = Vehicle::load(&self.vehicle)?;
+    /// The vehicle (`default` unless --vehicle names one) with the flags
+    /// applied.
+    pub fn resolve(&self, default: &str, changed: &mut Vec<String>) -> Result<Vehicle, Error> {
+        let mut v = Vehicle::load(self.vehicle.as_deref().unwrap_or(default))?;
         let before = changed.len();
+        if let Some(n) = self.legs {
+            match v.gear.as_mut() {
+                Some(g) => g.legs = n,
+                None => {
+                    return Err(Error::Usage(format!(
+                        "--legs needs a 3D vehicle; `{}` is a 1-DOF leg (try --vehicle booster)",
+                        v.name
+                    )));
+                }
+            }
+            changed.push("legs".into());
+        }
         set(&mut v.leg.mass_kg, self.mass, "mass", changed);
         set(
             &mut v.leg.stiffness_n_per_m,
@@ -355,42 +411,64 @@ const COEFFICIENTS: Field = Field::new("", "--coefficients", "N s/m").min(Bound:
 const MASSES: Field = Field::new("", "--masses", "kg").min(Bound::Open(0.0));
 const STIFFNESSES: Field = Field::new("", "--stiffnesses", "N/m").min(Bound::Open(0.0));
 
-fn land(args: &LandArgs) -> Result<(), Error> {
-    let (scenario, mut changed) = args.scenario.resolve()?;
-    let vehicle = args.vehicle.resolve(&mut changed)?;
-    let landing = match args.model {
-        ModelKind::OneDof => OneDofLanding::new(&vehicle, &scenario),
-    };
-    let runs: Vec<(DamperKind, crate::model::LandingRun, Trace)> = args
-        .damper
-        .kinds()
-        .iter()
-        .map(|&kind| {
-            let (run, trace) = landing.run_traced(&vehicle.damper, kind);
-            (kind, run, trace)
-        })
-        .collect();
-    let reductions = match runs.as_slice() {
-        [(_, mr, _), (_, passive, _)] => Some(Reductions::from(&Comparison {
+/// Both laws' reductions, when both ran (MR first).
+fn reductions(runs: &[LandingRun]) -> Option<Reductions> {
+    match runs {
+        [mr, passive] => Some(Reductions::from(&Comparison {
             mr: mr.clone(),
             passive: passive.clone(),
         })),
         _ => None,
-    };
-    let report = LandReport {
-        model: "1dof",
-        scenario: ScenarioReport::new(&vehicle, &scenario, changed),
-        runs: runs.iter().map(|(_, r, _)| RunReport::from(r)).collect(),
-        reductions,
-    };
-    args.output.emit(&report, sink::terminal::land, |_| {
-        sink::csv::traces(runs.iter().map(|(k, _, t)| (k.name(), t)))
-    })
+    }
+}
+
+fn land(args: &LandArgs) -> Result<(), Error> {
+    let (scenario, mut changed) = args.scenario.resolve()?;
+    let vehicle = args.vehicle.resolve("booster", &mut changed)?;
+    let kinds = args.damper.kinds();
+    match args.model {
+        ModelKind::OneDof => {
+            let landing = OneDofLanding::new(&vehicle, &scenario);
+            let (runs, traces): (Vec<LandingRun>, Vec<Trace>) = kinds
+                .iter()
+                .map(|&kind| landing.run_traced(&vehicle.damper, kind))
+                .unzip();
+            let report = LandReport {
+                model: "1dof",
+                scenario: ScenarioReport::new(&vehicle, &scenario, changed),
+                runs: runs.iter().map(RunReport::from).collect(),
+                reductions: reductions(&runs),
+            };
+            args.output.emit(&report, sink::terminal::land, |_| {
+                sink::csv::traces(kinds.iter().map(|k| k.name()).zip(&traces))
+            })
+        }
+        ModelKind::ThreeD => {
+            let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
+            let mu = scenario.mu.unwrap_or(vehicle.ground.mu);
+            let model = ThreeDModel::new(&vehicle, &scenario, ground, mu)?;
+            let (runs, frames): (Vec<LandingRun>, Vec<Vec<Frame>>) = kinds
+                .iter()
+                .map(|&kind| three_d::land(&model, &vehicle.damper, kind))
+                .unzip();
+            let mut scenario_report = ScenarioReport::new(&vehicle, &scenario, changed);
+            scenario_report.three_d = Some(ThreeDSetupReport::new(&model, &scenario));
+            let report = LandReport {
+                model: "3d",
+                scenario: scenario_report,
+                runs: runs.iter().map(RunReport::from).collect(),
+                reductions: reductions(&runs),
+            };
+            args.output.emit(&report, sink::terminal::land, |_| {
+                sink::csv::frames(kinds.iter().map(|k| k.name()).zip(&frames))
+            })
+        }
+    }
 }
 
 fn table(args: &TableArgs) -> Result<(), Error> {
     let mut changed = Vec::new();
-    let vehicle = args.vehicle.resolve(&mut changed)?;
+    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
     let mut scenarios = Scenario::study_scenarios();
     for s in &mut scenarios {
         args.sim.apply(s, &mut Vec::new());
@@ -409,7 +487,7 @@ fn sweep(args: &SweepArgs) -> Result<(), Error> {
         .unwrap_or_else(|| study::sweep::STUDY_COEFFICIENTS.to_vec());
     check_list(&coefficients, &COEFFICIENTS)?;
     let (scenario, mut changed) = args.scenario.resolve()?;
-    let vehicle = args.vehicle.resolve(&mut changed)?;
+    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
     let sweep = study::sweep::sweep(&vehicle, &scenario, &coefficients);
     let report = SweepReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &sweep);
     args.output
@@ -428,7 +506,7 @@ fn sensitivity(args: &SensitivityArgs) -> Result<(), Error> {
     check_list(&masses, &MASSES)?;
     check_list(&stiffnesses, &STIFFNESSES)?;
     let (scenario, mut changed) = args.scenario.resolve()?;
-    let vehicle = args.vehicle.resolve(&mut changed)?;
+    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
     let s = study::sensitivity::sensitivity(&vehicle, &scenario, &masses, &stiffnesses);
     let report = SensitivityReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &s);
     args.output
@@ -436,7 +514,7 @@ fn sensitivity(args: &SensitivityArgs) -> Result<(), Error> {
 }
 
 fn validate(args: &ValidateArgs) -> Result<bool, Error> {
-    let vehicle = args.vehicle.resolve(&mut Vec::new())?;
+    let vehicle = args.vehicle.resolve("study-leg", &mut Vec::new())?;
     if args.output.csv {
         return Err(Error::Usage(
             "validate prints a table or --json; --csv is not offered".into(),

@@ -18,8 +18,62 @@ pub struct LegMetrics {
     pub peak_total_n: f64,
     /// Maximum stroke max(s) (m).
     pub max_stroke_m: f64,
-    /// First sample time with |s_dot| < 0.01 m/s and |s - s_static| < 1 mm (s).
+    /// First sample time with |s_dot| < 0.01 m/s and |s - s_static| < 1 mm
+    /// (1-DOF); in 3D, the first from which that holds to the end, with the
+    /// final stroke as the static one (s).
     pub settle_s: Option<f64>,
+    /// First sample with the foot on the ground (s).
+    pub touchdown_s: Option<f64>,
+    /// 3D only: peak constraint force of the joint across the strut axis (N).
+    pub peak_side_load_n: Option<f64>,
+    /// 3D only: peak ground normal force on the foot (N).
+    pub peak_ground_normal_n: Option<f64>,
+    /// 3D only: whether the strut reached its end stop.
+    pub bottomed_out: Option<bool>,
+}
+
+/// What the 3D model reports for the vehicle as a whole.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct VehicleMetrics {
+    /// Peak upward acceleration of the centre of mass (g).
+    pub peak_decel_g: f64,
+    /// Body axis from vertical at the end of the run (deg).
+    pub final_tilt_deg: f64,
+    pub max_tilt_deg: f64,
+    /// Whether the body tilted past the tip-over angle.
+    pub tipped_over: bool,
+    /// When it did (s).
+    pub tip_over_s: Option<f64>,
+    /// First sample from which the body and every strut stay at rest
+    /// (speeds under 0.01 m/s, strokes within 1 mm of their final value) (s).
+    pub settle_s: Option<f64>,
+    /// Horizontal travel of the hip-plane centre from touchdown to the end (m).
+    pub slide_m: f64,
+    /// Simulated time (s): shorter than asked when the run stopped after a
+    /// tip-over.
+    pub end_s: f64,
+    pub energy: EnergyAudit,
+}
+
+/// Energy bookkeeping of a 3D run (J).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct EnergyAudit {
+    /// Kinetic + potential + stored in springs, at t = 0 and at the end.
+    pub initial_j: f64,
+    pub final_j: f64,
+    /// Dissipated by the strut dampers and by friction.
+    pub damper_j: f64,
+    pub friction_j: f64,
+    /// What the books do not explain: impacts on the rigid ground and the
+    /// end stops, solver and integration error.
+    pub residual_j: f64,
+}
+
+impl EnergyAudit {
+    /// Residual as a fraction of the initial energy.
+    pub fn relative_residual(&self) -> f64 {
+        self.residual_j / self.initial_j
+    }
 }
 
 /// Accumulates [`LegMetrics`] from samples.
@@ -51,6 +105,10 @@ impl LegMetricsAccumulator {
             peak_total_n: self.peak_total,
             max_stroke_m: self.max_stroke,
             settle_s: self.settle,
+            touchdown_s: Some(0.0),
+            peak_side_load_n: None,
+            peak_ground_normal_n: None,
+            bottomed_out: None,
         }
     }
 }

@@ -3,9 +3,10 @@
 //! precision (rounding only happens in terminal tables).
 
 use crate::description::{Scenario, Vehicle};
-use crate::metrics::LegMetrics;
+use crate::metrics::{EnergyAudit, LegMetrics, VehicleMetrics};
 use crate::model::LandingRun;
 use crate::model::one_dof::OneDofLanding;
+use crate::model::three_d::ThreeDModel;
 use crate::study::Comparison;
 use crate::study::sensitivity::Sensitivity;
 use crate::study::sweep::Sweep;
@@ -21,6 +22,14 @@ pub struct LegReport {
     pub peak_total_kn: f64,
     pub max_stroke_cm: f64,
     pub settle_s: Option<f64>,
+    pub touchdown_s: Option<f64>,
+    /// 3D only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_side_load_kn: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_ground_normal_kn: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bottomed_out: Option<bool>,
 }
 
 impl LegReport {
@@ -31,6 +40,43 @@ impl LegReport {
             peak_total_kn: kn(m.peak_total_n),
             max_stroke_cm: cm(m.max_stroke_m),
             settle_s: m.settle_s,
+            touchdown_s: m.touchdown_s,
+            peak_side_load_kn: m.peak_side_load_n.map(kn),
+            peak_ground_normal_kn: m.peak_ground_normal_n.map(kn),
+            bottomed_out: m.bottomed_out,
+        }
+    }
+}
+
+/// The vehicle's figures of a 3D run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VehicleReport {
+    pub peak_decel_g: f64,
+    pub final_tilt_deg: f64,
+    pub max_tilt_deg: f64,
+    pub tipped_over: bool,
+    pub tip_over_s: Option<f64>,
+    pub settle_s: Option<f64>,
+    pub slide_m: f64,
+    pub end_s: f64,
+    pub energy: EnergyAudit,
+    /// The audit's residual over the initial energy (%).
+    pub energy_residual_pct: f64,
+}
+
+impl From<&VehicleMetrics> for VehicleReport {
+    fn from(v: &VehicleMetrics) -> Self {
+        VehicleReport {
+            peak_decel_g: v.peak_decel_g,
+            final_tilt_deg: v.final_tilt_deg,
+            max_tilt_deg: v.max_tilt_deg,
+            tipped_over: v.tipped_over,
+            tip_over_s: v.tip_over_s,
+            settle_s: v.settle_s,
+            slide_m: v.slide_m,
+            end_s: v.end_s,
+            energy: v.energy,
+            energy_residual_pct: v.energy.relative_residual() * 100.0,
         }
     }
 }
@@ -46,6 +92,15 @@ pub struct RunReport {
     pub max_disp_cm: f64,
     pub settle_s: Option<f64>,
     pub legs: Vec<LegReport>,
+    /// 3D only: maxima over legs, and the vehicle as a whole.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_side_load_kn: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_ground_normal_kn: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bottomed_out: Option<bool>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<VehicleReport>,
 }
 
 impl From<&LandingRun> for RunReport {
@@ -57,7 +112,17 @@ impl From<&LandingRun> for RunReport {
             peak_spring_kn: kn(run.peak_spring_n()),
             peak_total_kn: kn(run.peak_total_n()),
             max_disp_cm: cm(run.max_stroke_m()),
-            settle_s: run.settle_s(),
+            settle_s: run.vehicle.as_ref().map_or(run.settle_s(), |v| v.settle_s),
+            peak_side_load_kn: run
+                .vehicle
+                .map(|_| kn(max_of(&run.legs, |l| l.peak_side_load_n))),
+            peak_ground_normal_kn: run
+                .vehicle
+                .map(|_| kn(max_of(&run.legs, |l| l.peak_ground_normal_n))),
+            bottomed_out: run
+                .vehicle
+                .map(|_| run.legs.iter().any(|l| l.bottomed_out == Some(true))),
+            vehicle: run.vehicle.as_ref().map(VehicleReport::from),
             legs: run
                 .legs
                 .iter()
@@ -66,6 +131,10 @@ impl From<&LandingRun> for RunReport {
                 .collect(),
         }
     }
+}
+
+fn max_of(legs: &[LegMetrics], f: impl Fn(&LegMetrics) -> Option<f64>) -> f64 {
+    legs.iter().filter_map(f).fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// The MR law's reductions against passive (%), positive when MR is lower.
@@ -105,6 +174,40 @@ pub struct ScenarioReport {
     pub cmax_basis: &'static str,
     pub dt_s: f64,
     pub duration_s: f64,
+    /// 3D only: the resolved 3D setup.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub three_d: Option<ThreeDSetupReport>,
+}
+
+/// What a 3D landing resolved its inputs to.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ThreeDSetupReport {
+    pub legs: usize,
+    pub ground_model: &'static str,
+    pub mu: f64,
+    pub tilt_azimuth_deg: f64,
+    pub velocity_frame: &'static str,
+    pub body_mass_kg: f64,
+    pub foot_mass_kg: f64,
+    /// The strut's spring in the model: k, or k_eff on the series ground.
+    pub strut_stiffness_n_per_m: f64,
+    pub physics_steps_per_sample: usize,
+}
+
+impl ThreeDSetupReport {
+    pub fn new(model: &ThreeDModel, scenario: &Scenario) -> Self {
+        ThreeDSetupReport {
+            legs: model.legs(),
+            ground_model: model.ground_model.name(),
+            mu: model.mu,
+            tilt_azimuth_deg: scenario.tilt_azimuth_deg,
+            velocity_frame: scenario.velocity_frame.name(),
+            body_mass_kg: model.body_mass_kg,
+            foot_mass_kg: model.foot_mass_kg,
+            strut_stiffness_n_per_m: model.strut_stiffness_n_per_m,
+            physics_steps_per_sample: model.substeps,
+        }
+    }
 }
 
 impl ScenarioReport {
@@ -126,6 +229,7 @@ impl ScenarioReport {
             cmax_basis: vehicle.damper.mr.cmax_basis.name(),
             dt_s: scenario.sim.dt_s,
             duration_s: scenario.sim.duration_s,
+            three_d: None,
         }
     }
 }

@@ -185,6 +185,8 @@ fn land_json_contract() {
 fn flags_override_the_scenario_and_say_so() {
     let doc = json(&[
         "land",
+        "--model",
+        "1dof",
         "--scenario",
         "S2",
         "--velocity",
@@ -197,10 +199,26 @@ fn flags_override_the_scenario_and_say_so() {
         doc["scenario"]["overrides"],
         serde_json::json!(["velocity"])
     );
-    let s3 = json(&["land", "--scenario", "S3", "--damper", "passive", "--json"]);
+    let s3 = json(&[
+        "land",
+        "--model",
+        "1dof",
+        "--scenario",
+        "S3",
+        "--damper",
+        "passive",
+        "--json",
+    ]);
     assert_eq!(doc["runs"], s3["runs"], "S2 at 6 m/s is S3");
-    let custom = json(&["land", "--ground-stiffness", "2e6", "--json"]);
-    let s4 = json(&["land", "--scenario", "S4", "--json"]);
+    let custom = json(&[
+        "land",
+        "--model",
+        "1dof",
+        "--ground-stiffness",
+        "2e6",
+        "--json",
+    ]);
+    let s4 = json(&["land", "--model", "1dof", "--scenario", "S4", "--json"]);
     assert_eq!(custom["runs"], s4["runs"], "S2 on 2e6 N/m is S4");
     assert_eq!(custom["scenario"]["ground"], "custom");
 }
@@ -226,7 +244,14 @@ fn table_json_and_csv() {
         assert!(row["study_max_deviation"].as_f64().unwrap() < 0.06);
     }
     // The table's S2 is the land command's S2.
-    let land = json(&["land", "--json"]);
+    let land = json(&[
+        "land",
+        "--model",
+        "1dof",
+        "--vehicle",
+        "study-leg",
+        "--json",
+    ]);
     assert_eq!(rows[1]["mr"], land["runs"][0]);
     let csv = touchdown(&["table", "--csv"]);
     let text = String::from_utf8(csv.stdout).unwrap();
@@ -354,7 +379,7 @@ fn output_file_is_written_whole() {
 
 #[test]
 fn land_csv_has_every_sample_of_both_runs() {
-    let out = touchdown(&["land", "--csv", "--duration", "0.5"]);
+    let out = touchdown(&["land", "--model", "1dof", "--csv", "--duration", "0.5"]);
     let text = String::from_utf8(out.stdout).unwrap();
     let mut lines = text.lines();
     assert_eq!(

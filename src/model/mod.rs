@@ -2,12 +2,13 @@
 //! and emits samples.
 //!
 //! - [`one_dof`]: the study's 1-DOF leg, integrated with RK4: the reference.
+//! - [`three_d`]: a rigid booster on N legs in Rapier.
 
 pub mod one_dof;
 pub mod three_d;
 
 use crate::damper::DamperKind;
-use crate::metrics::LegMetrics;
+use crate::metrics::{LegMetrics, VehicleMetrics};
 
 /// The outcome of one landing with one damper law.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,6 +19,8 @@ pub struct LandingRun {
     pub c_max_ns_per_m: f64,
     /// Per-leg figures, leg 0 first.
     pub legs: Vec<LegMetrics>,
+    /// 3D only: the vehicle as a whole.
+    pub vehicle: Option<VehicleMetrics>,
 }
 
 impl LandingRun {

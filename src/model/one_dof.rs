@@ -316,6 +316,7 @@ impl OneDofLanding {
             c_min_ns_per_m: c_min,
             c_max_ns_per_m: c_max,
             legs: vec![metrics.finish()],
+            vehicle: None,
         }
     }
 

@@ -1,6 +1,7 @@
 //! CSV: one flat row per scenario, point or sample, SI or the unit in the
 //! column name.
 
+use crate::model::three_d::Frame;
 use crate::report::{SensitivityReport, SweepReport, TableReport};
 use crate::trace::Trace;
 use serde::Serialize;
@@ -116,6 +117,53 @@ pub fn traces<'a>(runs: impl IntoIterator<Item = (&'a str, &'a Trace)>) -> Strin
             c_ns_per_m: s.c_ns_per_m,
             spring_n: s.spring_n,
             total_n: s.total_n,
+        })
+    }))
+}
+
+#[derive(Serialize)]
+struct FrameCsvRow<'a> {
+    damper: &'a str,
+    t_s: f64,
+    leg: usize,
+    stroke_m: f64,
+    stroke_rate_mps: f64,
+    c_ns_per_m: f64,
+    spring_n: f64,
+    total_n: f64,
+    ground_normal_n: f64,
+    side_load_n: f64,
+    foot_x_m: f64,
+    foot_y_m: f64,
+    foot_z_m: f64,
+    com_z_m: f64,
+    com_vz_mps: f64,
+    tilt_deg: f64,
+}
+
+/// 3D time histories: one row per leg per sample, the runs one after the other.
+pub fn frames<'a>(runs: impl IntoIterator<Item = (&'a str, &'a Vec<Frame>)>) -> String {
+    to_csv(runs.into_iter().flat_map(|(damper, frames)| {
+        frames.iter().flat_map(move |f| {
+            let tilt = f.tilt_deg();
+            f.legs.iter().enumerate().map(move |(leg, l)| FrameCsvRow {
+                damper,
+                t_s: f.t_s,
+                leg,
+                stroke_m: l.state.stroke,
+                stroke_rate_mps: l.state.stroke_rate,
+                c_ns_per_m: l.force.c_ns_per_m,
+                spring_n: l.force.spring_n,
+                total_n: l.force.total_n(),
+                ground_normal_n: l.ground_normal_n,
+                side_load_n: l.side_load_n,
+                foot_x_m: l.foot.x,
+                foot_y_m: l.foot.y,
+                foot_z_m: l.foot.z,
+                com_z_m: f.com.z,
+                com_vz_mps: f.com_velocity.z,
+                tilt_deg: tilt,
+            })
         })
     }))
 }

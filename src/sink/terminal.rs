@@ -1,7 +1,7 @@
 //! Terminal tables: aligned, with a units row, rounded for reading.
 
 use crate::report::{
-    LandReport, RunReport, ScenarioReport, SensitivityReport, SweepReport, TableReport,
+    LandReport, LegReport, RunReport, ScenarioReport, SensitivityReport, SweepReport, TableReport,
     ValidateReport,
 };
 use std::fmt::Write;
@@ -138,6 +138,9 @@ fn run_row(run: &RunReport) -> Vec<String> {
 }
 
 pub fn land(r: &LandReport) -> String {
+    if r.model == "3d" {
+        return land_3d(r);
+    }
     let mut t = TextTable::new(&[
         ("damper", ""),
         ("c_min", "N s/m"),
@@ -166,6 +169,142 @@ pub fn land(r: &LandReport) -> String {
         model_name(r.model),
         scenario_line(&r.scenario),
         t.render()
+    )
+}
+
+fn yes_no(b: Option<bool>) -> String {
+    match b {
+        Some(true) => "yes".into(),
+        Some(false) => "no".into(),
+        None => "-".into(),
+    }
+}
+
+/// A per-leg column: name, unit, how to print it.
+type LegFigure = (&'static str, &'static str, fn(&LegReport) -> String);
+/// A vehicle row: name, how to print it for one run.
+type VehicleFigure = (&'static str, fn(&RunReport) -> String);
+
+fn short_name(damper: &str) -> &str {
+    match damper {
+        "mr" => "MR",
+        "passive" => "pas",
+        other => other,
+    }
+}
+
+/// Per-leg figures with the runs side by side (one column per run for each
+/// figure), then the vehicle's.
+fn land_3d(r: &LandReport) -> String {
+    let names: Vec<&str> = r.runs.iter().map(|run| short_name(run.damper)).collect();
+    let figures: [LegFigure; 7] = [
+        ("touchdown", "ms", |l| {
+            l.touchdown_s.map_or("-".into(), |t| f0(t * 1e3))
+        }),
+        ("spring", "kN", |l| f1(l.peak_spring_kn)),
+        ("total", "kN", |l| f1(l.peak_total_kn)),
+        ("side", "kN", |l| l.peak_side_load_kn.map_or("-".into(), f1)),
+        ("ground", "kN", |l| {
+            l.peak_ground_normal_kn.map_or("-".into(), f1)
+        }),
+        ("stroke", "cm", |l| f1(l.max_stroke_cm)),
+        ("bottomed", "", |l| yes_no(l.bottomed_out)),
+    ];
+    // Each figure gets one column per run: its name over the first, the
+    // run's name and the unit below.
+    let headers: Vec<(String, String)> = std::iter::once(("leg".to_string(), String::new()))
+        .chain(figures.iter().flat_map(|(name, unit, _)| {
+            names.iter().enumerate().map(move |(j, d)| {
+                let head = if j == 0 {
+                    name.to_string()
+                } else {
+                    String::new()
+                };
+                (head, format!("{d} {unit}").trim_end().to_string())
+            })
+        }))
+        .collect();
+    let cols: Vec<(&str, &str)> = headers
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect();
+    let mut t = TextTable::new(&cols);
+    let legs = r.runs.first().map_or(0, |run| run.legs.len());
+    for i in 0..legs {
+        let mut row = vec![i.to_string()];
+        for (_, _, f) in &figures {
+            row.extend(r.runs.iter().map(|run| f(&run.legs[i])));
+        }
+        t.row(row);
+    }
+    let mut columns = vec![("vehicle", "")];
+    columns.extend(r.runs.iter().map(|run| (run.damper, "")));
+    let mut v = TextTable::new(&columns);
+    let vehicle_rows: [VehicleFigure; 8] = [
+        ("c_min / c_max (N s/m)", |run| {
+            format!("{:.0} / {:.0}", run.c_min_ns_per_m, run.c_max_ns_per_m)
+        }),
+        ("peak deceleration (g)", |run| {
+            run.vehicle
+                .as_ref()
+                .map_or("-".into(), |v| format!("{:.2}", v.peak_decel_g))
+        }),
+        ("final tilt (deg)", |run| {
+            run.vehicle
+                .as_ref()
+                .map_or("-".into(), |v| format!("{:.2}", v.final_tilt_deg))
+        }),
+        ("tipped over", |run| {
+            run.vehicle
+                .as_ref()
+                .map_or("-".into(), |v| match v.tip_over_s {
+                    Some(t) => format!("yes, at {t:.2} s"),
+                    None => "no".into(),
+                })
+        }),
+        ("settles (s)", |run| settle(run.settle_s)),
+        ("horizontal slide (m)", |run| {
+            run.vehicle
+                .as_ref()
+                .map_or("-".into(), |v| format!("{:.3}", v.slide_m))
+        }),
+        ("bottomed out", |run| yes_no(run.bottomed_out)),
+        ("energy audit residual (%)", |run| {
+            run.vehicle
+                .as_ref()
+                .map_or("-".into(), |v| format!("{:.3}", v.energy_residual_pct))
+        }),
+    ];
+    for (name, f) in vehicle_rows {
+        let mut row = vec![name.to_string()];
+        row.extend(r.runs.iter().map(f));
+        v.row(row);
+    }
+    let s = &r.scenario;
+    let d = s.three_d.as_ref().expect("a 3D report has its setup");
+    format!(
+        "3D landing (Rapier): vehicle {}, {} legs, {} ground {:.0} kN/m, mu {}\n\
+         scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0; dt {} ms ({} physics steps), {} s\n\n{}\n{}",
+        s.vehicle,
+        d.legs,
+        d.ground_model,
+        s.ground_stiffness_n_per_m / 1e3,
+        d.mu,
+        s.id,
+        if s.overrides.is_empty() {
+            String::new()
+        } else {
+            format!(" (changed: {})", s.overrides.join(", "))
+        },
+        s.velocity_mps,
+        d.velocity_frame,
+        s.tilt_deg,
+        d.tilt_azimuth_deg,
+        s.dt_s * 1e3,
+        d.physics_steps_per_sample,
+        s.duration_s,
+        t.render(),
+        v.render()
     )
 }
 

@@ -7,12 +7,15 @@
 //! static description resolved from a vehicle and a scenario;
 //! [`ThreeDLanding`] is the Rapier world that steps it.
 
+pub mod figures;
 pub mod ground;
 pub mod strut;
 
 use crate::damper::{Damper, DamperKind, DamperLaw, DamperSettings, StrutSizing, StrutState};
 use crate::description::{GroundModel, Scenario, Vehicle, VelocityFrame};
 use crate::error::Error;
+pub use crate::metrics::EnergyAudit;
+use crate::model::LandingRun;
 use crate::units::{GRAVITY, series_stiffness};
 use rapier3d_f64::prelude::*;
 use strut::{StrutForce, StrutGeometry};
@@ -49,6 +52,9 @@ pub struct ThreeDModel {
     /// How each strut's damper law is sized: the 1-DOF leg it stands for.
     pub sizing: StrutSizing,
 }
+
+/// Past this tilt the booster lies on its side and the run stops (deg).
+const LYING_DEG: f64 = 90.0;
 
 /// Largest foot-on-ground frequency times the physics step: the explicit
 /// ground spring stays accurate below this.
@@ -185,20 +191,6 @@ impl Frame {
     }
 }
 
-/// Energy bookkeeping of a run (J).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct EnergyAudit {
-    /// Kinetic + potential + stored in springs, at t = 0 and at the end.
-    pub initial_j: f64,
-    pub final_j: f64,
-    /// Dissipated by the strut dampers and by friction.
-    pub damper_j: f64,
-    pub friction_j: f64,
-    /// What the books do not explain: contact and end-stop impacts,
-    /// solver and integration error.
-    pub residual_j: f64,
-}
-
 /// The Rapier world of one landing.
 pub struct ThreeDLanding<'m> {
     pub model: &'m ThreeDModel,
@@ -217,7 +209,12 @@ impl<'m> ThreeDLanding<'m> {
         world.gravity = Vector::new(0.0, 0.0, -GRAVITY);
         let ip = &mut world.integration_parameters;
         ip.dt = model.h();
-        ip.num_solver_iterations = 1;
+        ip.num_solver_iterations = std::env::var("ITERS")
+            .map(|x| x.parse().unwrap())
+            .unwrap_or(1);
+        ip.num_internal_pgs_iterations = std::env::var("PGS")
+            .map(|x| x.parse().unwrap())
+            .unwrap_or(1);
         // The rigid ground of the series model should hold a foot like a
         // stiff, non-bouncing support, not the default 30-60 Hz spring.
         let stiff = SpringCoefficients::new(1000.0, 1.0);
@@ -367,7 +364,10 @@ impl<'m> ThreeDLanding<'m> {
                         foot,
                         ground_normal_n: normals[i],
                         side_load_n: sides[i],
-                        in_contact: normals[i] > 0.0,
+                        // Touching, to within a micrometre: the lowest foot
+                        // touches at t = 0 with no load yet.
+                        in_contact: normals[i] > 0.0
+                            || ground::penetration(foot, self.model.foot_radius_m) > -1e-6,
                     }
                 })
                 .collect(),
@@ -399,6 +399,11 @@ impl<'m> ThreeDLanding<'m> {
                 self.substep(laws, &mut forces, &mut normals, &mut sides, &mut audit, h);
             }
             frames.push(self.frame(step as f64 * m.dt_s, &forces, &normals, &sides));
+            // Lying on its side, the body (which has no collider) would sink
+            // through the ground: the landing is over.
+            if frames.last().is_some_and(|f| f.tilt_deg() > LYING_DEG) {
+                break;
+            }
         }
         audit.final_j = self.energy();
         audit.residual_j = audit.initial_j - audit.final_j - audit.damper_j - audit.friction_j;
@@ -484,11 +489,14 @@ pub fn land(
     model: &ThreeDModel,
     dampers: &DamperSettings,
     kind: DamperKind,
-) -> (Vec<Frame>, EnergyAudit, (f64, f64)) {
+) -> (LandingRun, Vec<Frame>) {
     let mut laws: Vec<Damper> = (0..model.legs())
         .map(|_| dampers.build(kind, &model.sizing))
         .collect();
     let bounds = laws[0].bounds();
     let (frames, audit) = ThreeDLanding::new(model).run(&mut laws);
-    (frames, audit, bounds)
+    (
+        figures::figures(model, &frames, audit, kind, bounds),
+        frames,
+    )
 }

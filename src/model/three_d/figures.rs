@@ -1,0 +1,86 @@
+//! The figures of a 3D landing, from its frames: per leg and for the
+//! vehicle as a whole.
+
+use super::{Frame, ThreeDModel};
+use crate::damper::DamperKind;
+use crate::metrics::{EnergyAudit, LegMetrics, SETTLE_RATE_MPS, SETTLE_STROKE_M, VehicleMetrics};
+use crate::model::LandingRun;
+use crate::units::GRAVITY;
+
+/// Past this tilt the booster is falling over (deg).
+pub const TIP_OVER_DEG: f64 = 60.0;
+/// A strut within this of its stroke limit has bottomed out (m).
+const END_STOP_M: f64 = 1e-3;
+
+/// The first sample from which `at_rest` holds to the end.
+fn rest_from(frames: &[Frame], at_rest: impl Fn(&Frame) -> bool) -> Option<f64> {
+    let still = frames.iter().rev().take_while(|f| at_rest(f)).count();
+    (still > 0).then(|| frames[frames.len() - still].t_s)
+}
+
+fn max(it: impl Iterator<Item = f64>) -> f64 {
+    it.fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn leg_at_rest(frame: &Frame, i: usize, final_stroke: f64) -> bool {
+    let s = &frame.legs[i].state;
+    s.stroke_rate.abs() < SETTLE_RATE_MPS && (s.stroke - final_stroke).abs() < SETTLE_STROKE_M
+}
+
+pub fn figures(
+    model: &ThreeDModel,
+    frames: &[Frame],
+    audit: EnergyAudit,
+    damper: DamperKind,
+    (c_min, c_max): (f64, f64),
+) -> LandingRun {
+    let last = frames.last().expect("a run has frames");
+    let final_strokes: Vec<f64> = last.legs.iter().map(|l| l.state.stroke).collect();
+    let legs = (0..model.legs())
+        .map(|i| {
+            let leg = |f: &Frame| f.legs[i];
+            let max_stroke = max(frames.iter().map(|f| leg(f).state.stroke));
+            LegMetrics {
+                peak_spring_n: max(frames.iter().map(|f| leg(f).force.spring_n)),
+                peak_total_n: max(frames.iter().map(|f| leg(f).force.total_n().abs())),
+                max_stroke_m: max_stroke,
+                settle_s: rest_from(frames, |f| leg_at_rest(f, i, final_strokes[i])),
+                touchdown_s: frames.iter().find(|f| leg(f).in_contact).map(|f| f.t_s),
+                peak_side_load_n: Some(max(frames.iter().map(|f| leg(f).side_load_n))),
+                peak_ground_normal_n: Some(max(frames.iter().map(|f| leg(f).ground_normal_n))),
+                bottomed_out: Some(max_stroke >= model.stroke_limit_m - END_STOP_M),
+            }
+        })
+        .collect();
+    let dt = model.dt_s;
+    let peak_decel = max(frames.windows(2).map(|w| {
+        (w[1].com_velocity.z - w[0].com_velocity.z) / (w[1].t_s - w[0].t_s).max(dt * 1e-9)
+    }));
+    let tip_over_s = frames
+        .iter()
+        .find(|f| f.tilt_deg() > TIP_OVER_DEG)
+        .map(|f| f.t_s);
+    let start = frames[0].pose.translation;
+    let end = last.pose.translation;
+    let vehicle = VehicleMetrics {
+        peak_decel_g: peak_decel / GRAVITY,
+        final_tilt_deg: last.tilt_deg(),
+        max_tilt_deg: max(frames.iter().map(Frame::tilt_deg)),
+        tipped_over: tip_over_s.is_some(),
+        tip_over_s,
+        settle_s: rest_from(frames, |f| {
+            f.com_velocity.length() < SETTLE_RATE_MPS
+                && (0..model.legs()).all(|i| leg_at_rest(f, i, final_strokes[i]))
+        }),
+        slide_m: (end.x - start.x).hypot(end.y - start.y),
+        end_s: last.t_s,
+        energy: audit,
+    };
+    LandingRun {
+        damper,
+        c_min_ns_per_m: c_min,
+        c_max_ns_per_m: c_max,
+        legs,
+        vehicle: Some(vehicle),
+    }
+}
