@@ -61,8 +61,9 @@ pub struct EnergyAudit {
     /// Kinetic + potential + stored in springs, at t = 0 and at the end.
     pub initial_j: f64,
     pub final_j: f64,
-    /// Dissipated by the strut dampers and by friction.
+    /// Dissipated by the strut dampers, the ground's damping and friction.
     pub damper_j: f64,
+    pub ground_j: f64,
     pub friction_j: f64,
     /// What the books do not explain: impacts on the rigid ground and the
     /// end stops, solver and integration error.

@@ -66,6 +66,18 @@ fn bad_input_exits_2_naming_the_field() {
         &vehicle.replace("stiffness_n_per_m = 150000.0", "stiffness_n_per_m = 0.0"),
     );
     let missing = file("missing.toml", &vehicle.replace("c_ns_per_m = 15000.0", ""));
+    let booster = std::fs::read_to_string("vehicles/booster.toml").unwrap();
+    let no_stroke = file(
+        "nostroke.toml",
+        &booster.replace("stroke_limit_m = 1.5", "stroke_limit_m = 0.0"),
+    );
+    let two_legs = file("twolegs.toml", &booster.replace("legs = 4 ", "legs = 2 "));
+    let big_feet = file(
+        "bigfeet.toml",
+        &booster.replace("foot_radius_m = 0.3", "foot_radius_m = 2.9"),
+    );
+    let no_splay = file("nosplay.toml", &booster.replace("splay_deg = 30.0", ""));
+    let no_gear = file("nogear.toml", &booster.replace("[gear]", "[gearbox]"));
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["land", "--mass", "-5000"], "--mass"),
         (vec!["land", "--mass", "0"], "--mass"),
@@ -112,6 +124,40 @@ fn bad_input_exits_2_naming_the_field() {
             "no vehicle named",
         ),
         (
+            vec!["land", "--vehicle", &no_stroke],
+            "gear.stroke_limit_m = 0",
+        ),
+        (vec!["land", "--vehicle", &two_legs], "gear.legs = 2"),
+        (vec!["land", "--vehicle", &big_feet], "the feet overlap"),
+        (
+            vec!["land", "--vehicle", &no_splay],
+            "missing field `splay_deg`",
+        ),
+        (
+            vec!["land", "--vehicle", &no_gear],
+            "unknown field `gearbox`",
+        ),
+        (vec!["land", "--legs", "2"], "--legs = 2"),
+        (vec!["land", "--legs", "40"], "3 <= --legs <= 16"),
+        (vec!["land", "--mu", "-0.1"], "--mu = -0.1"),
+        (
+            vec!["land", "--tilt-azimuth", "nan"],
+            "--tilt-azimuth = NaN",
+        ),
+        (vec!["land", "--vehicle", "study-leg"], "it is a 1-DOF leg"),
+        (
+            vec![
+                "land",
+                "--model",
+                "1dof",
+                "--vehicle",
+                "study-leg",
+                "--legs",
+                "4",
+            ],
+            "--legs needs a 3D vehicle",
+        ),
+        (
             vec!["sweep", "--coefficients", "15000,-1"],
             "--coefficients",
         ),
@@ -141,6 +187,59 @@ fn bad_input_exits_2_naming_the_field() {
     assert!(
         err.contains("tilt.toml") && err.contains("0 <= tilt_deg < 90 (deg)"),
         "{err}"
+    );
+}
+
+/// The 3D land command: per-leg figures in the contract's shape, with the
+/// 3D extras, and the vehicle's figures.
+#[test]
+fn land_3d_json() {
+    let doc = json(&["land", "--legs", "4", "--tilt", "10", "--json"]);
+    assert_eq!(doc["model"], "3d");
+    assert_eq!(doc["scenario"]["legs"], 4);
+    assert_eq!(doc["scenario"]["ground_model"], "contact");
+    for run in doc["runs"].as_array().unwrap() {
+        let legs = run["legs"].as_array().unwrap();
+        assert_eq!(legs.len(), 4);
+        for key in [
+            "peak_spring_kn",
+            "peak_total_kn",
+            "max_stroke_cm",
+            "peak_side_load_kn",
+            "peak_ground_normal_kn",
+        ] {
+            let max = legs
+                .iter()
+                .map(|l| l[key].as_f64().unwrap())
+                .fold(f64::MIN, f64::max);
+            let run_key = if key == "max_stroke_cm" {
+                "max_disp_cm"
+            } else {
+                key
+            };
+            assert_eq!(
+                run[run_key].as_f64().unwrap(),
+                max,
+                "{key}: runs carry the maxima over legs"
+            );
+        }
+        assert_eq!(legs[0]["touchdown_s"], 0.0, "leg 0 is down first");
+        let v = &run["vehicle"];
+        for key in [
+            "peak_decel_g",
+            "final_tilt_deg",
+            "slide_m",
+            "energy_residual_pct",
+        ] {
+            assert!(v[key].is_f64(), "{key}");
+        }
+        assert_eq!(v["tipped_over"], false);
+    }
+    let text =
+        String::from_utf8(touchdown(&["land", "--legs", "3", "--tilt", "40"]).stdout).unwrap();
+    assert!(
+        text.contains("tipped over") && text.contains("yes, at"),
+        "{text}"
     );
 }
 

@@ -31,6 +31,9 @@ pub const FOOT_MASS: Field = Field::new("gear.foot_mass_kg", "", "kg").min(Bound
 pub const MU: Field = Field::new("ground.mu", "--mu", "")
     .min(Bound::Closed(0.0))
     .max(Bound::Closed(10.0));
+pub const GROUND_DAMPING: Field = Field::new("ground.damping_ratio", "", "fraction of critical")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Closed(100.0));
 
 const SHIPPED: &[Shipped] = &[
     Shipped {
@@ -130,6 +133,12 @@ pub struct GroundSettings {
     /// Coulomb friction coefficient of foot on ground.
     #[serde(default = "GroundSettings::default_mu")]
     pub mu: f64,
+    /// `contact` model: the ground's damping as a fraction of the critical
+    /// damping of a foot on it, 2 sqrt(kg m_foot). Real soil is far from
+    /// elastic; an undamped ground spring throws a light foot back up and
+    /// a stiff one doubles the strut's touchdown rate.
+    #[serde(default = "GroundSettings::default_damping_ratio")]
+    pub damping_ratio: f64,
 }
 
 impl Default for GroundSettings {
@@ -137,6 +146,7 @@ impl Default for GroundSettings {
         GroundSettings {
             model: GroundModel::default(),
             mu: Self::default_mu(),
+            damping_ratio: Self::default_damping_ratio(),
         }
     }
 }
@@ -144,6 +154,9 @@ impl Default for GroundSettings {
 impl GroundSettings {
     fn default_mu() -> f64 {
         0.6
+    }
+    fn default_damping_ratio() -> f64 {
+        1.5
     }
 }
 
@@ -251,6 +264,7 @@ impl Vehicle {
             gear.validate(origin)?;
         }
         MU.check(self.ground.mu, origin)?;
+        GROUND_DAMPING.check(self.ground.damping_ratio, origin)?;
         if self.body.is_some() != self.gear.is_some() {
             return Err(conflict(
                 origin,

@@ -2,8 +2,8 @@
 //!
 //! - `series`: a rigid Rapier contact with friction; the ground's
 //!   compliance is in the strut (k_eff).
-//! - `contact`: each foot on its own spring, normal force kg x penetration
-//!   (never pulling), applied by touchdown. Coulomb friction is solved by
+//! - `contact`: each foot on its own spring and damper, normal force
+//!   kg x penetration + cg x its rate (never pulling), applied by touchdown. Coulomb friction is solved by
 //!   Rapier, implicitly and together with the joints: each foot has a
 //!   free-axis joint to the ground whose velocity motors hold the contact
 //!   point's horizontal velocity at zero with at most mu N of force. An
@@ -17,9 +17,14 @@ pub fn penetration(centre: Vector, radius: f64) -> f64 {
     radius - centre.z
 }
 
-/// The ground normal force on a foot (N): a spring that never pulls.
-pub fn normal_force(stiffness: f64, penetration: f64) -> f64 {
-    stiffness * penetration.max(0.0)
+/// The ground normal force on a foot (N): spring and damper, never pulling,
+/// from the penetration and its rate (m, m/s; positive going in).
+pub fn normal_force(stiffness: f64, damping: f64, penetration: f64, rate: f64) -> f64 {
+    if penetration <= 0.0 {
+        0.0
+    } else {
+        (stiffness * penetration + damping * rate).max(0.0)
+    }
 }
 
 /// A friction joint between the ground body and a foot: no locked axes,

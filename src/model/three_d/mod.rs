@@ -39,6 +39,8 @@ pub struct ThreeDModel {
     pub strut_stiffness_n_per_m: f64,
     pub ground_model: GroundModel,
     pub ground_stiffness_n_per_m: f64,
+    /// `contact` model: ground damping (N s/m).
+    pub ground_damping_ns_per_m: f64,
     pub mu: f64,
     /// Body pose and velocity at touchdown (every body starts with the same
     /// linear velocity and no rotation rate).
@@ -55,6 +57,10 @@ pub struct ThreeDModel {
 
 /// Past this tilt the booster lies on its side and the run stops (deg).
 const LYING_DEG: f64 = 90.0;
+
+/// Rapier's integrator is first order: at one physics step per 1 ms sample
+/// a tilted landing's peaks move 0.6% when dt halves; at two, 0.2%.
+const PHYSICS_STEPS_PER_SAMPLE: usize = 2;
 
 /// Largest foot-on-ground frequency times the physics step: the explicit
 /// ground spring stays accurate below this.
@@ -108,13 +114,11 @@ impl ThreeDModel {
         };
 
         let (strut_k, substeps) = match ground_model {
-            GroundModel::Series => (k_eff, 1),
+            GroundModel::Series => (k_eff, PHYSICS_STEPS_PER_SAMPLE),
             GroundModel::Contact => {
                 let omega = ((kg + k) / gear.foot_mass_kg).sqrt();
-                let n = (omega * scenario.sim.dt_s / GROUND_OMEGA_DT)
-                    .ceil()
-                    .max(1.0);
-                (k, n as usize)
+                let n = (omega * scenario.sim.dt_s / GROUND_OMEGA_DT).ceil() as usize;
+                (k, n.max(PHYSICS_STEPS_PER_SAMPLE))
             }
         };
         Ok(ThreeDModel {
@@ -130,6 +134,9 @@ impl ThreeDModel {
             strut_stiffness_n_per_m: strut_k,
             ground_model,
             ground_stiffness_n_per_m: kg,
+            ground_damping_ns_per_m: vehicle.ground.damping_ratio
+                * 2.0
+                * (kg * gear.foot_mass_kg).sqrt(),
             mu,
             initial_pose: Pose::from_parts(origin, rotation),
             initial_velocity,
@@ -209,12 +216,7 @@ impl<'m> ThreeDLanding<'m> {
         world.gravity = Vector::new(0.0, 0.0, -GRAVITY);
         let ip = &mut world.integration_parameters;
         ip.dt = model.h();
-        ip.num_solver_iterations = std::env::var("ITERS")
-            .map(|x| x.parse().unwrap())
-            .unwrap_or(1);
-        ip.num_internal_pgs_iterations = std::env::var("PGS")
-            .map(|x| x.parse().unwrap())
-            .unwrap_or(1);
+        ip.num_solver_iterations = 1;
         // The rigid ground of the series model should hold a foot like a
         // stiff, non-bouncing support, not the default 30-60 Hz spring.
         let stiff = SpringCoefficients::new(1000.0, 1.0);
@@ -406,7 +408,8 @@ impl<'m> ThreeDLanding<'m> {
             }
         }
         audit.final_j = self.energy();
-        audit.residual_j = audit.initial_j - audit.final_j - audit.damper_j - audit.friction_j;
+        audit.residual_j =
+            audit.initial_j - audit.final_j - audit.damper_j - audit.ground_j - audit.friction_j;
         (frames, audit)
     }
 
@@ -441,9 +444,16 @@ impl<'m> ThreeDLanding<'m> {
             if m.ground_model == GroundModel::Contact {
                 let n = ground::normal_force(
                     m.ground_stiffness_n_per_m,
+                    m.ground_damping_ns_per_m,
                     ground::penetration(foot.translation(), m.foot_radius_m),
+                    -foot.linvel().z,
                 );
                 ground[i] = n;
+                if n > 0.0 {
+                    let spring = m.ground_stiffness_n_per_m
+                        * ground::penetration(foot.translation(), m.foot_radius_m);
+                    audit.ground_j += (n - spring) * -foot.linvel().z * h;
+                }
                 foot.add_force(Vector::Z * n, false);
                 let foot = &self.world.bodies[self.feet[i]];
                 let joint = &mut self
