@@ -12,6 +12,7 @@ use crate::report::{
     LandReport, Reductions, RunReport, ScenarioReport, SensitivityReport, SweepReport, TableReport,
     ThreeDSetupReport, ValidateReport,
 };
+use crate::sink::rerun::{self as rerun_sink, Recording, RecordingTarget};
 use crate::sink::{self, Destination};
 use crate::study::{self, Comparison};
 use crate::trace::Trace;
@@ -182,6 +183,71 @@ pub struct LandArgs {
     /// With --csv: the time histories (one row per sample) of each run.
     #[command(flatten)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    pub recording: RecordingArgs,
+}
+
+/// Where the Rerun recording goes.
+#[derive(Debug, Clone, Default, Args)]
+pub struct RecordingArgs {
+    /// Write the Rerun recording here [default: out/<scenario>-<model>.rrd].
+    #[arg(long, value_name = "PATH", conflicts_with_all = ["no_rrd", "spawn"])]
+    pub rrd: Option<PathBuf>,
+    /// Do not record.
+    #[arg(long)]
+    pub no_rrd: bool,
+    /// Stream to a Rerun viewer (started if none runs) instead of a file.
+    #[arg(long, conflicts_with = "no_rrd")]
+    pub spawn: bool,
+}
+
+impl RecordingArgs {
+    /// The target, or None with --no-rrd. The default file goes under
+    /// `out/` (created), named after the scenario and model, with a short
+    /// hash of the inputs when flags changed them.
+    fn target(
+        &self,
+        scenario: &ScenarioReport,
+        model: &str,
+    ) -> Result<Option<RecordingTarget>, Error> {
+        if self.no_rrd {
+            return Ok(None);
+        }
+        if self.spawn {
+            return Ok(Some(RecordingTarget::Spawn));
+        }
+        if let Some(path) = &self.rrd {
+            return Ok(Some(RecordingTarget::File(path.clone())));
+        }
+        let mut name = format!("{}-{model}", scenario.id);
+        if !scenario.overrides.is_empty() {
+            use std::hash::{Hash, Hasher};
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            serde_json::to_string(scenario)
+                .expect("reports serialise")
+                .hash(&mut h);
+            name.push_str(&format!("-{:08x}", h.finish() as u32));
+        }
+        let dir = PathBuf::from("out");
+        std::fs::create_dir_all(&dir).map_err(|source| Error::Write {
+            path: dir.clone(),
+            source,
+        })?;
+        Ok(Some(RecordingTarget::File(dir.join(format!("{name}.rrd")))))
+    }
+}
+
+/// Tell the user where the recording is and how to open it (on stderr, so
+/// that --json and --csv stay clean).
+fn announce(target: &RecordingTarget) {
+    match target {
+        RecordingTarget::File(path) => eprintln!(
+            "recording: {}  (open it with: rerun {})",
+            path.display(),
+            path.display()
+        ),
+        RecordingTarget::Spawn => eprintln!("recording: streamed to the Rerun viewer"),
+    }
 }
 
 #[derive(Debug, Args)]
@@ -439,9 +505,22 @@ fn land(args: &LandArgs) -> Result<(), Error> {
                 runs: runs.iter().map(RunReport::from).collect(),
                 reductions: reductions(&runs),
             };
+            let target = args.recording.target(&report.scenario, "1dof")?;
+            if let Some(target) = &target {
+                let rec = Recording::create(target, &format!("{} 1-DOF", scenario.id))?;
+                for (kind, trace) in kinds.iter().zip(&traces) {
+                    rerun_sink::log_1dof(rec.stream(), kind.name(), trace)?;
+                }
+                rerun_sink::send_blueprint(rec.stream(), false)?;
+                rec.finish()?;
+            }
             args.output.emit(&report, sink::terminal::land, |_| {
                 sink::csv::traces(kinds.iter().map(|k| k.name()).zip(&traces))
-            })
+            })?;
+            if let Some(target) = &target {
+                announce(target);
+            }
+            Ok(())
         }
         ModelKind::ThreeD => {
             let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
@@ -459,9 +538,27 @@ fn land(args: &LandArgs) -> Result<(), Error> {
                 runs: runs.iter().map(RunReport::from).collect(),
                 reductions: reductions(&runs),
             };
+            let target = args.recording.target(&report.scenario, "3d")?;
+            if let Some(target) = &target {
+                let rec = Recording::create(target, &format!("{} 3D", scenario.id))?;
+                rerun_sink::log_ground(rec.stream(), kinds.len())?;
+                // The 1-DOF reference of the same scenario on the same plots.
+                let reference = OneDofLanding::new(&vehicle, &scenario);
+                for (slot, (kind, frames)) in kinds.iter().zip(&frames).enumerate() {
+                    rerun_sink::log_3d(rec.stream(), &model, kind.name(), slot, frames)?;
+                    let (_, trace) = reference.run_traced(&vehicle.damper, *kind);
+                    rerun_sink::log_1dof(rec.stream(), kind.name(), &trace)?;
+                }
+                rerun_sink::send_blueprint(rec.stream(), true)?;
+                rec.finish()?;
+            }
             args.output.emit(&report, sink::terminal::land, |_| {
                 sink::csv::frames(kinds.iter().map(|k| k.name()).zip(&frames))
-            })
+            })?;
+            if let Some(target) = &target {
+                announce(target);
+            }
+            Ok(())
         }
     }
 }

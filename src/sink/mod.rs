@@ -2,6 +2,7 @@
 //! there without leaving half a file behind.
 
 pub mod csv;
+pub mod rerun;
 pub mod terminal;
 
 use crate::error::Error;

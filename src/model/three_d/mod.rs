@@ -217,6 +217,9 @@ impl<'m> ThreeDLanding<'m> {
         let ip = &mut world.integration_parameters;
         ip.dt = model.h();
         ip.num_solver_iterations = 1;
+        // No continuous collision detection: feet move a few millimetres per
+        // physics step against a 0.3 m radius, and CCD cost a sixth of a step.
+        ip.max_ccd_substeps = 0;
         // The rigid ground of the series model should hold a foot like a
         // stiff, non-bouncing support, not the default 30-60 Hz spring.
         let stiff = SpringCoefficients::new(1000.0, 1.0);

@@ -1,0 +1,429 @@
+//! Rerun recordings: a landing's trajectories as an `.rrd` that the Rerun
+//! viewer opens, or streamed to a running viewer.
+//!
+//! Everything is logged in columns (one `send_columns` call per entity and
+//! quantity), on a `sim_time` timeline in seconds. Layout:
+//!
+//! - `/world/ground`; `/world/{damper}/booster` (pose over time) with its
+//!   body; `/world/{damper}/leg{i}/strut`, `.../foot`, `.../ground_force`.
+//!   The MR and passive landings stand side by side, offset along y.
+//! - `/plots/{quantity_with_unit}/{damper}/leg{i}` per leg, and
+//!   `/plots/{quantity}/1dof/{damper}` for the 1-DOF reference run.
+//! - `/plots/vehicle/{quantity}/{damper}` for the body.
+
+use crate::error::Error;
+use crate::model::three_d::{Frame, LegFrame, ThreeDModel};
+use crate::trace::{LegSample, Trace};
+use rerun::blueprint::{
+    Blueprint, BlueprintActivation, ContainerLike, Horizontal, Spatial3DView, Tabs, TimeSeriesView,
+    Vertical,
+};
+use rerun::{RecordingStream, RecordingStreamBuilder, TimeColumn};
+use std::path::{Path, PathBuf};
+
+/// The timeline every series is logged on.
+pub const TIMELINE: &str = "sim_time";
+/// Ground force arrows: metres of arrow per newton (1 m per 100 kN).
+const ARROW_M_PER_N: f64 = 1e-5;
+/// How far apart the MR and passive landings stand in the scene (m).
+const SIDE_BY_SIDE_M: f64 = 16.0;
+
+/// Where a recording goes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum RecordingTarget {
+    /// An `.rrd` file, written whole or not at all.
+    File(PathBuf),
+    /// A viewer started (or found running) on this machine.
+    Spawn,
+}
+
+/// An open recording. [`Recording::finish`] makes the file appear; dropped
+/// unfinished (an error on the way), it leaves nothing behind.
+pub struct Recording {
+    stream: Option<RecordingStream>,
+    /// The temporary file and the final path, for a file target.
+    file: Option<(PathBuf, PathBuf)>,
+}
+
+fn write_error(path: &Path, message: impl Into<String>) -> Error {
+    Error::Write {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(message.into()),
+    }
+}
+
+impl Recording {
+    pub fn create(target: &RecordingTarget, name: &str) -> Result<Self, Error> {
+        let builder = RecordingStreamBuilder::new("touchdown").recording_name(name);
+        match target {
+            RecordingTarget::Spawn => {
+                let stream = builder.spawn().map_err(|e| {
+                    Error::Usage(format!(
+                        "--spawn: cannot start or reach a Rerun viewer ({e}); install it with `pip install rerun-sdk==0.36.3`, or write a file with --rrd PATH"
+                    ))
+                })?;
+                Ok(Recording {
+                    stream: Some(stream),
+                    file: None,
+                })
+            }
+            RecordingTarget::File(path) => {
+                let dir = match path.parent() {
+                    Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+                    _ => PathBuf::from("."),
+                };
+                if !dir.is_dir() {
+                    return Err(write_error(
+                        path,
+                        format!(
+                            "folder {} does not exist; create it or choose another path",
+                            dir.display()
+                        ),
+                    ));
+                }
+                if path.is_dir() {
+                    return Err(write_error(path, "it is a directory; give a file name"));
+                }
+                let file_name = path
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+                // Fail now, with the path, if the folder cannot take a file.
+                std::fs::write(&tmp, b"").map_err(|source| Error::Write {
+                    path: path.clone(),
+                    source,
+                })?;
+                let stream = builder
+                    .save(&tmp)
+                    .map_err(|e| write_error(path, e.to_string()))?;
+                Ok(Recording {
+                    stream: Some(stream),
+                    file: Some((tmp, path.clone())),
+                })
+            }
+        }
+    }
+
+    pub fn stream(&self) -> &RecordingStream {
+        self.stream.as_ref().expect("an open recording")
+    }
+
+    /// Flush everything, close the stream and move the file into place.
+    pub fn finish(mut self) -> Result<(), Error> {
+        let stream = self.stream.take().expect("an open recording");
+        let flushed = stream.flush_blocking();
+        drop(stream);
+        if let Some((tmp, path)) = self.file.take() {
+            if let Err(e) = flushed {
+                let _ = std::fs::remove_file(&tmp);
+                return Err(write_error(&path, e.to_string()));
+            }
+            std::fs::rename(&tmp, &path).map_err(|source| {
+                let _ = std::fs::remove_file(&tmp);
+                Error::Write { path, source }
+            })?;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Recording {
+    fn drop(&mut self) {
+        drop(self.stream.take());
+        if let Some((tmp, _)) = self.file.take() {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
+}
+
+fn logged(path: &str, e: impl std::fmt::Display) -> Error {
+    Error::Usage(format!("recording {path}: {e}"))
+}
+
+/// One scalar series on the timeline.
+fn series(
+    rec: &RecordingStream,
+    path: &str,
+    times: &[f64],
+    values: impl Iterator<Item = f64>,
+) -> Result<(), Error> {
+    let columns = rerun::Scalars::update_fields()
+        .with_scalars(values)
+        .columns_of_unit_batches()
+        .map_err(|e| logged(path, e))?;
+    rec.send_columns(
+        path,
+        [TimeColumn::new_duration_secs(
+            TIMELINE,
+            times.iter().copied(),
+        )],
+        columns,
+    )
+    .map_err(|e| logged(path, e))
+}
+
+fn v3(v: rapier3d_f64::math::Vector) -> [f32; 3] {
+    [v.x as f32, v.y as f32, v.z as f32]
+}
+
+fn rgb(damper: &str) -> [u8; 3] {
+    match damper {
+        "mr" => [230, 120, 30],
+        "passive" => [40, 120, 220],
+        _ => [110, 110, 110],
+    }
+}
+
+fn color(damper: &str) -> rerun::Color {
+    let [r, g, b] = rgb(damper);
+    rerun::Color::from_rgb(r, g, b)
+}
+
+/// The name of the series a 1-DOF or 3D run contributes to a plot.
+fn label(rec: &RecordingStream, path: &str, name: &str, damper: &str) -> Result<(), Error> {
+    rec.log_static(
+        path,
+        &rerun::SeriesLines::new()
+            .with_names([name])
+            .with_colors([color(damper)]),
+    )
+    .map_err(|e| logged(path, e))
+}
+
+/// A plotted quantity: its entity name (with its unit) and how to read it.
+type Quantity<T> = (&'static str, fn(&T) -> f64);
+
+const LEG_QUANTITIES: [Quantity<LegFrame>; 6] = [
+    ("stroke_m", |l| l.state.stroke),
+    ("stroke_rate_mps", |l| l.state.stroke_rate),
+    ("spring_force_kN", |l| l.force.spring_n / 1e3),
+    ("total_force_kN", |l| l.force.total_n() / 1e3),
+    ("damping_Ns_per_m", |l| l.force.c_ns_per_m),
+    ("ground_normal_kN", |l| l.ground_normal_n / 1e3),
+];
+
+const VEHICLE_QUANTITIES: [Quantity<Frame>; 3] = [
+    ("height_m", |f| f.com.z),
+    ("tilt_deg", Frame::tilt_deg),
+    ("vertical_velocity_mps", |f| f.com_velocity.z),
+];
+
+/// The 1-DOF run's series, named as the 3D legs' so they share plots.
+const ONE_DOF_QUANTITIES: [Quantity<LegSample>; 5] = [
+    ("stroke_m", |s| s.stroke_m),
+    ("stroke_rate_mps", |s| s.stroke_rate_mps),
+    ("spring_force_kN", |s| s.spring_n / 1e3),
+    ("total_force_kN", |s| s.total_n / 1e3),
+    ("damping_Ns_per_m", |s| s.c_ns_per_m),
+];
+
+/// Log a 3D landing under `/world/{damper}` and its series under `/plots`.
+/// `slot` places it in the scene (0, 1, ... side by side).
+pub fn log_3d(
+    rec: &RecordingStream,
+    model: &ThreeDModel,
+    damper: &str,
+    slot: usize,
+    frames: &[Frame],
+) -> Result<(), Error> {
+    let times: Vec<f64> = frames.iter().map(|f| f.t_s).collect();
+    let root = format!("/world/{damper}");
+    rec.log_static(
+        root.as_str(),
+        &rerun::Transform3D::from_translation([0.0, SIDE_BY_SIDE_M as f32 * slot as f32, 0.0]),
+    )
+    .map_err(|e| logged(&root, e))?;
+
+    // The body: its pose over time, its shape once.
+    let booster = format!("{root}/booster");
+    let pose = rerun::Transform3D::update_fields()
+        .with_many_translation(frames.iter().map(|f| v3(f.pose.translation)))
+        .with_many_quaternion(frames.iter().map(|f| {
+            let q = f.pose.rotation;
+            rerun::Quaternion::from_xyzw([q.x as f32, q.y as f32, q.z as f32, q.w as f32])
+        }))
+        .columns_of_unit_batches()
+        .map_err(|e| logged(&booster, e))?;
+    rec.send_columns(
+        booster.as_str(),
+        [TimeColumn::new_duration_secs(
+            TIMELINE,
+            times.iter().copied(),
+        )],
+        pose,
+    )
+    .map_err(|e| logged(&booster, e))?;
+    let body = format!("{booster}/body");
+    rec.log_static(
+        body.as_str(),
+        &rerun::Cylinders3D::from_lengths_and_radii(
+            [model.body_height_m as f32],
+            [model.body_radius_m as f32],
+        )
+        .with_centers([[0.0, 0.0, model.body_height_m as f32 / 2.0]])
+        .with_colors([{
+            let [r, g, b] = rgb(damper);
+            rerun::Color::from_unmultiplied_rgba(r, g, b, 170)
+        }]),
+    )
+    .map_err(|e| logged(&body, e))?;
+
+    for i in 0..model.legs() {
+        let leg = format!("{root}/leg{i}");
+        let strut = rerun::LineStrips3D::update_fields()
+            .with_strips(
+                frames
+                    .iter()
+                    .map(|f| [v3(f.legs[i].hip), v3(f.legs[i].foot)]),
+            )
+            .columns_of_unit_batches()
+            .map_err(|e| logged(&leg, e))?;
+        rec.send_columns(
+            format!("{leg}/strut"),
+            [TimeColumn::new_duration_secs(
+                TIMELINE,
+                times.iter().copied(),
+            )],
+            strut,
+        )
+        .map_err(|e| logged(&leg, e))?;
+        rec.log_static(
+            format!("{leg}/strut"),
+            &rerun::LineStrips3D::update_fields()
+                .with_radii([0.08])
+                .with_colors([rerun::Color::from_rgb(60, 60, 60)]),
+        )
+        .map_err(|e| logged(&leg, e))?;
+        let foot = rerun::Points3D::update_fields()
+            .with_positions(frames.iter().map(|f| v3(f.legs[i].foot)))
+            .columns_of_unit_batches()
+            .map_err(|e| logged(&leg, e))?;
+        rec.send_columns(
+            format!("{leg}/foot"),
+            [TimeColumn::new_duration_secs(
+                TIMELINE,
+                times.iter().copied(),
+            )],
+            foot,
+        )
+        .map_err(|e| logged(&leg, e))?;
+        rec.log_static(
+            format!("{leg}/foot"),
+            &rerun::Points3D::update_fields()
+                .with_radii([model.foot_radius_m as f32])
+                .with_colors([rerun::Color::from_rgb(40, 40, 40)]),
+        )
+        .map_err(|e| logged(&leg, e))?;
+        let r = model.foot_radius_m;
+        let arrows = rerun::Arrows3D::update_fields()
+            .with_origins(frames.iter().map(|f| {
+                let p = f.legs[i].foot;
+                [p.x as f32, p.y as f32, (p.z - r) as f32]
+            }))
+            .with_vectors(
+                frames
+                    .iter()
+                    .map(|f| [0.0, 0.0, (f.legs[i].ground_normal_n * ARROW_M_PER_N) as f32]),
+            )
+            .columns_of_unit_batches()
+            .map_err(|e| logged(&leg, e))?;
+        rec.send_columns(
+            format!("{leg}/ground_force"),
+            [TimeColumn::new_duration_secs(
+                TIMELINE,
+                times.iter().copied(),
+            )],
+            arrows,
+        )
+        .map_err(|e| logged(&leg, e))?;
+        rec.log_static(
+            format!("{leg}/ground_force"),
+            &rerun::Arrows3D::update_fields()
+                .with_radii([0.06])
+                .with_colors([rerun::Color::from_rgb(200, 30, 30)]),
+        )
+        .map_err(|e| logged(&leg, e))?;
+
+        let name = format!("{damper} leg {i}");
+        for (quantity, value) in LEG_QUANTITIES {
+            let path = format!("/plots/{quantity}/{damper}/leg{i}");
+            series(rec, &path, &times, frames.iter().map(|f| value(&f.legs[i])))?;
+            label(rec, &path, &name, damper)?;
+        }
+    }
+    for (quantity, value) in VEHICLE_QUANTITIES {
+        let path = format!("/plots/vehicle/{quantity}/{damper}");
+        series(rec, &path, &times, frames.iter().map(value))?;
+        label(rec, &path, damper, damper)?;
+    }
+    Ok(())
+}
+
+/// The ground plane, once per recording.
+pub fn log_ground(rec: &RecordingStream, slots: usize) -> Result<(), Error> {
+    let span = SIDE_BY_SIDE_M as f32 * slots.max(1) as f32;
+    rec.log_static(
+        "/world/ground",
+        &rerun::Boxes3D::from_centers_and_half_sizes(
+            [[0.0, span / 2.0 - SIDE_BY_SIDE_M as f32 / 2.0, -0.05]],
+            [[12.0, span / 2.0 + 4.0, 0.05]],
+        )
+        .with_colors([rerun::Color::from_rgb(150, 140, 120)]),
+    )
+    .map_err(|e| logged("/world/ground", e))
+}
+
+/// Log a 1-DOF run's displacement and forces under `/plots/{quantity}/1dof/{damper}`.
+pub fn log_1dof(rec: &RecordingStream, damper: &str, trace: &Trace) -> Result<(), Error> {
+    let times: Vec<f64> = trace.samples.iter().map(|s| s.t_s).collect();
+    for (quantity, value) in ONE_DOF_QUANTITIES {
+        let path = format!("/plots/{quantity}/1dof/{damper}");
+        series(rec, &path, &times, trace.samples.iter().map(value))?;
+        label(rec, &path, &format!("1-DOF {damper}"), "1dof")?;
+    }
+    Ok(())
+}
+
+fn plot(title: &str, quantity: &str) -> ContainerLike {
+    TimeSeriesView::new(title)
+        .with_origin(format!("/plots/{quantity}"))
+        .into()
+}
+
+/// The first view a user gets: the scene beside the force plots, with the
+/// other series in tabs. `scene` is false for 1-DOF-only recordings.
+pub fn send_blueprint(rec: &RecordingStream, scene: bool) -> Result<(), Error> {
+    let forces = Vertical::new([
+        plot("Spring force k s (kN)", "spring_force_kN"),
+        plot("Total strut force |k s + c s'| (kN)", "total_force_kN"),
+        plot("Ground normal force (kN)", "ground_normal_kN"),
+    ]);
+    let more = Tabs::new([
+        plot("Stroke (m)", "stroke_m"),
+        plot("Stroke rate (m/s)", "stroke_rate_mps"),
+        plot("Damping coefficient (N s/m)", "damping_Ns_per_m"),
+        plot("Vehicle height of CoM (m)", "vehicle/height_m"),
+        plot("Vehicle tilt (deg)", "vehicle/tilt_deg"),
+        plot(
+            "Vehicle vertical velocity (m/s)",
+            "vehicle/vertical_velocity_mps",
+        ),
+    ]);
+    let root: ContainerLike = if scene {
+        Horizontal::new([
+            Spatial3DView::new("Landing (m)")
+                .with_origin("/world")
+                .into(),
+            forces.into(),
+            more.into(),
+        ])
+        .with_column_shares([0.45, 0.35, 0.2])
+        .into()
+    } else {
+        Horizontal::new([forces.into(), more.into()]).into()
+    };
+    Blueprint::new(root)
+        .send(rec, BlueprintActivation::default())
+        .map_err(|e| logged("blueprint", e))
+}

@@ -1,0 +1,160 @@
+//! Recordings, read back with the official Rerun reader (the `rerun-sdk`
+//! Python package of the crate's version), not with the writer that wrote
+//! them. The reader is looked for in $TOUCHDOWN_PYTHON, then .venv/bin/python
+//! (README: set-up).
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn python() -> PathBuf {
+    if let Ok(p) = std::env::var("TOUCHDOWN_PYTHON") {
+        return PathBuf::from(p);
+    }
+    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
+    assert!(
+        venv.exists(),
+        "the Rerun reader is missing: python3 -m venv .venv && .venv/bin/pip install rerun-sdk==0.36.3 (or set TOUCHDOWN_PYTHON)"
+    );
+    venv
+}
+
+fn read_back(rrd: &Path) -> Value {
+    let out = Command::new(python())
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/rrd_read.py"))
+        .arg(rrd)
+        .output()
+        .expect("python runs");
+    assert!(
+        out.status.success(),
+        "reader failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("reader prints JSON")
+}
+
+fn touchdown(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+#[test]
+fn a_3d_recording_reads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("landing.rrd");
+    let out = touchdown(&[
+        "land",
+        "--legs",
+        "4",
+        "--tilt",
+        "10",
+        "--rrd",
+        rrd.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let back = read_back(&rrd);
+    let entities: Vec<&str> = back["entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e.as_str().unwrap())
+        .collect();
+    for damper in ["mr", "passive"] {
+        assert!(
+            entities.contains(&format!("/world/{damper}/booster").as_str()),
+            "{entities:?}"
+        );
+        for leg in 0..4 {
+            for part in ["strut", "foot", "ground_force"] {
+                let path = format!("/world/{damper}/leg{leg}/{part}");
+                assert!(entities.contains(&path.as_str()), "missing {path}");
+            }
+            let path = format!("/plots/spring_force_kN/{damper}/leg{leg}");
+            assert!(entities.contains(&path.as_str()), "missing {path}");
+        }
+        assert!(entities.contains(&format!("/plots/spring_force_kN/1dof/{damper}").as_str()));
+    }
+    // One row per simulated sample: 3 s at 1 ms is 3001 samples.
+    let samples = 3001;
+    for path in [
+        "/plots/spring_force_kN/mr/leg0",
+        "/world/mr/booster",
+        "/world/passive/leg2/strut",
+    ] {
+        assert_eq!(back["rows"][path], samples, "{path}");
+    }
+    // A logged force equals the one in the JSON output (f64 in, f64 out).
+    for (run, damper) in doc["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(["mr", "passive"])
+    {
+        for leg in 0..4 {
+            let logged = back["series"][format!("/plots/spring_force_kN/{damper}/leg{leg}")]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .fold(f64::MIN, f64::max);
+            let reported = run["legs"][leg]["peak_spring_kn"].as_f64().unwrap();
+            assert_eq!(logged, reported, "{damper} leg {leg}");
+        }
+    }
+}
+
+#[test]
+fn a_1dof_recording_reads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("one_dof.rrd");
+    let out = touchdown(&[
+        "land",
+        "--model",
+        "1dof",
+        "--rrd",
+        rrd.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let back = read_back(&rrd);
+    let total = back["series"]["/plots/total_force_kN/1dof/mr"]
+        .as_array()
+        .unwrap();
+    assert_eq!(total.len(), 3001);
+    let peak = total
+        .iter()
+        .map(|v| v.as_f64().unwrap().abs())
+        .fold(0.0, f64::max);
+    assert_eq!(peak, doc["runs"][0]["peak_total_kn"].as_f64().unwrap());
+}
+
+/// A run that cannot write its recording says why, exits 2 and leaves no
+/// file, finished or partial.
+#[test]
+fn an_unwritable_recording_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("no/such/folder/x.rrd");
+    let out = touchdown(&["land", "--rrd", missing.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("does not exist"));
+    let into_dir = touchdown(&["land", "--rrd", dir.path().to_str().unwrap()]);
+    assert_eq!(into_dir.status.code(), Some(2));
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "nothing left behind"
+    );
+}
