@@ -23,9 +23,11 @@ command -v chromium >/dev/null || { echo "needs Debian's chromium: apt-get insta
 [ -d scripts/node_modules/playwright-core ] || (cd scripts && npm install --silent --no-save playwright-core >/dev/null)
 
 mkdir -p "$(dirname "$PNG")"
-"$RERUN" --serve-web --web-viewer-port 9090 --port 9876 --bind 127.0.0.1 "$RRD" >/tmp/rerun-serve.log 2>&1 &
+# In its own process group: the pip `rerun` is a wrapper around the real
+# binary, and killing the wrapper alone would leave the server running.
+setsid "$RERUN" --serve-web --web-viewer-port 9090 --port 9876 --bind 127.0.0.1 "$RRD" >/tmp/rerun-serve.log 2>&1 &
 SERVER=$!
-trap 'kill $SERVER 2>/dev/null || true' EXIT
+trap 'kill -- -$SERVER 2>/dev/null || true' EXIT
 sleep 5
 node scripts/screenshot.mjs \
   "http://127.0.0.1:9090/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A9876%2Fproxy" "$PNG" "${WAIT:-45}"

@@ -14,17 +14,19 @@
 use crate::error::Error;
 use crate::model::three_d::{Frame, LegFrame, ThreeDModel};
 use crate::trace::{LegSample, Trace};
+use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
-    Blueprint, BlueprintActivation, ContainerLike, Horizontal, Spatial3DView, Tabs, TimeSeriesView,
-    Vertical,
+    Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel,
+    Spatial3DView, Tabs, TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::{RecordingStream, RecordingStreamBuilder, TimeColumn};
 use std::path::{Path, PathBuf};
 
 /// The timeline every series is logged on.
 pub const TIMELINE: &str = "sim_time";
-/// Ground force arrows: metres of arrow per newton (1 m per 100 kN).
-const ARROW_M_PER_N: f64 = 1e-5;
+/// Ground force arrows: metres of arrow per newton (1 m per 40 kN, so a
+/// leg's share of the weight is a metre and a touchdown peak several).
+const ARROW_M_PER_N: f64 = 2.5e-5;
 /// How far apart the MR and passive landings stand in the scene (m).
 const SIDE_BY_SIDE_M: f64 = 16.0;
 
@@ -340,8 +342,8 @@ pub fn log_3d(
         rec.log_static(
             format!("{leg}/ground_force"),
             &rerun::Arrows3D::update_fields()
-                .with_radii([0.06])
-                .with_colors([rerun::Color::from_rgb(200, 30, 30)]),
+                .with_radii([0.07])
+                .with_colors([rerun::Color::from_rgb(220, 30, 30)]),
         )
         .map_err(|e| logged(&leg, e))?;
 
@@ -423,7 +425,15 @@ pub fn send_blueprint(rec: &RecordingStream, scene: bool) -> Result<(), Error> {
     } else {
         Horizontal::new([forces.into(), more.into()]).into()
     };
+    // The scene and plots get the room; the side panels start collapsed.
     Blueprint::new(root)
+        .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+        .with_time_panel(
+            TimePanel::new()
+                .with_state(PanelState::Collapsed)
+                .with_timeline(TIMELINE),
+        )
         .send(rec, BlueprintActivation::default())
         .map_err(|e| logged("blueprint", e))
 }
