@@ -252,6 +252,9 @@ fn announce(target: &RecordingTarget) {
 
 #[derive(Debug, Args)]
 pub struct TableArgs {
+    /// Also record every landing's series to this Rerun file.
+    #[arg(long, value_name = "PATH")]
+    pub rrd: Option<PathBuf>,
     #[command(flatten)]
     pub vehicle: VehicleArgs,
     #[command(flatten)]
@@ -270,6 +273,9 @@ pub struct SweepArgs {
         allow_negative_numbers = true
     )]
     pub coefficients: Option<Vec<f64>>,
+    /// Also record every landing's series to this Rerun file.
+    #[arg(long, value_name = "PATH")]
+    pub rrd: Option<PathBuf>,
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     #[command(flatten)]
@@ -509,7 +515,14 @@ fn land(args: &LandArgs) -> Result<(), Error> {
             if let Some(target) = &target {
                 let rec = Recording::create(target, &format!("{} 1-DOF", scenario.id))?;
                 for (kind, trace) in kinds.iter().zip(&traces) {
-                    rerun_sink::log_1dof(rec.stream(), kind.name(), trace)?;
+                    let name = kind.name();
+                    rerun_sink::log_1dof_series(
+                        rec.stream(),
+                        &format!("1dof/{name}"),
+                        name,
+                        name,
+                        trace,
+                    )?;
                 }
                 rerun_sink::send_blueprint(rec.stream(), false)?;
                 rec.finish()?;
@@ -573,6 +586,25 @@ fn table(args: &TableArgs) -> Result<(), Error> {
     }
     let rows = study::table::table(&vehicle, &scenarios);
     let report = TableReport::new(&vehicle, &rows);
+    if let Some(path) = &args.rrd {
+        let target = RecordingTarget::File(path.clone());
+        let rec = Recording::create(&target, "Table 2")?;
+        for s in &scenarios {
+            let landing = OneDofLanding::new(&vehicle, s);
+            for kind in [DamperKind::Mr, DamperKind::Passive] {
+                let (_, trace) = landing.run_traced(&vehicle.damper, kind);
+                let name = format!("{} {}", s.id, kind.name());
+                let group = format!("{}/{}", s.id, kind.name());
+                rerun_sink::log_1dof_series(rec.stream(), &group, &name, kind.name(), &trace)?;
+            }
+        }
+        rerun_sink::send_blueprint(rec.stream(), false)?;
+        rec.finish()?;
+        args.output
+            .emit(&report, sink::terminal::table, sink::csv::table)?;
+        announce(&target);
+        return Ok(());
+    }
     args.output
         .emit(&report, sink::terminal::table, sink::csv::table)
 }
@@ -587,6 +619,32 @@ fn sweep(args: &SweepArgs) -> Result<(), Error> {
     let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
     let sweep = study::sweep::sweep(&vehicle, &scenario, &coefficients);
     let report = SweepReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &sweep);
+    if let Some(path) = &args.rrd {
+        let target = RecordingTarget::File(path.clone());
+        let rec = Recording::create(&target, &format!("{} sweep", scenario.id))?;
+        let landing = OneDofLanding::new(&vehicle, &scenario);
+        for &c in &coefficients {
+            let mut dampers = vehicle.damper.clone();
+            dampers.passive.c_ns_per_m = c;
+            let (_, trace) = landing.run_traced(&dampers, DamperKind::Passive);
+            let group = format!("passive/c{c:.0}");
+            rerun_sink::log_1dof_series(
+                rec.stream(),
+                &group,
+                &format!("passive c = {c:.0} N s/m"),
+                "passive",
+                &trace,
+            )?;
+        }
+        let (_, trace) = landing.run_traced(&vehicle.damper, DamperKind::Mr);
+        rerun_sink::log_1dof_series(rec.stream(), "mr", "MR", "mr", &trace)?;
+        rerun_sink::send_blueprint(rec.stream(), false)?;
+        rec.finish()?;
+        args.output
+            .emit(&report, sink::terminal::sweep, sink::csv::sweep)?;
+        announce(&target);
+        return Ok(());
+    }
     args.output
         .emit(&report, sink::terminal::sweep, sink::csv::sweep)
 }

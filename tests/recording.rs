@@ -158,3 +158,47 @@ fn an_unwritable_recording_leaves_nothing() {
         "nothing left behind"
     );
 }
+
+/// `table --rrd` records every landing of Table 2, `sweep --rrd` every
+/// coefficient; the logged peaks are the printed ones.
+#[test]
+fn table_and_sweep_record_their_landings() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("table.rrd");
+    let out = touchdown(&["table", "--rrd", rrd.to_str().unwrap(), "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let back = read_back(&rrd);
+    for row in doc["scenarios"].as_array().unwrap() {
+        let id = row["id"].as_str().unwrap();
+        for damper in ["mr", "passive"] {
+            let logged = back["series"][format!("/plots/spring_force_kN/{id}/{damper}")]
+                .as_array()
+                .unwrap_or_else(|| panic!("{id} {damper} missing"))
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .fold(f64::MIN, f64::max);
+            let printed = row[damper]["peak_spring_kn"].as_f64().unwrap();
+            assert!(
+                (logged - printed).abs() <= 1e-9 * printed,
+                "{id} {damper}: {logged} vs {printed}"
+            );
+        }
+    }
+    let rrd = dir.path().join("sweep.rrd");
+    let out = touchdown(&["sweep", "--rrd", rrd.to_str().unwrap(), "--json"]);
+    assert!(out.status.success());
+    let back = read_back(&rrd);
+    for c in ["500", "5000", "15000", "25000", "35000", "46556"] {
+        assert_eq!(
+            back["rows"][format!("/plots/total_force_kN/passive/c{c}")],
+            3001,
+            "c = {c}"
+        );
+    }
+    assert_eq!(back["rows"]["/plots/total_force_kN/mr"], 3001);
+}

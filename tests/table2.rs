@@ -14,15 +14,7 @@ const CELLS: [&str; 6] = [
 ];
 
 fn printed(id: &str) -> [f64; 6] {
-    let p = STUDY_TABLE_2.iter().find(|r| r.id == id).unwrap();
-    [
-        p.mr_spring_kn,
-        p.passive_spring_kn,
-        p.mr_total_kn,
-        p.passive_total_kn,
-        p.mr_disp_cm,
-        p.passive_disp_cm,
-    ]
+    STUDY_TABLE_2.iter().find(|r| r.id == id).unwrap().cells()
 }
 
 fn rows(basis: CmaxBasis) -> Vec<TableRow> {

@@ -377,12 +377,31 @@ pub fn log_ground(rec: &RecordingStream, slots: usize) -> Result<(), Error> {
 }
 
 /// Log a 1-DOF run's displacement and forces under `/plots/{quantity}/1dof/{damper}`.
+/// In a 3D recording the reference is drawn in grey beside the 3D legs.
 pub fn log_1dof(rec: &RecordingStream, damper: &str, trace: &Trace) -> Result<(), Error> {
+    log_1dof_series(
+        rec,
+        &format!("1dof/{damper}"),
+        &format!("1-DOF {damper}"),
+        "1dof",
+        trace,
+    )
+}
+
+/// Log a 1-DOF run's series under `/plots/{quantity}/{group}`, named `name`
+/// in the legend and coloured as `damper`'s runs are.
+pub fn log_1dof_series(
+    rec: &RecordingStream,
+    group: &str,
+    name: &str,
+    damper: &str,
+    trace: &Trace,
+) -> Result<(), Error> {
     let times: Vec<f64> = trace.samples.iter().map(|s| s.t_s).collect();
     for (quantity, value) in ONE_DOF_QUANTITIES {
-        let path = format!("/plots/{quantity}/1dof/{damper}");
+        let path = format!("/plots/{quantity}/{group}");
         series(rec, &path, &times, trace.samples.iter().map(value))?;
-        label(rec, &path, &format!("1-DOF {damper}"), "1dof")?;
+        label(rec, &path, name, damper)?;
     }
     Ok(())
 }

@@ -16,6 +16,20 @@ pub struct PrintedRow {
     pub passive_disp_cm: f64,
 }
 
+impl PrintedRow {
+    /// The six cells in the printed order (as [`TableRow::cells`]).
+    pub fn cells(&self) -> [f64; 6] {
+        [
+            self.mr_spring_kn,
+            self.passive_spring_kn,
+            self.mr_total_kn,
+            self.passive_total_kn,
+            self.mr_disp_cm,
+            self.passive_disp_cm,
+        ]
+    }
+}
+
 const fn row(id: &'static str, v: [f64; 6]) -> PrintedRow {
     PrintedRow {
         id,
@@ -71,17 +85,9 @@ impl TableRow {
     /// Largest difference from the printed row, in the printed units.
     pub fn max_deviation_from_study(&self) -> Option<f64> {
         self.printed().map(|p| {
-            let printed = [
-                p.mr_spring_kn,
-                p.passive_spring_kn,
-                p.mr_total_kn,
-                p.passive_total_kn,
-                p.mr_disp_cm,
-                p.passive_disp_cm,
-            ];
             self.cells()
                 .iter()
-                .zip(printed)
+                .zip(p.cells())
                 .map(|(c, p)| (c - p).abs())
                 .fold(0.0, f64::max)
         })
