@@ -202,3 +202,21 @@ fn table_and_sweep_record_their_landings() {
     }
     assert_eq!(back["rows"]["/plots/total_force_kN/mr"], 3001);
 }
+
+/// --spawn with no viewer to start says how to get one, and exits 2.
+#[test]
+fn spawn_without_a_viewer_says_how_to_get_one() {
+    let empty = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(["land", "--spawn", "--duration", "0.1"])
+        .env("PATH", empty.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("cannot start or reach a Rerun viewer")
+            && err.contains("pip install rerun-sdk==0.36.3"),
+        "{err}"
+    );
+}
