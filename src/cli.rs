@@ -125,7 +125,7 @@ pub struct SimArgs {
 #[derive(Debug, Clone, Default, Args)]
 pub struct VehicleArgs {
     /// A shipped vehicle (booster, paper-leg, study-leg) or a vehicle TOML file
-    /// [default: booster for land, study-leg for the study's commands].
+    /// [default: booster for the 3D model, study-leg for the 1-DOF model and the study's commands].
     #[arg(long, value_name = "NAME|FILE")]
     pub vehicle: Option<String>,
     /// 3D: number of legs, overriding the vehicle's (3..16).
@@ -496,7 +496,12 @@ fn reductions(runs: &[LandingRun]) -> Option<Reductions> {
 
 fn land(args: &LandArgs) -> Result<(), Error> {
     let (scenario, mut changed) = args.scenario.resolve()?;
-    let vehicle = args.vehicle.resolve("booster", &mut changed)?;
+    // The study's leg for the study's model, the booster in 3D.
+    let default_vehicle = match args.model {
+        ModelKind::OneDof => "study-leg",
+        ModelKind::ThreeD => "booster",
+    };
+    let vehicle = args.vehicle.resolve(default_vehicle, &mut changed)?;
     let kinds = args.damper.kinds();
     match args.model {
         ModelKind::OneDof => {
