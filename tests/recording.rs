@@ -220,3 +220,30 @@ fn spawn_without_a_viewer_says_how_to_get_one() {
         "{err}"
     );
 }
+
+/// By default `land` records to out/<scenario>-<model>.rrd, creating out/,
+/// and says so on stderr (stdout stays the report).
+#[test]
+fn land_records_by_default_under_out() {
+    let cwd = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(["land", "--scenario", "S1", "--json"])
+        .current_dir(cwd.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rrd = cwd.path().join("out/S1-3d.rrd");
+    assert!(rrd.is_file(), "no {}", rrd.display());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("out/S1-3d.rrd") && err.contains("rerun out/S1-3d.rrd"),
+        "{err}"
+    );
+    serde_json::from_slice::<Value>(&out.stdout).expect("stdout is the JSON report alone");
+    let entries: Vec<_> = std::fs::read_dir(cwd.path().join("out")).unwrap().collect();
+    assert_eq!(entries.len(), 1, "only the recording, no temporary left");
+}
