@@ -237,6 +237,20 @@ impl RecordingArgs {
     }
 }
 
+/// One 1-DOF run to record: its group under `/plots/<quantity>/`, its name
+/// in the legend, its damper (for the colour) and its samples.
+type RecordedRun = (String, String, &'static str, Trace);
+
+/// Record 1-DOF runs, with the plots-only layout.
+fn record_1dof(target: &RecordingTarget, name: &str, runs: &[RecordedRun]) -> Result<(), Error> {
+    let rec = Recording::create(target, name)?;
+    for (group, label, damper, trace) in runs {
+        rerun_sink::log_1dof_series(rec.stream(), group, label, damper, trace)?;
+    }
+    rerun_sink::send_blueprint(rec.stream(), false)?;
+    rec.finish()
+}
+
 /// Tell the user where the recording is and how to open it (on stderr, so
 /// that --json and --csv stay clean).
 fn announce(target: &RecordingTarget) {
@@ -518,26 +532,24 @@ fn land(args: &LandArgs) -> Result<(), Error> {
             };
             let target = args.recording.target(&report.scenario, "1dof")?;
             if let Some(target) = &target {
-                let rec = Recording::create(target, &format!("{} 1-DOF", scenario.id))?;
-                for (kind, trace) in kinds.iter().zip(&traces) {
-                    let name = kind.name();
-                    rerun_sink::log_1dof_series(
-                        rec.stream(),
-                        &format!("1dof/{name}"),
-                        name,
-                        name,
-                        trace,
-                    )?;
-                }
-                rerun_sink::send_blueprint(rec.stream(), false)?;
-                rec.finish()?;
+                let runs: Vec<_> = kinds
+                    .iter()
+                    .zip(traces.iter().cloned())
+                    .map(|(k, trace)| {
+                        (
+                            format!("1dof/{}", k.name()),
+                            k.name().to_string(),
+                            k.name(),
+                            trace,
+                        )
+                    })
+                    .collect();
+                record_1dof(target, &format!("{} 1-DOF", scenario.id), &runs)?;
             }
             args.output.emit(&report, sink::terminal::land, |_| {
                 sink::csv::traces(kinds.iter().map(|k| k.name()).zip(&traces))
             })?;
-            if let Some(target) = &target {
-                announce(target);
-            }
+            target.iter().for_each(announce);
             Ok(())
         }
         ModelKind::ThreeD => {
@@ -573,9 +585,7 @@ fn land(args: &LandArgs) -> Result<(), Error> {
             args.output.emit(&report, sink::terminal::land, |_| {
                 sink::csv::frames(kinds.iter().map(|k| k.name()).zip(&frames))
             })?;
-            if let Some(target) = &target {
-                announce(target);
-            }
+            target.iter().for_each(announce);
             Ok(())
         }
     }
@@ -591,27 +601,28 @@ fn table(args: &TableArgs) -> Result<(), Error> {
     }
     let rows = study::table::table(&vehicle, &scenarios);
     let report = TableReport::new(&vehicle, &rows);
-    if let Some(path) = &args.rrd {
-        let target = RecordingTarget::File(path.clone());
-        let rec = Recording::create(&target, "Table 2")?;
+    let target = args.rrd.clone().map(RecordingTarget::File);
+    if let Some(target) = &target {
+        let mut runs = Vec::new();
         for s in &scenarios {
             let landing = OneDofLanding::new(&vehicle, s);
             for kind in [DamperKind::Mr, DamperKind::Passive] {
                 let (_, trace) = landing.run_traced(&vehicle.damper, kind);
-                let name = format!("{} {}", s.id, kind.name());
-                let group = format!("{}/{}", s.id, kind.name());
-                rerun_sink::log_1dof_series(rec.stream(), &group, &name, kind.name(), &trace)?;
+                let (id, damper) = (&s.id, kind.name());
+                runs.push((
+                    format!("{id}/{damper}"),
+                    format!("{id} {damper}"),
+                    damper,
+                    trace,
+                ));
             }
         }
-        rerun_sink::send_blueprint(rec.stream(), false)?;
-        rec.finish()?;
-        args.output
-            .emit(&report, sink::terminal::table, sink::csv::table)?;
-        announce(&target);
-        return Ok(());
+        record_1dof(target, "Table 2", &runs)?;
     }
     args.output
-        .emit(&report, sink::terminal::table, sink::csv::table)
+        .emit(&report, sink::terminal::table, sink::csv::table)?;
+    target.iter().for_each(announce);
+    Ok(())
 }
 
 fn sweep(args: &SweepArgs) -> Result<(), Error> {
@@ -624,34 +635,31 @@ fn sweep(args: &SweepArgs) -> Result<(), Error> {
     let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
     let sweep = study::sweep::sweep(&vehicle, &scenario, &coefficients);
     let report = SweepReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &sweep);
-    if let Some(path) = &args.rrd {
-        let target = RecordingTarget::File(path.clone());
-        let rec = Recording::create(&target, &format!("{} sweep", scenario.id))?;
+    let target = args.rrd.clone().map(RecordingTarget::File);
+    if let Some(target) = &target {
         let landing = OneDofLanding::new(&vehicle, &scenario);
-        for &c in &coefficients {
-            let mut dampers = vehicle.damper.clone();
-            dampers.passive.c_ns_per_m = c;
-            let (_, trace) = landing.run_traced(&dampers, DamperKind::Passive);
-            let group = format!("passive/c{c:.0}");
-            rerun_sink::log_1dof_series(
-                rec.stream(),
-                &group,
-                &format!("passive c = {c:.0} N s/m"),
-                "passive",
-                &trace,
-            )?;
-        }
+        let mut runs: Vec<_> = coefficients
+            .iter()
+            .map(|&c| {
+                let mut dampers = vehicle.damper.clone();
+                dampers.passive.c_ns_per_m = c;
+                let (_, trace) = landing.run_traced(&dampers, DamperKind::Passive);
+                (
+                    format!("passive/c{c:.0}"),
+                    format!("passive c = {c:.0} N s/m"),
+                    "passive",
+                    trace,
+                )
+            })
+            .collect();
         let (_, trace) = landing.run_traced(&vehicle.damper, DamperKind::Mr);
-        rerun_sink::log_1dof_series(rec.stream(), "mr", "MR", "mr", &trace)?;
-        rerun_sink::send_blueprint(rec.stream(), false)?;
-        rec.finish()?;
-        args.output
-            .emit(&report, sink::terminal::sweep, sink::csv::sweep)?;
-        announce(&target);
-        return Ok(());
+        runs.push(("mr".into(), "MR".into(), "mr", trace));
+        record_1dof(target, &format!("{} sweep", scenario.id), &runs)?;
     }
     args.output
-        .emit(&report, sink::terminal::sweep, sink::csv::sweep)
+        .emit(&report, sink::terminal::sweep, sink::csv::sweep)?;
+    target.iter().for_each(announce);
+    Ok(())
 }
 
 fn sensitivity(args: &SensitivityArgs) -> Result<(), Error> {
