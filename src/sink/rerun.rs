@@ -143,17 +143,14 @@ fn logged(path: &str, e: impl std::fmt::Display) -> Error {
     Error::Usage(format!("recording {path}: {e}"))
 }
 
-/// One scalar series on the timeline.
-fn series(
+/// Columns of one entity, one row per sample time, on the timeline.
+fn send_over_time(
     rec: &RecordingStream,
     path: &str,
     times: &[f64],
-    values: impl Iterator<Item = f64>,
+    columns: rerun::SerializationResult<impl Iterator<Item = rerun::SerializedComponentColumn>>,
 ) -> Result<(), Error> {
-    let columns = rerun::Scalars::update_fields()
-        .with_scalars(values)
-        .columns_of_unit_batches()
-        .map_err(|e| logged(path, e))?;
+    let columns = columns.map_err(|e| logged(path, e))?;
     rec.send_columns(
         path,
         [TimeColumn::new_duration_secs(
@@ -163,6 +160,28 @@ fn series(
         columns,
     )
     .map_err(|e| logged(path, e))
+}
+
+/// Data that holds at every time (shapes, styles, names).
+fn send_static(
+    rec: &RecordingStream,
+    path: &str,
+    archetype: &impl rerun::AsComponents,
+) -> Result<(), Error> {
+    rec.log_static(path, archetype).map_err(|e| logged(path, e))
+}
+
+/// One scalar series on the timeline.
+fn series(
+    rec: &RecordingStream,
+    path: &str,
+    times: &[f64],
+    values: impl Iterator<Item = f64>,
+) -> Result<(), Error> {
+    let columns = rerun::Scalars::update_fields()
+        .with_scalars(values)
+        .columns_of_unit_batches();
+    send_over_time(rec, path, times, columns)
 }
 
 fn v3(v: rapier3d_f64::math::Vector) -> [f32; 3] {
@@ -184,13 +203,13 @@ fn color(damper: &str) -> rerun::Color {
 
 /// The name of the series a 1-DOF or 3D run contributes to a plot.
 fn label(rec: &RecordingStream, path: &str, name: &str, damper: &str) -> Result<(), Error> {
-    rec.log_static(
+    send_static(
+        rec,
         path,
         &rerun::SeriesLines::new()
             .with_names([name])
             .with_colors([color(damper)]),
     )
-    .map_err(|e| logged(path, e))
 }
 
 /// A plotted quantity: its entity name (with its unit) and how to read it.
@@ -231,11 +250,12 @@ pub fn log_3d(
 ) -> Result<(), Error> {
     let times: Vec<f64> = frames.iter().map(|f| f.t_s).collect();
     let root = format!("/world/{damper}");
-    rec.log_static(
-        root.as_str(),
-        &rerun::Transform3D::from_translation([0.0, SIDE_BY_SIDE_M as f32 * slot as f32, 0.0]),
-    )
-    .map_err(|e| logged(&root, e))?;
+    let slot_offset = [0.0, SIDE_BY_SIDE_M as f32 * slot as f32, 0.0];
+    send_static(
+        rec,
+        &root,
+        &rerun::Transform3D::from_translation(slot_offset),
+    )?;
 
     // The body: its pose over time, its shape once.
     let booster = format!("{root}/booster");
@@ -245,107 +265,68 @@ pub fn log_3d(
             let q = f.pose.rotation;
             rerun::Quaternion::from_xyzw([q.x as f32, q.y as f32, q.z as f32, q.w as f32])
         }))
-        .columns_of_unit_batches()
-        .map_err(|e| logged(&booster, e))?;
-    rec.send_columns(
-        booster.as_str(),
-        [TimeColumn::new_duration_secs(
-            TIMELINE,
-            times.iter().copied(),
-        )],
-        pose,
-    )
-    .map_err(|e| logged(&booster, e))?;
-    let body = format!("{booster}/body");
-    rec.log_static(
-        body.as_str(),
+        .columns_of_unit_batches();
+    send_over_time(rec, &booster, &times, pose)?;
+    let [r, g, b] = rgb(damper);
+    send_static(
+        rec,
+        &format!("{booster}/body"),
         &rerun::Cylinders3D::from_lengths_and_radii(
             [model.body_height_m as f32],
             [model.body_radius_m as f32],
         )
         .with_centers([[0.0, 0.0, model.body_height_m as f32 / 2.0]])
-        .with_colors([{
-            let [r, g, b] = rgb(damper);
-            rerun::Color::from_unmultiplied_rgba(r, g, b, 170)
-        }]),
-    )
-    .map_err(|e| logged(&body, e))?;
+        .with_colors([rerun::Color::from_unmultiplied_rgba(r, g, b, 170)]),
+    )?;
 
+    let foot_radius = model.foot_radius_m;
     for i in 0..model.legs() {
         let leg = format!("{root}/leg{i}");
-        let strut = rerun::LineStrips3D::update_fields()
-            .with_strips(
-                frames
-                    .iter()
-                    .map(|f| [v3(f.legs[i].hip), v3(f.legs[i].foot)]),
-            )
-            .columns_of_unit_batches()
-            .map_err(|e| logged(&leg, e))?;
-        rec.send_columns(
-            format!("{leg}/strut"),
-            [TimeColumn::new_duration_secs(
-                TIMELINE,
-                times.iter().copied(),
-            )],
-            strut,
-        )
-        .map_err(|e| logged(&leg, e))?;
-        rec.log_static(
-            format!("{leg}/strut"),
+        let strut = format!("{leg}/strut");
+        let ends = frames
+            .iter()
+            .map(|f| [v3(f.legs[i].hip), v3(f.legs[i].foot)]);
+        let strips = rerun::LineStrips3D::update_fields().with_strips(ends);
+        send_over_time(rec, &strut, &times, strips.columns_of_unit_batches())?;
+        send_static(
+            rec,
+            &strut,
             &rerun::LineStrips3D::update_fields()
                 .with_radii([0.08])
                 .with_colors([rerun::Color::from_rgb(60, 60, 60)]),
-        )
-        .map_err(|e| logged(&leg, e))?;
-        let foot = rerun::Points3D::update_fields()
-            .with_positions(frames.iter().map(|f| v3(f.legs[i].foot)))
-            .columns_of_unit_batches()
-            .map_err(|e| logged(&leg, e))?;
-        rec.send_columns(
-            format!("{leg}/foot"),
-            [TimeColumn::new_duration_secs(
-                TIMELINE,
-                times.iter().copied(),
-            )],
-            foot,
-        )
-        .map_err(|e| logged(&leg, e))?;
-        rec.log_static(
-            format!("{leg}/foot"),
+        )?;
+
+        let foot = format!("{leg}/foot");
+        let centres = frames.iter().map(|f| v3(f.legs[i].foot));
+        let points = rerun::Points3D::update_fields().with_positions(centres);
+        send_over_time(rec, &foot, &times, points.columns_of_unit_batches())?;
+        send_static(
+            rec,
+            &foot,
             &rerun::Points3D::update_fields()
-                .with_radii([model.foot_radius_m as f32])
+                .with_radii([foot_radius as f32])
                 .with_colors([rerun::Color::from_rgb(40, 40, 40)]),
-        )
-        .map_err(|e| logged(&leg, e))?;
-        let r = model.foot_radius_m;
+        )?;
+
+        let force = format!("{leg}/ground_force");
         let arrows = rerun::Arrows3D::update_fields()
             .with_origins(frames.iter().map(|f| {
                 let p = f.legs[i].foot;
-                [p.x as f32, p.y as f32, (p.z - r) as f32]
+                [p.x as f32, p.y as f32, (p.z - foot_radius) as f32]
             }))
             .with_vectors(
                 frames
                     .iter()
                     .map(|f| [0.0, 0.0, (f.legs[i].ground_normal_n * ARROW_M_PER_N) as f32]),
-            )
-            .columns_of_unit_batches()
-            .map_err(|e| logged(&leg, e))?;
-        rec.send_columns(
-            format!("{leg}/ground_force"),
-            [TimeColumn::new_duration_secs(
-                TIMELINE,
-                times.iter().copied(),
-            )],
-            arrows,
-        )
-        .map_err(|e| logged(&leg, e))?;
-        rec.log_static(
-            format!("{leg}/ground_force"),
+            );
+        send_over_time(rec, &force, &times, arrows.columns_of_unit_batches())?;
+        send_static(
+            rec,
+            &force,
             &rerun::Arrows3D::update_fields()
                 .with_radii([0.07])
                 .with_colors([rerun::Color::from_rgb(220, 30, 30)]),
-        )
-        .map_err(|e| logged(&leg, e))?;
+        )?;
 
         let name = format!("{damper} leg {i}");
         for (quantity, value) in LEG_QUANTITIES {
@@ -365,7 +346,8 @@ pub fn log_3d(
 /// The ground plane, once per recording.
 pub fn log_ground(rec: &RecordingStream, slots: usize) -> Result<(), Error> {
     let span = SIDE_BY_SIDE_M as f32 * slots.max(1) as f32;
-    rec.log_static(
+    send_static(
+        rec,
         "/world/ground",
         &rerun::Boxes3D::from_centers_and_half_sizes(
             [[0.0, span / 2.0 - SIDE_BY_SIDE_M as f32 / 2.0, -0.05]],
@@ -373,7 +355,6 @@ pub fn log_ground(rec: &RecordingStream, slots: usize) -> Result<(), Error> {
         )
         .with_colors([rerun::Color::from_rgb(150, 140, 120)]),
     )
-    .map_err(|e| logged("/world/ground", e))
 }
 
 /// Log a 1-DOF run's displacement and forces under `/plots/{quantity}/1dof/{damper}`.
