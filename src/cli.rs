@@ -100,6 +100,12 @@ pub struct ScenarioArgs {
     /// 3D: touchdown velocity along the vehicle axis (body) or straight down (vertical).
     #[arg(long, value_enum)]
     pub velocity_frame: Option<VelocityFrame>,
+    /// 3D: horizontal drift speed at touchdown (m/s).
+    #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
+    pub drift: Option<f64>,
+    /// 3D: direction of the drift from leg 0 (deg).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub drift_azimuth: Option<f64>,
     /// 3D: ground model [default: the vehicle's].
     #[arg(long, value_enum)]
     pub ground_model: Option<GroundModel>,
@@ -371,6 +377,13 @@ impl ScenarioArgs {
             &mut s.velocity_frame,
             self.velocity_frame,
             "velocity-frame",
+            &mut changed,
+        );
+        set(&mut s.drift_mps, self.drift, "drift", &mut changed);
+        set(
+            &mut s.drift_azimuth_deg,
+            self.drift_azimuth,
+            "drift-azimuth",
             &mut changed,
         );
         if let Some(g) = self.ground_model {

@@ -187,6 +187,8 @@ pub struct ThreeDSetupReport {
     pub mu: f64,
     pub tilt_azimuth_deg: f64,
     pub velocity_frame: &'static str,
+    pub drift_mps: f64,
+    pub drift_azimuth_deg: f64,
     pub body_mass_kg: f64,
     pub foot_mass_kg: f64,
     /// The strut's spring in the model: k, or k_eff on the series ground.
@@ -202,6 +204,8 @@ impl ThreeDSetupReport {
             mu: model.mu,
             tilt_azimuth_deg: scenario.tilt_azimuth_deg,
             velocity_frame: scenario.velocity_frame.name(),
+            drift_mps: scenario.drift_mps,
+            drift_azimuth_deg: scenario.drift_azimuth_deg,
             body_mass_kg: model.body_mass_kg,
             foot_mass_kg: model.foot_mass_kg,
             strut_stiffness_n_per_m: model.strut_stiffness_n_per_m,

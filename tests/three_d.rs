@@ -284,3 +284,22 @@ fn steep_tilt_tips_over() {
         );
     }
 }
+
+/// With no friction nothing pushes the vehicle sideways: a drifting landing
+/// keeps the centre of mass's horizontal speed, so it travels drift x time.
+#[test]
+fn frictionless_drift_conserves_horizontal_momentum() {
+    let v = vehicle("booster", 4);
+    let mut s = Scenario::nominal();
+    s.drift_mps = 0.5;
+    s.drift_azimuth_deg = 30.0;
+    s.sim.duration_s = 1.0;
+    let model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.0).unwrap();
+    let (_, frames) = land(&model, &v.damper, DamperKind::Mr);
+    let (first, last) = (&frames[0], frames.last().unwrap());
+    let travel = last.com - first.com;
+    let (sin, cos) = 30f64.to_radians().sin_cos();
+    let want = 0.5 * (last.t_s - first.t_s);
+    assert!(rel(travel.x, want * cos) < 1e-6, "{travel:?}");
+    assert!(rel(travel.y, want * sin) < 1e-6, "{travel:?}");
+}

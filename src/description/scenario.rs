@@ -14,6 +14,12 @@ pub const TILT: Field = Field::new("tilt_deg", "--tilt", "deg")
 pub const TILT_AZIMUTH: Field = Field::new("tilt_azimuth_deg", "--tilt-azimuth", "deg")
     .min(Bound::Closed(-360.0))
     .max(Bound::Closed(360.0));
+pub const DRIFT: Field = Field::new("drift_mps", "--drift", "m/s")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Closed(100.0));
+pub const DRIFT_AZIMUTH: Field = Field::new("drift_azimuth_deg", "--drift-azimuth", "deg")
+    .min(Bound::Closed(-360.0))
+    .max(Bound::Closed(360.0));
 pub const MU: Field = Field::new("mu", "--mu", "friction coefficient")
     .min(Bound::Closed(0.0))
     .max(Bound::Closed(10.0));
@@ -176,6 +182,13 @@ pub struct Scenario {
     pub tilt_azimuth_deg: f64,
     #[serde(default)]
     pub velocity_frame: VelocityFrame,
+    /// Horizontal drift speed at touchdown, added to the touchdown velocity
+    /// (m/s; 3D model).
+    #[serde(default)]
+    pub drift_mps: f64,
+    /// Direction of the drift about the vertical, from leg 0 (deg).
+    #[serde(default)]
+    pub drift_azimuth_deg: f64,
     /// Ground model; the vehicle's `[ground]` when absent (3D model).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ground_model: Option<crate::description::GroundModel>,
@@ -216,6 +229,8 @@ impl Scenario {
         VELOCITY.check(self.velocity_mps, origin)?;
         TILT.check(self.tilt_deg, origin)?;
         TILT_AZIMUTH.check(self.tilt_azimuth_deg, origin)?;
+        DRIFT.check(self.drift_mps, origin)?;
+        DRIFT_AZIMUTH.check(self.drift_azimuth_deg, origin)?;
         MU.check_opt(self.mu, origin)?;
         GROUND_STIFFNESS.check_opt(self.ground_stiffness_n_per_m, origin)?;
         let (surface_name, stiffness_name) = match origin {

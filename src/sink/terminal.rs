@@ -284,7 +284,7 @@ fn land_3d(r: &LandReport) -> String {
     let d = s.three_d.as_ref().expect("a 3D report has its setup");
     format!(
         "3D landing (Rapier): vehicle {}, {} legs, {} ground {:.0} kN/m, mu {}\n\
-         scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0; dt {} ms ({} physics steps), {} s\n\n{}\n{}",
+         scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0{}; dt {} ms ({} physics steps), {} s\n\n{}\n{}",
         s.vehicle,
         d.legs,
         d.ground_model,
@@ -300,6 +300,14 @@ fn land_3d(r: &LandReport) -> String {
         d.velocity_frame,
         s.tilt_deg,
         d.tilt_azimuth_deg,
+        if d.drift_mps > 0.0 {
+            format!(
+                ", drift {} m/s toward {} deg",
+                d.drift_mps, d.drift_azimuth_deg
+            )
+        } else {
+            String::new()
+        },
         s.dt_s * 1e3,
         d.physics_steps_per_sample,
         s.duration_s,

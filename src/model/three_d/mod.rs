@@ -108,10 +108,11 @@ impl ThreeDModel {
             .fold(f64::INFINITY, f64::min);
         let origin = Vector::new(0.0, 0.0, gear.foot_radius_m - lowest);
         let axis_world = rotation * Vector::Z;
+        let drift = scenario.drift_azimuth_deg.to_radians();
         let initial_velocity = match scenario.velocity_frame {
             VelocityFrame::Body => -axis_world * scenario.velocity_mps,
             VelocityFrame::Vertical => -Vector::Z * scenario.velocity_mps,
-        };
+        } + Vector::new(drift.cos(), drift.sin(), 0.0) * scenario.drift_mps;
 
         let (strut_k, substeps) = match ground_model {
             GroundModel::Series => (k_eff, PHYSICS_STEPS_PER_SAMPLE),
