@@ -1,13 +1,14 @@
 //! The command line: parse, hand to the library, print. Every number a flag
 //! takes is checked against the same range as its TOML key.
 
+use crate::campaign::{self, shard::Shard, summary};
 use crate::damper::{CmaxBasis, DamperKind};
 use crate::description::field::{Bound, Field};
-use crate::description::{GroundModel, Scenario, Surface, Vehicle, VelocityFrame};
+use crate::description::{Campaign, GroundModel, Scenario, Surface, Vehicle, VelocityFrame};
 use crate::error::{Error, Origin};
-use crate::model::LandingRun;
 use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::{self, Frame, ThreeDModel};
+use crate::model::{LandingRun, ModelKind};
 use crate::report::{
     LandReport, Reductions, RunReport, ScenarioReport, SensitivityReport, SweepReport, TableReport,
     ThreeDSetupReport, ValidateReport,
@@ -47,16 +48,10 @@ pub enum Command {
     Sensitivity(SensitivityArgs),
     /// The integrator's validation checks against closed forms (exit 1 on failure).
     Validate(ValidateArgs),
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ModelKind {
-    /// The study's 1-DOF leg, RK4.
-    #[value(name = "1dof")]
-    OneDof,
-    /// A rigid booster on N prismatic-joint legs in Rapier.
-    #[value(name = "3d")]
-    ThreeD,
+    /// A Monte Carlo campaign: many dispersed landings in parallel, summarised.
+    Batch(BatchArgs),
+    /// Merge the row files of a campaign's shards into its rows and summary.
+    Merge(MergeArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -334,6 +329,50 @@ pub struct SensitivityArgs {
 pub struct ValidateArgs {
     #[command(flatten)]
     pub vehicle: VehicleArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct BatchArgs {
+    /// A shipped campaign (dispersed-s2) or a campaign TOML file.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub campaign: String,
+    /// Number of samples [default: the campaign's].
+    #[arg(long, value_name = "N")]
+    pub samples: Option<usize>,
+    /// Random seed [default: the campaign's]; the same seed gives the same landings.
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// The model to land with [default: the campaign's].
+    #[arg(long, value_enum)]
+    pub model: Option<ModelKind>,
+    /// Land only shard I of N (0 <= I < N) of the samples; merge the shards' --rows with `touchdown merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
+    /// Write one CSV row per landing (inputs and figures) to this file.
+    #[arg(long, value_name = "FILE")]
+    pub rows: Option<PathBuf>,
+    /// Worker threads [default: one per core]; results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// No progress bar and no timing line on stderr.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+    /// The summary as a table, --json or --csv.
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shards' row files (`touchdown batch --shard I/N --rows FILE`), in any order.
+    #[arg(required = true, value_name = "ROWS.csv")]
+    pub files: Vec<PathBuf>,
+    /// Write the merged rows to this file: the same bytes one unsharded run writes.
+    #[arg(long, value_name = "FILE")]
+    pub rows: Option<PathBuf>,
+    /// The summary as a table, --json or --csv.
     #[command(flatten)]
     pub output: OutputArgs,
 }
@@ -707,6 +746,118 @@ fn validate(args: &ValidateArgs) -> Result<bool, Error> {
     Ok(report.pass)
 }
 
+fn batch(args: &BatchArgs) -> Result<(), Error> {
+    let mut c = Campaign::load(&args.campaign)?;
+    if let Some(n) = args.samples {
+        c.campaign.samples = n;
+    }
+    if let Some(seed) = args.seed {
+        c.campaign.seed = seed;
+    }
+    if let Some(model) = args.model {
+        c.campaign.model = model;
+        if model == ModelKind::ThreeD {
+            c.vehicle.three_d()?;
+        }
+    }
+    c.campaign
+        .validate(&CLI)
+        .map_err(|e| match e.field.as_str() {
+            "samples" => Error::Input(crate::error::InputError {
+                field: "--samples".into(),
+                ..e
+            }),
+            _ => e.into(),
+        })?;
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    let samples = shard.samples(c.campaign.samples);
+    if samples.is_empty() {
+        return Err(Error::Usage(format!(
+            "shard {}/{} of {} samples has no samples; use fewer shards",
+            shard.index, shard.count, c.campaign.samples
+        )));
+    }
+    // Check the output paths before an hour of landings, not after.
+    for path in args.rows.iter().chain(&args.output.output) {
+        sink::check_writable(path)?;
+    }
+    let landings = samples.len() * c.campaign.dampers.len();
+    let bar = progress_bar(samples.len() as u64, args.quiet);
+    let started = std::time::Instant::now();
+    let tick = |n: usize| bar.inc(n as u64);
+    let rows = match args.threads {
+        None => campaign::run(&c, samples.clone(), &tick)?,
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| Error::Usage(format!("--threads {n}: {e}")))?
+            .install(|| campaign::run(&c, samples.clone(), &tick))?,
+    };
+    bar.finish_and_clear();
+    if !args.quiet {
+        let s = started.elapsed().as_secs_f64();
+        eprintln!(
+            "landed {} samples x {} laws in {s:.2} s ({:.0} landings/s)",
+            samples.len(),
+            c.campaign.dampers.len(),
+            landings as f64 / s
+        );
+    }
+    if let Some(path) = &args.rows {
+        sink::write_atomic(path, sink::csv::campaign_rows(&rows).as_bytes())?;
+    }
+    let summary = summary::summarise(&rows).expect("a shard with samples has rows");
+    let heading = sink::terminal::campaign_heading(&c, shard);
+    args.output.emit(
+        &summary,
+        |s| format!("{heading}\n{}", sink::terminal::campaign_summary(s)),
+        sink::csv::campaign_summary,
+    )
+}
+
+fn merge(args: &MergeArgs) -> Result<(), Error> {
+    for path in args.rows.iter().chain(&args.output.output) {
+        sink::check_writable(path)?;
+    }
+    let parts = args
+        .files
+        .iter()
+        .map(|p| Ok((p.display().to_string(), campaign::shard::read_rows(p)?)))
+        .collect::<Result<Vec<_>, Error>>()?;
+    let rows = campaign::shard::merge(parts)?;
+    if let Some(path) = &args.rows {
+        sink::write_atomic(path, sink::csv::campaign_rows(&rows).as_bytes())?;
+    }
+    let summary = summary::summarise(&rows).expect("a merge has rows");
+    args.output.emit(
+        &summary,
+        |s| {
+            format!(
+                "merged {} files\n{}",
+                args.files.len(),
+                sink::terminal::campaign_summary(s)
+            )
+        },
+        sink::csv::campaign_summary,
+    )
+}
+
+/// A progress bar with an ETA on stderr: drawn only on a terminal, and
+/// never with --quiet.
+fn progress_bar(samples: u64, quiet: bool) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(samples);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} samples  {per_sec}  ETA {eta}",
+        )
+        .expect("the template is valid"),
+    );
+    bar
+}
+
 /// Run a parsed command. `Ok(code)` is the exit code of a run that went
 /// through: 0, or 1 when a validation check failed.
 pub fn run(cli: &Cli) -> Result<i32, Error> {
@@ -716,5 +867,7 @@ pub fn run(cli: &Cli) -> Result<i32, Error> {
         Command::Sweep(a) => sweep(a).map(|_| 0),
         Command::Sensitivity(a) => sensitivity(a).map(|_| 0),
         Command::Validate(a) => validate(a).map(|pass| if pass { 0 } else { 1 }),
+        Command::Batch(a) => batch(a).map(|_| 0),
+        Command::Merge(a) => merge(a).map(|_| 0),
     }
 }

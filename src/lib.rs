@@ -4,8 +4,10 @@
 //! static description ([`description`]: vehicle, scenario) -> model
 //! ([`model`]: 1-DOF reference, stepping a state under a [`damper`] law) ->
 //! samples ([`trace`]) -> figures ([`metrics`], [`study`]) -> sinks
-//! ([`sink`]: terminal tables, JSON, CSV).
+//! ([`sink`]: terminal tables, JSON, CSV, Rerun). [`campaign`] lands many
+//! dispersed landings in parallel and summarises them.
 
+pub mod campaign;
 pub mod cli;
 pub mod damper;
 pub mod description;

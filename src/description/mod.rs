@@ -1,10 +1,12 @@
 //! Static descriptions: what is landing (vehicle) and how (scenario), as the
 //! user writes them in TOML, checked once on the way in.
 
+pub mod campaign;
 pub mod field;
 pub mod scenario;
 pub mod vehicle;
 
+pub use campaign::{Campaign, Distribution, Draw, LoadedCampaign};
 pub use scenario::{Scenario, SimSettings, Surface, VelocityFrame};
 pub use vehicle::{Body, Gear, GroundModel, GroundSettings, Leg, Vehicle};
 

@@ -9,6 +9,32 @@ pub mod three_d;
 
 use crate::damper::DamperKind;
 use crate::metrics::{LegMetrics, VehicleMetrics};
+use serde::{Deserialize, Serialize};
+
+/// Which model lands the vehicle.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
+)]
+pub enum ModelKind {
+    /// The study's 1-DOF leg, RK4.
+    #[default]
+    #[value(name = "1dof")]
+    #[serde(rename = "1dof")]
+    OneDof,
+    /// A rigid booster on N prismatic-joint legs in Rapier.
+    #[value(name = "3d")]
+    #[serde(rename = "3d")]
+    ThreeD,
+}
+
+impl ModelKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::OneDof => "1dof",
+            ModelKind::ThreeD => "3d",
+        }
+    }
+}
 
 /// The outcome of one landing with one damper law.
 #[derive(Debug, Clone, PartialEq)]

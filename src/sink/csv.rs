@@ -1,6 +1,8 @@
 //! CSV: one flat row per scenario, point or sample, SI or the unit in the
 //! column name.
 
+use crate::campaign::LandingRow;
+use crate::campaign::summary::CampaignSummary;
 use crate::model::three_d::Frame;
 use crate::report::{SensitivityReport, SweepReport, TableReport};
 use crate::trace::Trace;
@@ -166,4 +168,52 @@ pub fn frames<'a>(runs: impl IntoIterator<Item = (&'a str, &'a Vec<Frame>)>) -> 
             })
         })
     }))
+}
+
+/// A campaign's rows, one per landing, SI, in sample order.
+pub fn campaign_rows(rows: &[LandingRow]) -> String {
+    to_csv(rows)
+}
+
+#[derive(Serialize)]
+struct SummaryCsvRow<'a> {
+    damper: &'a str,
+    figure: &'a str,
+    mean: Option<f64>,
+    p50: Option<f64>,
+    p90: Option<f64>,
+    p99: Option<f64>,
+    max: Option<f64>,
+}
+
+/// A campaign summary: one row per law and figure, SI; then the
+/// probabilities, as the mean of their 0/1 outcome (empty where the model
+/// cannot tell).
+pub fn campaign_summary(s: &CampaignSummary) -> String {
+    let mut rows = Vec::new();
+    for d in &s.dampers {
+        for (figure, spread) in d.figures() {
+            rows.push(SummaryCsvRow {
+                damper: d.damper.name(),
+                figure,
+                mean: Some(spread.mean),
+                p50: Some(spread.p50),
+                p90: Some(spread.p90),
+                p99: Some(spread.p99),
+                max: Some(spread.max),
+            });
+        }
+        for (figure, share) in d.shares() {
+            rows.push(SummaryCsvRow {
+                damper: d.damper.name(),
+                figure,
+                mean: share,
+                p50: None,
+                p90: None,
+                p99: None,
+                max: None,
+            });
+        }
+    }
+    to_csv(rows)
 }

@@ -24,21 +24,8 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
         path: path.to_path_buf(),
         source,
     };
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    if !dir.is_dir() {
-        return Err(write_err(std::io::Error::other(format!(
-            "folder {} does not exist; create it or choose another path",
-            dir.display()
-        ))));
-    }
-    if path.is_dir() {
-        return Err(write_err(std::io::Error::other(
-            "it is a directory; give a file name",
-        )));
-    }
+    check_writable(path)?;
+    let dir = folder(path);
     let mut tmp = tempfile::Builder::new()
         .prefix(".touchdown-")
         .suffix(".tmp")
@@ -53,6 +40,35 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
             e.error.kind().to_string(),
         ))
     })?;
+    Ok(())
+}
+
+/// The folder `path` is in (`.` for a bare file name).
+fn folder(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Fail early, before long work, if `path` cannot take an output: its
+/// folder must exist and it must not be a folder itself. (The write itself
+/// stays atomic; this only saves the user a wasted run.)
+pub fn check_writable(path: &Path) -> Result<(), Error> {
+    let write_err = |problem: String| Error::Write {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(problem),
+    };
+    let dir = folder(path);
+    if !dir.is_dir() {
+        return Err(write_err(format!(
+            "folder {} does not exist; create it or choose another path",
+            dir.display()
+        )));
+    }
+    if path.is_dir() {
+        return Err(write_err("it is a directory; give a file name".into()));
+    }
     Ok(())
 }
 

@@ -1,5 +1,8 @@
 //! Terminal tables: aligned, with a units row, rounded for reading.
 
+use crate::campaign::shard::Shard;
+use crate::campaign::summary::CampaignSummary;
+use crate::description::LoadedCampaign;
 use crate::report::{
     LandReport, LegReport, RunReport, ScenarioReport, SensitivityReport, SweepReport, TableReport,
     ValidateReport,
@@ -459,5 +462,102 @@ pub fn validate(r: &ValidateReport) -> String {
         } else {
             "SOME CHECKS FAIL"
         }
+    )
+}
+
+/// What a batch run landed: campaign, model, vehicle, base scenario, the
+/// dispersed inputs and the shard.
+pub fn campaign_heading(c: &LoadedCampaign, shard: Shard) -> String {
+    let k = &c.campaign;
+    let dispersed: Vec<String> = k
+        .dispersed()
+        .iter()
+        .map(|(input, dist)| format!("{input} ({dist})"))
+        .collect();
+    let shard = if shard == Shard::ALL {
+        String::new()
+    } else {
+        let r = shard.samples(k.samples);
+        format!(
+            "; shard {}/{}: samples {}..{}",
+            shard.index, shard.count, r.start, r.end
+        )
+    };
+    format!(
+        "campaign {} ({}): {} model, vehicle {}, base scenario {}; {} samples, seed {}{shard}\n\
+         dispersed: {}\n",
+        k.name,
+        c.origin,
+        k.model.name(),
+        c.vehicle.name,
+        c.scenario.id,
+        k.samples,
+        k.seed,
+        if dispersed.is_empty() {
+            "nothing (every landing is the base scenario)".to_string()
+        } else {
+            dispersed.join(", ")
+        }
+    )
+}
+
+/// A campaign's summary: the spread of each figure per law, then the
+/// probabilities.
+pub fn campaign_summary(s: &CampaignSummary) -> String {
+    let mut t = TextTable::new(&[
+        ("figure", ""),
+        ("law", ""),
+        ("mean", ""),
+        ("p50", ""),
+        ("p90", ""),
+        ("p99", ""),
+        ("max", ""),
+    ])
+    .left(&[1]);
+    let shown = [
+        ("peak spring force (kN)", 1e-3, 1),
+        ("peak total force (kN)", 1e-3, 1),
+        ("max stroke (cm)", 1e2, 1),
+        ("peak deceleration (g)", 1.0, 2),
+    ];
+    for (i, (name, scale, digits)) in shown.iter().enumerate() {
+        for (j, d) in s.dampers.iter().enumerate() {
+            let (_, spread) = d.figures()[i];
+            let v = |x: f64| format!("{:.*}", digits, x * scale);
+            t.row(vec![
+                if j == 0 {
+                    name.to_string()
+                } else {
+                    String::new()
+                },
+                d.damper.name().to_string(),
+                v(spread.mean),
+                v(spread.p50),
+                v(spread.p90),
+                v(spread.p99),
+                v(spread.max),
+            ]);
+        }
+    }
+    let mut columns = vec![("probability (%)", "")];
+    columns.extend(s.dampers.iter().map(|d| (d.damper.name(), "")));
+    let mut p = TextTable::new(&columns);
+    let names = ["bottomed out", "tipped over", "settled in the run"];
+    for (i, name) in names.iter().enumerate() {
+        let mut row = vec![name.to_string()];
+        row.extend(s.dampers.iter().map(|d| {
+            d.shares()[i]
+                .1
+                .map_or("n/a".into(), |p| format!("{:.2}", 100.0 * p))
+        }));
+        p.row(row);
+    }
+    let landings = s.dampers.first().map_or(0, |d| d.landings);
+    format!(
+        "{} of {} samples, {landings} landings per law\n\n{}\n{}",
+        s.landed_samples,
+        s.samples,
+        t.render(),
+        p.render()
     )
 }

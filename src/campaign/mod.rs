@@ -1,0 +1,163 @@
+//! Campaigns: many dispersed landings of one vehicle, in parallel, one row
+//! of figures per landing, and the summary engineers size legs from.
+//!
+//! - [`run`] lands a campaign's samples (all, or one shard's share) over
+//!   the cores with rayon; rows come back in sample order whatever the
+//!   thread count, so the output bytes depend only on the inputs.
+//! - [`summary`]: percentiles and probabilities from the rows.
+//! - [`shard`]: splitting a campaign across machines, and merging the parts.
+
+pub mod shard;
+pub mod summary;
+
+use crate::damper::DamperKind;
+use crate::description::LoadedCampaign;
+use crate::error::Error;
+use crate::model::one_dof::OneDofLanding;
+use crate::model::three_d::{self, ThreeDModel};
+use crate::model::{LandingRun, ModelKind};
+use crate::units::GRAVITY;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::ops::Range;
+
+/// Samples landed one after another by one task, and counted to the
+/// progress callback together (fixed, so the split never depends on the
+/// thread count).
+const CHUNK: usize = 64;
+
+/// One landing of a campaign: which one, its inputs, and its figures.
+/// The rows of a campaign describe it completely (campaign, seed, size and
+/// model are on every row), so shards can be merged from their rows alone.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LandingRow {
+    pub campaign: String,
+    pub seed: u64,
+    pub samples: usize,
+    pub model: ModelKind,
+    pub sample: usize,
+    pub damper: DamperKind,
+    // The sample's inputs (a `Draw`, spelt out: CSV has no nesting).
+    pub velocity_mps: f64,
+    pub tilt_deg: f64,
+    pub tilt_azimuth_deg: f64,
+    pub drift_mps: f64,
+    pub drift_azimuth_deg: f64,
+    pub ground_stiffness_n_per_m: f64,
+    pub mu: f64,
+    pub mass_kg: f64,
+    /// Peak strut spring force k s, the largest over the legs (N).
+    pub peak_spring_n: f64,
+    /// Peak total strut force |k s + c s_dot|, the largest over the legs (N).
+    pub peak_total_n: f64,
+    /// Largest stroke over the legs (m).
+    pub max_stroke_m: f64,
+    /// Peak upward acceleration of the carried mass (g): 3D, of the centre
+    /// of mass; 1-DOF, peak total force / (m g) - 1.
+    pub peak_decel_g: f64,
+    /// Some strut reached its end stop (3D; 1-DOF when the vehicle has a
+    /// gear: stroke >= its stroke limit).
+    pub bottomed_out: Option<bool>,
+    /// 3D: the body tilted past the tip-over angle.
+    pub tipped_over: Option<bool>,
+    /// When the landing settled (s); empty when it did not within the run.
+    pub settle_s: Option<f64>,
+}
+
+/// Land the samples in `samples` (a shard's share, or all of them) with
+/// every law of the campaign, calling `progress(n)` as each n samples finish.
+pub fn run(
+    c: &LoadedCampaign,
+    samples: Range<usize>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<LandingRow>, Error> {
+    let chunks: Vec<Range<usize>> = samples
+        .clone()
+        .step_by(CHUNK)
+        .map(|start| start..(start + CHUNK).min(samples.end))
+        .collect();
+    let rows: Vec<Vec<LandingRow>> = chunks
+        .into_par_iter()
+        .map(|chunk| {
+            let len = chunk.len();
+            let rows: Result<Vec<Vec<LandingRow>>, Error> =
+                chunk.map(|i| land_sample(c, i)).collect();
+            progress(len);
+            rows.map(|r| r.into_iter().flatten().collect())
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(rows.into_iter().flatten().collect())
+}
+
+/// One sample, landed once with each of the campaign's laws.
+pub fn land_sample(c: &LoadedCampaign, index: usize) -> Result<Vec<LandingRow>, Error> {
+    let draw = c.draw(index);
+    let (vehicle, scenario) = c.apply(&draw);
+    let campaign = &c.campaign;
+    let runs: Vec<LandingRun> = match campaign.model {
+        ModelKind::OneDof => {
+            let landing = OneDofLanding::new(&vehicle, &scenario);
+            campaign
+                .dampers
+                .iter()
+                .map(|&k| landing.run(&vehicle.damper, k))
+                .collect()
+        }
+        ModelKind::ThreeD => {
+            let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
+            let model = ThreeDModel::new(&vehicle, &scenario, ground, draw.mu)?;
+            campaign
+                .dampers
+                .iter()
+                .map(|&k| three_d::land(&model, &vehicle.damper, k).0)
+                .collect()
+        }
+    };
+    let stroke_limit = vehicle.gear.as_ref().map(|g| g.stroke_limit_m);
+    Ok(runs
+        .into_iter()
+        .map(|run| {
+            let (peak_decel_g, bottomed_out, tipped_over) = match &run.vehicle {
+                Some(v) => (
+                    v.peak_decel_g,
+                    run.legs
+                        .iter()
+                        .map(|l| l.bottomed_out)
+                        .try_fold(false, |a, b| b.map(|b| a || b)),
+                    Some(v.tipped_over),
+                ),
+                None => (
+                    run.peak_total_n() / (draw.mass_kg * GRAVITY) - 1.0,
+                    stroke_limit.map(|s| run.max_stroke_m() >= s),
+                    None,
+                ),
+            };
+            LandingRow {
+                campaign: campaign.name.clone(),
+                seed: campaign.seed,
+                samples: campaign.samples,
+                model: campaign.model,
+                sample: index,
+                damper: run.damper,
+                velocity_mps: draw.velocity_mps,
+                tilt_deg: draw.tilt_deg,
+                tilt_azimuth_deg: draw.tilt_azimuth_deg,
+                drift_mps: draw.drift_mps,
+                drift_azimuth_deg: draw.drift_azimuth_deg,
+                ground_stiffness_n_per_m: draw.ground_stiffness_n_per_m,
+                mu: draw.mu,
+                mass_kg: draw.mass_kg,
+                peak_spring_n: run.peak_spring_n(),
+                peak_total_n: run.peak_total_n(),
+                max_stroke_m: run.max_stroke_m(),
+                peak_decel_g,
+                bottomed_out,
+                tipped_over,
+                settle_s: run
+                    .vehicle
+                    .as_ref()
+                    .map_or_else(|| run.settle_s(), |v| v.settle_s),
+            }
+        })
+        .collect())
+}

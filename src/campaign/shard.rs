@@ -1,0 +1,166 @@
+//! Running one campaign on many machines: `--shard I/N` lands a fixed,
+//! contiguous share of the samples, and merging the shards' rows gives
+//! exactly the rows (and so the summary) of one run on one machine.
+
+use super::LandingRow;
+use crate::error::{Error, Origin};
+use std::ops::Range;
+use std::path::Path;
+use std::str::FromStr;
+
+/// Shard `index` of `count` (`I/N` on the command line, 0 <= I < N): the
+/// indices a Slurm job array or a Kubernetes Indexed Job hands out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole campaign.
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// This shard's samples: shard I of N gets [I S / N, (I + 1) S / N).
+    pub fn samples(&self, samples: usize) -> Range<usize> {
+        let at = |i: usize| (i as u128 * samples as u128 / self.count as u128) as usize;
+        at(self.index)..at(self.index + 1)
+    }
+}
+
+impl FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let usage = "give I/N with 0 <= I < N, e.g. 0/4 (Slurm: $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)";
+        let (i, n) = s
+            .split_once('/')
+            .ok_or_else(|| format!("`{s}` is not I/N; {usage}"))?;
+        let parse = |v: &str| {
+            v.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("`{s}`: `{v}` is not a whole number; {usage}"))
+        };
+        let (index, count) = (parse(i)?, parse(n)?);
+        if count == 0 || index >= count {
+            return Err(format!("`{s}` is out of range; {usage}"));
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+/// Read the rows a `batch --rows` run wrote.
+pub fn read_rows(path: &Path) -> Result<Vec<LandingRow>, Error> {
+    let origin = Origin::File(path.display().to_string());
+    let file = std::fs::File::open(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    csv::Reader::from_reader(file)
+        .deserialize()
+        .enumerate()
+        .map(|(i, row)| {
+            row.map_err(|e| Error::Parse {
+                origin: origin.clone(),
+                message: format!(
+                    "row {}: {e} (expected the rows of `touchdown batch --rows`)",
+                    i + 1
+                ),
+            })
+        })
+        .collect()
+}
+
+/// Put shards' rows back together in sample order, checking that they are
+/// the parts of one campaign (same name, seed, size and model), that no
+/// sample comes twice and that none is missing.
+pub fn merge(parts: Vec<(String, Vec<LandingRow>)>) -> Result<Vec<LandingRow>, Error> {
+    let Some(first) = parts
+        .iter()
+        .flat_map(|(_, rows)| rows.first())
+        .next()
+        .cloned()
+    else {
+        return Err(Error::Usage("no rows to merge: the files are empty".into()));
+    };
+    let identity = |r: &LandingRow| (r.campaign.clone(), r.seed, r.samples, r.model);
+    for (name, rows) in &parts {
+        if let Some(r) = rows.iter().find(|r| identity(r) != identity(&first)) {
+            return Err(Error::Usage(format!(
+                "{name}: sample {} is from campaign `{}` (seed {}, {} samples, model {}), \
+                 but {} is from `{}` (seed {}, {} samples, model {}); merge only the shards of one run",
+                r.sample,
+                r.campaign,
+                r.seed,
+                r.samples,
+                r.model.name(),
+                parts[0].0,
+                first.campaign,
+                first.seed,
+                first.samples,
+                first.model.name()
+            )));
+        }
+    }
+    let mut rows: Vec<(usize, LandingRow)> = parts
+        .into_iter()
+        .flat_map(|(_, rows)| rows)
+        .enumerate()
+        .collect();
+    // Stable on (sample, position read): a sample's laws keep their order.
+    rows.sort_by_key(|(i, r)| (r.sample, *i));
+    let rows: Vec<LandingRow> = rows.into_iter().map(|(_, r)| r).collect();
+    let per_sample = rows.iter().filter(|r| r.sample == first.sample).count();
+    let mut expected = 0;
+    for group in rows.chunk_by(|a, b| a.sample == b.sample) {
+        let sample = group[0].sample;
+        if sample != expected {
+            return Err(Error::Usage(format!(
+                "sample {expected} of {} is missing (the next present is {sample}): \
+                 a shard is missing or did not finish; rerun it and merge again",
+                first.samples
+            )));
+        }
+        let mut laws: Vec<_> = group.iter().map(|r| r.damper).collect();
+        laws.dedup();
+        if laws.len() != group.len() || group.len() != per_sample {
+            return Err(Error::Usage(format!(
+                "sample {sample} comes {} times: a shard was given twice, or shards of \
+                 different runs were mixed",
+                group.len() / per_sample.max(1)
+            )));
+        }
+        expected += 1;
+    }
+    if expected != first.samples {
+        return Err(Error::Usage(format!(
+            "samples {expected}..{} of {} are missing: a shard is missing or did not finish; \
+             rerun it and merge again",
+            first.samples, first.samples
+        )));
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_cover_the_samples_once() {
+        for samples in [1, 7, 10, 1000] {
+            for count in 1..=8 {
+                let mut next = 0;
+                for index in 0..count {
+                    let r = Shard { index, count }.samples(samples);
+                    assert_eq!(r.start, next);
+                    next = r.end;
+                }
+                assert_eq!(next, samples);
+            }
+        }
+        assert_eq!("2/4".parse::<Shard>(), Ok(Shard { index: 2, count: 4 }));
+        for bad in ["4/4", "1", "a/2", "0/0", "-1/3"] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+    }
+}

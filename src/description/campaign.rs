@@ -1,0 +1,440 @@
+//! A Monte Carlo campaign (`campaigns/*.toml`): one vehicle, one base
+//! scenario, the damper laws to compare, and the distributions of what
+//! changes from one landing to the next.
+//!
+//! Each landing's draws come from their own random stream (ChaCha8, stream =
+//! sample index, seeded by the campaign's seed), so a sample's inputs do not
+//! depend on which thread, shard or machine lands it.
+
+use super::field::{Field, conflict};
+use super::scenario::{DRIFT, DRIFT_AZIMUTH, GROUND_STIFFNESS, MU, TILT, TILT_AZIMUTH, VELOCITY};
+use super::vehicle::MASS;
+use super::{Scenario, Shipped, Vehicle, parse_toml};
+use crate::damper::DamperKind;
+use crate::error::{Error, InputError, Origin};
+use crate::model::ModelKind;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Most landings one campaign may ask for.
+pub const MAX_SAMPLES: usize = 100_000_000;
+
+/// How many standard deviations of a normal distribution must fit in its
+/// input's range.
+const NORMAL_REACH: f64 = 6.0;
+
+/// Smallest share of a normal distribution a truncated-normal range must
+/// hold, so that drawing by rejection stays quick.
+const MIN_TRUNCATED_MASS: f64 = 1e-3;
+
+macro_rules! shipped {
+    ($($id:literal),*) => {
+        &[$(Shipped {
+            name: $id,
+            file: concat!("campaigns/", $id, ".toml"),
+            text: include_str!(concat!("../../campaigns/", $id, ".toml")),
+        }),*]
+    };
+}
+
+const SHIPPED: &[Shipped] = shipped!("dispersed-s2");
+
+/// The distribution of one dispersed input.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "dist", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Distribution {
+    /// Every value in [min, max] equally likely.
+    Uniform { min: f64, max: f64 },
+    /// Gaussian. The input's allowed range must hold mean +- 6 sd; the rare
+    /// draw outside it (under 2 in a billion) is drawn again.
+    Normal { mean: f64, sd: f64 },
+    /// Gaussian restricted to [min, max] (drawn by rejection).
+    TruncatedNormal {
+        mean: f64,
+        sd: f64,
+        min: f64,
+        max: f64,
+    },
+}
+
+impl Distribution {
+    /// One value from `rng`, inside `field`'s range.
+    pub fn draw(&self, rng: &mut ChaCha8Rng, field: &Field) -> f64 {
+        match *self {
+            Distribution::Uniform { min, max } => min + (max - min) * rng.random::<f64>(),
+            Distribution::Normal { mean, sd } => loop {
+                let x = mean + sd * rng.sample::<f64, _>(StandardNormal);
+                if field.check(x, &Origin::CommandLine).is_ok() {
+                    break x;
+                }
+            },
+            Distribution::TruncatedNormal { mean, sd, min, max } => loop {
+                let x = mean + sd * rng.sample::<f64, _>(StandardNormal);
+                if (min..=max).contains(&x) {
+                    break x;
+                }
+            },
+        }
+    }
+
+    fn name(&self) -> &'static str {
+        match self {
+            Distribution::Uniform { .. } => "uniform",
+            Distribution::Normal { .. } => "normal",
+            Distribution::TruncatedNormal { .. } => "truncated-normal",
+        }
+    }
+
+    /// Check the parameters, and that every value the distribution can
+    /// give lies in `field`'s range.
+    fn validate(&self, field: &Field, origin: &Origin) -> Result<(), InputError> {
+        let key = format!("dispersions.{}", field.key);
+        let at = |part: &str| format!("{key}.{part}");
+        let finite = |part: &str, v: f64| {
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(conflict(
+                    origin,
+                    &at(part),
+                    &format!("= {v} is not a finite number"),
+                    "a finite number",
+                ))
+            }
+        };
+        let in_range = |part: &str, v: f64| {
+            field.check(v, origin).map_err(|e| InputError {
+                field: at(part),
+                ..e
+            })
+        };
+        let positive_sd = |sd: f64| {
+            finite("sd", sd)?;
+            if sd > 0.0 {
+                Ok(())
+            } else {
+                Err(conflict(origin, &at("sd"), &format!("= {sd}"), "0 < sd"))
+            }
+        };
+        match *self {
+            Distribution::Uniform { min, max } => {
+                in_range("min", finite("min", min)?)?;
+                in_range("max", finite("max", max)?)?;
+                if min > max {
+                    return Err(conflict(
+                        origin,
+                        &at("max"),
+                        &format!("= {max} is below min = {min}"),
+                        "min <= max",
+                    ));
+                }
+            }
+            Distribution::Normal { mean, sd } => {
+                finite("mean", mean)?;
+                positive_sd(sd)?;
+                let (lo, hi) = (mean - NORMAL_REACH * sd, mean + NORMAL_REACH * sd);
+                if field.check(lo, origin).is_err() || field.check(hi, origin).is_err() {
+                    return Err(conflict(
+                        origin,
+                        &key,
+                        &format!(
+                            "is a normal distribution whose mean +- {NORMAL_REACH} sd ({lo} .. {hi}) leaves the allowed range"
+                        ),
+                        &format!(
+                            "{}; narrow sd, or use dist = \"truncated-normal\" with min and max inside the range",
+                            field.allowed(origin)
+                        ),
+                    ));
+                }
+            }
+            Distribution::TruncatedNormal { mean, sd, min, max } => {
+                finite("mean", mean)?;
+                positive_sd(sd)?;
+                in_range("min", finite("min", min)?)?;
+                in_range("max", finite("max", max)?)?;
+                if min >= max {
+                    return Err(conflict(
+                        origin,
+                        &at("max"),
+                        &format!("= {max} is not above min = {min}"),
+                        "min < max",
+                    ));
+                }
+                let mass = normal_mass(mean, sd, min, max);
+                if mass < MIN_TRUNCATED_MASS {
+                    return Err(conflict(
+                        origin,
+                        &key,
+                        &format!(
+                            "keeps only {mass:.1e} of its normal distribution between min and max"
+                        ),
+                        &format!(
+                            "a range holding at least {MIN_TRUNCATED_MASS} of it: move min/max toward the mean or widen sd"
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The probability a normal(mean, sd) value falls in [min, max], by
+/// Simpson's rule (std has no erf; this only guards the rejection loop).
+fn normal_mass(mean: f64, sd: f64, min: f64, max: f64) -> f64 {
+    let lo = ((min - mean) / sd).max(-12.0);
+    let hi = ((max - mean) / sd).min(12.0);
+    if lo >= hi {
+        return 0.0;
+    }
+    let n = 2000;
+    let h = (hi - lo) / n as f64;
+    let pdf = |z: f64| (-0.5 * z * z).exp() / (2.0 * std::f64::consts::PI).sqrt();
+    let inner: f64 = (1..n)
+        .map(|i| pdf(lo + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 })
+        .sum();
+    (pdf(lo) + pdf(hi) + inner) * h / 3.0
+}
+
+/// What varies from landing to landing; absent inputs keep the base
+/// scenario's (or vehicle's) value.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Dispersions {
+    pub velocity_mps: Option<Distribution>,
+    pub tilt_deg: Option<Distribution>,
+    pub tilt_azimuth_deg: Option<Distribution>,
+    pub drift_mps: Option<Distribution>,
+    pub drift_azimuth_deg: Option<Distribution>,
+    pub ground_stiffness_n_per_m: Option<Distribution>,
+    pub mu: Option<Distribution>,
+    /// Mass carried per leg (kg).
+    pub mass_kg: Option<Distribution>,
+}
+
+impl Dispersions {
+    /// Each input with its range, in drawing order (a fixed order: the
+    /// draws of a sample must not depend on anything else).
+    fn fields(&self) -> [(&Option<Distribution>, Field); 8] {
+        [
+            (&self.velocity_mps, VELOCITY),
+            (&self.tilt_deg, TILT),
+            (&self.tilt_azimuth_deg, TILT_AZIMUTH),
+            (&self.drift_mps, DRIFT),
+            (&self.drift_azimuth_deg, DRIFT_AZIMUTH),
+            (&self.ground_stiffness_n_per_m, GROUND_STIFFNESS),
+            (&self.mu, MU),
+            (
+                &self.mass_kg,
+                Field {
+                    key: "mass_kg",
+                    ..MASS
+                },
+            ),
+        ]
+    }
+}
+
+/// A campaign file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Campaign {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// A shipped vehicle name, or a vehicle file relative to the campaign file.
+    pub vehicle: String,
+    /// A shipped scenario id, or a scenario file relative to the campaign file.
+    #[serde(default = "Campaign::default_scenario")]
+    pub scenario: String,
+    #[serde(default = "Campaign::default_dampers")]
+    pub dampers: Vec<DamperKind>,
+    #[serde(default)]
+    pub model: ModelKind,
+    pub samples: usize,
+    pub seed: u64,
+    #[serde(default)]
+    pub dispersions: Dispersions,
+}
+
+/// One landing's inputs, resolved: the dispersed ones drawn, the others
+/// from the base scenario and vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Draw {
+    pub velocity_mps: f64,
+    pub tilt_deg: f64,
+    pub tilt_azimuth_deg: f64,
+    pub drift_mps: f64,
+    pub drift_azimuth_deg: f64,
+    pub ground_stiffness_n_per_m: f64,
+    pub mu: f64,
+    pub mass_kg: f64,
+}
+
+/// A campaign with its vehicle and base scenario loaded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedCampaign {
+    pub campaign: Campaign,
+    pub vehicle: Vehicle,
+    pub scenario: Scenario,
+    pub origin: Origin,
+}
+
+impl Campaign {
+    fn default_scenario() -> String {
+        "S2".into()
+    }
+    fn default_dampers() -> Vec<DamperKind> {
+        vec![DamperKind::Mr, DamperKind::Passive]
+    }
+
+    /// Load a shipped campaign by name or a campaign file by path, with
+    /// its vehicle and scenario.
+    pub fn load(spec: &str) -> Result<LoadedCampaign, Error> {
+        let (text, origin) = super::resolve(spec, SHIPPED, "campaign")?;
+        let campaign: Campaign = parse_toml(&text, &origin)?;
+        campaign.validate(&origin)?;
+        // Files named in a campaign file are found beside it.
+        let base = match SHIPPED.iter().any(|s| s.name.eq_ignore_ascii_case(spec)) {
+            true => PathBuf::from("."),
+            false => Path::new(spec)
+                .parent()
+                .map(Path::to_path_buf)
+                .unwrap_or_default(),
+        };
+        let beside = |name: &str, shipped: Vec<&'static str>| {
+            if shipped.iter().any(|s| s.eq_ignore_ascii_case(name)) {
+                name.to_string()
+            } else {
+                base.join(name).to_string_lossy().into_owned()
+            }
+        };
+        let vehicle = Vehicle::load(&beside(
+            &campaign.vehicle,
+            Vehicle::shipped_names().collect(),
+        ))?;
+        let scenario = Scenario::load(&beside(
+            &campaign.scenario,
+            Scenario::shipped_ids().collect(),
+        ))?;
+        if campaign.model == ModelKind::ThreeD {
+            vehicle.three_d()?;
+        }
+        Ok(LoadedCampaign {
+            campaign,
+            vehicle,
+            scenario,
+            origin,
+        })
+    }
+
+    pub fn validate(&self, origin: &Origin) -> Result<(), InputError> {
+        if !(1..=MAX_SAMPLES).contains(&self.samples) {
+            return Err(conflict(
+                origin,
+                "samples",
+                &format!("= {} is out of range", self.samples),
+                &format!("1 <= samples <= {MAX_SAMPLES}"),
+            ));
+        }
+        if self.dampers.is_empty() {
+            return Err(conflict(
+                origin,
+                "dampers",
+                "is empty",
+                "one or more of \"mr\", \"passive\"",
+            ));
+        }
+        if let Some(d) = self
+            .dampers
+            .iter()
+            .enumerate()
+            .find_map(|(i, d)| self.dampers[..i].contains(d).then_some(d))
+        {
+            return Err(conflict(
+                origin,
+                "dampers",
+                &format!("names \"{}\" twice", d.name()),
+                "each law once",
+            ));
+        }
+        for (dist, field) in self.dispersions.fields() {
+            if let Some(d) = dist {
+                d.validate(&field, origin)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The distributions given, as (input, distribution name) pairs.
+    pub fn dispersed(&self) -> Vec<(&'static str, &'static str)> {
+        self.dispersions
+            .fields()
+            .iter()
+            .filter_map(|(d, f)| d.map(|d| (f.key, d.name())))
+            .collect()
+    }
+
+    pub fn shipped_names() -> impl Iterator<Item = &'static str> {
+        SHIPPED.iter().map(|s| s.name)
+    }
+}
+
+impl LoadedCampaign {
+    /// The inputs of sample `index`: its own random stream, so the same
+    /// seed gives the same draws for it wherever it runs.
+    pub fn draw(&self, index: usize) -> Draw {
+        let mut rng = ChaCha8Rng::seed_from_u64(self.campaign.seed);
+        rng.set_stream(index as u64);
+        let s = &self.scenario;
+        let base = [
+            s.velocity_mps,
+            s.tilt_deg,
+            s.tilt_azimuth_deg,
+            s.drift_mps,
+            s.drift_azimuth_deg,
+            s.ground_stiffness_n_per_m(),
+            s.mu.unwrap_or(self.vehicle.ground.mu),
+            self.vehicle.leg.mass_kg,
+        ];
+        let mut v = [0.0; 8];
+        for ((slot, (dist, field)), b) in v
+            .iter_mut()
+            .zip(self.campaign.dispersions.fields())
+            .zip(base)
+        {
+            *slot = dist.map_or(b, |d| d.draw(&mut rng, &field));
+        }
+        Draw {
+            velocity_mps: v[0],
+            tilt_deg: v[1],
+            tilt_azimuth_deg: v[2],
+            drift_mps: v[3],
+            drift_azimuth_deg: v[4],
+            ground_stiffness_n_per_m: v[5],
+            mu: v[6],
+            mass_kg: v[7],
+        }
+    }
+
+    /// The vehicle and scenario of one landing.
+    pub fn apply(&self, d: &Draw) -> (Vehicle, Scenario) {
+        let mut vehicle = self.vehicle.clone();
+        vehicle.leg.mass_kg = d.mass_kg;
+        let mut s = self.scenario.clone();
+        s.velocity_mps = d.velocity_mps;
+        s.tilt_deg = d.tilt_deg;
+        s.tilt_azimuth_deg = d.tilt_azimuth_deg;
+        s.drift_mps = d.drift_mps;
+        s.drift_azimuth_deg = d.drift_azimuth_deg;
+        if self.campaign.dispersions.ground_stiffness_n_per_m.is_some() {
+            s.surface = None;
+            s.ground_stiffness_n_per_m = Some(d.ground_stiffness_n_per_m);
+        }
+        s.mu = Some(d.mu);
+        (vehicle, s)
+    }
+}
