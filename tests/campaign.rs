@@ -1,0 +1,341 @@
+//! Campaigns: the draws follow their distributions, the landings are the
+//! models' own, the summary is the rows', and the bytes depend on the inputs
+//! only (not on threads, shards or the order shards are merged in).
+
+use std::path::Path;
+use std::process::{Command, Output};
+use touchdown::campaign::{self, summary};
+use touchdown::damper::DamperKind;
+use touchdown::description::{Campaign, Distribution, LoadedCampaign};
+use touchdown::model::ModelKind;
+use touchdown::model::one_dof::OneDofLanding;
+
+fn touchdown(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn ok(args: &[&str]) -> Output {
+    let out = touchdown(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn shipped() -> LoadedCampaign {
+    Campaign::load("dispersed-s2").unwrap()
+}
+
+fn mean_sd(x: &[f64]) -> (f64, f64) {
+    let m = x.iter().sum::<f64>() / x.len() as f64;
+    let v = x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (x.len() - 1) as f64;
+    (m, v.sqrt())
+}
+
+/// 20,000 draws: each input's sample mean and sd within 4 standard errors
+/// of the distribution's, every value inside its bounds.
+#[test]
+fn draws_follow_their_distributions() {
+    let c = shipped();
+    let n = 20_000;
+    let draws: Vec<_> = (0..n).map(|i| c.draw(i)).collect();
+    let d = &c.campaign.dispersions;
+    let check = |name: &str, dist: Distribution, values: Vec<f64>| {
+        let (m, s) = mean_sd(&values);
+        let (want_m, want_s, lo, hi) = match dist {
+            Distribution::Uniform { min, max } => {
+                ((min + max) / 2.0, (max - min) / 12f64.sqrt(), min, max)
+            }
+            Distribution::Normal { mean, sd } => (mean, sd, f64::MIN, f64::MAX),
+            Distribution::TruncatedNormal { mean, sd, min, max } => {
+                // The half-normal of the shipped drift: mean sd sqrt(2/pi)
+                // and sd sd sqrt(1 - 2/pi), its tail past 1 m/s (3.3 sd) aside.
+                assert_eq!((mean, min), (0.0, 0.0), "{name}");
+                let p = 2.0 / std::f64::consts::PI;
+                (sd * p.sqrt(), sd * (1.0 - p).sqrt(), min, max)
+            }
+        };
+        let se = want_s / (n as f64).sqrt();
+        assert!(
+            (m - want_m).abs() < 4.0 * se,
+            "{name}: mean {m} vs {want_m}"
+        );
+        assert!(
+            (s - want_s).abs() < 0.03 * want_s,
+            "{name}: sd {s} vs {want_s}"
+        );
+        assert!(values.iter().all(|v| (lo..=hi).contains(v)), "{name}");
+    };
+    check(
+        "velocity",
+        d.velocity_mps.unwrap(),
+        draws.iter().map(|d| d.velocity_mps).collect(),
+    );
+    check(
+        "tilt",
+        d.tilt_deg.unwrap(),
+        draws.iter().map(|d| d.tilt_deg).collect(),
+    );
+    check(
+        "drift",
+        d.drift_mps.unwrap(),
+        draws.iter().map(|d| d.drift_mps).collect(),
+    );
+    check(
+        "ground",
+        d.ground_stiffness_n_per_m.unwrap(),
+        draws.iter().map(|d| d.ground_stiffness_n_per_m).collect(),
+    );
+    check(
+        "mass",
+        d.mass_kg.unwrap(),
+        draws.iter().map(|d| d.mass_kg).collect(),
+    );
+    // Inputs are independent: velocity and mass uncorrelated.
+    let (mv, sv) = mean_sd(&draws.iter().map(|d| d.velocity_mps).collect::<Vec<_>>());
+    let (mm, sm) = mean_sd(&draws.iter().map(|d| d.mass_kg).collect::<Vec<_>>());
+    let r = draws
+        .iter()
+        .map(|d| (d.velocity_mps - mv) * (d.mass_kg - mm))
+        .sum::<f64>()
+        / ((n - 1) as f64 * sv * sm);
+    assert!(r.abs() < 4.0 / (n as f64).sqrt(), "correlation {r}");
+}
+
+/// Every row is the 1-DOF model's own landing of the drawn inputs: the
+/// same figures as landing that scenario directly.
+#[test]
+fn rows_are_the_models_landings() {
+    let c = shipped();
+    let rows = campaign::run(&c, 0..5, &|_| {}).unwrap();
+    assert_eq!(rows.len(), 10);
+    for r in &rows {
+        let (v, s) = c.apply(&c.draw(r.sample));
+        assert_eq!(s.velocity_mps, r.velocity_mps);
+        let direct = OneDofLanding::new(&v, &s).run(&v.damper, r.damper);
+        assert_eq!(r.peak_spring_n, direct.peak_spring_n());
+        assert_eq!(r.peak_total_n, direct.peak_total_n());
+        assert_eq!(r.max_stroke_m, direct.max_stroke_m());
+    }
+    assert_eq!(
+        rows.iter().map(|r| r.damper).take(2).collect::<Vec<_>>(),
+        [DamperKind::Mr, DamperKind::Passive]
+    );
+}
+
+/// A campaign that disperses nothing lands the base scenario every time:
+/// the study's S2 (Table 2: MR 55.1 kN spring, passive 91.1 kN).
+#[test]
+fn undispersed_campaign_is_the_base_scenario() {
+    let mut c = shipped();
+    c.campaign.dispersions = Default::default();
+    c.campaign.samples = 3;
+    let rows = campaign::run(&c, 0..3, &|_| {}).unwrap();
+    let s = summary::summarise(&rows).unwrap();
+    let (mr, passive) = (&s.dampers[0], &s.dampers[1]);
+    assert_eq!(mr.peak_spring_n.p50, mr.peak_spring_n.max);
+    assert!((mr.peak_spring_n.max / 1e3 - 55.1).abs() < 0.05, "{mr:?}");
+    assert!((passive.peak_spring_n.max / 1e3 - 91.1).abs() < 0.05);
+}
+
+/// The summary is the rows': p50 and max of the peak spring force, and the
+/// settling share, recomputed here from the rows.
+#[test]
+fn summary_is_computed_from_the_rows() {
+    let c = shipped();
+    let rows = campaign::run(&c, 0..201, &|_| {}).unwrap();
+    let s = summary::summarise(&rows).unwrap();
+    for d in &s.dampers {
+        let mut v: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.damper == d.damper)
+            .map(|r| r.peak_spring_n)
+            .collect();
+        assert_eq!(v.len(), 201);
+        v.sort_by(f64::total_cmp);
+        assert_eq!(d.peak_spring_n.p50, v[100]);
+        assert_eq!(d.peak_spring_n.max, v[200]);
+        // p90 of 201 values: exactly the 181st.
+        assert_eq!(d.peak_spring_n.p90, v[180]);
+        let settled = rows
+            .iter()
+            .filter(|r| r.damper == d.damper && r.settle_s.is_some())
+            .count();
+        assert_eq!(d.p_settled, settled as f64 / 201.0);
+    }
+    assert_eq!(s.model, ModelKind::OneDof);
+    assert_eq!(s.landed_samples, 201);
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap()
+}
+
+/// One thread or two, the same rows; four shards merged (in any order) give
+/// the rows and the summary of the unsharded run, byte for byte.
+#[test]
+fn shards_merge_to_the_unsharded_run_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let base = [
+        "batch",
+        "--campaign",
+        "dispersed-s2",
+        "--samples",
+        "403",
+        "--seed",
+        "7",
+        "-q",
+        "--json",
+    ];
+    let whole = ok(&[&base[..], &["--rows", &p("all.csv"), "--threads", "1"]].concat());
+    ok(&[&base[..], &["--rows", &p("all2.csv"), "--threads", "2"]].concat());
+    assert_eq!(
+        read(&dir.path().join("all.csv")),
+        read(&dir.path().join("all2.csv"))
+    );
+    for i in 0..4 {
+        let shard = format!("{i}/4");
+        ok(&[
+            &base[..],
+            &["--shard", &shard, "--rows", &p(&format!("s{i}.csv"))],
+        ]
+        .concat());
+    }
+    let merged = ok(&[
+        "merge",
+        &p("s2.csv"),
+        &p("s0.csv"),
+        &p("s3.csv"),
+        &p("s1.csv"),
+        "--rows",
+        &p("merged.csv"),
+        "--json",
+    ]);
+    assert_eq!(
+        read(&dir.path().join("merged.csv")),
+        read(&dir.path().join("all.csv"))
+    );
+    assert_eq!(merged.stdout, whole.stdout);
+    let rows = read(&dir.path().join("all.csv"));
+    assert_eq!(rows.lines().count(), 1 + 2 * 403);
+    // A missing shard, or one given twice, is an error that says so.
+    let missing = touchdown(&["merge", &p("s0.csv"), &p("s1.csv"), &p("s3.csv")]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("missing"));
+    let twice = touchdown(&["merge", &p("s0.csv"), &p("s0.csv"), &p("s1.csv")]);
+    assert_eq!(twice.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&twice.stderr).contains("twice"));
+    // Another seed's shard does not belong.
+    ok(&[
+        &base[..6],
+        &["9", "-q", "--shard", "3/4", "--rows", &p("other.csv")],
+    ]
+    .concat());
+    let mixed = touchdown(&[
+        "merge",
+        &p("s0.csv"),
+        &p("s1.csv"),
+        &p("s2.csv"),
+        &p("other.csv"),
+    ]);
+    assert_eq!(mixed.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&mixed.stderr).contains("seed 9"));
+}
+
+/// Bad campaign files and flags exit 2, name the field and leave nothing.
+#[test]
+fn bad_campaigns_exit_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let shipped = std::fs::read_to_string("campaigns/dispersed-s2.toml").unwrap();
+    let cases = [
+        ("samples = 10000", "samples = 0", "samples"),
+        (
+            "seed = 2026",
+            "seed = 2026\nseeds = 1",
+            "unknown field `seeds`",
+        ),
+        (
+            "mean = 3.0, sd = 0.3",
+            "mean = 3.0, sd = 1.0",
+            "dispersions.velocity_mps is a normal distribution",
+        ),
+        (
+            "min = 0.0, max = 5.0",
+            "min = 0.0, max = 95.0",
+            "dispersions.tilt_deg.max",
+        ),
+        ("sd = 250.0", "sd = -1.0", "dispersions.mass_kg.sd"),
+        (
+            "sd = 0.3, min = 0.0, max = 1.0",
+            "sd = 0.3, min = 2.0, max = 3.0",
+            "dispersions.drift_mps keeps only",
+        ),
+        (
+            "dist = \"uniform\", min = 0.3",
+            "dist = \"uniformly\", min = 0.3",
+            "uniformly",
+        ),
+        (
+            "vehicle = \"booster\"",
+            "vehicle = \"no-such.toml\"",
+            "no vehicle named",
+        ),
+        ("[\"mr\", \"passive\"]", "[\"mr\", \"mr\"]", "dampers"),
+    ];
+    for (from, to, says) in cases {
+        assert!(shipped.contains(from), "{from}");
+        let path = dir.path().join("bad.toml");
+        std::fs::write(&path, shipped.replacen(from, to, 1)).unwrap();
+        let rows = dir.path().join("rows.csv");
+        let out = touchdown(&[
+            "batch",
+            "--campaign",
+            path.to_str().unwrap(),
+            "--rows",
+            rows.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{to}: {err}");
+        assert!(err.contains(says), "{to}: {err}");
+        assert!(!rows.exists());
+    }
+    for (args, says) in [
+        (vec!["--samples", "0"], "--samples"),
+        (vec!["--shard", "4/4"], "out of range"),
+        (vec!["--rows", "/no/such/dir/rows.csv"], "does not exist"),
+        (vec!["--campaign", "nope"], "no campaign named `nope`"),
+    ] {
+        let mut all = vec!["batch", "-q"];
+        if args[0] != "--campaign" {
+            all.extend(["--campaign", "dispersed-s2"]);
+        }
+        all.extend(args);
+        let out = touchdown(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{all:?}: {err}");
+        assert!(err.contains(says), "{all:?}: {err}");
+    }
+}
+
+/// A small 3D campaign: every landing reports its tip-over and bottoming,
+/// and the same seed gives the same bytes.
+#[test]
+fn three_d_campaign_reports_vehicle_outcomes() {
+    let mut c = shipped();
+    c.campaign.model = ModelKind::ThreeD;
+    c.scenario.sim.duration_s = 1.0;
+    let rows = campaign::run(&c, 0..2, &|_| {}).unwrap();
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        assert_eq!(r.tipped_over, Some(false), "{r:?}");
+        assert_eq!(r.bottomed_out, Some(false), "{r:?}");
+        assert!(r.peak_decel_g > 0.5 && r.peak_decel_g < 5.0, "{r:?}");
+    }
+    assert_eq!(rows, campaign::run(&c, 0..2, &|_| {}).unwrap());
+}
