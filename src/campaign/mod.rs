@@ -11,7 +11,7 @@ pub mod shard;
 pub mod summary;
 
 use crate::damper::DamperKind;
-use crate::description::LoadedCampaign;
+use crate::description::{Draw, LoadedCampaign, Vehicle};
 use crate::error::Error;
 use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::{self, ThreeDModel};
@@ -22,9 +22,15 @@ use serde::{Deserialize, Serialize};
 use std::ops::Range;
 
 /// Samples landed one after another by one task, and counted to the
-/// progress callback together (fixed, so the split never depends on the
-/// thread count).
-const CHUNK: usize = 64;
+/// progress callback together: many for the 1-DOF model (a landing takes
+/// microseconds), one for the 3D model. Fixed per model, so the split never
+/// depends on the thread count (and rows come back in order anyway).
+fn chunk(model: ModelKind) -> usize {
+    match model {
+        ModelKind::OneDof => 256,
+        ModelKind::ThreeD => 1,
+    }
+}
 
 /// One landing of a campaign: which one, its inputs, and its figures.
 /// The rows of a campaign describe it completely (campaign, seed, size and
@@ -71,19 +77,22 @@ pub fn run(
     samples: Range<usize>,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<LandingRow>, Error> {
+    let size = chunk(c.campaign.model);
     let chunks: Vec<Range<usize>> = samples
         .clone()
-        .step_by(CHUNK)
-        .map(|start| start..(start + CHUNK).min(samples.end))
+        .step_by(size)
+        .map(|start| start..(start + size).min(samples.end))
         .collect();
     let rows: Vec<Vec<LandingRow>> = chunks
         .into_par_iter()
         .map(|chunk| {
             let len = chunk.len();
-            let rows: Result<Vec<Vec<LandingRow>>, Error> =
-                chunk.map(|i| land_sample(c, i)).collect();
+            let rows = chunk
+                .map(|i| land_sample(c, i))
+                .collect::<Result<Vec<Vec<_>>, _>>()
+                .map(|r| r.into_iter().flatten().collect());
             progress(len);
-            rows.map(|r| r.into_iter().flatten().collect())
+            rows
         })
         .collect::<Result<_, _>>()?;
     Ok(rows.into_iter().flatten().collect())
@@ -113,51 +122,61 @@ pub fn land_sample(c: &LoadedCampaign, index: usize) -> Result<Vec<LandingRow>, 
                 .collect()
         }
     };
-    let stroke_limit = vehicle.gear.as_ref().map(|g| g.stroke_limit_m);
     Ok(runs
         .into_iter()
-        .map(|run| {
-            let (peak_decel_g, bottomed_out, tipped_over) = match &run.vehicle {
-                Some(v) => (
-                    v.peak_decel_g,
-                    run.legs
-                        .iter()
-                        .map(|l| l.bottomed_out)
-                        .try_fold(false, |a, b| b.map(|b| a || b)),
-                    Some(v.tipped_over),
-                ),
-                None => (
-                    run.peak_total_n() / (draw.mass_kg * GRAVITY) - 1.0,
-                    stroke_limit.map(|s| run.max_stroke_m() >= s),
-                    None,
-                ),
-            };
-            LandingRow {
-                campaign: campaign.name.clone(),
-                seed: campaign.seed,
-                samples: campaign.samples,
-                model: campaign.model,
-                sample: index,
-                damper: run.damper,
-                velocity_mps: draw.velocity_mps,
-                tilt_deg: draw.tilt_deg,
-                tilt_azimuth_deg: draw.tilt_azimuth_deg,
-                drift_mps: draw.drift_mps,
-                drift_azimuth_deg: draw.drift_azimuth_deg,
-                ground_stiffness_n_per_m: draw.ground_stiffness_n_per_m,
-                mu: draw.mu,
-                mass_kg: draw.mass_kg,
-                peak_spring_n: run.peak_spring_n(),
-                peak_total_n: run.peak_total_n(),
-                max_stroke_m: run.max_stroke_m(),
-                peak_decel_g,
-                bottomed_out,
-                tipped_over,
-                settle_s: run
-                    .vehicle
-                    .as_ref()
-                    .map_or_else(|| run.settle_s(), |v| v.settle_s),
-            }
-        })
+        .map(|run| row(c, index, &draw, &vehicle, run))
         .collect())
+}
+
+/// A landing's row: its inputs and its figures.
+fn row(
+    c: &LoadedCampaign,
+    index: usize,
+    draw: &Draw,
+    vehicle: &Vehicle,
+    run: LandingRun,
+) -> LandingRow {
+    let campaign = &c.campaign;
+    let stroke_limit = vehicle.gear.as_ref().map(|g| g.stroke_limit_m);
+    let (peak_decel_g, bottomed_out, tipped_over) = match &run.vehicle {
+        Some(v) => (
+            v.peak_decel_g,
+            run.legs
+                .iter()
+                .map(|l| l.bottomed_out)
+                .try_fold(false, |a, b| b.map(|b| a || b)),
+            Some(v.tipped_over),
+        ),
+        None => (
+            run.peak_total_n() / (draw.mass_kg * GRAVITY) - 1.0,
+            stroke_limit.map(|s| run.max_stroke_m() >= s),
+            None,
+        ),
+    };
+    LandingRow {
+        campaign: campaign.name.clone(),
+        seed: campaign.seed,
+        samples: campaign.samples,
+        model: campaign.model,
+        sample: index,
+        damper: run.damper,
+        velocity_mps: draw.velocity_mps,
+        tilt_deg: draw.tilt_deg,
+        tilt_azimuth_deg: draw.tilt_azimuth_deg,
+        drift_mps: draw.drift_mps,
+        drift_azimuth_deg: draw.drift_azimuth_deg,
+        ground_stiffness_n_per_m: draw.ground_stiffness_n_per_m,
+        mu: draw.mu,
+        mass_kg: draw.mass_kg,
+        peak_spring_n: run.peak_spring_n(),
+        peak_total_n: run.peak_total_n(),
+        max_stroke_m: run.max_stroke_m(),
+        peak_decel_g,
+        bottomed_out,
+        tipped_over,
+        settle_s: run
+            .vehicle
+            .as_ref()
+            .map_or_else(|| run.settle_s(), |v| v.settle_s),
+    }
 }

@@ -125,15 +125,48 @@ impl OneDof {
     /// and every step's sample to `observer`. Returns the final state.
     pub fn run<D, O>(&self, law: &mut D, initial: State, observer: &mut O) -> State
     where
-        D: DamperLaw + ?Sized,
-        O: Observer + ?Sized,
+        D: DamperLaw,
+        O: Observer,
     {
+        let [end] = OneDof::run_lanes(
+            std::array::from_ref(self),
+            std::array::from_mut(law),
+            [initial],
+            std::array::from_mut(observer),
+        );
+        end
+    }
+
+    /// Run `L` independent legs (each its own model, law, initial state and
+    /// observer) side by side, step by step. Each lane does exactly what
+    /// [`OneDof::run`] does, to the bit; interleaved, the CPU overlaps the
+    /// lanes' step-to-step dependency chains, which bound a single run.
+    /// Every lane must have the same number of steps. On this project's
+    /// 2-core VM two lanes measured no faster than one and four slower (the
+    /// lane state spills out of registers; `benches/campaign.rs`), so the
+    /// campaigns land one at a time; [`OneDof::run`] is the one-lane case.
+    pub fn run_lanes<const L: usize, D, O>(
+        lanes: &[OneDof; L],
+        laws: &mut [D; L],
+        initial: [State; L],
+        observers: &mut [O; L],
+    ) -> [State; L]
+    where
+        D: DamperLaw,
+        O: Observer,
+    {
+        assert!(
+            lanes.iter().all(|m| m.steps == lanes[0].steps),
+            "lanes must have the same number of steps"
+        );
         #[cfg(target_arch = "x86_64")]
-        if self.integrator == Integrator::StepMap && std::arch::is_x86_feature_detected!("fma") {
+        if lanes.iter().any(|m| m.integrator == Integrator::StepMap)
+            && std::arch::is_x86_feature_detected!("fma")
+        {
             // SAFETY: the CPU has FMA, checked just above.
-            return unsafe { self.run_fma(law, initial, observer) };
+            return unsafe { Self::run_lanes_fma(lanes, laws, initial, observers) };
         }
-        self.run_loop(law, initial, observer)
+        Self::run_lanes_loop(lanes, laws, initial, observers)
     }
 
     /// The same loop compiled with hardware FMA. The step map's `mul_add`
@@ -141,34 +174,51 @@ impl OneDof {
     /// on every machine; only the speed differs.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "fma")]
-    unsafe fn run_fma<D, O>(&self, law: &mut D, initial: State, observer: &mut O) -> State
+    unsafe fn run_lanes_fma<const L: usize, D, O>(
+        lanes: &[OneDof; L],
+        laws: &mut [D; L],
+        initial: [State; L],
+        observers: &mut [O; L],
+    ) -> [State; L]
     where
-        D: DamperLaw + ?Sized,
-        O: Observer + ?Sized,
+        D: DamperLaw,
+        O: Observer,
     {
-        self.run_loop(law, initial, observer)
+        Self::run_lanes_loop(lanes, laws, initial, observers)
     }
 
     #[inline(always)]
-    fn run_loop<D, O>(&self, law: &mut D, initial: State, observer: &mut O) -> State
+    fn run_lanes_loop<const L: usize, D, O>(
+        lanes: &[OneDof; L],
+        laws: &mut [D; L],
+        initial: [State; L],
+        observers: &mut [O; L],
+    ) -> [State; L]
     where
-        D: DamperLaw + ?Sized,
-        O: Observer + ?Sized,
+        D: DamperLaw,
+        O: Observer,
     {
-        let mut maps = StepMapCache::default();
+        let mut maps: [StepMapCache; L] = std::array::from_fn(|_| StepMapCache::default());
         let mut s = initial;
-        let mut c = law.coefficient(&strut(s));
-        observer.observe(&self.sample(0, s, c));
-        for i in 1..=self.steps {
-            s = match self.integrator {
-                Integrator::Stages => self.step(s, c),
-                Integrator::StepMap => match maps.get(self, c) {
-                    Some(map) if !self.contact_clamp || map.stays_in_contact(s) => map.apply(s),
-                    _ => self.step(s, c),
-                },
-            };
-            observer.observe(&self.sample(i, s, c));
-            c = law.coefficient(&strut(s));
+        let mut c: [f64; L] = std::array::from_fn(|j| laws[j].coefficient(&strut(s[j])));
+        for j in 0..L {
+            observers[j].observe(&lanes[j].sample(0, s[j], c[j]));
+        }
+        for i in 1..=lanes[0].steps {
+            for j in 0..L {
+                let model = &lanes[j];
+                s[j] = match model.integrator {
+                    Integrator::Stages => model.step(s[j], c[j]),
+                    Integrator::StepMap => match maps[j].get(model, c[j]) {
+                        Some(map) if !model.contact_clamp || map.stays_in_contact(s[j]) => {
+                            map.apply(s[j])
+                        }
+                        _ => model.step(s[j], c[j]),
+                    },
+                };
+                observers[j].observe(&model.sample(i, s[j], c[j]));
+                c[j] = laws[j].coefficient(&strut(s[j]));
+            }
         }
         s
     }
@@ -318,6 +368,34 @@ impl OneDofLanding {
             legs: vec![metrics.finish()],
             vehicle: None,
         }
+    }
+
+    /// Land `L` landings side by side (see [`OneDof::run_lanes`]): the
+    /// same figures as landing each alone, to the bit, in less time per
+    /// landing. Every landing must have the same number of steps.
+    pub fn run_lanes<const L: usize>(
+        jobs: [(&OneDofLanding, &DamperSettings, DamperKind); L],
+    ) -> [LandingRun; L] {
+        let mut laws = jobs.map(|(l, d, k)| d.build(k, &l.sizing));
+        let mut metrics = jobs.map(|(l, _, _)| {
+            LegMetricsAccumulator::new(l.model.stiffness_n_per_m, l.model.static_stroke_m())
+        });
+        OneDof::run_lanes(
+            &jobs.map(|j| j.0.model),
+            &mut laws,
+            jobs.map(|j| j.0.initial),
+            &mut metrics,
+        );
+        std::array::from_fn(|j| {
+            let (c_min, c_max) = laws[j].bounds();
+            LandingRun {
+                damper: jobs[j].2,
+                c_min_ns_per_m: c_min,
+                c_max_ns_per_m: c_max,
+                legs: vec![metrics[j].finish()],
+                vehicle: None,
+            }
+        })
     }
 
     pub fn run(&self, dampers: &DamperSettings, kind: DamperKind) -> LandingRun {
