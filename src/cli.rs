@@ -52,6 +52,8 @@ pub enum Command {
     Batch(BatchArgs),
     /// Merge the row files of a campaign's shards into its rows and summary.
     Merge(MergeArgs),
+    /// The study's figures (and a campaign's histograms) as SVG files.
+    Plot(PlotArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -375,6 +377,22 @@ pub struct MergeArgs {
     /// The summary as a table, --json or --csv.
     #[command(flatten)]
     pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// Folder to write the SVG files into (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "plots")]
+    pub out: PathBuf,
+    /// Also plot histograms of a campaign's peak leg loads from its rows
+    /// (`batch --rows`, or `merge --rows`).
+    #[arg(long, value_name = "ROWS.csv")]
+    pub rows: Option<PathBuf>,
+    /// Scenario (and changes) of Figures 2 and 3.
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
 }
 
 const CLI: Origin = Origin::CommandLine;
@@ -842,6 +860,59 @@ fn merge(args: &MergeArgs) -> Result<(), Error> {
     )
 }
 
+fn plot(args: &PlotArgs) -> Result<(), Error> {
+    let (scenario, mut changed) = args.scenario.resolve()?;
+    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
+    let rows = args
+        .rows
+        .as_ref()
+        .map(|p| campaign::shard::read_rows(p))
+        .transpose()?;
+    std::fs::create_dir_all(&args.out).map_err(|source| Error::Write {
+        path: args.out.clone(),
+        source,
+    })?;
+    let title = format!(
+        "{} ({} m/s, {} kN/m ground)",
+        scenario.id,
+        scenario.velocity_mps,
+        scenario.ground_stiffness_n_per_m() / 1e3
+    );
+    let landing = OneDofLanding::new(&vehicle, &scenario);
+    let traces: Vec<(DamperKind, Trace)> = [DamperKind::Mr, DamperKind::Passive]
+        .into_iter()
+        .map(|k| (k, landing.run_traced(&vehicle.damper, k).1))
+        .collect();
+    let traced: Vec<(DamperKind, &Trace)> = traces.iter().map(|(k, t)| (*k, t)).collect();
+    let sweep = study::sweep::sweep(&vehicle, &scenario, &study::sweep::STUDY_COEFFICIENTS);
+    let mut figures = vec![
+        (
+            "figure-1-peak-spring-force.svg",
+            sink::plot::figure_1(&study::table::table(&vehicle, &Scenario::study_scenarios()))?,
+        ),
+        (
+            "figure-2-time-histories.svg",
+            sink::plot::figure_2(&title, &traced)?,
+        ),
+        (
+            "figure-3-passive-sweep.svg",
+            sink::plot::figure_3(&title, &sweep)?,
+        ),
+    ];
+    if let Some(rows) = &rows {
+        figures.push((
+            "campaign-peak-leg-loads.svg",
+            sink::plot::campaign_histograms(rows)?,
+        ));
+    }
+    for (name, svg) in &figures {
+        let path = args.out.join(name);
+        sink::write_atomic(&path, svg.as_bytes())?;
+        println!("{}", path.display());
+    }
+    Ok(())
+}
+
 /// A progress bar with an ETA on stderr: drawn only on a terminal, and
 /// never with --quiet.
 fn progress_bar(samples: u64, quiet: bool) -> indicatif::ProgressBar {
@@ -869,5 +940,6 @@ pub fn run(cli: &Cli) -> Result<i32, Error> {
         Command::Validate(a) => validate(a).map(|pass| if pass { 0 } else { 1 }),
         Command::Batch(a) => batch(a).map(|_| 0),
         Command::Merge(a) => merge(a).map(|_| 0),
+        Command::Plot(a) => plot(a).map(|_| 0),
     }
 }

@@ -2,6 +2,7 @@
 //! there without leaving half a file behind.
 
 pub mod csv;
+pub mod plot;
 pub mod rerun;
 pub mod terminal;
 
@@ -32,6 +33,14 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
         .tempfile_in(&dir)
         .map_err(|e| write_err(std::io::Error::new(e.kind(), e.kind().to_string())))?;
     tmp.write_all(contents).map_err(write_err)?;
+    // A temporary file is private (0600); an output is an ordinary file.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(0o644))
+            .map_err(write_err)?;
+    }
     tmp.as_file().sync_all().map_err(write_err)?;
     // The temporary's own path says nothing useful to the user: drop it.
     tmp.persist(path).map_err(|e| {

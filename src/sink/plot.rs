@@ -1,0 +1,390 @@
+//! Plots as SVG (plotters): the study's three figures and the campaign
+//! histograms, each rendered to a string that the caller writes atomically.
+//! The same inputs give the same bytes.
+
+use crate::campaign::LandingRow;
+use crate::damper::DamperKind;
+use crate::error::Error;
+use crate::study::sweep::Sweep;
+use crate::study::table::TableRow;
+use crate::trace::Trace;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+const SIZE: (u32, u32) = (1000, 720);
+const MR: RGBColor = RGBColor(214, 39, 40);
+const PASSIVE: RGBColor = RGBColor(31, 119, 180);
+const GREY: RGBColor = RGBColor(110, 110, 110);
+
+fn legend_name(kind: DamperKind) -> &'static str {
+    match kind {
+        DamperKind::Mr => "skyhook MR",
+        DamperKind::Passive => "passive",
+    }
+}
+
+fn colour(kind: DamperKind) -> RGBColor {
+    match kind {
+        DamperKind::Mr => MR,
+        DamperKind::Passive => PASSIVE,
+    }
+}
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+
+/// A plotted quantity: its axis title and how to read it (in plot units).
+type Quantity<T> = (&'static str, fn(&T) -> f64);
+
+fn plot_err(e: impl std::fmt::Display) -> Error {
+    Error::Usage(format!("could not draw the plot: {e}"))
+}
+
+/// Render with `draw` onto a white canvas and return the SVG.
+fn svg(draw: impl FnOnce(&Area) -> Result<(), Error>) -> Result<String, Error> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_err)?;
+        draw(&root)?;
+        root.present().map_err(plot_err)?;
+    }
+    Ok(out)
+}
+
+/// The largest of `values` with 8% headroom, for an axis that starts at 0.
+fn top(values: impl IntoIterator<Item = f64>) -> f64 {
+    values.into_iter().fold(0.0, f64::max) * 1.08
+}
+
+/// Figure 1: peak spring force by scenario, MR beside passive (kN), and the
+/// reduction by MR (%).
+pub fn figure_1(rows: &[TableRow]) -> Result<String, Error> {
+    svg(|root| {
+        let (upper, lower) = root.split_vertically(SIZE.1 * 62 / 100);
+        let ids: Vec<String> = rows.iter().map(|r| r.scenario.id.clone()).collect();
+        let n = rows.len() as f64;
+        let springs: Vec<(f64, f64)> = rows
+            .iter()
+            .map(|r| {
+                (
+                    r.comparison.mr.peak_spring_n() / 1e3,
+                    r.comparison.passive.peak_spring_n() / 1e3,
+                )
+            })
+            .collect();
+        let ymax = top(springs.iter().flat_map(|&(a, b)| [a, b]));
+        let label = |x: &f64| {
+            let i = x.round();
+            if (x - i).abs() < 1e-9 && i >= 0.0 && (i as usize) < ids.len() {
+                ids[i as usize].clone()
+            } else {
+                String::new()
+            }
+        };
+        let mut chart = ChartBuilder::on(&upper)
+            .caption(
+                "Figure 1. Peak spring force by scenario (1-DOF, RK4)",
+                ("sans-serif", 24),
+            )
+            .margin(14)
+            .x_label_area_size(36)
+            .y_label_area_size(64)
+            .build_cartesian_2d(-0.6..(n - 0.4), 0.0..ymax)
+            .map_err(plot_err)?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(rows.len())
+            .x_label_formatter(&label)
+            .y_desc("peak spring force (kN)")
+            .draw()
+            .map_err(plot_err)?;
+        for (kind, offset) in [(DamperKind::Mr, -0.2), (DamperKind::Passive, 0.2)] {
+            let c = colour(kind);
+            chart
+                .draw_series(springs.iter().enumerate().map(|(i, &(mr, pas))| {
+                    let v = if kind == DamperKind::Mr { mr } else { pas };
+                    let x = i as f64 + offset;
+                    Rectangle::new([(x - 0.18, 0.0), (x + 0.18, v)], c.filled())
+                }))
+                .map_err(plot_err)?
+                .label(legend_name(kind))
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .border_style(GREY)
+            .background_style(WHITE)
+            .draw()
+            .map_err(plot_err)?;
+
+        let reductions: Vec<f64> = rows
+            .iter()
+            .map(|r| r.comparison.spring_reduction_pct())
+            .collect();
+        let mut chart = ChartBuilder::on(&lower)
+            .margin(14)
+            .x_label_area_size(36)
+            .y_label_area_size(64)
+            .build_cartesian_2d(-0.6..(n - 0.4), 0.0..top(reductions.iter().copied()))
+            .map_err(plot_err)?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(rows.len())
+            .x_label_formatter(&label)
+            .x_desc("scenario (Table 1)")
+            .y_desc("reduction by MR (%)")
+            .draw()
+            .map_err(plot_err)?;
+        chart
+            .draw_series(reductions.iter().enumerate().map(|(i, &v)| {
+                let x = i as f64;
+                Rectangle::new([(x - 0.25, 0.0), (x + 0.25, v)], GREY.filled())
+            }))
+            .map_err(plot_err)?;
+        Ok(())
+    })
+}
+
+/// Figure 2: time histories of one landing, MR against passive: total
+/// (contact) force and spring force (kN), and displacement (cm).
+pub fn figure_2(title: &str, runs: &[(DamperKind, &Trace)]) -> Result<String, Error> {
+    svg(|root| {
+        let panels = root.split_evenly((3, 1));
+        let t_end = runs
+            .iter()
+            .flat_map(|(_, t)| t.samples.last().map(|s| s.t_s))
+            .fold(0.0, f64::max);
+        let quantities: [Quantity<crate::trace::LegSample>; 3] = [
+            ("contact force (kN)", |s| s.total_n / 1e3),
+            ("spring force (kN)", |s| s.spring_n / 1e3),
+            ("displacement (cm)", |s| s.stroke_m * 1e2),
+        ];
+        for (p, (name, f)) in panels.iter().zip(quantities) {
+            let values = || runs.iter().flat_map(|(_, t)| t.samples.iter().map(f));
+            let lo = values().fold(0.0, f64::min) * 1.08;
+            let hi = top(values());
+            let first = std::ptr::eq(p, &panels[0]);
+            let last = std::ptr::eq(p, &panels[2]);
+            let mut b = ChartBuilder::on(p);
+            b.margin(10).x_label_area_size(if last { 36 } else { 8 });
+            b.y_label_area_size(64);
+            if first {
+                b.caption(
+                    format!("Figure 2. Time histories, {title}"),
+                    ("sans-serif", 24),
+                );
+            }
+            let mut chart = b.build_cartesian_2d(0.0..t_end, lo..hi).map_err(plot_err)?;
+            let mut mesh = chart.configure_mesh();
+            mesh.y_desc(name);
+            if last {
+                mesh.x_desc("time from touchdown (s)");
+            } else {
+                mesh.x_labels(0);
+            }
+            mesh.draw().map_err(plot_err)?;
+            for (kind, trace) in runs {
+                let c = colour(*kind);
+                chart
+                    .draw_series(LineSeries::new(
+                        trace.samples.iter().map(|s| (s.t_s, f(s))),
+                        c.stroke_width(2),
+                    ))
+                    .map_err(plot_err)?
+                    .label(format!("{} (line: p99)", legend_name(*kind)))
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2))
+                    });
+            }
+            if first {
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperRight)
+                    .border_style(GREY)
+                    .background_style(WHITE)
+                    .draw()
+                    .map_err(plot_err)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Figure 3: the passive sweep as a front of peak total against peak
+/// spring force (kN), each point labelled with its c, and the MR point.
+pub fn figure_3(title: &str, sweep: &Sweep) -> Result<String, Error> {
+    svg(|root| {
+        let pts: Vec<(f64, f64, f64)> = sweep
+            .points
+            .iter()
+            .map(|p| {
+                (
+                    p.run.peak_spring_n() / 1e3,
+                    p.run.peak_total_n() / 1e3,
+                    p.c_ns_per_m,
+                )
+            })
+            .collect();
+        let mr = (
+            sweep.mr.peak_spring_n() / 1e3,
+            sweep.mr.peak_total_n() / 1e3,
+        );
+        let xmax = top(pts.iter().map(|p| p.0).chain([mr.0]));
+        let ymax = top(pts.iter().map(|p| p.1).chain([mr.1]));
+        let mut chart = ChartBuilder::on(root)
+            .caption(
+                format!("Figure 3. Passive sweep and the MR point, {title}"),
+                ("sans-serif", 24),
+            )
+            .margin(14)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d(0.0..xmax, 0.0..ymax)
+            .map_err(plot_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("peak spring force (kN)")
+            .y_desc("peak total force (kN)")
+            .draw()
+            .map_err(plot_err)?;
+        chart
+            .draw_series(LineSeries::new(
+                pts.iter().map(|p| (p.0, p.1)),
+                PASSIVE.stroke_width(2),
+            ))
+            .map_err(plot_err)?
+            .label("passive, c swept")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], PASSIVE.stroke_width(2)));
+        chart
+            .draw_series(pts.iter().map(|&(x, y, c)| {
+                EmptyElement::at((x, y))
+                    + Circle::new((0, 0), 5, PASSIVE.filled())
+                    + Text::new(
+                        format!("c = {c:.0}"),
+                        (8, -16),
+                        ("sans-serif", 15).into_font().color(&GREY),
+                    )
+            }))
+            .map_err(plot_err)?;
+        chart
+            .draw_series(std::iter::once(
+                EmptyElement::at(mr)
+                    + TriangleMarker::new((0, 0), 9, MR.filled())
+                    + Text::new(
+                        "skyhook MR",
+                        (10, -4),
+                        ("sans-serif", 16).into_font().color(&MR),
+                    ),
+            ))
+            .map_err(plot_err)?
+            .label("skyhook MR")
+            .legend(|(x, y)| TriangleMarker::new((x + 8, y), 6, MR.filled()));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .border_style(GREY)
+            .background_style(WHITE)
+            .draw()
+            .map_err(plot_err)?;
+        Ok(())
+    })
+}
+
+/// A campaign's distributions of peak leg spring and total force (kN), one
+/// histogram per law, overlaid, with the p99 of each marked.
+pub fn campaign_histograms(rows: &[LandingRow]) -> Result<String, Error> {
+    let first = rows
+        .first()
+        .ok_or_else(|| Error::Usage("no rows to plot".into()))?;
+    let title = format!(
+        "{}: {} model, {} samples (seed {})",
+        first.campaign,
+        first.model.name(),
+        rows.iter().map(|r| r.sample).max().map_or(0, |m| m + 1),
+        first.seed
+    );
+    let mut kinds: Vec<DamperKind> = Vec::new();
+    for r in rows {
+        if !kinds.contains(&r.damper) {
+            kinds.push(r.damper);
+        }
+    }
+    svg(|root| {
+        let panels = root.split_evenly((2, 1));
+        let quantities: [Quantity<LandingRow>; 2] = [
+            ("peak leg spring force (kN)", |r| r.peak_spring_n / 1e3),
+            ("peak leg total force (kN)", |r| r.peak_total_n / 1e3),
+        ];
+        for (i, (p, (name, f))) in panels.iter().zip(quantities).enumerate() {
+            let lo = rows.iter().map(f).fold(f64::INFINITY, f64::min);
+            let hi = rows.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
+            let bins = 60usize;
+            let width = ((hi - lo) / bins as f64).max(1e-9);
+            let count = |kind: DamperKind| {
+                let mut c = vec![0u32; bins];
+                for r in rows.iter().filter(|r| r.damper == kind) {
+                    let b = (((f(r) - lo) / width) as usize).min(bins - 1);
+                    c[b] += 1;
+                }
+                c
+            };
+            let counts: Vec<(DamperKind, Vec<u32>)> =
+                kinds.iter().map(|&k| (k, count(k))).collect();
+            let cmax = counts
+                .iter()
+                .flat_map(|(_, c)| c.iter().copied())
+                .max()
+                .unwrap_or(1);
+            let mut b = ChartBuilder::on(p);
+            b.margin(14).x_label_area_size(40).y_label_area_size(64);
+            if i == 0 {
+                b.caption(format!("Campaign {title}"), ("sans-serif", 22));
+            }
+            let mut chart = b
+                .build_cartesian_2d(lo..(lo + width * bins as f64), 0.0..(cmax as f64 * 1.1))
+                .map_err(plot_err)?;
+            chart
+                .configure_mesh()
+                .x_desc(name)
+                .y_desc("landings")
+                .y_label_formatter(&|y| format!("{y:.0}"))
+                .draw()
+                .map_err(plot_err)?;
+            for (kind, c) in &counts {
+                let colour = colour(*kind);
+                chart
+                    .draw_series(c.iter().enumerate().map(|(j, &n)| {
+                        let x0 = lo + j as f64 * width;
+                        Rectangle::new(
+                            [(x0, 0.0), (x0 + width, n as f64)],
+                            colour.mix(0.45).filled(),
+                        )
+                    }))
+                    .map_err(plot_err)?
+                    .label(format!("{} (line: p99)", legend_name(*kind)))
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 14, y + 5)], colour.mix(0.45).filled())
+                    });
+                let v: Vec<f64> = rows.iter().filter(|r| r.damper == *kind).map(f).collect();
+                let p99 = crate::campaign::summary::Spread::of(v).p99;
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        [(p99, 0.0), (p99, cmax as f64 * 1.05)],
+                        colour.stroke_width(2),
+                    )))
+                    .map_err(plot_err)?;
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .border_style(GREY)
+                .background_style(WHITE)
+                .draw()
+                .map_err(plot_err)?;
+        }
+        Ok(())
+    })
+}
