@@ -355,6 +355,9 @@ pub struct BatchArgs {
     /// Write one CSV row per landing (inputs and figures) to this file.
     #[arg(long, value_name = "FILE")]
     pub rows: Option<PathBuf>,
+    /// Write the same rows as an Arrow IPC file (.arrow, Feather v2).
+    #[arg(long, value_name = "FILE")]
+    pub arrow: Option<PathBuf>,
     /// Worker threads [default: one per core]; results do not depend on it.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -374,6 +377,9 @@ pub struct MergeArgs {
     /// Write the merged rows to this file: the same bytes one unsharded run writes.
     #[arg(long, value_name = "FILE")]
     pub rows: Option<PathBuf>,
+    /// Write the merged rows as an Arrow IPC file too.
+    #[arg(long, value_name = "FILE")]
+    pub arrow: Option<PathBuf>,
     /// The summary as a table, --json or --csv.
     #[command(flatten)]
     pub output: OutputArgs,
@@ -796,7 +802,12 @@ fn batch(args: &BatchArgs) -> Result<(), Error> {
         )));
     }
     // Check the output paths before an hour of landings, not after.
-    for path in args.rows.iter().chain(&args.output.output) {
+    for path in args
+        .rows
+        .iter()
+        .chain(&args.arrow)
+        .chain(&args.output.output)
+    {
         sink::check_writable(path)?;
     }
     let landings = samples.len() * c.campaign.dampers.len();
@@ -821,9 +832,7 @@ fn batch(args: &BatchArgs) -> Result<(), Error> {
             landings as f64 / s
         );
     }
-    if let Some(path) = &args.rows {
-        sink::write_atomic(path, sink::csv::campaign_rows(&rows).as_bytes())?;
-    }
+    write_rows(&rows, args.rows.as_deref(), args.arrow.as_deref())?;
     let summary = summary::summarise(&rows).expect("a shard with samples has rows");
     let heading = sink::terminal::campaign_heading(&c, shard);
     args.output.emit(
@@ -834,7 +843,12 @@ fn batch(args: &BatchArgs) -> Result<(), Error> {
 }
 
 fn merge(args: &MergeArgs) -> Result<(), Error> {
-    for path in args.rows.iter().chain(&args.output.output) {
+    for path in args
+        .rows
+        .iter()
+        .chain(&args.arrow)
+        .chain(&args.output.output)
+    {
         sink::check_writable(path)?;
     }
     let parts = args
@@ -843,9 +857,7 @@ fn merge(args: &MergeArgs) -> Result<(), Error> {
         .map(|p| Ok((p.display().to_string(), campaign::shard::read_rows(p)?)))
         .collect::<Result<Vec<_>, Error>>()?;
     let rows = campaign::shard::merge(parts)?;
-    if let Some(path) = &args.rows {
-        sink::write_atomic(path, sink::csv::campaign_rows(&rows).as_bytes())?;
-    }
+    write_rows(&rows, args.rows.as_deref(), args.arrow.as_deref())?;
     let summary = summary::summarise(&rows).expect("a merge has rows");
     args.output.emit(
         &summary,
@@ -909,6 +921,21 @@ fn plot(args: &PlotArgs) -> Result<(), Error> {
         let path = args.out.join(name);
         sink::write_atomic(&path, svg.as_bytes())?;
         println!("{}", path.display());
+    }
+    Ok(())
+}
+
+/// A campaign's rows, as CSV and/or Arrow, where asked.
+fn write_rows(
+    rows: &[campaign::LandingRow],
+    csv: Option<&std::path::Path>,
+    arrow: Option<&std::path::Path>,
+) -> Result<(), Error> {
+    if let Some(path) = csv {
+        sink::write_atomic(path, sink::csv::campaign_rows(rows).as_bytes())?;
+    }
+    if let Some(path) = arrow {
+        sink::write_atomic(path, &sink::arrow::campaign_rows(rows)?)?;
     }
     Ok(())
 }

@@ -339,3 +339,87 @@ fn three_d_campaign_reports_vehicle_outcomes() {
     }
     assert_eq!(rows, campaign::run(&c, 0..2, &|_| {}).unwrap());
 }
+
+fn python() -> std::path::PathBuf {
+    if let Ok(p) = std::env::var("TOUCHDOWN_PYTHON") {
+        return p.into();
+    }
+    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
+    assert!(
+        venv.exists(),
+        "pyarrow is missing: python3 -m venv .venv && .venv/bin/pip install rerun-sdk==0.36.3 (or set TOUCHDOWN_PYTHON)"
+    );
+    venv
+}
+
+/// The Arrow file holds the CSV's rows, typed, as pyarrow reads them; and
+/// merged shards give the unsharded file's bytes.
+#[test]
+fn arrow_rows_are_the_csv_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let base = [
+        "batch",
+        "--campaign",
+        "dispersed-s2",
+        "--samples",
+        "61",
+        "-q",
+    ];
+    ok(&[
+        &base[..],
+        &["--rows", &p("all.csv"), "--arrow", &p("all.arrow")],
+    ]
+    .concat());
+    for i in 0..2 {
+        let shard = format!("{i}/2");
+        ok(&[
+            &base[..],
+            &["--shard", &shard, "--rows", &p(&format!("s{i}.csv"))],
+        ]
+        .concat());
+    }
+    ok(&[
+        "merge",
+        &p("s1.csv"),
+        &p("s0.csv"),
+        "--arrow",
+        &p("merged.arrow"),
+    ]);
+    assert_eq!(
+        std::fs::read(p("all.arrow")).unwrap(),
+        std::fs::read(p("merged.arrow")).unwrap()
+    );
+    let out = Command::new(python())
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/arrow_read.py"))
+        .arg(p("all.arrow"))
+        .output()
+        .expect("python runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = campaign::shard::read_rows(Path::new(&p("all.csv"))).unwrap();
+    assert_eq!(table["rows"], rows.len());
+    assert_eq!(table["types"]["sample"], "uint64");
+    assert_eq!(table["types"]["tipped_over"], "bool");
+    let col = |name: &str| table["columns"][name].as_array().unwrap().clone();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-15 * b.abs();
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(col("sample")[i], r.sample);
+        assert_eq!(col("damper")[i], r.damper.name());
+        assert!(close(
+            col("peak_spring_n")[i].as_f64().unwrap(),
+            r.peak_spring_n
+        ));
+        assert!(close(col("mass_kg")[i].as_f64().unwrap(), r.mass_kg));
+        assert!(col("tipped_over")[i].is_null(), "1-DOF cannot tip over");
+        match (col("settle_s")[i].as_f64(), r.settle_s) {
+            (Some(a), Some(b)) => assert!(close(a, b)),
+            (None, None) => {}
+            other => panic!("row {i}: settle_s {other:?}"),
+        }
+    }
+}

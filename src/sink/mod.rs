@@ -1,6 +1,7 @@
 //! Sinks: where a report goes (terminal table, JSON, CSV), and how it gets
 //! there without leaving half a file behind.
 
+pub mod arrow;
 pub mod csv;
 pub mod plot;
 pub mod rerun;
