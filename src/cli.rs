@@ -352,12 +352,8 @@ pub struct BatchArgs {
     /// Land only shard I of N (0 <= I < N) of the samples; merge the shards' --rows with `touchdown merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<Shard>,
-    /// Write one CSV row per landing (inputs and figures) to this file.
-    #[arg(long, value_name = "FILE")]
-    pub rows: Option<PathBuf>,
-    /// Write the same rows as an Arrow IPC file (.arrow, Feather v2).
-    #[arg(long, value_name = "FILE")]
-    pub arrow: Option<PathBuf>,
+    #[command(flatten)]
+    pub outputs: RowFiles,
     /// Worker threads [default: one per core]; results do not depend on it.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -369,17 +365,46 @@ pub struct BatchArgs {
     pub output: OutputArgs,
 }
 
+/// Where a campaign's rows go.
+#[derive(Debug, Clone, Default, Args)]
+pub struct RowFiles {
+    /// Write one CSV row per landing (inputs and figures) to this file.
+    #[arg(long, value_name = "FILE")]
+    pub rows: Option<PathBuf>,
+    /// Write the same rows as an Arrow IPC file (.arrow, Feather v2).
+    #[arg(long, value_name = "FILE")]
+    pub arrow: Option<PathBuf>,
+}
+
+impl RowFiles {
+    /// Fail before the work, not after it, when an output (these, or the
+    /// summary's `-o`) cannot be written.
+    fn check(&self, summary: &OutputArgs) -> Result<(), Error> {
+        for path in self.rows.iter().chain(&self.arrow).chain(&summary.output) {
+            sink::check_writable(path)?;
+        }
+        Ok(())
+    }
+
+    fn write(&self, rows: &[campaign::LandingRow]) -> Result<(), Error> {
+        if let Some(path) = &self.rows {
+            sink::write_atomic(path, sink::csv::campaign_rows(rows).as_bytes())?;
+        }
+        if let Some(path) = &self.arrow {
+            sink::write_atomic(path, &sink::arrow::campaign_rows(rows)?)?;
+        }
+        Ok(())
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct MergeArgs {
     /// The shards' row files (`touchdown batch --shard I/N --rows FILE`), in any order.
     #[arg(required = true, value_name = "ROWS.csv")]
     pub files: Vec<PathBuf>,
-    /// Write the merged rows to this file: the same bytes one unsharded run writes.
-    #[arg(long, value_name = "FILE")]
-    pub rows: Option<PathBuf>,
-    /// Write the merged rows as an Arrow IPC file too.
-    #[arg(long, value_name = "FILE")]
-    pub arrow: Option<PathBuf>,
+    /// The merged rows: the same bytes one unsharded run writes.
+    #[command(flatten)]
+    pub merged: RowFiles,
     /// The summary as a table, --json or --csv.
     #[command(flatten)]
     pub output: OutputArgs,
@@ -801,15 +826,7 @@ fn batch(args: &BatchArgs) -> Result<(), Error> {
             shard.index, shard.count, c.campaign.samples
         )));
     }
-    // Check the output paths before an hour of landings, not after.
-    for path in args
-        .rows
-        .iter()
-        .chain(&args.arrow)
-        .chain(&args.output.output)
-    {
-        sink::check_writable(path)?;
-    }
+    args.outputs.check(&args.output)?;
     let landings = samples.len() * c.campaign.dampers.len();
     let bar = progress_bar(samples.len() as u64, args.quiet);
     let started = std::time::Instant::now();
@@ -832,7 +849,7 @@ fn batch(args: &BatchArgs) -> Result<(), Error> {
             landings as f64 / s
         );
     }
-    write_rows(&rows, args.rows.as_deref(), args.arrow.as_deref())?;
+    args.outputs.write(&rows)?;
     let summary = summary::summarise(&rows).expect("a shard with samples has rows");
     let heading = sink::terminal::campaign_heading(&c, shard);
     args.output.emit(
@@ -843,21 +860,14 @@ fn batch(args: &BatchArgs) -> Result<(), Error> {
 }
 
 fn merge(args: &MergeArgs) -> Result<(), Error> {
-    for path in args
-        .rows
-        .iter()
-        .chain(&args.arrow)
-        .chain(&args.output.output)
-    {
-        sink::check_writable(path)?;
-    }
+    args.merged.check(&args.output)?;
     let parts = args
         .files
         .iter()
         .map(|p| Ok((p.display().to_string(), campaign::shard::read_rows(p)?)))
         .collect::<Result<Vec<_>, Error>>()?;
     let rows = campaign::shard::merge(parts)?;
-    write_rows(&rows, args.rows.as_deref(), args.arrow.as_deref())?;
+    args.merged.write(&rows)?;
     let summary = summary::summarise(&rows).expect("a merge has rows");
     args.output.emit(
         &summary,
@@ -921,21 +931,6 @@ fn plot(args: &PlotArgs) -> Result<(), Error> {
         let path = args.out.join(name);
         sink::write_atomic(&path, svg.as_bytes())?;
         println!("{}", path.display());
-    }
-    Ok(())
-}
-
-/// A campaign's rows, as CSV and/or Arrow, where asked.
-fn write_rows(
-    rows: &[campaign::LandingRow],
-    csv: Option<&std::path::Path>,
-    arrow: Option<&std::path::Path>,
-) -> Result<(), Error> {
-    if let Some(path) = csv {
-        sink::write_atomic(path, sink::csv::campaign_rows(rows).as_bytes())?;
-    }
-    if let Some(path) = arrow {
-        sink::write_atomic(path, &sink::arrow::campaign_rows(rows)?)?;
     }
     Ok(())
 }

@@ -2,30 +2,15 @@
 //! models' own, the summary is the rows', and the bytes depend on the inputs
 //! only (not on threads, shards or the order shards are merged in).
 
+mod common;
+
+use common::{ok, read_with_python, touchdown};
 use std::path::Path;
-use std::process::{Command, Output};
 use touchdown::campaign::{self, summary};
 use touchdown::damper::DamperKind;
 use touchdown::description::{Campaign, Distribution, LoadedCampaign};
 use touchdown::model::ModelKind;
 use touchdown::model::one_dof::OneDofLanding;
-
-fn touchdown(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_touchdown"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn ok(args: &[&str]) -> Output {
-    let out = touchdown(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
 
 fn shipped() -> LoadedCampaign {
     Campaign::load("dispersed-s2").unwrap()
@@ -340,18 +325,6 @@ fn three_d_campaign_reports_vehicle_outcomes() {
     assert_eq!(rows, campaign::run(&c, 0..2, &|_| {}).unwrap());
 }
 
-fn python() -> std::path::PathBuf {
-    if let Ok(p) = std::env::var("TOUCHDOWN_PYTHON") {
-        return p.into();
-    }
-    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
-    assert!(
-        venv.exists(),
-        "pyarrow is missing: python3 -m venv .venv && .venv/bin/pip install rerun-sdk==0.36.3 (or set TOUCHDOWN_PYTHON)"
-    );
-    venv
-}
-
 /// The Arrow file holds the CSV's rows, typed, as pyarrow reads them; and
 /// merged shards give the unsharded file's bytes.
 #[test]
@@ -390,17 +363,7 @@ fn arrow_rows_are_the_csv_rows() {
         std::fs::read(p("all.arrow")).unwrap(),
         std::fs::read(p("merged.arrow")).unwrap()
     );
-    let out = Command::new(python())
-        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/arrow_read.py"))
-        .arg(p("all.arrow"))
-        .output()
-        .expect("python runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let table: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let table = read_with_python("arrow_read.py", Path::new(&p("all.arrow")));
     let rows = campaign::shard::read_rows(Path::new(&p("all.csv"))).unwrap();
     assert_eq!(table["rows"], rows.len());
     assert_eq!(table["types"]["sample"], "uint64");

@@ -1,16 +1,12 @@
 //! The command line as a user meets it: outputs, the JSON contract, and
 //! bad input (exit code 2, a message that names the field).
 
+mod common;
+
+use common::touchdown;
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn touchdown(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_touchdown"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+use std::process::Output;
 
 fn json(args: &[&str]) -> Value {
     let out = touchdown(args);

@@ -1,14 +1,9 @@
 //! `touchdown plot`: the study's figures and a campaign's histograms as SVG,
 //! drawn from the numbers the other commands print, the same bytes each time.
 
-use std::process::Command;
+mod common;
 
-fn touchdown(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_touchdown"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+use common::touchdown;
 
 #[test]
 fn plots_are_the_studys_figures_and_repeat_to_the_byte() {

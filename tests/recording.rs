@@ -3,41 +3,15 @@
 //! them. The reader is looked for in $TOUCHDOWN_PYTHON, then .venv/bin/python
 //! (README: set-up).
 
+mod common;
+
+use common::{read_with_python, touchdown};
 use serde_json::Value;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-fn python() -> PathBuf {
-    if let Ok(p) = std::env::var("TOUCHDOWN_PYTHON") {
-        return PathBuf::from(p);
-    }
-    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
-    assert!(
-        venv.exists(),
-        "the Rerun reader is missing: python3 -m venv .venv && .venv/bin/pip install rerun-sdk==0.36.3 (or set TOUCHDOWN_PYTHON)"
-    );
-    venv
-}
-
 fn read_back(rrd: &Path) -> Value {
-    let out = Command::new(python())
-        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/rrd_read.py"))
-        .arg(rrd)
-        .output()
-        .expect("python runs");
-    assert!(
-        out.status.success(),
-        "reader failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("reader prints JSON")
-}
-
-fn touchdown(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_touchdown"))
-        .args(args)
-        .output()
-        .expect("runs")
+    read_with_python("rrd_read.py", rrd)
 }
 
 #[test]

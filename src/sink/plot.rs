@@ -9,6 +9,7 @@ use crate::study::sweep::Sweep;
 use crate::study::table::TableRow;
 use crate::trace::Trace;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 const SIZE: (u32, u32) = (1000, 720);
@@ -37,6 +38,19 @@ type Quantity<T> = (&'static str, fn(&T) -> f64);
 
 fn plot_err(e: impl std::fmt::Display) -> Error {
     Error::Usage(format!("could not draw the plot: {e}"))
+}
+
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The series' legend, boxed, at `at`.
+fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, at: SeriesLabelPosition) -> Result<(), Error> {
+    chart
+        .configure_series_labels()
+        .position(at)
+        .border_style(GREY)
+        .background_style(WHITE)
+        .draw()
+        .map_err(plot_err)
 }
 
 /// Render with `draw` onto a white canvas and return the SVG.
@@ -111,13 +125,7 @@ pub fn figure_1(rows: &[TableRow]) -> Result<String, Error> {
                 .label(legend_name(kind))
                 .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .border_style(GREY)
-            .background_style(WHITE)
-            .draw()
-            .map_err(plot_err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
 
         let reductions: Vec<f64> = rows
             .iter()
@@ -200,13 +208,7 @@ pub fn figure_2(title: &str, runs: &[(DamperKind, &Trace)]) -> Result<String, Er
                     });
             }
             if first {
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
-                    .border_style(GREY)
-                    .background_style(WHITE)
-                    .draw()
-                    .map_err(plot_err)?;
+                legend(&mut chart, SeriesLabelPosition::UpperRight)?;
             }
         }
         Ok(())
@@ -282,13 +284,7 @@ pub fn figure_3(title: &str, sweep: &Sweep) -> Result<String, Error> {
             .map_err(plot_err)?
             .label("skyhook MR")
             .legend(|(x, y)| TriangleMarker::new((x + 8, y), 6, MR.filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .border_style(GREY)
-            .background_style(WHITE)
-            .draw()
-            .map_err(plot_err)?;
+        legend(&mut chart, SeriesLabelPosition::LowerRight)?;
         Ok(())
     })
 }
@@ -377,13 +373,7 @@ pub fn campaign_histograms(rows: &[LandingRow]) -> Result<String, Error> {
                     )))
                     .map_err(plot_err)?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .border_style(GREY)
-                .background_style(WHITE)
-                .draw()
-                .map_err(plot_err)?;
+            legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
         Ok(())
     })

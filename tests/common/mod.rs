@@ -1,0 +1,57 @@
+//! What the integration tests share: the built binary, and the Python that
+//! holds the official readers (rerun-sdk, and pyarrow with it).
+#![allow(dead_code)] // each test file uses its own part
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Run the `touchdown` binary.
+pub fn touchdown(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+/// Run it and insist that it succeeds.
+pub fn ok(args: &[&str]) -> Output {
+    let out = touchdown(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// $TOUCHDOWN_PYTHON, else the README's .venv (set-up 1).
+pub fn python() -> PathBuf {
+    if let Ok(p) = std::env::var("TOUCHDOWN_PYTHON") {
+        return PathBuf::from(p);
+    }
+    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
+    assert!(
+        venv.exists(),
+        "the Rerun reader and pyarrow are missing: python3 -m venv .venv && .venv/bin/pip install rerun-sdk==0.36.3 (or set TOUCHDOWN_PYTHON)"
+    );
+    venv
+}
+
+/// Run one of the tests' Python readers on `file` and parse what it prints.
+pub fn read_with_python(script: &str, file: &Path) -> serde_json::Value {
+    let out = Command::new(python())
+        .arg(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("tests")
+                .join(script),
+        )
+        .arg(file)
+        .output()
+        .expect("python runs");
+    assert!(
+        out.status.success(),
+        "{script} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("the reader prints JSON")
+}
