@@ -58,9 +58,18 @@ pub enum Command {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum DamperChoice {
+    /// The study's two-state skyhook MR damper.
     Mr,
+    /// The study's passive damper.
     Passive,
+    /// Continuous skyhook on the MR damper.
+    SkyhookContinuous,
+    /// MR damper holding the strut force under --force-target.
+    ForceLimit,
+    /// mr and passive, the study's pair.
     Both,
+    /// Every law.
+    All,
 }
 
 impl DamperChoice {
@@ -68,8 +77,22 @@ impl DamperChoice {
         match self {
             DamperChoice::Mr => &[DamperKind::Mr],
             DamperChoice::Passive => &[DamperKind::Passive],
+            DamperChoice::SkyhookContinuous => &[DamperKind::SkyhookContinuous],
+            DamperChoice::ForceLimit => &[DamperKind::ForceLimit],
             DamperChoice::Both => &[DamperKind::Mr, DamperKind::Passive],
+            DamperChoice::All => &DamperKind::ALL,
         }
+    }
+
+    /// The laws a list of choices names, each once, in the order given.
+    fn resolve(choices: &[DamperChoice]) -> Vec<DamperKind> {
+        let mut kinds = Vec::new();
+        for k in choices.iter().flat_map(|c| c.kinds()) {
+            if !kinds.contains(k) {
+                kinds.push(*k);
+            }
+        }
+        kinds
     }
 }
 
@@ -155,6 +178,12 @@ pub struct VehicleArgs {
     /// Stiffness that critical damping refers to: k-eff (reproduces Table 2) or k (the study's printed 46,556 N s/m).
     #[arg(long, value_enum)]
     pub cmax_basis: Option<CmaxBasis>,
+    /// Continuous skyhook: skyhook coefficient as a fraction of critical damping.
+    #[arg(long, allow_negative_numbers = true)]
+    pub zeta_sky: Option<f64>,
+    /// Force-limiting law: the strut force to stay under (N).
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub force_target: Option<f64>,
 }
 
 /// How to print.
@@ -176,9 +205,9 @@ pub struct LandArgs {
     /// The model to land with.
     #[arg(long, value_enum, default_value = "3d")]
     pub model: ModelKind,
-    /// Which damper law(s) to land with.
-    #[arg(long, value_enum, default_value = "both")]
-    pub damper: DamperChoice,
+    /// Which damper law(s) to land with, comma-separated.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "both")]
+    pub damper: Vec<DamperChoice>,
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     #[command(flatten)]
@@ -548,6 +577,18 @@ impl VehicleArgs {
             v.damper.mr.c_max_ns_per_m = Some(c);
             changed.push("c-max".into());
         }
+        set(
+            &mut v.damper.skyhook_continuous.zeta_sky,
+            self.zeta_sky,
+            "zeta-sky",
+            changed,
+        );
+        set(
+            &mut v.damper.force_limit.target_n,
+            self.force_target,
+            "force-target",
+            changed,
+        );
         if changed.len() > before {
             v.validate(&CLI)?;
         }
@@ -600,13 +641,11 @@ const STIFFNESSES: Field = Field::new("", "--stiffnesses", "N/m").min(Bound::Ope
 
 /// Both laws' reductions, when both ran (MR first).
 fn reductions(runs: &[LandingRun]) -> Option<Reductions> {
-    match runs {
-        [mr, passive] => Some(Reductions::from(&Comparison {
-            mr: mr.clone(),
-            passive: passive.clone(),
-        })),
-        _ => None,
-    }
+    let of = |kind| runs.iter().find(|r| r.damper == kind).cloned();
+    Some(Reductions::from(&Comparison {
+        mr: of(DamperKind::Mr)?,
+        passive: of(DamperKind::Passive)?,
+    }))
 }
 
 fn land(args: &LandArgs) -> Result<(), Error> {
@@ -617,7 +656,7 @@ fn land(args: &LandArgs) -> Result<(), Error> {
         ModelKind::ThreeD => "booster",
     };
     let vehicle = args.vehicle.resolve(default_vehicle, &mut changed)?;
-    let kinds = args.damper.kinds();
+    let kinds = &DamperChoice::resolve(&args.damper)[..];
     match args.model {
         ModelKind::OneDof => {
             let landing = OneDofLanding::new(&vehicle, &scenario);

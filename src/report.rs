@@ -101,6 +101,12 @@ pub struct RunReport {
     pub bottomed_out: Option<bool>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub vehicle: Option<VehicleReport>,
+    /// Force-limiting law only: its target, and the steps in which even
+    /// c_min passed it (0: every step could hold it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub force_target_kn: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub infeasible_steps: Option<usize>,
 }
 
 impl From<&LandingRun> for RunReport {
@@ -113,6 +119,8 @@ impl From<&LandingRun> for RunReport {
             peak_total_kn: kn(run.peak_total_n()),
             max_disp_cm: cm(run.max_stroke_m()),
             settle_s: run.vehicle.as_ref().map_or(run.settle_s(), |v| v.settle_s),
+            force_target_kn: run.force_limit.map(|f| kn(f.target_n)),
+            infeasible_steps: run.force_limit.map(|f| f.infeasible_steps),
             peak_side_load_kn: run
                 .vehicle
                 .map(|_| kn(max_of(&run.legs, |l| l.peak_side_load_n))),

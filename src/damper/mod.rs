@@ -6,11 +6,15 @@
 //! A new law is one new file here plus its entry in [`DamperKind`],
 //! [`DamperSettings`] and [`Damper`].
 
+mod force_limit;
 mod passive;
 mod skyhook;
+mod skyhook_continuous;
 
+pub use force_limit::{ForceLimit, ForceLimitSettings};
 pub use passive::{Passive, PassiveSettings};
 pub use skyhook::{CmaxBasis, SkyhookMr, SkyhookSettings};
+pub use skyhook_continuous::{ContinuousSkyhook, ContinuousSkyhookSettings};
 
 use crate::error::{InputError, Origin};
 use serde::{Deserialize, Serialize};
@@ -22,6 +26,10 @@ pub struct StrutState {
     pub stroke: f64,
     /// Stroke rate (m/s): positive while the strut compresses.
     pub stroke_rate: f64,
+    /// The body's own velocity along the strut at the hip (m/s), positive
+    /// toward the foot: what a skyhook damps. On the 1-DOF leg, whose
+    /// ground is inertial, it equals the stroke rate.
+    pub body_rate: f64,
 }
 
 /// What a law needs to know about the strut it damps, to size itself.
@@ -33,6 +41,11 @@ pub struct StrutSizing {
     pub stiffness_n_per_m: f64,
     /// The spring the mass feels: strut and ground in series (N/m).
     pub effective_stiffness_n_per_m: f64,
+    /// The spring in the model's strut force: k_eff in 1-DOF and on the 3D
+    /// series ground, k on the 3D contact ground (N/m).
+    pub spring_n_per_m: f64,
+    /// The model's time step: a law's coefficient holds for this long (s).
+    pub dt_s: f64,
 }
 
 /// A damper control law.
@@ -43,6 +56,32 @@ pub trait DamperLaw {
     fn coefficient(&mut self, strut: &StrutState) -> f64;
     /// Smallest and largest coefficient the law can command (N s/m).
     fn bounds(&self) -> (f64, f64);
+    /// A force-limiting law's target and how often it could not hold it;
+    /// `None` for the other laws.
+    fn force_limit(&self) -> Option<ForceLimitOutcome> {
+        None
+    }
+}
+
+/// What a force-limiting law aimed at, and where it could not get there.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ForceLimitOutcome {
+    pub target_n: f64,
+    /// Steps in which even c_min passed the target (summed over struts).
+    pub infeasible_steps: usize,
+}
+
+impl ForceLimitOutcome {
+    /// The outcome of several struts under the same target.
+    pub fn sum(outcomes: impl IntoIterator<Item = Option<Self>>) -> Option<Self> {
+        outcomes
+            .into_iter()
+            .flatten()
+            .reduce(|a, b| ForceLimitOutcome {
+                target_n: a.target_n,
+                infeasible_steps: a.infeasible_steps + b.infeasible_steps,
+            })
+    }
 }
 
 /// The laws touchdown knows, by their name on the command line and in JSON.
@@ -53,6 +92,10 @@ pub enum DamperKind {
     Mr,
     /// Fixed-coefficient passive damper.
     Passive,
+    /// Continuous skyhook on the MR damper: c = c_sky v_body / v_stroke, clipped.
+    SkyhookContinuous,
+    /// MR damper holding the strut force under a target.
+    ForceLimit,
 }
 
 impl DamperKind {
@@ -60,8 +103,18 @@ impl DamperKind {
         match self {
             DamperKind::Mr => "mr",
             DamperKind::Passive => "passive",
+            DamperKind::SkyhookContinuous => "skyhook-continuous",
+            DamperKind::ForceLimit => "force-limit",
         }
     }
+
+    /// Every law, in the order reports list them.
+    pub const ALL: [DamperKind; 4] = [
+        DamperKind::Mr,
+        DamperKind::Passive,
+        DamperKind::SkyhookContinuous,
+        DamperKind::ForceLimit,
+    ];
 }
 
 /// Every law's settings, as a vehicle file gives them (`[damper.*]`).
@@ -70,12 +123,19 @@ impl DamperKind {
 pub struct DamperSettings {
     pub passive: PassiveSettings,
     pub mr: SkyhookSettings,
+    /// The laws beyond the study's run on the MR device of `[damper.mr]`.
+    #[serde(default)]
+    pub skyhook_continuous: ContinuousSkyhookSettings,
+    #[serde(default)]
+    pub force_limit: ForceLimitSettings,
 }
 
 impl DamperSettings {
     pub fn validate(&self, origin: &Origin) -> Result<(), InputError> {
         self.passive.validate(origin)?;
-        self.mr.validate(origin)
+        self.mr.validate(origin)?;
+        self.skyhook_continuous.validate(origin)?;
+        self.force_limit.validate(origin)
     }
 
     /// The law of `kind`, sized for `strut`.
@@ -83,6 +143,14 @@ impl DamperSettings {
         match kind {
             DamperKind::Mr => Damper::Mr(SkyhookMr::new(&self.mr, strut)),
             DamperKind::Passive => Damper::Passive(Passive::new(&self.passive)),
+            DamperKind::SkyhookContinuous => Damper::SkyhookContinuous(ContinuousSkyhook::new(
+                &self.skyhook_continuous,
+                &self.mr,
+                strut,
+            )),
+            DamperKind::ForceLimit => {
+                Damper::ForceLimit(ForceLimit::new(&self.force_limit, &self.mr, strut))
+            }
         }
     }
 }
@@ -94,26 +162,34 @@ impl DamperSettings {
 pub enum Damper {
     Mr(SkyhookMr),
     Passive(Passive),
+    SkyhookContinuous(ContinuousSkyhook),
+    ForceLimit(ForceLimit),
+}
+
+/// `$body` with `$d` bound to whichever law `$damper` holds.
+macro_rules! each_law {
+    ($damper:expr, $d:ident => $body:expr) => {
+        match $damper {
+            Damper::Mr($d) => $body,
+            Damper::Passive($d) => $body,
+            Damper::SkyhookContinuous($d) => $body,
+            Damper::ForceLimit($d) => $body,
+        }
+    };
 }
 
 impl DamperLaw for Damper {
     fn kind(&self) -> DamperKind {
-        match self {
-            Damper::Mr(d) => d.kind(),
-            Damper::Passive(d) => d.kind(),
-        }
+        each_law!(self, d => d.kind())
     }
     #[inline(always)]
     fn coefficient(&mut self, strut: &StrutState) -> f64 {
-        match self {
-            Damper::Mr(d) => d.coefficient(strut),
-            Damper::Passive(d) => d.coefficient(strut),
-        }
+        each_law!(self, d => d.coefficient(strut))
     }
     fn bounds(&self) -> (f64, f64) {
-        match self {
-            Damper::Mr(d) => d.bounds(),
-            Damper::Passive(d) => d.bounds(),
-        }
+        each_law!(self, d => d.bounds())
+    }
+    fn force_limit(&self) -> Option<ForceLimitOutcome> {
+        each_law!(self, d => d.force_limit())
     }
 }

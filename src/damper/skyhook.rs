@@ -74,15 +74,30 @@ impl SkyhookSettings {
         Ok(())
     }
 
+    /// The device's range for a strut: field off and field on (N s/m).
+    pub fn bounds(&self, strut: &StrutSizing) -> (f64, f64) {
+        // A c_max below c_min (possible from zeta on a soft strut) would
+        // make field-on softer than field-off: the field can only add damping.
+        (
+            self.c_min_ns_per_m,
+            self.c_max(strut).max(self.c_min_ns_per_m),
+        )
+    }
+
     /// The field-on coefficient for a strut (N s/m).
     pub fn c_max(&self, strut: &StrutSizing) -> f64 {
-        self.c_max_ns_per_m.unwrap_or_else(|| {
-            let k = match self.cmax_basis {
-                CmaxBasis::KEff => strut.effective_stiffness_n_per_m,
-                CmaxBasis::K => strut.stiffness_n_per_m,
-            };
-            self.zeta * 2.0 * (strut.mass_kg * k).sqrt()
-        })
+        self.c_max_ns_per_m
+            .unwrap_or_else(|| self.fraction_of_critical(self.zeta, strut))
+    }
+
+    /// `zeta` of critical damping 2 sqrt(m k) for a strut, k on this
+    /// device's basis (N s/m).
+    pub fn fraction_of_critical(&self, zeta: f64, strut: &StrutSizing) -> f64 {
+        let k = match self.cmax_basis {
+            CmaxBasis::KEff => strut.effective_stiffness_n_per_m,
+            CmaxBasis::K => strut.stiffness_n_per_m,
+        };
+        zeta * 2.0 * (strut.mass_kg * k).sqrt()
     }
 }
 
@@ -94,12 +109,8 @@ pub struct SkyhookMr {
 
 impl SkyhookMr {
     pub fn new(settings: &SkyhookSettings, strut: &StrutSizing) -> Self {
-        SkyhookMr {
-            c_min: settings.c_min_ns_per_m,
-            // A c_max below c_min (possible from zeta on a soft strut) would
-            // make field-on softer than field-off: the field can only add damping.
-            c_max: settings.c_max(strut).max(settings.c_min_ns_per_m),
-        }
+        let (c_min, c_max) = settings.bounds(strut);
+        SkyhookMr { c_min, c_max }
     }
 }
 
@@ -139,6 +150,8 @@ mod tests {
             mass_kg: 5000.0,
             stiffness_n_per_m: 150_000.0,
             effective_stiffness_n_per_m: 126_315.8,
+            spring_n_per_m: 126_315.8,
+            dt_s: 1e-3,
         };
         // The study prints 46,556 N s/m = 0.85 * 2 sqrt(5000 * 150000).
         assert!((study().c_max(&strut) - 46_556.0).abs() < 0.5);
@@ -147,14 +160,16 @@ mod tests {
         assert_eq!(
             law2.coefficient(&StrutState {
                 stroke: 0.1,
-                stroke_rate: 0.2
+                stroke_rate: 0.2,
+                body_rate: 0.2,
             }),
             law.bounds().1
         );
         assert_eq!(
             law2.coefficient(&StrutState {
                 stroke: 0.1,
-                stroke_rate: 0.0
+                stroke_rate: 0.0,
+                body_rate: 0.0,
             }),
             500.0
         );

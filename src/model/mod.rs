@@ -7,7 +7,7 @@
 pub mod one_dof;
 pub mod three_d;
 
-use crate::damper::DamperKind;
+use crate::damper::{DamperKind, ForceLimitOutcome};
 use crate::metrics::{LegMetrics, VehicleMetrics};
 use serde::{Deserialize, Serialize};
 
@@ -47,6 +47,9 @@ pub struct LandingRun {
     pub legs: Vec<LegMetrics>,
     /// 3D only: the vehicle as a whole.
     pub vehicle: Option<VehicleMetrics>,
+    /// Force-limiting law only: its target, and the steps (over all legs)
+    /// in which even c_min passed it.
+    pub force_limit: Option<ForceLimitOutcome>,
 }
 
 impl LandingRun {

@@ -229,6 +229,7 @@ fn strut(s: State) -> StrutState {
     StrutState {
         stroke: s.x,
         stroke_rate: s.v,
+        body_rate: s.v,
     }
 }
 
@@ -343,6 +344,8 @@ impl OneDofLanding {
                 mass_kg: vehicle.leg.mass_kg,
                 stiffness_n_per_m: k,
                 effective_stiffness_n_per_m: k_eff,
+                spring_n_per_m: k_eff,
+                dt_s: scenario.sim.dt_s,
             },
         }
     }
@@ -367,6 +370,7 @@ impl OneDofLanding {
             c_max_ns_per_m: c_max,
             legs: vec![metrics.finish()],
             vehicle: None,
+            force_limit: law.force_limit(),
         }
     }
 
@@ -394,6 +398,7 @@ impl OneDofLanding {
                 c_max_ns_per_m: c_max,
                 legs: vec![metrics[j].finish()],
                 vehicle: None,
+                force_limit: laws[j].force_limit(),
             }
         })
     }

@@ -21,6 +21,8 @@ fn legend_name(kind: DamperKind) -> &'static str {
     match kind {
         DamperKind::Mr => "skyhook MR",
         DamperKind::Passive => "passive",
+        DamperKind::SkyhookContinuous => "continuous skyhook",
+        DamperKind::ForceLimit => "force limit",
     }
 }
 
@@ -28,6 +30,8 @@ fn colour(kind: DamperKind) -> RGBColor {
     match kind {
         DamperKind::Mr => MR,
         DamperKind::Passive => PASSIVE,
+        DamperKind::SkyhookContinuous => RGBColor(44, 160, 44),
+        DamperKind::ForceLimit => RGBColor(148, 103, 189),
     }
 }
 

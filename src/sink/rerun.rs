@@ -192,6 +192,8 @@ fn rgb(damper: &str) -> [u8; 3] {
     match damper {
         "mr" => [230, 120, 30],
         "passive" => [40, 120, 220],
+        "skyhook-continuous" => [44, 160, 44],
+        "force-limit" => [148, 103, 189],
         _ => [110, 110, 110],
     }
 }

@@ -168,11 +168,42 @@ pub fn land(r: &LandReport) -> String {
         ]);
     }
     format!(
-        "{} landing\n{}\n{}",
+        "{} landing\n{}\n{}{}",
         model_name(r.model),
         scenario_line(&r.scenario),
-        t.render()
+        t.render(),
+        law_notes(&r.runs)
     )
+}
+
+/// What a law could not do, said under the table.
+fn law_notes(runs: &[RunReport]) -> String {
+    runs.iter()
+        .filter_map(|run| {
+            let (target, steps) = (run.force_target_kn?, run.infeasible_steps?);
+            let peak = run.peak_total_kn;
+            Some(if steps > 0 {
+                format!(
+                    "{}: the {target:.1} kN target is infeasible here: even c_min passes it in \
+                     {steps} steps (the spring force alone is over it); raise --force-target\n",
+                    run.damper
+                )
+            } else if peak <= target {
+                format!(
+                    "{}: peak total {peak:.1} kN, at or under the {target:.1} kN target\n",
+                    run.damper
+                )
+            } else {
+                format!(
+                    "{}: peak total {peak:.1} kN, {:.1}% over the {target:.1} kN target: the law \
+                     predicts each step with its 1-DOF leg, which the foot and the other legs \
+                     move in 3D\n",
+                    run.damper,
+                    100.0 * (peak / target - 1.0)
+                )
+            })
+        })
+        .collect()
 }
 
 fn yes_no(b: Option<bool>) -> String {
@@ -192,6 +223,8 @@ fn short_name(damper: &str) -> &str {
     match damper {
         "mr" => "MR",
         "passive" => "pas",
+        "skyhook-continuous" => "skyC",
+        "force-limit" => "flim",
         other => other,
     }
 }
@@ -287,7 +320,7 @@ fn land_3d(r: &LandReport) -> String {
     let d = s.three_d.as_ref().expect("a 3D report has its setup");
     format!(
         "3D landing (Rapier): vehicle {}, {} legs, {} ground {:.0} kN/m, mu {}\n\
-         scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0{}; dt {} ms ({} physics steps), {} s\n\n{}\n{}",
+         scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0{}; dt {} ms ({} physics steps), {} s\n\n{}\n{}{}",
         s.vehicle,
         d.legs,
         d.ground_model,
@@ -315,7 +348,8 @@ fn land_3d(r: &LandReport) -> String {
         d.physics_steps_per_sample,
         s.duration_s,
         t.render(),
-        v.render()
+        v.render(),
+        law_notes(&r.runs)
     )
 }
 

@@ -82,5 +82,6 @@ pub fn figures(
         c_max_ns_per_m: c_max,
         legs,
         vehicle: Some(vehicle),
+        force_limit: None,
     }
 }

@@ -11,7 +11,9 @@ pub mod figures;
 pub mod ground;
 pub mod strut;
 
-use crate::damper::{Damper, DamperKind, DamperLaw, DamperSettings, StrutSizing, StrutState};
+use crate::damper::{
+    Damper, DamperKind, DamperLaw, DamperSettings, ForceLimitOutcome, StrutSizing, StrutState,
+};
 use crate::description::{GroundModel, Scenario, Vehicle, VelocityFrame};
 use crate::error::Error;
 pub use crate::metrics::EnergyAudit;
@@ -148,6 +150,8 @@ impl ThreeDModel {
                 mass_kg: vehicle.leg.mass_kg,
                 stiffness_n_per_m: k,
                 effective_stiffness_n_per_m: k_eff,
+                spring_n_per_m: strut_k,
+                dt_s: scenario.sim.dt_s / substeps as f64,
             },
         })
     }
@@ -510,7 +514,10 @@ pub fn land(
     let bounds = laws[0].bounds();
     let (frames, audit) = ThreeDLanding::new(model).run(&mut laws);
     (
-        figures::figures(model, &frames, audit, kind, bounds),
+        LandingRun {
+            force_limit: ForceLimitOutcome::sum(laws.iter().map(DamperLaw::force_limit)),
+            ..figures::figures(model, &frames, audit, kind, bounds)
+        },
         frames,
     )
 }

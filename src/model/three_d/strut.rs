@@ -39,11 +39,13 @@ impl StrutGeometry {
         let extended = pose.transform_point(self.extended_foot);
         let foot_centre = foot.translation();
         let stroke = (extended - foot_centre).dot(axis_world);
-        let stroke_rate = (body.velocity_at_point(hip_world) - foot.linvel()).dot(axis_world);
+        let hip_velocity = body.velocity_at_point(hip_world);
+        let stroke_rate = (hip_velocity - foot.linvel()).dot(axis_world);
         StrutReading {
             state: StrutState {
                 stroke,
                 stroke_rate,
+                body_rate: hip_velocity.dot(axis_world),
             },
             hip_world,
             axis_world,

@@ -1,0 +1,129 @@
+//! Force-limiting law on the MR damper: as much damping as the device has
+//! (c_max) while the strut compresses, but never so much that the strut
+//! force k s + c s_dot passes a target: the touchdown spike c_max v0 of the
+//! two-state skyhook is cut to the target.
+//!
+//! The coefficient is held through a step (the study's rule), and the force
+//! counts both where the step starts (k s + c s') and where it ends. The
+//! end the law predicts with one explicit Euler step of the leg it was
+//! sized for (m, k, dt): F(c) = k (s + h s') + c (s' + h (g - (k s + c s') / m)),
+//! concave in c. It takes the largest c in [c_min, c_max] that keeps both
+//! at or under the target. When even c_min passes it (the spring alone is
+//! there) the target cannot be held: the law counts such steps, and the
+//! run reports the target infeasible.
+
+use super::{DamperKind, DamperLaw, ForceLimitOutcome, SkyhookSettings, StrutSizing, StrutState};
+use crate::description::field::{Bound, Field};
+use crate::error::{InputError, Origin};
+use crate::units::GRAVITY;
+use serde::{Deserialize, Serialize};
+
+pub const TARGET: Field =
+    Field::new("damper.force_limit.target_n", "--force-target", "N").min(Bound::Open(0.0));
+
+/// Share of the target the prediction aims under: the explicit step's own
+/// error at 1 ms is a few newtons in 1e5; this keeps the sampled force at
+/// or under the target itself.
+const MARGIN: f64 = 1e-3;
+
+/// `[damper.force_limit]` in a vehicle file (optional).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForceLimitSettings {
+    /// Largest strut force the law allows (N); default 120 kN (the study's
+    /// nominal MR spike is 128 kN, its passive peak 100 kN).
+    #[serde(default = "ForceLimitSettings::default_target")]
+    pub target_n: f64,
+}
+
+impl Default for ForceLimitSettings {
+    fn default() -> Self {
+        ForceLimitSettings {
+            target_n: Self::default_target(),
+        }
+    }
+}
+
+impl ForceLimitSettings {
+    fn default_target() -> f64 {
+        120_000.0
+    }
+
+    pub fn validate(&self, origin: &Origin) -> Result<(), InputError> {
+        TARGET.check(self.target_n, origin).map(drop)
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceLimit {
+    target: f64,
+    c_min: f64,
+    c_max: f64,
+    mass: f64,
+    spring: f64,
+    h: f64,
+    /// Steps in which even c_min would pass the target.
+    saturated_steps: usize,
+}
+
+impl ForceLimit {
+    pub fn new(settings: &ForceLimitSettings, mr: &SkyhookSettings, strut: &StrutSizing) -> Self {
+        let (c_min, c_max) = mr.bounds(strut);
+        ForceLimit {
+            target: settings.target_n,
+            c_min,
+            c_max,
+            mass: strut.mass_kg,
+            spring: strut.spring_n_per_m,
+            h: strut.dt_s,
+            saturated_steps: 0,
+        }
+    }
+
+    /// The predicted strut force at the end of a step under `c`.
+    fn predicted(&self, s: &StrutState, c: f64) -> f64 {
+        let (x, v, h) = (s.stroke, s.stroke_rate, self.h);
+        let a = GRAVITY - (self.spring * x + c * v) / self.mass;
+        self.spring * (x + h * v) + c * (v + h * a)
+    }
+}
+
+impl DamperLaw for ForceLimit {
+    fn kind(&self) -> DamperKind {
+        DamperKind::ForceLimit
+    }
+    fn coefficient(&mut self, s: &StrutState) -> f64 {
+        if s.stroke_rate <= 0.0 {
+            return self.c_min;
+        }
+        let limit = self.target * (1.0 - MARGIN);
+        // The force now, k s + c s', is at the target at this c.
+        let now = (limit - self.spring * s.stroke) / s.stroke_rate;
+        let c_max = self.c_max.min(now);
+        if c_max >= self.c_min && self.predicted(s, c_max) <= limit {
+            return c_max;
+        }
+        if c_max < self.c_min || self.predicted(s, self.c_min) > limit {
+            self.saturated_steps += 1;
+            return self.c_min;
+        }
+        // F(c) = A + B c - C c^2 (C > 0 while compressing): the smaller
+        // root of F = limit is where F first reaches it as c grows.
+        let (x, v, h, m, k) = (s.stroke, s.stroke_rate, self.h, self.mass, self.spring);
+        let a0 = k * (x + h * v);
+        let b = v + h * (GRAVITY - k * x / m);
+        let c2 = h * v / m;
+        let disc = (b * b - 4.0 * c2 * (limit - a0)).max(0.0);
+        let c = (b - disc.sqrt()) / (2.0 * c2);
+        c.clamp(self.c_min, c_max)
+    }
+    fn bounds(&self) -> (f64, f64) {
+        (self.c_min, self.c_max)
+    }
+    fn force_limit(&self) -> Option<ForceLimitOutcome> {
+        Some(ForceLimitOutcome {
+            target_n: self.target,
+            infeasible_steps: self.saturated_steps,
+        })
+    }
+}
