@@ -10,8 +10,8 @@ use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::{self, Frame, ThreeDModel};
 use crate::model::{LandingRun, ModelKind};
 use crate::report::{
-    LandReport, Reductions, RunReport, ScenarioReport, SensitivityReport, SweepReport, TableReport,
-    ThreeDSetupReport, ValidateReport,
+    LandReport, ParetoReport, Reductions, RunReport, ScenarioReport, SensitivityReport,
+    SweepReport, TableReport, ThreeDSetupReport, ValidateReport,
 };
 use crate::sink::rerun::{self as rerun_sink, Recording, RecordingTarget};
 use crate::sink::{self, Destination};
@@ -54,6 +54,8 @@ pub enum Command {
     Merge(MergeArgs),
     /// The study's figures (and a campaign's histograms) as SVG files.
     Plot(PlotArgs),
+    /// Pareto study: the passive front and every law's point, peak spring vs peak total force.
+    Pareto(ParetoArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -454,6 +456,24 @@ pub struct PlotArgs {
     #[command(flatten)]
     pub vehicle: VehicleArgs,
 }
+
+#[derive(Debug, Args)]
+pub struct ParetoArgs {
+    /// Largest stroke the peak-minimising law may use (m) [default: the vehicle's gear, else 1.5].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub stroke_limit: Option<f64>,
+    /// Write the plot here [default: plots/pareto-<scenario>.svg].
+    #[arg(long, value_name = "FILE.svg")]
+    pub svg: Option<PathBuf>,
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+const STROKE_LIMIT: Field = Field::new("", "--stroke-limit", "m").min(Bound::Open(0.0));
 
 const CLI: Origin = Origin::CommandLine;
 
@@ -921,6 +941,39 @@ fn merge(args: &MergeArgs) -> Result<(), Error> {
     )
 }
 
+fn pareto(args: &ParetoArgs) -> Result<(), Error> {
+    let (scenario, mut changed) = args.scenario.resolve()?;
+    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
+    let stroke_limit = match args.stroke_limit {
+        Some(s) => STROKE_LIMIT.check(s, &CLI)?,
+        None => vehicle.gear.as_ref().map_or(1.5, |g| g.stroke_limit_m),
+    };
+    let svg_path = args
+        .svg
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("plots").join(format!("pareto-{}.svg", scenario.id)));
+    if args.svg.is_none() {
+        std::fs::create_dir_all("plots").map_err(|source| Error::Write {
+            path: "plots".into(),
+            source,
+        })?;
+    }
+    sink::check_writable(&svg_path)?;
+    let result = study::pareto::pareto(&vehicle, &scenario, stroke_limit);
+    let report = ParetoReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &result);
+    let title = format!(
+        "{} ({} m/s, {} kN/m ground)",
+        scenario.id,
+        scenario.velocity_mps,
+        scenario.ground_stiffness_n_per_m() / 1e3
+    );
+    sink::write_atomic(&svg_path, sink::plot::pareto(&title, &report)?.as_bytes())?;
+    args.output
+        .emit(&report, sink::terminal::pareto, sink::csv::pareto)?;
+    eprintln!("plot: {}", svg_path.display());
+    Ok(())
+}
+
 fn plot(args: &PlotArgs) -> Result<(), Error> {
     let (scenario, mut changed) = args.scenario.resolve()?;
     let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
@@ -1002,5 +1055,6 @@ pub fn run(cli: &Cli) -> Result<i32, Error> {
         Command::Batch(a) => batch(a).map(|_| 0),
         Command::Merge(a) => merge(a).map(|_| 0),
         Command::Plot(a) => plot(a).map(|_| 0),
+        Command::Pareto(a) => pareto(a).map(|_| 0),
     }
 }

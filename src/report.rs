@@ -8,6 +8,7 @@ use crate::model::LandingRun;
 use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::ThreeDModel;
 use crate::study::Comparison;
+use crate::study::pareto::{Pareto, Point};
 use crate::study::sensitivity::Sensitivity;
 use crate::study::sweep::Sweep;
 use crate::study::table::TableRow;
@@ -398,5 +399,81 @@ impl ValidateReport {
     pub fn new(checks: Vec<Check>) -> Self {
         let pass = checks.iter().all(|c| c.pass);
         ValidateReport { checks, pass }
+    }
+}
+
+/// One point of `touchdown pareto`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParetoPointReport {
+    pub damper: &'static str,
+    /// c (N s/m) for the passive damper, the target (N) for the force limit,
+    /// c_max (N s/m) for the skyhook laws.
+    pub parameter: f64,
+    pub peak_spring_kn: f64,
+    pub peak_total_kn: f64,
+    pub max_disp_cm: f64,
+}
+
+impl From<&Point> for ParetoPointReport {
+    fn from(p: &Point) -> Self {
+        ParetoPointReport {
+            damper: p.kind.name(),
+            parameter: p.parameter,
+            peak_spring_kn: kn(p.peak_spring_n),
+            peak_total_kn: kn(p.peak_total_n),
+            max_disp_cm: cm(p.max_stroke_m),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VerdictReport {
+    pub law: String,
+    pub point: ParetoPointReport,
+    /// Passive coefficients (N s/m) this law beats on both metrics at once.
+    pub beats_passive_c: Vec<f64>,
+    /// Passive coefficients that beat this law on both.
+    pub beaten_by_passive_c: Vec<f64>,
+    pub beats_best_passive: bool,
+}
+
+/// `touchdown pareto`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParetoReport {
+    pub scenario: ScenarioReport,
+    pub stroke_limit_m: f64,
+    pub passive: Vec<ParetoPointReport>,
+    pub passive_front: Vec<ParetoPointReport>,
+    pub best_passive: ParetoPointReport,
+    pub force_limit_front: Vec<ParetoPointReport>,
+    pub laws: Vec<VerdictReport>,
+    /// Whether some semi-active law beats the best passive damper on both
+    /// metrics at once: the study's open question.
+    pub semi_active_beats_best_passive: bool,
+}
+
+impl ParetoReport {
+    pub fn new(scenario: ScenarioReport, p: &Pareto) -> Self {
+        let points = |v: &[Point]| v.iter().map(ParetoPointReport::from).collect();
+        ParetoReport {
+            scenario,
+            stroke_limit_m: p.stroke_limit_m,
+            passive: points(&p.passive),
+            passive_front: points(&p.passive_front),
+            best_passive: (&p.best_passive).into(),
+            force_limit_front: points(&p.force_limit_front),
+            laws: p
+                .verdicts
+                .iter()
+                .map(|v| VerdictReport {
+                    law: v.name.clone(),
+                    point: (&v.point).into(),
+                    beats_passive_c: v.beats.clone(),
+                    beaten_by_passive_c: v.beaten_by.clone(),
+                    beats_best_passive: v.beats_best_passive,
+                })
+                .collect(),
+            semi_active_beats_best_passive: p.verdicts.iter().any(|v| v.beats_best_passive),
+        }
     }
 }

@@ -4,7 +4,7 @@
 use crate::campaign::LandingRow;
 use crate::campaign::summary::CampaignSummary;
 use crate::model::three_d::Frame;
-use crate::report::{SensitivityReport, SweepReport, TableReport};
+use crate::report::{ParetoReport, SensitivityReport, SweepReport, TableReport};
 use crate::trace::Trace;
 use serde::Serialize;
 
@@ -215,5 +215,38 @@ pub fn campaign_summary(s: &CampaignSummary) -> String {
             });
         }
     }
+    to_csv(rows)
+}
+
+#[derive(Serialize)]
+struct ParetoCsvRow<'a> {
+    set: &'a str,
+    damper: &'a str,
+    parameter: f64,
+    peak_spring_kn: f64,
+    peak_total_kn: f64,
+    max_disp_cm: f64,
+}
+
+/// Every point of the Pareto study, tagged with its set: `passive` (the
+/// sweep), `passive-front`, `force-limit-front`, or the law's name.
+pub fn pareto(r: &ParetoReport) -> String {
+    let sets = [
+        ("passive", &r.passive),
+        ("passive-front", &r.passive_front),
+        ("force-limit-front", &r.force_limit_front),
+    ];
+    let rows = sets
+        .into_iter()
+        .flat_map(|(set, points)| points.iter().map(move |p| (set, p)))
+        .chain(r.laws.iter().map(|v| (v.law.as_str(), &v.point)))
+        .map(|(set, p)| ParetoCsvRow {
+            set,
+            damper: p.damper,
+            parameter: p.parameter,
+            peak_spring_kn: p.peak_spring_kn,
+            peak_total_kn: p.peak_total_kn,
+            max_disp_cm: p.max_disp_cm,
+        });
     to_csv(rows)
 }

@@ -382,3 +382,110 @@ pub fn campaign_histograms(rows: &[LandingRow]) -> Result<String, Error> {
         Ok(())
     })
 }
+
+/// The Pareto study: the passive sweep and its front, the force limit's
+/// front, and each law's point, on (peak spring, peak total) in kN.
+pub fn pareto(title: &str, r: &crate::report::ParetoReport) -> Result<String, Error> {
+    let law_points: Vec<(&str, f64, f64)> = r
+        .laws
+        .iter()
+        .map(|v| {
+            (
+                v.law.as_str(),
+                v.point.peak_spring_kn,
+                v.point.peak_total_kn,
+            )
+        })
+        .collect();
+    let all = || {
+        r.passive
+            .iter()
+            .chain(&r.force_limit_front)
+            .map(|p| (p.peak_spring_kn, p.peak_total_kn))
+            .chain(law_points.iter().map(|l| (l.1, l.2)))
+    };
+    // Zoom on the interesting corner: up to the front's spring range.
+    let xmax =
+        top(all().map(|p| p.0)).min(top(r.passive_front.iter().map(|p| p.peak_spring_kn)) * 1.3);
+    // ...and up to a little over the laws' highest total force.
+    let ymax = top(all().filter(|p| p.0 <= xmax).map(|p| p.1))
+        .min(top(law_points.iter().map(|l| l.2)) * 1.15);
+    let xmin = all().map(|p| p.0).fold(f64::INFINITY, f64::min) * 0.9;
+    let ymin = all().map(|p| p.1).fold(f64::INFINITY, f64::min) * 0.9;
+    svg(|root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(format!("Pareto study, {title}"), ("sans-serif", 24))
+            .margin(14)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d(xmin..xmax, ymin..ymax)
+            .map_err(plot_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("peak spring force (kN)")
+            .y_desc("peak total force (kN)")
+            .draw()
+            .map_err(plot_err)?;
+        let inside = |p: &&crate::report::ParetoPointReport| {
+            p.peak_spring_kn <= xmax && p.peak_total_kn <= ymax
+        };
+        chart
+            .draw_series(r.passive.iter().filter(inside).map(|p| {
+                Circle::new(
+                    (p.peak_spring_kn, p.peak_total_kn),
+                    3,
+                    PASSIVE.mix(0.35).filled(),
+                )
+            }))
+            .map_err(plot_err)?
+            .label("passive, c swept")
+            .legend(|(x, y)| Circle::new((x + 8, y), 3, PASSIVE.mix(0.35).filled()));
+        let line = |points: &[crate::report::ParetoPointReport]| {
+            points
+                .iter()
+                .map(|p| (p.peak_spring_kn, p.peak_total_kn))
+                .filter(|p| p.0 <= xmax && p.1 <= ymax)
+                .collect::<Vec<_>>()
+        };
+        chart
+            .draw_series(LineSeries::new(
+                line(&r.passive_front),
+                PASSIVE.stroke_width(2),
+            ))
+            .map_err(plot_err)?
+            .label("passive front")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], PASSIVE.stroke_width(2)));
+        let fl = colour(DamperKind::ForceLimit);
+        chart
+            .draw_series(LineSeries::new(
+                line(&r.force_limit_front),
+                fl.stroke_width(2),
+            ))
+            .map_err(plot_err)?
+            .label("force-limit front (target swept)")
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], fl.stroke_width(2)));
+        for (v, (name, x, y)) in r.laws.iter().zip(&law_points) {
+            let kind = DamperKind::ALL
+                .into_iter()
+                .find(|k| k.name() == v.point.damper)
+                .unwrap_or(DamperKind::Mr);
+            let c = if *name == "peak-minimising" {
+                BLACK
+            } else {
+                colour(kind)
+            };
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at((*x, *y))
+                        + TriangleMarker::new((0, 0), 8, c.filled())
+                        + Text::new(
+                            name.to_string(),
+                            (10, -4),
+                            ("sans-serif", 15).into_font().color(&c),
+                        ),
+                ))
+                .map_err(plot_err)?;
+        }
+        legend(&mut chart, SeriesLabelPosition::UpperRight)
+    })
+}

@@ -4,8 +4,8 @@ use crate::campaign::shard::Shard;
 use crate::campaign::summary::CampaignSummary;
 use crate::description::LoadedCampaign;
 use crate::report::{
-    LandReport, LegReport, RunReport, ScenarioReport, SensitivityReport, SweepReport, TableReport,
-    ValidateReport,
+    LandReport, LegReport, ParetoReport, RunReport, ScenarioReport, SensitivityReport, SweepReport,
+    TableReport, ValidateReport,
 };
 use std::fmt::Write;
 
@@ -593,5 +593,79 @@ pub fn campaign_summary(s: &CampaignSummary) -> String {
         s.samples,
         t.render(),
         p.render()
+    )
+}
+
+/// `touchdown pareto`: the passive front, the force limit's front, and each
+/// law against the passive sweep.
+pub fn pareto(r: &ParetoReport) -> String {
+    let point_table = |first: &str, unit: &str, points: &[crate::report::ParetoPointReport]| {
+        let mut t = TextTable::new(&[
+            (first, unit),
+            ("peak spring", "kN"),
+            ("peak total", "kN"),
+            ("max disp", "cm"),
+        ]);
+        for p in points {
+            t.row(vec![
+                format!("{:.0}", p.parameter),
+                f1(p.peak_spring_kn),
+                f1(p.peak_total_kn),
+                f1(p.max_disp_cm),
+            ]);
+        }
+        t.render()
+    };
+    let mut laws = TextTable::new(&[
+        ("law", ""),
+        ("peak spring", "kN"),
+        ("peak total", "kN"),
+        ("max disp", "cm"),
+        ("beats passive c", "of the sweep"),
+        ("beaten by", "passive c"),
+        ("beats best passive", ""),
+    ]);
+    let n = r.passive.len();
+    for v in &r.laws {
+        laws.row(vec![
+            v.law.clone(),
+            f1(v.point.peak_spring_kn),
+            f1(v.point.peak_total_kn),
+            f1(v.point.max_disp_cm),
+            format!("{} of {n}", v.beats_passive_c.len()),
+            format!("{} of {n}", v.beaten_by_passive_c.len()),
+            if v.beats_best_passive { "yes" } else { "no" }.into(),
+        ]);
+    }
+    let b = &r.best_passive;
+    let answer = match r.laws.iter().find(|v| v.beats_best_passive) {
+        Some(v) => format!(
+            "yes: {} ({:.1} kN spring, {:.1} kN total) beats the best passive damper \
+             (c = {:.0}: {:.1} kN, {:.1} kN) on both at once",
+            v.law,
+            v.point.peak_spring_kn,
+            v.point.peak_total_kn,
+            b.parameter,
+            b.peak_spring_kn,
+            b.peak_total_kn
+        ),
+        None => format!(
+            "no: no law beats the best passive damper (c = {:.0}: {:.1} kN spring, {:.1} kN total) on both at once",
+            b.parameter, b.peak_spring_kn, b.peak_total_kn
+        ),
+    };
+    format!(
+        "Pareto study, 1-DOF: peak spring vs peak total force\n{}\nstroke limit {} m\n\n\
+         passive front ({} of {} swept coefficients are non-dominated):\n{}\n\
+         force-limit front (targets it holds within the stroke limit):\n{}\n\
+         laws against the passive sweep:\n{}\n\
+         can a semi-active law beat the best fixed damper on both metrics at once? {answer}\n",
+        scenario_line(&r.scenario),
+        r.stroke_limit_m,
+        r.passive_front.len(),
+        n,
+        point_table("passive c", "N s/m", &r.passive_front),
+        point_table("target", "N", &r.force_limit_front),
+        laws.render(),
     )
 }
