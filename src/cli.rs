@@ -180,6 +180,9 @@ pub struct VehicleArgs {
     /// Stiffness that critical damping refers to: k-eff (reproduces Table 2) or k (the study's printed 46,556 N s/m).
     #[arg(long, value_enum)]
     pub cmax_basis: Option<CmaxBasis>,
+    /// MR actuation lag: first-order time constant from commanded to delivered coefficient (ms; 0 = the study's instantaneous switching).
+    #[arg(long, value_name = "MS", allow_negative_numbers = true)]
+    pub mr_lag_ms: Option<f64>,
     /// Continuous skyhook: skyhook coefficient as a fraction of critical damping.
     #[arg(long, allow_negative_numbers = true)]
     pub zeta_sky: Option<f64>,
@@ -597,6 +600,12 @@ impl VehicleArgs {
             v.damper.mr.c_max_ns_per_m = Some(c);
             changed.push("c-max".into());
         }
+        set(
+            &mut v.damper.mr.lag_ms,
+            self.mr_lag_ms,
+            "mr-lag-ms",
+            changed,
+        );
         set(
             &mut v.damper.skyhook_continuous.zeta_sky,
             self.zeta_sky,

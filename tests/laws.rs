@@ -166,3 +166,102 @@ fn force_limit_holds_its_target_or_says_it_cannot() {
     // The 250 kN target holds everywhere but S3/S9's hardest landings.
     assert!(feasible >= 20, "{feasible} of 36 feasible");
 }
+
+fn with_lag(lag_ms: f64) -> Vehicle {
+    let mut v = Vehicle::study_leg();
+    v.damper.mr.lag_ms = lag_ms;
+    v
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// A lag of 1e-5 ms is the study's instantaneous switching: every law on
+/// the MR device lands S1..S9 within 0.1% of its unlagged self.
+#[test]
+fn a_vanishing_lag_is_instantaneous_switching() {
+    let (now, fast) = (with_lag(0.0), with_lag(1e-5));
+    for s in Scenario::study_scenarios() {
+        for kind in [
+            DamperKind::Mr,
+            DamperKind::SkyhookContinuous,
+            DamperKind::ForceLimit,
+        ] {
+            let a = OneDofLanding::new(&now, &s).run(&now.damper, kind);
+            let b = OneDofLanding::new(&fast, &s).run(&fast.damper, kind);
+            for (what, x, y) in [
+                ("spring", a.peak_spring_n(), b.peak_spring_n()),
+                ("total", a.peak_total_n(), b.peak_total_n()),
+                ("stroke", a.max_stroke_m(), b.max_stroke_m()),
+            ] {
+                assert!(rel(y, x) < 1e-3, "{} {kind:?} {what}: {x} vs {y}", s.id);
+            }
+        }
+    }
+    // The same in 3D.
+    let booster = |lag: f64| {
+        let mut v = Vehicle::load("booster").unwrap();
+        v.damper.mr.lag_ms = lag;
+        v
+    };
+    let (a, b) = (booster(0.0), booster(1e-5));
+    let s = Scenario::nominal();
+    let run = |v: &Vehicle| {
+        let m = ThreeDModel::new(v, &s, GroundModel::Contact, 0.6).unwrap();
+        land(&m, &v.damper, DamperKind::Mr).0
+    };
+    let (x, y) = (run(&a), run(&b));
+    assert!(rel(y.peak_total_n(), x.peak_total_n()) < 1e-3);
+    assert!(rel(y.peak_spring_n(), x.peak_spring_n()) < 1e-3);
+}
+
+/// Real MR fluid (15 ms) cannot switch on at touchdown: the two-state
+/// skyhook's touchdown spike c_max v0 (S2..S9; S1's peak comes later) is
+/// lower, the spring force and stroke higher.
+#[test]
+fn a_15_ms_lag_lowers_the_touchdown_spike() {
+    let (now, lagged) = (with_lag(0.0), with_lag(15.0));
+    for s in Scenario::study_scenarios().into_iter().skip(1) {
+        let a = OneDofLanding::new(&now, &s).run(&now.damper, DamperKind::Mr);
+        let b = OneDofLanding::new(&lagged, &s).run(&lagged.damper, DamperKind::Mr);
+        let drop = 1.0 - b.peak_total_n() / a.peak_total_n();
+        eprintln!(
+            "{}: spike {:.1} -> {:.1} kN ({:.1}% lower), spring {:.1} -> {:.1} kN",
+            s.id,
+            a.peak_total_n() / 1e3,
+            b.peak_total_n() / 1e3,
+            100.0 * drop,
+            a.peak_spring_n() / 1e3,
+            b.peak_spring_n() / 1e3
+        );
+        assert!(drop > 0.0, "{}: {drop}", s.id);
+        assert!(b.peak_spring_n() > a.peak_spring_n());
+        assert!(b.max_stroke_m() > a.max_stroke_m());
+    }
+}
+
+/// The lag is integrated exactly: halving dt moves the lagged peaks by
+/// less than 0.5%.
+#[test]
+fn lagged_landings_converge_in_dt() {
+    let v = with_lag(15.0);
+    for s in Scenario::study_scenarios() {
+        let mut fine = s.clone();
+        fine.sim.dt_s = s.sim.dt_s / 2.0;
+        for kind in [DamperKind::Mr, DamperKind::SkyhookContinuous] {
+            let a = OneDofLanding::new(&v, &s).run(&v.damper, kind);
+            let b = OneDofLanding::new(&v, &fine).run(&v.damper, kind);
+            assert!(
+                rel(a.peak_total_n(), b.peak_total_n()) < 5e-3,
+                "{} {kind:?}",
+                s.id
+            );
+            assert!(
+                rel(a.peak_spring_n(), b.peak_spring_n()) < 5e-3,
+                "{} {kind:?}",
+                s.id
+            );
+        }
+    }
+}

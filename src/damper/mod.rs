@@ -7,11 +7,13 @@
 //! [`DamperSettings`] and [`Damper`].
 
 mod force_limit;
+mod lag;
 mod passive;
 mod skyhook;
 mod skyhook_continuous;
 
 pub use force_limit::{ForceLimit, ForceLimitSettings};
+pub use lag::ActuationLag;
 pub use passive::{Passive, PassiveSettings};
 pub use skyhook::{CmaxBasis, SkyhookMr, SkyhookSettings};
 pub use skyhook_continuous::{ContinuousSkyhook, ContinuousSkyhookSettings};
@@ -138,28 +140,46 @@ impl DamperSettings {
         self.force_limit.validate(origin)
     }
 
-    /// The law of `kind`, sized for `strut`.
+    /// The law of `kind`, sized for `strut`, with the MR device's actuation
+    /// lag when it runs on it (every law but the passive one).
     pub fn build(&self, kind: DamperKind, strut: &StrutSizing) -> Damper {
+        let law = self.law(kind, strut);
+        let lag = match kind {
+            DamperKind::Passive => None,
+            _ => ActuationLag::new(self.mr.lag_ms * 1e-3, strut.dt_s, law.bounds().0),
+        };
+        Damper { law, lag }
+    }
+
+    fn law(&self, kind: DamperKind, strut: &StrutSizing) -> Law {
         match kind {
-            DamperKind::Mr => Damper::Mr(SkyhookMr::new(&self.mr, strut)),
-            DamperKind::Passive => Damper::Passive(Passive::new(&self.passive)),
-            DamperKind::SkyhookContinuous => Damper::SkyhookContinuous(ContinuousSkyhook::new(
+            DamperKind::Mr => Law::Mr(SkyhookMr::new(&self.mr, strut)),
+            DamperKind::Passive => Law::Passive(Passive::new(&self.passive)),
+            DamperKind::SkyhookContinuous => Law::SkyhookContinuous(ContinuousSkyhook::new(
                 &self.skyhook_continuous,
                 &self.mr,
                 strut,
             )),
             DamperKind::ForceLimit => {
-                Damper::ForceLimit(ForceLimit::new(&self.force_limit, &self.mr, strut))
+                Law::ForceLimit(ForceLimit::new(&self.force_limit, &self.mr, strut))
             }
         }
     }
+}
+
+/// A law on its device: the law, and the MR actuation lag between what it
+/// commands and what the damper delivers (none when instantaneous).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Damper {
+    pub law: Law,
+    pub lag: Option<ActuationLag>,
 }
 
 /// Any of the laws, chosen at run time. An enum rather than a trait object
 /// so that the law inlines into the models' step loops (a virtual call per
 /// step cost a third of a 1-DOF landing).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Damper {
+pub enum Law {
     Mr(SkyhookMr),
     Passive(Passive),
     SkyhookContinuous(ContinuousSkyhook),
@@ -170,15 +190,15 @@ pub enum Damper {
 macro_rules! each_law {
     ($damper:expr, $d:ident => $body:expr) => {
         match $damper {
-            Damper::Mr($d) => $body,
-            Damper::Passive($d) => $body,
-            Damper::SkyhookContinuous($d) => $body,
-            Damper::ForceLimit($d) => $body,
+            Law::Mr($d) => $body,
+            Law::Passive($d) => $body,
+            Law::SkyhookContinuous($d) => $body,
+            Law::ForceLimit($d) => $body,
         }
     };
 }
 
-impl DamperLaw for Damper {
+impl DamperLaw for Law {
     fn kind(&self) -> DamperKind {
         each_law!(self, d => d.kind())
     }
@@ -191,5 +211,26 @@ impl DamperLaw for Damper {
     }
     fn force_limit(&self) -> Option<ForceLimitOutcome> {
         each_law!(self, d => d.force_limit())
+    }
+}
+
+impl DamperLaw for Damper {
+    fn kind(&self) -> DamperKind {
+        self.law.kind()
+    }
+    /// The law's command, through the lag when there is one.
+    #[inline(always)]
+    fn coefficient(&mut self, strut: &StrutState) -> f64 {
+        let commanded = self.law.coefficient(strut);
+        match &mut self.lag {
+            None => commanded,
+            Some(lag) => lag.step(commanded),
+        }
+    }
+    fn bounds(&self) -> (f64, f64) {
+        self.law.bounds()
+    }
+    fn force_limit(&self) -> Option<ForceLimitOutcome> {
+        self.law.force_limit()
     }
 }

@@ -14,6 +14,9 @@ pub const C_MIN: Field =
 pub const ZETA: Field = Field::new("damper.mr.zeta", "--zeta", "fraction of critical damping")
     .min(Bound::Open(0.0))
     .max(Bound::Closed(10.0));
+pub const LAG: Field = Field::new("damper.mr.lag_ms", "--mr-lag-ms", "ms")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Closed(1000.0));
 pub const C_MAX: Field =
     Field::new("damper.mr.c_max_ns_per_m", "--c-max", "N s/m").min(Bound::Open(0.0));
 
@@ -55,12 +58,18 @@ pub struct SkyhookSettings {
     /// An explicit field-on coefficient (N s/m); overrides zeta and basis.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub c_max_ns_per_m: Option<f64>,
+    /// Actuation lag of the MR fluid, the first-order time constant from
+    /// commanded to delivered coefficient (ms); 0, the study's
+    /// instantaneous switching, by default. Real MR fluid: 10-20 ms.
+    #[serde(default)]
+    pub lag_ms: f64,
 }
 
 impl SkyhookSettings {
     pub fn validate(&self, origin: &Origin) -> Result<(), InputError> {
         C_MIN.check(self.c_min_ns_per_m, origin)?;
         ZETA.check(self.zeta, origin)?;
+        LAG.check(self.lag_ms, origin)?;
         if let Some(c_max) = C_MAX.check_opt(self.c_max_ns_per_m, origin)?
             && c_max < self.c_min_ns_per_m
         {
@@ -141,6 +150,7 @@ mod tests {
             zeta: 0.85,
             cmax_basis: CmaxBasis::K,
             c_max_ns_per_m: None,
+            lag_ms: 0.0,
         }
     }
 
