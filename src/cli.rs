@@ -462,6 +462,9 @@ pub struct PlotArgs {
 
 #[derive(Debug, Args)]
 pub struct ParetoArgs {
+    /// The model to land with (3D: about 10 s on 2 cores).
+    #[arg(long, value_enum, default_value = "1dof")]
+    pub model: ModelKind,
     /// Largest stroke the peak-minimising law may use (m) [default: the vehicle's gear, else 1.5].
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub stroke_limit: Option<f64>,
@@ -952,7 +955,11 @@ fn merge(args: &MergeArgs) -> Result<(), Error> {
 
 fn pareto(args: &ParetoArgs) -> Result<(), Error> {
     let (scenario, mut changed) = args.scenario.resolve()?;
-    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
+    let default_vehicle = match args.model {
+        ModelKind::OneDof => "study-leg",
+        ModelKind::ThreeD => "booster",
+    };
+    let vehicle = args.vehicle.resolve(default_vehicle, &mut changed)?;
     let stroke_limit = match args.stroke_limit {
         Some(s) => STROKE_LIMIT.check(s, &CLI)?,
         None => vehicle.gear.as_ref().map_or(1.5, |g| g.stroke_limit_m),
@@ -968,8 +975,22 @@ fn pareto(args: &ParetoArgs) -> Result<(), Error> {
         })?;
     }
     sink::check_writable(&svg_path)?;
-    let result = study::pareto::pareto(&vehicle, &scenario, stroke_limit);
-    let report = ParetoReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &result);
+    let mut scenario_report = ScenarioReport::new(&vehicle, &scenario, changed);
+    let result = match args.model {
+        ModelKind::OneDof => study::pareto::pareto(
+            &OneDofLanding::new(&vehicle, &scenario),
+            &vehicle.damper,
+            stroke_limit,
+        ),
+        ModelKind::ThreeD => {
+            let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
+            let mu = scenario.mu.unwrap_or(vehicle.ground.mu);
+            let model = ThreeDModel::new(&vehicle, &scenario, ground, mu)?;
+            scenario_report.three_d = Some(ThreeDSetupReport::new(&model, &scenario));
+            study::pareto::pareto(&model, &vehicle.damper, stroke_limit)
+        }
+    };
+    let report = ParetoReport::new(scenario_report, &result);
     let title = format!(
         "{} ({} m/s, {} kN/m ground)",
         scenario.id,

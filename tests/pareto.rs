@@ -11,7 +11,12 @@ use touchdown::model::one_dof::OneDofLanding;
 use touchdown::study::pareto::{Point, lowest_target, pareto};
 
 fn nominal() -> touchdown::study::pareto::Pareto {
-    pareto(&Vehicle::study_leg(), &Scenario::nominal(), 1.5)
+    let v = Vehicle::study_leg();
+    pareto(
+        &OneDofLanding::new(&v, &Scenario::nominal()),
+        &v.damper,
+        1.5,
+    )
 }
 
 /// No front point dominates another, and every swept point is on the

@@ -221,3 +221,40 @@ fn land_records_by_default_under_out() {
     let entries: Vec<_> = std::fs::read_dir(cwd.path().join("out")).unwrap().collect();
     assert_eq!(entries.len(), 1, "only the recording, no temporary left");
 }
+
+/// Every law, and the MR actuation lag, records: each law's series are in
+/// the file under its own name.
+#[test]
+fn every_law_records() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("laws.rrd");
+    let out = touchdown(&[
+        "land",
+        "--model",
+        "1dof",
+        "--damper",
+        "all",
+        "--mr-lag-ms",
+        "15",
+        "--rrd",
+        rrd.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = read_back(&rrd);
+    let entities: Vec<&str> = v["entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e.as_str().unwrap())
+        .collect();
+    for law in ["mr", "passive", "skyhook-continuous", "force-limit"] {
+        assert!(
+            entities.iter().any(|e| e.ends_with(&format!("/{law}"))),
+            "{law} missing from {entities:?}"
+        );
+    }
+}

@@ -77,3 +77,30 @@ impl LandingRun {
             .try_fold(f64::NEG_INFINITY, |acc, s| s.map(|s| acc.max(s)))
     }
 }
+
+/// Either model, ready to land one scenario with any law: what studies that
+/// compare laws (the Pareto study) need of a model.
+pub trait Lander: Sync {
+    /// Land with the `kind` law of `dampers`.
+    fn land(&self, dampers: &crate::damper::DamperSettings, kind: DamperKind) -> LandingRun;
+    /// The weight one leg carries at rest (N).
+    fn leg_weight_n(&self) -> f64;
+}
+
+impl Lander for one_dof::OneDofLanding {
+    fn land(&self, dampers: &crate::damper::DamperSettings, kind: DamperKind) -> LandingRun {
+        self.run(dampers, kind)
+    }
+    fn leg_weight_n(&self) -> f64 {
+        self.model.mass_kg * self.model.gravity
+    }
+}
+
+impl Lander for three_d::ThreeDModel {
+    fn land(&self, dampers: &crate::damper::DamperSettings, kind: DamperKind) -> LandingRun {
+        three_d::land(self, dampers, kind).0
+    }
+    fn leg_weight_n(&self) -> f64 {
+        self.body_mass_kg * crate::units::GRAVITY / self.legs() as f64
+    }
+}

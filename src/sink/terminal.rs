@@ -655,11 +655,16 @@ pub fn pareto(r: &ParetoReport) -> String {
         ),
     };
     format!(
-        "Pareto study, 1-DOF: peak spring vs peak total force\n{}\nstroke limit {} m\n\n\
+        "Pareto study, {}: peak leg spring vs peak leg total force\n{}\nstroke limit {} m\n\n\
          passive front ({} of {} swept coefficients are non-dominated):\n{}\n\
          force-limit front (targets it holds within the stroke limit):\n{}\n\
          laws against the passive sweep:\n{}\n\
          can a semi-active law beat the best fixed damper on both metrics at once? {answer}\n",
+        if r.scenario.three_d.is_some() {
+            "3D"
+        } else {
+            "1-DOF"
+        },
         scenario_line(&r.scenario),
         r.stroke_limit_m,
         r.passive_front.len(),

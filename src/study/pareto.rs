@@ -1,7 +1,7 @@
 //! The study's open question: can a semi-active law beat the best fixed
 //! damper on peak spring force and peak total force at once?
 //!
-//! For one scenario (1-DOF): the passive damper swept over c, its
+//! For one scenario, in either model: the passive damper swept over c, its
 //! non-dominated front of (peak spring, peak total); the force-limiting law
 //! swept over its target, its front; and each law's operating point, with
 //! which passive coefficients it beats on both metrics and which beat it.
@@ -9,10 +9,8 @@
 //! hold with the stroke inside the limit, found by bisection.
 
 use crate::damper::{DamperKind, DamperSettings};
-use crate::description::{Scenario, Vehicle};
-use crate::model::LandingRun;
-use crate::model::one_dof::OneDofLanding;
-use crate::units::GRAVITY;
+use crate::model::{Lander, LandingRun};
+use rayon::prelude::*;
 
 /// Passive coefficients swept: log-spaced over this range (N s/m).
 pub const PASSIVE_RANGE: (f64, f64) = (1e3, 1.2e5);
@@ -96,10 +94,10 @@ fn log_spaced(lo: f64, hi: f64, n: usize) -> impl Iterator<Item = f64> {
     (0..n).map(move |i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64))
 }
 
-fn land_limited(landing: &OneDofLanding, dampers: &DamperSettings, target: f64) -> LandingRun {
+fn land_limited(landing: &impl Lander, dampers: &DamperSettings, target: f64) -> LandingRun {
     let mut d = dampers.clone();
     d.force_limit.target_n = target;
-    landing.run(&d, DamperKind::ForceLimit)
+    landing.land(&d, DamperKind::ForceLimit)
 }
 
 /// Whether the force limit holds `run`'s target with the stroke in limit.
@@ -111,16 +109,17 @@ fn holds(run: &LandingRun, stroke_limit: f64) -> bool {
 /// by bisection between the static load (never holdable) and a target it
 /// holds; `None` when even the passive peak cannot be held.
 pub fn lowest_target(
-    landing: &OneDofLanding,
+    landing: &impl Lander,
     dampers: &DamperSettings,
     stroke_limit: f64,
 ) -> Option<f64> {
-    let mut lo = landing.model.mass_kg * GRAVITY;
-    let mut hi = 10.0 * landing.run(dampers, DamperKind::Mr).peak_total_n();
+    let mut lo = landing.leg_weight_n();
+    let mut hi = 10.0 * landing.land(dampers, DamperKind::Mr).peak_total_n();
     if !holds(&land_limited(landing, dampers, hi), stroke_limit) {
         return None;
     }
-    while hi - lo > 1.0 {
+    // To 0.01% of the target.
+    while hi - lo > 1e-4 * hi {
         let mid = 0.5 * (lo + hi);
         if holds(&land_limited(landing, dampers, mid), stroke_limit) {
             hi = mid;
@@ -131,14 +130,16 @@ pub fn lowest_target(
     Some(hi)
 }
 
-pub fn pareto(vehicle: &Vehicle, scenario: &Scenario, stroke_limit_m: f64) -> Pareto {
-    let landing = OneDofLanding::new(vehicle, scenario);
-    let dampers = &vehicle.damper;
-    let passive: Vec<Point> = log_spaced(PASSIVE_RANGE.0, PASSIVE_RANGE.1, PASSIVE_POINTS)
-        .map(|c| {
+/// The study for one scenario, landed by `landing` (the sweeps run over
+/// the cores; the order of the points does not depend on it).
+pub fn pareto(landing: &impl Lander, dampers: &DamperSettings, stroke_limit_m: f64) -> Pareto {
+    let cs: Vec<f64> = log_spaced(PASSIVE_RANGE.0, PASSIVE_RANGE.1, PASSIVE_POINTS).collect();
+    let passive: Vec<Point> = cs
+        .par_iter()
+        .map(|&c| {
             let mut d = dampers.clone();
             d.passive.c_ns_per_m = c;
-            Point::of(&landing.run(&d, DamperKind::Passive), c)
+            Point::of(&landing.land(&d, DamperKind::Passive), c)
         })
         .collect();
     let best_passive = passive
@@ -146,11 +147,13 @@ pub fn pareto(vehicle: &Vehicle, scenario: &Scenario, stroke_limit_m: f64) -> Pa
         .min_by(|a, b| a.peak_total_n.total_cmp(&b.peak_total_n))
         .expect("the sweep has points")
         .clone();
-    let lowest = lowest_target(&landing, dampers, stroke_limit_m);
-    let mr_peak = landing.run(dampers, DamperKind::Mr).peak_total_n();
+    let lowest = lowest_target(landing, dampers, stroke_limit_m);
+    let mr_peak = landing.land(dampers, DamperKind::Mr).peak_total_n();
     let force_limit_front = lowest.map_or_else(Vec::new, |t0| {
-        let points: Vec<Point> = log_spaced(t0, mr_peak.max(t0), TARGET_POINTS)
-            .map(|t| land_limited(&landing, dampers, t))
+        let targets: Vec<f64> = log_spaced(t0, mr_peak.max(t0), TARGET_POINTS).collect();
+        let points: Vec<Point> = targets
+            .par_iter()
+            .map(|&t| land_limited(landing, dampers, t))
             .filter(|r| holds(r, stroke_limit_m))
             .map(|r| {
                 let t = r.force_limit.expect("a force limit").target_n;
@@ -162,7 +165,7 @@ pub fn pareto(vehicle: &Vehicle, scenario: &Scenario, stroke_limit_m: f64) -> Pa
     let mut laws: Vec<(String, Point)> = [DamperKind::Mr, DamperKind::SkyhookContinuous]
         .into_iter()
         .map(|k| {
-            let run = landing.run(dampers, k);
+            let run = landing.land(dampers, k);
             (k.name().to_string(), Point::of(&run, run.c_max_ns_per_m))
         })
         .collect();
@@ -170,14 +173,14 @@ pub fn pareto(vehicle: &Vehicle, scenario: &Scenario, stroke_limit_m: f64) -> Pa
     laws.push((
         format!("force-limit {:.0} kN", vehicle_target / 1e3),
         Point::of(
-            &land_limited(&landing, dampers, vehicle_target),
+            &land_limited(landing, dampers, vehicle_target),
             vehicle_target,
         ),
     ));
     if let Some(t) = lowest {
         laws.push((
             "peak-minimising".to_string(),
-            Point::of(&land_limited(&landing, dampers, t), t),
+            Point::of(&land_limited(landing, dampers, t), t),
         ));
     }
     // The force limit's target that beats the best passive damper by the
