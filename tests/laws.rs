@@ -265,3 +265,153 @@ fn lagged_landings_converge_in_dt() {
         }
     }
 }
+
+fn on_device(device: touchdown::damper::DeviceKind) -> Vehicle {
+    let mut v = Vehicle::study_leg();
+    v.damper.device.model = device;
+    v
+}
+
+/// With no field range (c_max = c_min) the yield force f_y = (c_max -
+/// c_min) v_ref is zero, and both yielding devices are the viscous damper
+/// c_min s', stepped stage by stage: Bingham gives the same landing to the
+/// bit; Bouc-Wen, whose hysteretic state takes substeps of its own, to
+/// rounding.
+#[test]
+fn yielding_devices_without_yield_are_viscous() {
+    use touchdown::damper::DeviceKind;
+    use touchdown::model::one_dof::Integrator;
+    for device in [DeviceKind::Bingham, DeviceKind::BoucWen] {
+        for s in Scenario::study_scenarios() {
+            let mut v = on_device(device);
+            v.damper.mr.c_max_ns_per_m = Some(v.damper.mr.c_min_ns_per_m);
+            let yielding = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::Mr);
+            let mut viscous = v.damper.clone();
+            viscous.passive.c_ns_per_m = v.damper.mr.c_min_ns_per_m;
+            let mut stages = OneDofLanding::new(&v, &s);
+            stages.model.integrator = Integrator::Stages;
+            let reference = stages.run(&viscous, DamperKind::Passive);
+            if device == DeviceKind::Bingham {
+                assert_eq!(yielding.legs, reference.legs, "{device:?} {}", s.id);
+            } else {
+                let (a, b) = (&yielding.legs[0], &reference.legs[0]);
+                assert!(rel(a.peak_spring_n, b.peak_spring_n) < 1e-9, "{}", s.id);
+                assert!(rel(a.peak_total_n, b.peak_total_n) < 1e-9, "{}", s.id);
+                assert!(rel(a.max_stroke_m, b.max_stroke_m) < 1e-9, "{}", s.id);
+            }
+        }
+    }
+}
+
+/// Under a sinusoidal stroke of amplitude X >> z_y the Bouc-Wen loop is
+/// Bingham's rectangle with rounded corners: it dissipates per cycle
+/// 4 u f_y X + pi c0 omega X^2 (the rectangle and the viscous ellipse) to
+/// within the corners' share, a few z_y / X; and always a positive amount.
+#[test]
+fn bouc_wen_loop_dissipates_like_a_rounded_bingham_rectangle() {
+    use touchdown::damper::{Device, DeviceSettings};
+    let settings = DeviceSettings {
+        model: touchdown::damper::DeviceKind::BoucWen,
+        ..Default::default()
+    };
+    let (c_min, c_max) = (500.0, 42_723.0);
+    let device = settings.build(c_min, c_max);
+    let Device::BoucWen(w) = device else { panic!() };
+    let f_y = (c_max - c_min) * settings.v_ref_mps;
+    for (u, x_amp) in [(1.0, 0.1), (0.5, 0.1), (1.0, 0.05), (0.0, 0.1)] {
+        let c = c_min + u * (c_max - c_min);
+        let omega = 2.0 * std::f64::consts::PI * 2.0; // 2 Hz
+        let (steps, cycles) = (20_000, 3);
+        let h = cycles as f64 * 2.0 * std::f64::consts::PI / omega / steps as f64;
+        let mut z = 0.0;
+        let mut work_last_cycle = 0.0;
+        for i in 0..steps {
+            let t = i as f64 * h;
+            // RK4 for z under the prescribed rate; work by the midpoint rule.
+            let v = |t: f64| x_amp * omega * (omega * t).cos();
+            let k1 = w.z_rate(v(t), z);
+            let k2 = w.z_rate(v(t + h / 2.0), z + h / 2.0 * k1);
+            let k3 = w.z_rate(v(t + h / 2.0), z + h / 2.0 * k2);
+            let k4 = w.z_rate(v(t + h), z + h * k3);
+            let z_mid = z + h / 2.0 * k1;
+            let (f_mid, _) = device.force(c, v(t + h / 2.0), z_mid);
+            z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            if i >= steps * (cycles - 1) / cycles {
+                work_last_cycle += f_mid * v(t + h / 2.0) * h;
+            }
+        }
+        let rectangle = 4.0 * u * f_y * x_amp;
+        let ellipse = std::f64::consts::PI * w.c0 * omega * x_amp * x_amp;
+        let want = rectangle + ellipse;
+        assert!(work_last_cycle > 0.0);
+        let corners = 3.0 * w.z_y / x_amp;
+        assert!(
+            (work_last_cycle / want - 1.0).abs() < corners.max(1e-3),
+            "u {u}, X {x_amp}: {work_last_cycle} J per cycle vs {want} J"
+        );
+    }
+}
+
+/// Neither yielding device creates energy in a free landing: the leg ends
+/// with less energy than it landed with, and the damper's work is positive
+/// at every step's end (summed so far).
+#[test]
+fn yielding_devices_do_not_create_energy() {
+    use touchdown::damper::DeviceKind;
+    use touchdown::trace::Trace;
+    for device in [DeviceKind::Bingham, DeviceKind::BoucWen] {
+        let v = on_device(device);
+        for s in Scenario::study_scenarios() {
+            let landing = OneDofLanding::new(&v, &s);
+            let (m, k, g) = (
+                landing.model.mass_kg,
+                landing.model.stiffness_n_per_m,
+                landing.model.gravity,
+            );
+            for kind in DamperKind::ALL {
+                let (_, trace): (_, Trace) = landing.run_traced(&v.damper, kind);
+                let energy = |x: f64, rate: f64| {
+                    0.5 * m * rate * rate - m * g * x + if x > 0.0 { 0.5 * k * x * x } else { 0.0 }
+                };
+                let (first, last) = (&trace.samples[0], trace.samples.last().unwrap());
+                let (e0, e1) = (
+                    energy(first.stroke_m, first.stroke_rate_mps),
+                    energy(last.stroke_m, last.stroke_rate_mps),
+                );
+                assert!(e1 < e0, "{device:?} {kind:?} {}: {e0} -> {e1} J", s.id);
+                let mut work = 0.0;
+                for w in trace.samples.windows(2) {
+                    let damper = |p: &LegSample| p.total_n - p.spring_n;
+                    let dx = w[1].stroke_m - w[0].stroke_m;
+                    work += 0.5 * (damper(&w[0]) + damper(&w[1])) * dx;
+                    assert!(work > -1.0, "{device:?} {kind:?} {}: work {work} J", s.id);
+                }
+            }
+        }
+    }
+}
+
+/// The yielding devices' landings converge: halving dt moves every peak of
+/// every MR law by less than 0.5%, S1..S9.
+#[test]
+fn yielding_devices_converge_in_dt() {
+    use touchdown::damper::DeviceKind;
+    for device in [DeviceKind::Bingham, DeviceKind::BoucWen] {
+        let v = on_device(device);
+        for s in Scenario::study_scenarios() {
+            let mut fine = s.clone();
+            fine.sim.dt_s = s.sim.dt_s / 2.0;
+            for kind in [DamperKind::Mr, DamperKind::SkyhookContinuous] {
+                let a = OneDofLanding::new(&v, &s).run(&v.damper, kind);
+                let b = OneDofLanding::new(&v, &fine).run(&v.damper, kind);
+                for (x, y) in [
+                    (a.peak_spring_n(), b.peak_spring_n()),
+                    (a.peak_total_n(), b.peak_total_n()),
+                    (a.max_stroke_m(), b.max_stroke_m()),
+                ] {
+                    assert!(rel(x, y) < 5e-3, "{device:?} {kind:?} {}: {x} vs {y}", s.id);
+                }
+            }
+        }
+    }
+}

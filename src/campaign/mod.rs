@@ -114,6 +114,7 @@ pub fn land_sample(c: &LoadedCampaign, index: usize) -> Result<Vec<LandingRow>, 
         }
         ModelKind::ThreeD => {
             let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
+            vehicle.damper.check_3d()?;
             let model = ThreeDModel::new(&vehicle, &scenario, ground, draw.mu)?;
             campaign
                 .dampers

@@ -6,12 +6,14 @@
 //! A new law is one new file here plus its entry in [`DamperKind`],
 //! [`DamperSettings`] and [`Damper`].
 
+pub mod device;
 mod force_limit;
 mod lag;
 mod passive;
 mod skyhook;
 mod skyhook_continuous;
 
+pub use device::{Device, DeviceKind, DeviceSettings};
 pub use force_limit::{ForceLimit, ForceLimitSettings};
 pub use lag::ActuationLag;
 pub use passive::{Passive, PassiveSettings};
@@ -62,6 +64,10 @@ pub trait DamperLaw {
     /// `None` for the other laws.
     fn force_limit(&self) -> Option<ForceLimitOutcome> {
         None
+    }
+    /// The device that turns the coefficient into a force.
+    fn device(&self) -> Device {
+        Device::Viscous
     }
 }
 
@@ -130,6 +136,10 @@ pub struct DamperSettings {
     pub skyhook_continuous: ContinuousSkyhookSettings,
     #[serde(default)]
     pub force_limit: ForceLimitSettings,
+    /// How the MR laws' coefficient becomes a force: viscous (the study's),
+    /// Bingham or Bouc-Wen.
+    #[serde(default)]
+    pub device: DeviceSettings,
 }
 
 impl DamperSettings {
@@ -137,18 +147,39 @@ impl DamperSettings {
         self.passive.validate(origin)?;
         self.mr.validate(origin)?;
         self.skyhook_continuous.validate(origin)?;
-        self.force_limit.validate(origin)
+        self.force_limit.validate(origin)?;
+        self.device.validate(origin)
+    }
+
+    /// The 3D model drives only the viscous device so far: a yielding
+    /// device's force on a 50 kg foot needs an implicit solve there (the
+    /// Bingham yield force as a joint motor, like the ground friction).
+    pub fn check_3d(&self) -> Result<(), crate::error::Error> {
+        match self.device.model {
+            DeviceKind::Viscous => Ok(()),
+            other => Err(crate::error::Error::Usage(format!(
+                "the {} MR device runs in the 1-DOF model only so far; use --model 1dof, or the viscous device",
+                match other {
+                    DeviceKind::Bingham => "bingham",
+                    _ => "bouc-wen",
+                }
+            ))),
+        }
     }
 
     /// The law of `kind`, sized for `strut`, with the MR device's actuation
     /// lag when it runs on it (every law but the passive one).
     pub fn build(&self, kind: DamperKind, strut: &StrutSizing) -> Damper {
         let law = self.law(kind, strut);
-        let lag = match kind {
-            DamperKind::Passive => None,
-            _ => ActuationLag::new(self.mr.lag_ms * 1e-3, strut.dt_s, law.bounds().0),
+        let (c_min, c_max) = law.bounds();
+        let (lag, device) = match kind {
+            DamperKind::Passive => (None, Device::Viscous),
+            _ => (
+                ActuationLag::new(self.mr.lag_ms * 1e-3, strut.dt_s, c_min),
+                self.device.build(c_min, c_max),
+            ),
         };
-        Damper { law, lag }
+        Damper { law, lag, device }
     }
 
     fn law(&self, kind: DamperKind, strut: &StrutSizing) -> Law {
@@ -173,6 +204,7 @@ impl DamperSettings {
 pub struct Damper {
     pub law: Law,
     pub lag: Option<ActuationLag>,
+    pub device: Device,
 }
 
 /// Any of the laws, chosen at run time. An enum rather than a trait object
@@ -232,5 +264,8 @@ impl DamperLaw for Damper {
     }
     fn force_limit(&self) -> Option<ForceLimitOutcome> {
         self.law.force_limit()
+    }
+    fn device(&self) -> Device {
+        self.device
     }
 }

@@ -12,7 +12,7 @@
 //!   coefficient, precomputed once and applied with fused multiply-adds.
 //!   Steps that touch the clamp fall back to the stages.
 
-use crate::damper::{DamperKind, DamperLaw, DamperSettings, StrutSizing, StrutState};
+use crate::damper::{DamperKind, DamperLaw, DamperSettings, Device, StrutSizing, StrutState};
 use crate::description::{Scenario, Vehicle};
 use crate::metrics::LegMetricsAccumulator;
 use crate::model::LandingRun;
@@ -88,6 +88,59 @@ impl OneDof {
             v: s.v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
         };
         (next, [x2, x3, x4])
+    }
+
+    /// One RK4 step on a yielding device: leg state and the device's
+    /// hysteretic state z together, in `n` substeps of dt / n (the device's
+    /// own dynamics can be faster than dt). The same arithmetic as
+    /// [`OneDof::rk4`] for the leg, so a device that reduces to c s' gives
+    /// the same bits.
+    fn step_device(&self, s: State, z: f64, c: f64, device: &Device, n: usize) -> (State, f64) {
+        let h = self.dt_s / n as f64;
+        let inv_m = 1.0 / self.mass_kg;
+        let g = self.gravity;
+        let f = |x: f64, v: f64, z: f64| {
+            let (damper, z_rate) = device.force(c, v, z);
+            let leg = if self.contact_clamp && x < 0.0 {
+                0.0
+            } else {
+                self.stiffness_n_per_m * x + damper
+            };
+            (g - leg * inv_m, z_rate)
+        };
+        let (mut s, mut z) = (s, z);
+        for _ in 0..n {
+            let (x1, v1, z1) = (s.x, s.v, z);
+            let (a1, w1) = f(x1, v1, z1);
+            let (x2, v2, z2) = (s.x + 0.5 * h * v1, s.v + 0.5 * h * a1, z + 0.5 * h * w1);
+            let (a2, w2) = f(x2, v2, z2);
+            let (x3, v3, z3) = (s.x + 0.5 * h * v2, s.v + 0.5 * h * a2, z + 0.5 * h * w2);
+            let (a3, w3) = f(x3, v3, z3);
+            let (x4, v4, z4) = (s.x + h * v3, s.v + h * a3, z + h * w3);
+            let (a4, w4) = f(x4, v4, z4);
+            z += h / 6.0 * (w1 + 2.0 * w2 + 2.0 * w3 + w4);
+            s = State {
+                x: s.x + h / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4),
+                v: s.v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
+            };
+        }
+        (s, z)
+    }
+
+    /// Substeps a device needs: its fastest rate times the substep kept
+    /// under 0.5 (RK4 is stable to 2.8), judged at touchdown speed `v0`.
+    fn device_substeps(&self, device: &Device, v0: f64) -> usize {
+        ((self.dt_s * device.rate(self.mass_kg, v0) / 0.5).ceil() as usize).max(1)
+    }
+
+    /// A sample on a device: the total force is the spring plus the
+    /// device's force.
+    fn sample_device(&self, i: usize, s: State, z: f64, c: f64, device: &Device) -> LegSample {
+        let mut sample = self.sample(i, s, c);
+        if !(self.contact_clamp && s.x < 0.0) {
+            sample.total_n = self.stiffness_n_per_m * s.x + device.force(c, s.v, z).0;
+        }
+        sample
     }
 
     /// One reference RK4 step with coefficient `c` held through it.
@@ -200,13 +253,24 @@ impl OneDof {
     {
         let mut maps: [StepMapCache; L] = std::array::from_fn(|_| StepMapCache::default());
         let mut s = initial;
+        // Yielding devices step their own way, with their state z.
+        let devices: [Device; L] = std::array::from_fn(|j| laws[j].device());
+        let substeps: [usize; L] =
+            std::array::from_fn(|j| lanes[j].device_substeps(&devices[j], s[j].v));
+        let mut z = [0.0; L];
         let mut c: [f64; L] = std::array::from_fn(|j| laws[j].coefficient(&strut(s[j])));
         for j in 0..L {
-            observers[j].observe(&lanes[j].sample(0, s[j], c[j]));
+            observers[j].observe(&lanes[j].sample_device(0, s[j], z[j], c[j], &devices[j]));
         }
         for i in 1..=lanes[0].steps {
             for j in 0..L {
                 let model = &lanes[j];
+                if !devices[j].is_viscous() {
+                    (s[j], z[j]) = model.step_device(s[j], z[j], c[j], &devices[j], substeps[j]);
+                    observers[j].observe(&model.sample_device(i, s[j], z[j], c[j], &devices[j]));
+                    c[j] = laws[j].coefficient(&strut(s[j]));
+                    continue;
+                }
                 s[j] = match model.integrator {
                     Integrator::Stages => model.step(s[j], c[j]),
                     Integrator::StepMap => match maps[j].get(model, c[j]) {

@@ -196,8 +196,8 @@ fn law_notes(runs: &[RunReport]) -> String {
             } else {
                 format!(
                     "{}: peak total {peak:.1} kN, {:.1}% over the {target:.1} kN target: the law \
-                     predicts each step with its 1-DOF leg, which the foot and the other legs \
-                     move in 3D\n",
+                     predicts each step with a viscous 1-DOF leg, which the 3D model (foot, other \
+                     legs) or a yielding MR device departs from\n",
                     run.damper,
                     100.0 * (peak / target - 1.0)
                 )
