@@ -57,6 +57,29 @@ fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, at: SeriesLabelPosition) -> Res
         .map_err(plot_err)
 }
 
+/// Axes of peak spring (x) against peak total force (y), in kN: the plane
+/// of the sweep and the Pareto study.
+fn spring_total_chart<'a, 'b>(
+    root: &'a Area<'b>,
+    caption: &str,
+    (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
+) -> Result<Chart<'a, 'b>, Error> {
+    let mut chart = ChartBuilder::on(root)
+        .caption(caption, ("sans-serif", 24))
+        .margin(14)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x, y)
+        .map_err(plot_err)?;
+    chart
+        .configure_mesh()
+        .x_desc("peak spring force (kN)")
+        .y_desc("peak total force (kN)")
+        .draw()
+        .map_err(plot_err)?;
+    Ok(chart)
+}
+
 /// Render with `draw` onto a white canvas and return the SVG.
 fn svg(draw: impl FnOnce(&Area) -> Result<(), Error>) -> Result<String, Error> {
     let mut out = String::new();
@@ -240,22 +263,11 @@ pub fn figure_3(title: &str, sweep: &Sweep) -> Result<String, Error> {
         );
         let xmax = top(pts.iter().map(|p| p.0).chain([mr.0]));
         let ymax = top(pts.iter().map(|p| p.1).chain([mr.1]));
-        let mut chart = ChartBuilder::on(root)
-            .caption(
-                format!("Figure 3. Passive sweep and the MR point, {title}"),
-                ("sans-serif", 24),
-            )
-            .margin(14)
-            .x_label_area_size(44)
-            .y_label_area_size(64)
-            .build_cartesian_2d(0.0..xmax, 0.0..ymax)
-            .map_err(plot_err)?;
-        chart
-            .configure_mesh()
-            .x_desc("peak spring force (kN)")
-            .y_desc("peak total force (kN)")
-            .draw()
-            .map_err(plot_err)?;
+        let mut chart = spring_total_chart(
+            root,
+            &format!("Figure 3. Passive sweep and the MR point, {title}"),
+            (0.0..xmax, 0.0..ymax),
+        )?;
         chart
             .draw_series(LineSeries::new(
                 pts.iter().map(|p| (p.0, p.1)),
@@ -413,19 +425,11 @@ pub fn pareto(title: &str, r: &crate::report::ParetoReport) -> Result<String, Er
     let xmin = all().map(|p| p.0).fold(f64::INFINITY, f64::min) * 0.9;
     let ymin = all().map(|p| p.1).fold(f64::INFINITY, f64::min) * 0.9;
     svg(|root| {
-        let mut chart = ChartBuilder::on(root)
-            .caption(format!("Pareto study, {title}"), ("sans-serif", 24))
-            .margin(14)
-            .x_label_area_size(44)
-            .y_label_area_size(64)
-            .build_cartesian_2d(xmin..xmax, ymin..ymax)
-            .map_err(plot_err)?;
-        chart
-            .configure_mesh()
-            .x_desc("peak spring force (kN)")
-            .y_desc("peak total force (kN)")
-            .draw()
-            .map_err(plot_err)?;
+        let mut chart = spring_total_chart(
+            root,
+            &format!("Pareto study, {title}"),
+            (xmin..xmax, ymin..ymax),
+        )?;
         let inside = |p: &&crate::report::ParetoPointReport| {
             p.peak_spring_kn <= xmax && p.peak_total_kn <= ymax
         };
