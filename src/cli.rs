@@ -183,7 +183,7 @@ pub struct VehicleArgs {
     /// MR actuation lag: first-order time constant from commanded to delivered coefficient (ms; 0 = the study's instantaneous switching).
     #[arg(long, value_name = "MS", allow_negative_numbers = true)]
     pub mr_lag_ms: Option<f64>,
-    /// The MR device model: viscous (the study's), bingham or bouc-wen (1-DOF only).
+    /// The MR device model: viscous (the study's), bingham (1-DOF only) or bouc-wen.
     #[arg(long, value_enum)]
     pub mr_device: Option<crate::damper::DeviceKind>,
     /// Continuous skyhook: skyhook coefficient as a fraction of critical damping.

@@ -155,6 +155,16 @@ pub struct BoucWen {
 }
 
 impl BoucWen {
+    /// z after `h` at a stroke rate `v` held through it (one RK4 step; the
+    /// 3D model's physics steps are short enough for it).
+    pub fn advance(&self, z: f64, v: f64, h: f64) -> f64 {
+        let k1 = self.z_rate(v, z);
+        let k2 = self.z_rate(v, z + 0.5 * h * k1);
+        let k3 = self.z_rate(v, z + 0.5 * h * k2);
+        let k4 = self.z_rate(v, z + h * k3);
+        z + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    }
+
     /// dz/dt at stroke rate `v` (n = 2).
     #[inline]
     pub fn z_rate(&self, v: f64, z: f64) -> f64 {
@@ -174,6 +184,12 @@ impl Device {
     #[inline(always)]
     pub fn is_viscous(&self) -> bool {
         matches!(self, Device::Viscous)
+    }
+
+    /// In a model that books a step's damper work from the stroke rates at
+    /// its ends: the start's share (the rest is the end's).
+    pub fn start_share(&self) -> f64 {
+        if self.is_viscous() { 1.0 } else { 0.5 }
     }
 
     /// The damper force (N), positive resisting compression, and dz/dt, for

@@ -151,19 +151,16 @@ impl DamperSettings {
         self.device.validate(origin)
     }
 
-    /// The 3D model drives only the viscous device so far: a yielding
-    /// device's force on a 50 kg foot needs an implicit solve there (the
-    /// Bingham yield force as a joint motor, like the ground friction).
+    /// The 3D model drives the viscous and Bouc-Wen devices. Bingham's
+    /// yield force on a 50 kg foot would need an implicit solve (tried as
+    /// the strut joint's velocity motor: its locking and the skyhook's
+    /// switching at zero stroke rate chatter, 26% off the 1-DOF leg).
     pub fn check_3d(&self) -> Result<(), crate::error::Error> {
         match self.device.model {
-            DeviceKind::Viscous => Ok(()),
-            other => Err(crate::error::Error::Usage(format!(
-                "the {} MR device runs in the 1-DOF model only so far; use --model 1dof, or the viscous device",
-                match other {
-                    DeviceKind::Bingham => "bingham",
-                    _ => "bouc-wen",
-                }
-            ))),
+            DeviceKind::Bingham => Err(crate::error::Error::Usage(
+                "the bingham MR device runs in the 1-DOF model only; use --model 1dof, or --mr-device bouc-wen (its smooth relative) in 3D".into(),
+            )),
+            _ => Ok(()),
         }
     }
 

@@ -11,8 +11,10 @@ pub mod figures;
 pub mod ground;
 pub mod strut;
 
+use crate::damper::DeviceKind;
 use crate::damper::{
-    Damper, DamperKind, DamperLaw, DamperSettings, ForceLimitOutcome, StrutSizing, StrutState,
+    Damper, DamperKind, DamperLaw, DamperSettings, Device, ForceLimitOutcome, StrutSizing,
+    StrutState,
 };
 use crate::description::{GroundModel, Scenario, Vehicle, VelocityFrame};
 use crate::error::Error;
@@ -124,6 +126,13 @@ impl ThreeDModel {
                 (k, n.max(PHYSICS_STEPS_PER_SAMPLE))
             }
         };
+        // The Bouc-Wen element is a stiff spring (f_y / z_y) applied
+        // explicitly: twice the physics steps keep its landing within 1%
+        // of the 1-DOF leg's (first order in the step).
+        let substeps = match vehicle.damper.device.model {
+            DeviceKind::BoucWen => 2 * substeps,
+            _ => substeps,
+        };
         Ok(ThreeDModel {
             struts,
             body_mass_kg: body_mass,
@@ -213,6 +222,9 @@ pub struct ThreeDLanding<'m> {
     ground_collider: Option<ColliderHandle>,
     struts: Vec<ImpulseJointHandle>,
     friction: Vec<ImpulseJointHandle>,
+    /// Each strut's damper device, and its hysteretic state (Bouc-Wen).
+    devices: Vec<Device>,
+    hysteresis: Vec<f64>,
 }
 
 impl<'m> ThreeDLanding<'m> {
@@ -316,6 +328,8 @@ impl<'m> ThreeDLanding<'m> {
             ground_collider,
             struts,
             friction,
+            devices: vec![Device::Viscous; model.legs()],
+            hysteresis: vec![0.0; model.legs()],
         }
     }
 
@@ -363,13 +377,22 @@ impl<'m> ThreeDLanding<'m> {
                 .enumerate()
                 .map(|(i, r)| {
                     let foot = self.world.bodies[self.feet[i]].translation();
-                    LegFrame {
-                        state: r.state,
-                        force: StrutForce::with_state(
+                    // A viscous damper's force is c s' at the sample; a
+                    // hysteretic device's, what the last physics step applied.
+                    let force = match self.devices[i] {
+                        Device::Viscous => StrutForce::with_state(
                             forces[i].c_ns_per_m,
                             self.model.strut_stiffness_n_per_m,
                             &r.state,
                         ),
+                        _ => StrutForce {
+                            spring_n: self.model.strut_stiffness_n_per_m * r.state.stroke,
+                            ..forces[i]
+                        },
+                    };
+                    LegFrame {
+                        state: r.state,
+                        force,
                         hip: r.hip_world,
                         foot,
                         ground_normal_n: normals[i],
@@ -387,6 +410,7 @@ impl<'m> ThreeDLanding<'m> {
     /// Land under one law per strut, recording a frame per sample.
     pub fn run(mut self, laws: &mut [Damper]) -> (Vec<Frame>, EnergyAudit) {
         let m = self.model;
+        self.devices = laws.iter().map(DamperLaw::device).collect();
         let n = m.legs();
         let h = m.h();
         let k = m.strut_stiffness_n_per_m;
@@ -442,9 +466,21 @@ impl<'m> ThreeDLanding<'m> {
         }
         let mut ground = vec![0.0; m.legs()];
         for (i, r) in readings.iter().enumerate() {
-            let f = StrutForce::compute(k, r, &mut laws[i]);
+            let mut f = StrutForce::compute(k, r, &mut laws[i]);
+            if let Device::BoucWen(w) = self.devices[i] {
+                // The force held through the step is the one at its middle:
+                // z there, from the stroke rate at its start.
+                let (z, v) = (self.hysteresis[i], r.state.stroke_rate);
+                let z_mid = w.advance(z, v, 0.5 * h);
+                f.damping_n = self.devices[i].force(f.c_ns_per_m, v, z_mid).0;
+                self.hysteresis[i] = w.advance(z, v, h);
+            }
             forces[i] = f;
-            audit.damper_j += f.damping_n * r.state.stroke_rate * h;
+            // A viscous force's work is booked at the step's start rate
+            // (the force follows the rate); a stiff hysteretic one's at the
+            // mean of the start and end rates, below: booked at either end
+            // alone, the books miss by 1% on the booster.
+            audit.damper_j += f.damping_n * r.state.stroke_rate * h * self.devices[i].start_share();
             let push = r.axis_world * f.total_n();
             self.world.bodies[self.body].add_force_at_point(-push, r.hip_world, false);
             let foot = &mut self.world.bodies[self.feet[i]];
@@ -477,6 +513,16 @@ impl<'m> ThreeDLanding<'m> {
         for i in 0..m.legs() {
             let joint = self.world.impulse_joints.get(self.struts[i]).unwrap();
             sides[i] = joint.impulses[1].hypot(joint.impulses[2]) / h;
+            if !self.devices[i].is_viscous() {
+                let after = self.model.struts[i].read(
+                    &self.world.bodies[self.body],
+                    &self.world.bodies[self.feet[i]],
+                );
+                audit.damper_j += forces[i].damping_n
+                    * after.state.stroke_rate
+                    * h
+                    * (1.0 - self.devices[i].start_share());
+            }
             normals[i] = match m.ground_model {
                 GroundModel::Contact => ground[i],
                 GroundModel::Series => self
