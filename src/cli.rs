@@ -68,6 +68,8 @@ pub enum DamperChoice {
     SkyhookContinuous,
     /// MR damper holding the strut force under --force-target.
     ForceLimit,
+    /// The force limit at the lowest target the leg allows (flat-topped force).
+    PeakMin,
     /// mr and passive, the study's pair.
     Both,
     /// Every law.
@@ -81,6 +83,7 @@ impl DamperChoice {
             DamperChoice::Passive => &[DamperKind::Passive],
             DamperChoice::SkyhookContinuous => &[DamperKind::SkyhookContinuous],
             DamperChoice::ForceLimit => &[DamperKind::ForceLimit],
+            DamperChoice::PeakMin => &[DamperKind::PeakMin],
             DamperChoice::Both => &[DamperKind::Mr, DamperKind::Passive],
             DamperChoice::All => &DamperKind::ALL,
         }

@@ -120,8 +120,27 @@ fn pareto_command_writes_its_plot_and_json() {
             .as_array()
             .unwrap()
             .iter()
-            .any(|l| l["law"] == "peak-minimising")
+            .any(|l| l["law"] == "peak-min")
     );
     assert!(v["semi_active_beats_best_passive"].is_boolean());
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+}
+
+/// The peak-minimising law's closed-form flat-top target lands each
+/// scenario within 0.5% of the lowest target the bisection finds.
+#[test]
+fn the_peak_minimising_law_reaches_the_lowest_target() {
+    let v = Vehicle::study_leg();
+    for s in Scenario::study_scenarios() {
+        let landing = OneDofLanding::new(&v, &s);
+        let lowest = lowest_target(&landing, &v.damper, 1.5).unwrap();
+        let run = landing.run(&v.damper, DamperKind::PeakMin);
+        let peak = run.peak_total_n();
+        assert_eq!(run.force_limit.unwrap().infeasible_steps, 0, "{}", s.id);
+        assert!(
+            (peak / lowest - 1.0).abs() < 5e-3,
+            "{}: peak-min {peak} vs lowest target {lowest}",
+            s.id
+        );
+    }
 }

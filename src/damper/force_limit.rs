@@ -68,7 +68,15 @@ pub struct ForceLimit {
 
 impl ForceLimit {
     pub fn new(settings: &ForceLimitSettings, mr: &SkyhookSettings, strut: &StrutSizing) -> Self {
-        let (c_min, c_max) = mr.bounds(strut);
+        Self::with_range(settings, mr.bounds(strut), strut)
+    }
+
+    /// The law on a device of range (c_min, c_max).
+    pub fn with_range(
+        settings: &ForceLimitSettings,
+        (c_min, c_max): (f64, f64),
+        strut: &StrutSizing,
+    ) -> Self {
         ForceLimit {
             target: settings.target_n,
             c_min,

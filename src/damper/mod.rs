@@ -10,6 +10,7 @@ pub mod device;
 mod force_limit;
 mod lag;
 mod passive;
+mod peak_min;
 mod skyhook;
 mod skyhook_continuous;
 
@@ -17,6 +18,7 @@ pub use device::{Device, DeviceKind, DeviceSettings};
 pub use force_limit::{ForceLimit, ForceLimitSettings};
 pub use lag::ActuationLag;
 pub use passive::{Passive, PassiveSettings};
+pub use peak_min::{PeakMin, PeakMinSettings};
 pub use skyhook::{CmaxBasis, SkyhookMr, SkyhookSettings};
 pub use skyhook_continuous::{ContinuousSkyhook, ContinuousSkyhookSettings};
 
@@ -104,6 +106,8 @@ pub enum DamperKind {
     SkyhookContinuous,
     /// MR damper holding the strut force under a target.
     ForceLimit,
+    /// The force limit at the lowest target the leg allows: a flat-topped force.
+    PeakMin,
 }
 
 impl DamperKind {
@@ -113,15 +117,17 @@ impl DamperKind {
             DamperKind::Passive => "passive",
             DamperKind::SkyhookContinuous => "skyhook-continuous",
             DamperKind::ForceLimit => "force-limit",
+            DamperKind::PeakMin => "peak-min",
         }
     }
 
     /// Every law, in the order reports list them.
-    pub const ALL: [DamperKind; 4] = [
+    pub const ALL: [DamperKind; 5] = [
         DamperKind::Mr,
         DamperKind::Passive,
         DamperKind::SkyhookContinuous,
         DamperKind::ForceLimit,
+        DamperKind::PeakMin,
     ];
 }
 
@@ -136,6 +142,8 @@ pub struct DamperSettings {
     pub skyhook_continuous: ContinuousSkyhookSettings,
     #[serde(default)]
     pub force_limit: ForceLimitSettings,
+    #[serde(default)]
+    pub peak_min: PeakMinSettings,
     /// How the MR laws' coefficient becomes a force: viscous (the study's),
     /// Bingham or Bouc-Wen.
     #[serde(default)]
@@ -148,6 +156,7 @@ impl DamperSettings {
         self.mr.validate(origin)?;
         self.skyhook_continuous.validate(origin)?;
         self.force_limit.validate(origin)?;
+        self.peak_min.validate(origin)?;
         self.device.validate(origin)
     }
 
@@ -191,6 +200,7 @@ impl DamperSettings {
             DamperKind::ForceLimit => {
                 Law::ForceLimit(ForceLimit::new(&self.force_limit, &self.mr, strut))
             }
+            DamperKind::PeakMin => Law::PeakMin(PeakMin::new(&self.peak_min, &self.mr, strut)),
         }
     }
 }
@@ -213,6 +223,7 @@ pub enum Law {
     Passive(Passive),
     SkyhookContinuous(ContinuousSkyhook),
     ForceLimit(ForceLimit),
+    PeakMin(PeakMin),
 }
 
 /// `$body` with `$d` bound to whichever law `$damper` holds.
@@ -223,6 +234,7 @@ macro_rules! each_law {
             Law::Passive($d) => $body,
             Law::SkyhookContinuous($d) => $body,
             Law::ForceLimit($d) => $body,
+            Law::PeakMin($d) => $body,
         }
     };
 }

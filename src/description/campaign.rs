@@ -345,7 +345,7 @@ impl Campaign {
                 origin,
                 "dampers",
                 "is empty",
-                "one or more of \"mr\", \"passive\", \"skyhook-continuous\", \"force-limit\"",
+                "one or more of \"mr\", \"passive\", \"skyhook-continuous\", \"force-limit\", \"peak-min\"",
             ));
         }
         if let Some(d) = self

@@ -23,6 +23,7 @@ fn legend_name(kind: DamperKind) -> &'static str {
         DamperKind::Passive => "passive",
         DamperKind::SkyhookContinuous => "continuous skyhook",
         DamperKind::ForceLimit => "force limit",
+        DamperKind::PeakMin => "peak-minimising",
     }
 }
 
@@ -32,6 +33,7 @@ fn colour(kind: DamperKind) -> RGBColor {
         DamperKind::Passive => PASSIVE,
         DamperKind::SkyhookContinuous => RGBColor(44, 160, 44),
         DamperKind::ForceLimit => RGBColor(148, 103, 189),
+        DamperKind::PeakMin => BLACK,
     }
 }
 
@@ -473,11 +475,7 @@ pub fn pareto(title: &str, r: &crate::report::ParetoReport) -> Result<String, Er
                 .into_iter()
                 .find(|k| k.name() == v.point.damper)
                 .unwrap_or(DamperKind::Mr);
-            let c = if *name == "peak-minimising" {
-                BLACK
-            } else {
-                colour(kind)
-            };
+            let c = colour(kind);
             chart
                 .draw_series(std::iter::once(
                     EmptyElement::at((*x, *y))

@@ -194,6 +194,7 @@ fn rgb(damper: &str) -> [u8; 3] {
         "passive" => [40, 120, 220],
         "skyhook-continuous" => [44, 160, 44],
         "force-limit" => [148, 103, 189],
+        "peak-min" => [40, 40, 40],
         _ => [110, 110, 110],
     }
 }

@@ -225,6 +225,7 @@ fn short_name(damper: &str) -> &str {
         "passive" => "pas",
         "skyhook-continuous" => "skyC",
         "force-limit" => "flim",
+        "peak-min" => "pmin",
         other => other,
     }
 }

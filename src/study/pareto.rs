@@ -5,8 +5,9 @@
 //! non-dominated front of (peak spring, peak total); the force-limiting law
 //! swept over its target, its front; and each law's operating point, with
 //! which passive coefficients it beats on both metrics and which beat it.
-//! The peak-minimising law is the force limit at the lowest target it can
-//! hold with the stroke inside the limit, found by bisection.
+//! The force limit's front starts at the lowest target it can hold with
+//! the stroke inside the limit, found by bisection: the truth the
+//! peak-minimising law's closed-form target is tested against.
 
 use crate::damper::{DamperKind, DamperSettings};
 use crate::model::{Lander, LandingRun};
@@ -133,6 +134,10 @@ pub fn lowest_target(
 /// The study for one scenario, landed by `landing` (the sweeps run over
 /// the cores; the order of the points does not depend on it).
 pub fn pareto(landing: &impl Lander, dampers: &DamperSettings, stroke_limit_m: f64) -> Pareto {
+    // The peak-minimising law works to the same stroke limit.
+    let mut dampers = dampers.clone();
+    dampers.peak_min.stroke_limit_m = stroke_limit_m;
+    let dampers = &dampers;
     let cs: Vec<f64> = log_spaced(PASSIVE_RANGE.0, PASSIVE_RANGE.1, PASSIVE_POINTS).collect();
     let passive: Vec<Point> = cs
         .par_iter()
@@ -162,13 +167,17 @@ pub fn pareto(landing: &impl Lander, dampers: &DamperSettings, stroke_limit_m: f
             .collect();
         front(&points)
     });
-    let mut laws: Vec<(String, Point)> = [DamperKind::Mr, DamperKind::SkyhookContinuous]
-        .into_iter()
-        .map(|k| {
-            let run = landing.land(dampers, k);
-            (k.name().to_string(), Point::of(&run, run.c_max_ns_per_m))
-        })
-        .collect();
+    let mut laws: Vec<(String, Point)> = [
+        DamperKind::Mr,
+        DamperKind::SkyhookContinuous,
+        DamperKind::PeakMin,
+    ]
+    .into_iter()
+    .map(|k| {
+        let run = landing.land(dampers, k);
+        (k.name().to_string(), Point::of(&run, run.c_max_ns_per_m))
+    })
+    .collect();
     let vehicle_target = dampers.force_limit.target_n;
     laws.push((
         format!("force-limit {:.0} kN", vehicle_target / 1e3),
@@ -177,12 +186,6 @@ pub fn pareto(landing: &impl Lander, dampers: &DamperSettings, stroke_limit_m: f
             vehicle_target,
         ),
     ));
-    if let Some(t) = lowest {
-        laws.push((
-            "peak-minimising".to_string(),
-            Point::of(&land_limited(landing, dampers, t), t),
-        ));
-    }
     // The force limit's target that beats the best passive damper by the
     // widest margin on both metrics, if any does.
     let margin = |p: &Point| {

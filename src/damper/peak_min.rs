@@ -1,0 +1,119 @@
+//! The peak-minimising law: the force limit at the lowest target a leg can
+//! be held to. For a leg of mass m on a spring k landing at v0, the lowest
+//! peak strut force is a flat top: the force F* from touchdown on, until
+//! the spring alone carries it at the bottom of the stroke, k x* = F*.
+//! Energy, (F* - m g) x* = m v0^2 / 2, gives
+//! x* = (m g + sqrt((m g)^2 + 2 k m v0^2)) / (2 k) and F* = k x*; a stroke
+//! limit below x* raises it to F* = m g + m v0^2 / (2 x_limit).
+//! (With the device's range the force cannot always be flat, so the target
+//! is a hair above F*; `touchdown pareto` finds the exact lowest target by
+//! bisection, and a test holds the two together.)
+//!
+//! The law learns v0 from its first compressing step, so it needs no
+//! scenario; in 3D, where a strut's rate builds up over the foot's impact,
+//! that is an estimate.
+
+use super::{
+    DamperKind, DamperLaw, ForceLimit, ForceLimitOutcome, ForceLimitSettings, SkyhookSettings,
+    StrutSizing, StrutState,
+};
+use crate::description::field::{Bound, Field};
+use crate::error::{InputError, Origin};
+use crate::units::GRAVITY;
+use serde::{Deserialize, Serialize};
+
+pub const STROKE_LIMIT: Field =
+    Field::new("damper.peak_min.stroke_limit_m", "", "m").min(Bound::Open(0.0));
+
+/// How far above the flat-top optimum the target sits: the device's
+/// c_max and the held-per-step coefficient cannot hold the force exactly flat.
+const HEADROOM: f64 = 1.002;
+
+/// `[damper.peak_min]` in a vehicle file (optional).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PeakMinSettings {
+    /// Largest stroke the law may use (m); default 1.5 (the booster's).
+    #[serde(default = "PeakMinSettings::default_stroke_limit")]
+    pub stroke_limit_m: f64,
+}
+
+impl Default for PeakMinSettings {
+    fn default() -> Self {
+        PeakMinSettings {
+            stroke_limit_m: Self::default_stroke_limit(),
+        }
+    }
+}
+
+impl PeakMinSettings {
+    fn default_stroke_limit() -> f64 {
+        1.5
+    }
+
+    pub fn validate(&self, origin: &Origin) -> Result<(), InputError> {
+        STROKE_LIMIT.check(self.stroke_limit_m, origin).map(drop)
+    }
+
+    /// The flat-top optimum F* (N) for a leg of mass `m` on spring `k`
+    /// landing at `v0`, within this stroke limit.
+    pub fn flat_top(&self, m: f64, k: f64, v0: f64) -> f64 {
+        let w = m * GRAVITY;
+        let x = (w + (w * w + 2.0 * k * m * v0 * v0).sqrt()) / (2.0 * k);
+        if x <= self.stroke_limit_m {
+            k * x
+        } else {
+            w + 0.5 * m * v0 * v0 / self.stroke_limit_m
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakMin {
+    settings_stroke_limit: f64,
+    mr: (f64, f64),
+    strut: StrutSizing,
+    /// The force limit, once v0 is known.
+    limit: Option<ForceLimit>,
+}
+
+impl PeakMin {
+    pub fn new(settings: &PeakMinSettings, mr: &SkyhookSettings, strut: &StrutSizing) -> Self {
+        PeakMin {
+            settings_stroke_limit: settings.stroke_limit_m,
+            mr: mr.bounds(strut),
+            strut: *strut,
+            limit: None,
+        }
+    }
+}
+
+impl DamperLaw for PeakMin {
+    fn kind(&self) -> DamperKind {
+        DamperKind::PeakMin
+    }
+    fn coefficient(&mut self, s: &StrutState) -> f64 {
+        if self.limit.is_none() && s.stroke_rate > 0.0 {
+            let settings = PeakMinSettings {
+                stroke_limit_m: self.settings_stroke_limit,
+            };
+            let target = HEADROOM
+                * settings.flat_top(self.strut.mass_kg, self.strut.spring_n_per_m, s.stroke_rate);
+            self.limit = Some(ForceLimit::with_range(
+                &ForceLimitSettings { target_n: target },
+                self.mr,
+                &self.strut,
+            ));
+        }
+        match &mut self.limit {
+            Some(l) => l.coefficient(s),
+            None => self.mr.0,
+        }
+    }
+    fn bounds(&self) -> (f64, f64) {
+        self.mr
+    }
+    fn force_limit(&self) -> Option<ForceLimitOutcome> {
+        self.limit.and_then(|l| l.force_limit())
+    }
+}
