@@ -88,6 +88,11 @@ impl ForceLimit {
         }
     }
 
+    /// Raise the target to `target` if that is higher.
+    pub fn raise_target(&mut self, target: f64) {
+        self.target = self.target.max(target);
+    }
+
     /// The predicted strut force at the end of a step under `c`.
     fn predicted(&self, s: &StrutState, c: f64) -> f64 {
         let (x, v, h) = (s.stroke, s.stroke_rate, self.h);

@@ -9,9 +9,11 @@
 //! is a hair above F*; `touchdown pareto` finds the exact lowest target by
 //! bisection, and a test holds the two together.)
 //!
-//! The law learns v0 from its first compressing step, so it needs no
-//! scenario; in 3D, where a strut's rate builds up over the foot's impact,
-//! that is an estimate.
+//! The law needs no scenario: at every compressing step it solves the same
+//! balance from where the strut is, (k x* - m g)(x* - x) = m v^2 / 2, and
+//! raises its target when that asks more (in 1-DOF the touchdown estimate
+//! already holds; in 3D a strut's rate builds up over the foot's impact,
+//! and the target follows it up).
 
 use super::{
     DamperKind, DamperLaw, ForceLimit, ForceLimitOutcome, ForceLimitSettings, SkyhookSettings,
@@ -56,14 +58,21 @@ impl PeakMinSettings {
     }
 
     /// The flat-top optimum F* (N) for a leg of mass `m` on spring `k`
-    /// landing at `v0`, within this stroke limit.
-    pub fn flat_top(&self, m: f64, k: f64, v0: f64) -> f64 {
+    /// at stroke `x` and rate `v`, within this stroke limit: the root x*
+    /// of (k x* - m g)(x* - x) = m v^2 / 2 above x, F* = k x*.
+    pub fn flat_top(&self, m: f64, k: f64, x: f64, v: f64) -> f64 {
         let w = m * GRAVITY;
-        let x = (w + (w * w + 2.0 * k * m * v0 * v0).sqrt()) / (2.0 * k);
-        if x <= self.stroke_limit_m {
-            k * x
+        let b = k * x + w;
+        let end = (b
+            + (b * b - 4.0 * k * (w * x - 0.5 * m * v * v))
+                .max(0.0)
+                .sqrt())
+            / (2.0 * k);
+        if end <= self.stroke_limit_m {
+            k * end
         } else {
-            w + 0.5 * m * v0 * v0 / self.stroke_limit_m
+            // The stroke limit binds: a constant force that stops the leg there.
+            w + 0.5 * m * v * v / (self.stroke_limit_m - x).max(1e-6)
         }
     }
 }
@@ -93,17 +102,27 @@ impl DamperLaw for PeakMin {
         DamperKind::PeakMin
     }
     fn coefficient(&mut self, s: &StrutState) -> f64 {
-        if self.limit.is_none() && s.stroke_rate > 0.0 {
+        if s.stroke_rate > 0.0 {
             let settings = PeakMinSettings {
                 stroke_limit_m: self.settings_stroke_limit,
             };
             let target = HEADROOM
-                * settings.flat_top(self.strut.mass_kg, self.strut.spring_n_per_m, s.stroke_rate);
-            self.limit = Some(ForceLimit::with_range(
-                &ForceLimitSettings { target_n: target },
-                self.mr,
-                &self.strut,
-            ));
+                * settings.flat_top(
+                    self.strut.mass_kg,
+                    self.strut.spring_n_per_m,
+                    s.stroke.max(0.0),
+                    s.stroke_rate,
+                );
+            match &mut self.limit {
+                Some(l) => l.raise_target(target),
+                None => {
+                    self.limit = Some(ForceLimit::with_range(
+                        &ForceLimitSettings { target_n: target },
+                        self.mr,
+                        &self.strut,
+                    ))
+                }
+            }
         }
         match &mut self.limit {
             Some(l) => l.coefficient(s),
