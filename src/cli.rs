@@ -27,7 +27,8 @@ use std::path::PathBuf;
     version,
     about = "Rocket boosters landing on legs: skyhook MR vs passive dampers",
     long_about = "Rocket boosters landing on legs: the study's 1-DOF MR vs passive damper model, \
-                  reproduced exactly.\n\nUnits: SI inside and in flags; tables print kN, cm, ms \
+                  reproduced exactly; a full 3D booster in Rapier; control laws, MR lag and \
+                  yielding MR devices beyond the study; Monte Carlo campaigns.\n\nUnits: SI inside and in flags; tables print kN, cm, ms \
                   as the study does. Exit codes: 0 ok, 1 a validation check failed, 2 bad input \
                   or unwritable output."
 )]
@@ -38,7 +39,7 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Land one scenario with the MR and/or passive damper.
+    /// Land one scenario with one or more damper laws (3D by default).
     Land(LandArgs),
     /// The study's Table 2: nine scenarios, MR vs passive, with reductions.
     Table(TableArgs),
