@@ -404,3 +404,21 @@ fn campaigns_take_every_law() {
     let s = summary::summarise(&rows).unwrap();
     assert_eq!(s.dampers.len(), DamperKind::ALL.len());
 }
+
+/// Files a campaign names are found beside it, not in the working folder.
+#[test]
+fn campaign_files_are_found_beside_the_campaign() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut vehicle = std::fs::read_to_string("vehicles/study-leg.toml").unwrap();
+    vehicle = vehicle.replace("mass_kg = 5000.0", "mass_kg = 4000.0");
+    std::fs::write(dir.path().join("light-leg.toml"), vehicle).unwrap();
+    std::fs::write(
+        dir.path().join("c.toml"),
+        "name = \"beside\"\nvehicle = \"light-leg.toml\"\nsamples = 2\nseed = 1\n",
+    )
+    .unwrap();
+    let c = Campaign::load(dir.path().join("c.toml").to_str().unwrap()).unwrap();
+    assert_eq!(c.vehicle.leg.mass_kg, 4000.0);
+    assert_eq!(c.scenario.id, "S2");
+    assert_eq!(c.campaign.dampers, [DamperKind::Mr, DamperKind::Passive]);
+}
