@@ -2,6 +2,7 @@
 
 use crate::campaign::shard::Shard;
 use crate::campaign::summary::CampaignSummary;
+use crate::damper::DamperKind;
 use crate::description::LoadedCampaign;
 use crate::report::{
     LandReport, LegReport, ParetoReport, RunReport, ScenarioReport, SensitivityReport, SweepReport,
@@ -588,8 +589,22 @@ pub fn campaign_summary(s: &CampaignSummary) -> String {
         p.row(row);
     }
     let landings = s.dampers.first().map_or(0, |d| d.landings);
+    // The study's comparison, on the campaign's design loads.
+    let of = |kind| s.dampers.iter().find(|d| d.damper == kind);
+    let versus = match (of(DamperKind::Mr), of(DamperKind::Passive)) {
+        (Some(mr), Some(pas)) => {
+            let change = |a: f64, b: f64| 100.0 * (a / b - 1.0);
+            format!(
+                "\nMR against passive at p99: peak spring {:+.1}%, peak total {:+.1}%, stroke {:+.1}%\n",
+                change(mr.peak_spring_n.p99, pas.peak_spring_n.p99),
+                change(mr.peak_total_n.p99, pas.peak_total_n.p99),
+                change(mr.max_stroke_m.p99, pas.max_stroke_m.p99)
+            )
+        }
+        _ => String::new(),
+    };
     format!(
-        "{} of {} samples, {landings} landings per law\n\n{}\n{}",
+        "{} of {} samples, {landings} landings per law\n\n{}\n{}{versus}",
         s.landed_samples,
         s.samples,
         t.render(),
