@@ -422,3 +422,34 @@ fn campaign_files_are_found_beside_the_campaign() {
     assert_eq!(c.scenario.id, "S2");
     assert_eq!(c.campaign.dampers, [DamperKind::Mr, DamperKind::Passive]);
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+    /// Whatever distribution a campaign file gives, if it validates, every
+    /// draw lies in its input's allowed range (here the tilt, 0 <= tilt < 90).
+    #[test]
+    fn valid_dispersions_draw_inside_their_range(
+        kind in 0usize..3,
+        a in -20.0f64..100.0,
+        b in 0.01f64..60.0,
+        seed in 0u64..1000,
+    ) {
+        let dist = match kind {
+            0 => Distribution::Uniform { min: a, max: a + b },
+            1 => Distribution::Normal { mean: a, sd: b / 10.0 },
+            _ => Distribution::TruncatedNormal { mean: a, sd: b, min: a.max(0.0), max: (a + b).min(89.0) },
+        };
+        let mut c = shipped();
+        c.campaign.seed = seed;
+        c.campaign.dispersions = Default::default();
+        c.campaign.dispersions.tilt_deg = Some(dist);
+        let origin = touchdown::error::Origin::File("p.toml".into());
+        if c.campaign.validate(&origin).is_ok() {
+            for i in 0..50 {
+                let t = c.draw(i).tilt_deg;
+                proptest::prop_assert!((0.0..90.0).contains(&t), "{dist:?}: {t}");
+            }
+        }
+    }
+}
