@@ -1081,7 +1081,7 @@ fn progress_bar(samples: u64, quiet: bool) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(samples);
     bar.set_style(
         indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} samples  {per_sec}  ETA {eta}",
+            "{bar:40} {pos}/{len} samples  {elapsed} elapsed  ETA {eta}",
         )
         .expect("the template is valid"),
     );
