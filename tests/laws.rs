@@ -163,8 +163,32 @@ fn force_limit_holds_its_target_or_says_it_cannot() {
             assert!(run.max_stroke_m() >= mr.max_stroke_m() - 1e-9);
         }
     }
-    // The 250 kN target holds everywhere but S3/S9's hardest landings.
-    assert!(feasible >= 20, "{feasible} of 36 feasible");
+    // Both outcomes occur (the 6 m/s landings cannot be held to 90 kN).
+    assert!(feasible > 0 && feasible < 36, "{feasible} of 36 feasible");
+}
+
+/// A target is feasible exactly when it is above the flat-top optimum F*
+/// (the closed form of the peak-minimising law), to the device's 1%.
+#[test]
+fn force_limit_feasibility_is_the_flat_top_bound() {
+    use touchdown::damper::PeakMinSettings;
+    for s in Scenario::study_scenarios() {
+        let v = Vehicle::study_leg();
+        let landing = OneDofLanding::new(&v, &s);
+        let f_star = PeakMinSettings::default().flat_top(
+            landing.model.mass_kg,
+            landing.model.stiffness_n_per_m,
+            0.0,
+            landing.initial.v,
+        );
+        for ratio in [0.9, 0.97, 1.01, 1.1, 1.5] {
+            let mut d = v.damper.clone();
+            d.force_limit.target_n = ratio * f_star;
+            let run = landing.run(&d, DamperKind::ForceLimit);
+            let held = run.force_limit.unwrap().infeasible_steps == 0;
+            assert_eq!(held, ratio > 1.0, "{} at {ratio} F* = {f_star}", s.id);
+        }
+    }
 }
 
 fn with_lag(lag_ms: f64) -> Vehicle {
