@@ -35,5 +35,56 @@ fn whole_table(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, landing, whole_table);
+/// What the laws beyond the study, the lag and the yielding devices cost,
+/// against the study's two-state skyhook on the viscous device (baseline).
+fn laws_and_devices(c: &mut Criterion) {
+    use touchdown::damper::DeviceKind;
+    let scenario = Scenario::nominal();
+    let mut group = c.benchmark_group("one_dof_laws_3s");
+    let base = Vehicle::study_leg();
+    let variants: Vec<(&str, Vehicle, DamperKind)> = vec![
+        ("mr_baseline", base.clone(), DamperKind::Mr),
+        (
+            "skyhook_continuous",
+            base.clone(),
+            DamperKind::SkyhookContinuous,
+        ),
+        ("force_limit", base.clone(), DamperKind::ForceLimit),
+        ("peak_min", base.clone(), DamperKind::PeakMin),
+        (
+            "mr_lag_15ms",
+            {
+                let mut v = base.clone();
+                v.damper.mr.lag_ms = 15.0;
+                v
+            },
+            DamperKind::Mr,
+        ),
+        (
+            "mr_bingham",
+            {
+                let mut v = base.clone();
+                v.damper.device.model = DeviceKind::Bingham;
+                v
+            },
+            DamperKind::Mr,
+        ),
+        (
+            "mr_bouc_wen",
+            {
+                let mut v = base.clone();
+                v.damper.device.model = DeviceKind::BoucWen;
+                v
+            },
+            DamperKind::Mr,
+        ),
+    ];
+    for (name, v, kind) in &variants {
+        let l = OneDofLanding::new(v, &scenario);
+        group.bench_function(*name, |b| b.iter(|| black_box(&l).run(&v.damper, *kind)));
+    }
+    group.finish();
+}
+
+criterion_group!(benches, landing, whole_table, laws_and_devices);
 criterion_main!(benches);

@@ -201,7 +201,10 @@ impl Device {
             Device::Viscous => (c * v, 0.0),
             Device::Bingham(b) => {
                 let u = b.command.u(c);
-                (b.c0 * v + u * b.f_y * (v / v.hypot(b.v_eps)), 0.0)
+                // sqrt, not hypot: a third less time, and no rate here comes near
+                // overflowing.
+                let smooth = v / (v * v + b.v_eps * b.v_eps).sqrt();
+                (b.c0 * v + u * b.f_y * smooth, 0.0)
             }
             Device::BoucWen(w) => {
                 let u = w.command.u(c);
