@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{read_with_python, touchdown};
+use common::{ok, read_with_python, touchdown};
 use serde_json::Value;
 use std::path::Path;
 use std::process::Command;
@@ -14,11 +14,31 @@ fn read_back(rrd: &Path) -> Value {
     read_with_python("rrd_read.py", rrd)
 }
 
+/// The entity paths a recording holds.
+fn entities(back: &Value) -> Vec<&str> {
+    back["entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e.as_str().unwrap())
+        .collect()
+}
+
+/// The largest value a recorded series reached.
+fn series_max(back: &Value, path: &str) -> f64 {
+    back["series"][path]
+        .as_array()
+        .unwrap_or_else(|| panic!("{path} missing"))
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .fold(f64::MIN, f64::max)
+}
+
 #[test]
 fn a_3d_recording_reads_back() {
     let dir = tempfile::tempdir().unwrap();
     let rrd = dir.path().join("landing.rrd");
-    let out = touchdown(&[
+    let out = ok(&[
         "land",
         "--legs",
         "4",
@@ -28,19 +48,9 @@ fn a_3d_recording_reads_back() {
         rrd.to_str().unwrap(),
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
     let back = read_back(&rrd);
-    let entities: Vec<&str> = back["entities"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|e| e.as_str().unwrap())
-        .collect();
+    let entities = entities(&back);
     for damper in ["mr", "passive"] {
         assert!(
             entities.contains(&format!("/world/{damper}/booster").as_str()),
@@ -73,12 +83,7 @@ fn a_3d_recording_reads_back() {
         .zip(["mr", "passive"])
     {
         for leg in 0..4 {
-            let logged = back["series"][format!("/plots/spring_force_kN/{damper}/leg{leg}")]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|v| v.as_f64().unwrap())
-                .fold(f64::MIN, f64::max);
+            let logged = series_max(&back, &format!("/plots/spring_force_kN/{damper}/leg{leg}"));
             let reported = run["legs"][leg]["peak_spring_kn"].as_f64().unwrap();
             assert_eq!(logged, reported, "{damper} leg {leg}");
         }
@@ -89,7 +94,7 @@ fn a_3d_recording_reads_back() {
 fn a_1dof_recording_reads_back() {
     let dir = tempfile::tempdir().unwrap();
     let rrd = dir.path().join("one_dof.rrd");
-    let out = touchdown(&[
+    let out = ok(&[
         "land",
         "--model",
         "1dof",
@@ -97,11 +102,6 @@ fn a_1dof_recording_reads_back() {
         rrd.to_str().unwrap(),
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
     let back = read_back(&rrd);
     let total = back["series"]["/plots/total_force_kN/1dof/mr"]
@@ -139,23 +139,13 @@ fn an_unwritable_recording_leaves_nothing() {
 fn table_and_sweep_record_their_landings() {
     let dir = tempfile::tempdir().unwrap();
     let rrd = dir.path().join("table.rrd");
-    let out = touchdown(&["table", "--rrd", rrd.to_str().unwrap(), "--json"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = ok(&["table", "--rrd", rrd.to_str().unwrap(), "--json"]);
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
     let back = read_back(&rrd);
     for row in doc["scenarios"].as_array().unwrap() {
         let id = row["id"].as_str().unwrap();
         for damper in ["mr", "passive"] {
-            let logged = back["series"][format!("/plots/spring_force_kN/{id}/{damper}")]
-                .as_array()
-                .unwrap_or_else(|| panic!("{id} {damper} missing"))
-                .iter()
-                .map(|v| v.as_f64().unwrap())
-                .fold(f64::MIN, f64::max);
+            let logged = series_max(&back, &format!("/plots/spring_force_kN/{id}/{damper}"));
             let printed = row[damper]["peak_spring_kn"].as_f64().unwrap();
             assert!(
                 (logged - printed).abs() <= 1e-9 * printed,
@@ -164,8 +154,7 @@ fn table_and_sweep_record_their_landings() {
         }
     }
     let rrd = dir.path().join("sweep.rrd");
-    let out = touchdown(&["sweep", "--rrd", rrd.to_str().unwrap(), "--json"]);
-    assert!(out.status.success());
+    ok(&["sweep", "--rrd", rrd.to_str().unwrap(), "--json"]);
     let back = read_back(&rrd);
     for c in ["500", "5000", "15000", "25000", "35000", "46556"] {
         assert_eq!(
@@ -228,7 +217,7 @@ fn land_records_by_default_under_out() {
 fn every_law_records() {
     let dir = tempfile::tempdir().unwrap();
     let rrd = dir.path().join("laws.rrd");
-    let out = touchdown(&[
+    ok(&[
         "land",
         "--model",
         "1dof",
@@ -239,19 +228,15 @@ fn every_law_records() {
         "--rrd",
         rrd.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let v = read_back(&rrd);
-    let entities: Vec<&str> = v["entities"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|e| e.as_str().unwrap())
-        .collect();
-    for law in ["mr", "passive", "skyhook-continuous", "force-limit"] {
+    let entities = entities(&v);
+    for law in [
+        "mr",
+        "passive",
+        "skyhook-continuous",
+        "force-limit",
+        "peak-min",
+    ] {
         assert!(
             entities.iter().any(|e| e.ends_with(&format!("/{law}"))),
             "{law} missing from {entities:?}"
