@@ -265,22 +265,22 @@ impl OneDof {
         for i in 1..=lanes[0].steps {
             for j in 0..L {
                 let model = &lanes[j];
-                if !devices[j].is_viscous() {
+                let sample = if devices[j].is_viscous() {
+                    s[j] = match model.integrator {
+                        Integrator::Stages => model.step(s[j], c[j]),
+                        Integrator::StepMap => match maps[j].get(model, c[j]) {
+                            Some(map) if !model.contact_clamp || map.stays_in_contact(s[j]) => {
+                                map.apply(s[j])
+                            }
+                            _ => model.step(s[j], c[j]),
+                        },
+                    };
+                    model.sample(i, s[j], c[j])
+                } else {
                     (s[j], z[j]) = model.step_device(s[j], z[j], c[j], &devices[j], substeps[j]);
-                    observers[j].observe(&model.sample_device(i, s[j], z[j], c[j], &devices[j]));
-                    c[j] = laws[j].coefficient(&strut(s[j]));
-                    continue;
-                }
-                s[j] = match model.integrator {
-                    Integrator::Stages => model.step(s[j], c[j]),
-                    Integrator::StepMap => match maps[j].get(model, c[j]) {
-                        Some(map) if !model.contact_clamp || map.stays_in_contact(s[j]) => {
-                            map.apply(s[j])
-                        }
-                        _ => model.step(s[j], c[j]),
-                    },
+                    model.sample_device(i, s[j], z[j], c[j], &devices[j])
                 };
-                observers[j].observe(&model.sample(i, s[j], c[j]));
+                observers[j].observe(&sample);
                 c[j] = laws[j].coefficient(&strut(s[j]));
             }
         }
