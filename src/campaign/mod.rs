@@ -77,6 +77,10 @@ pub fn run(
     samples: Range<usize>,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<LandingRow>, Error> {
+    // Dispersions never change the damper: check it once, not per sample.
+    if c.campaign.model == ModelKind::ThreeD {
+        c.vehicle.damper.check_3d()?;
+    }
     let size = chunk(c.campaign.model);
     let chunks: Vec<Range<usize>> = samples
         .clone()
@@ -114,7 +118,6 @@ pub fn land_sample(c: &LoadedCampaign, index: usize) -> Result<Vec<LandingRow>, 
         }
         ModelKind::ThreeD => {
             let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
-            vehicle.damper.check_3d()?;
             let model = ThreeDModel::new(&vehicle, &scenario, ground, draw.mu)?;
             campaign
                 .dampers

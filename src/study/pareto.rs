@@ -114,8 +114,20 @@ pub fn lowest_target(
     dampers: &DamperSettings,
     stroke_limit: f64,
 ) -> Option<f64> {
+    let mr_peak = landing.land(dampers, DamperKind::Mr).peak_total_n();
+    lowest_target_under(landing, dampers, stroke_limit, mr_peak)
+}
+
+/// [`lowest_target`], given the two-state skyhook's peak total force: ten
+/// times it is a target any law holds, the bisection's upper end.
+fn lowest_target_under(
+    landing: &impl Lander,
+    dampers: &DamperSettings,
+    stroke_limit: f64,
+    mr_peak: f64,
+) -> Option<f64> {
     let mut lo = landing.leg_weight_n();
-    let mut hi = 10.0 * landing.land(dampers, DamperKind::Mr).peak_total_n();
+    let mut hi = 10.0 * mr_peak;
     if !holds(&land_limited(landing, dampers, hi), stroke_limit) {
         return None;
     }
@@ -152,8 +164,11 @@ pub fn pareto(landing: &impl Lander, dampers: &DamperSettings, stroke_limit_m: f
         .min_by(|a, b| a.peak_total_n.total_cmp(&b.peak_total_n))
         .expect("the sweep has points")
         .clone();
-    let lowest = lowest_target(landing, dampers, stroke_limit_m);
-    let mr_peak = landing.land(dampers, DamperKind::Mr).peak_total_n();
+    // The two-state skyhook, landed once: its point, and the ends of the
+    // force limit's search and sweep.
+    let mr = landing.land(dampers, DamperKind::Mr);
+    let mr_peak = mr.peak_total_n();
+    let lowest = lowest_target_under(landing, dampers, stroke_limit_m, mr_peak);
     let force_limit_front = lowest.map_or_else(Vec::new, |t0| {
         let targets: Vec<f64> = log_spaced(t0, mr_peak.max(t0), TARGET_POINTS).collect();
         let points: Vec<Point> = targets
@@ -167,17 +182,19 @@ pub fn pareto(landing: &impl Lander, dampers: &DamperSettings, stroke_limit_m: f
             .collect();
         front(&points)
     });
-    let mut laws: Vec<(String, Point)> = [
-        DamperKind::Mr,
-        DamperKind::SkyhookContinuous,
-        DamperKind::PeakMin,
-    ]
-    .into_iter()
-    .map(|k| {
-        let run = landing.land(dampers, k);
-        (k.name().to_string(), Point::of(&run, run.c_max_ns_per_m))
-    })
-    .collect();
+    let mut laws: Vec<(String, Point)> = std::iter::once(mr)
+        .chain(
+            [DamperKind::SkyhookContinuous, DamperKind::PeakMin]
+                .into_iter()
+                .map(|k| landing.land(dampers, k)),
+        )
+        .map(|run| {
+            (
+                run.damper.name().to_string(),
+                Point::of(&run, run.c_max_ns_per_m),
+            )
+        })
+        .collect();
     let vehicle_target = dampers.force_limit.target_n;
     laws.push((
         format!("force-limit {:.0} kN", vehicle_target / 1e3),
