@@ -186,12 +186,6 @@ impl Device {
         matches!(self, Device::Viscous)
     }
 
-    /// In a model that books a step's damper work from the stroke rates at
-    /// its ends: the start's share (the rest is the end's).
-    pub fn start_share(&self) -> f64 {
-        if self.is_viscous() { 1.0 } else { 0.5 }
-    }
-
     /// The damper force (N), positive resisting compression, and dz/dt, for
     /// the coefficient `c` held this step, stroke rate `v` and hysteretic
     /// state `z`.

@@ -32,7 +32,7 @@ pub const STROKE_LIMIT: Field =
 const HEADROOM: f64 = 1.002;
 
 /// `[damper.peak_min]` in a vehicle file (optional).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PeakMinSettings {
     /// Largest stroke the law may use (m); default 1.5 (the booster's).
@@ -79,7 +79,7 @@ impl PeakMinSettings {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeakMin {
-    settings_stroke_limit: f64,
+    settings: PeakMinSettings,
     mr: (f64, f64),
     strut: StrutSizing,
     /// The force limit, once v0 is known.
@@ -89,7 +89,7 @@ pub struct PeakMin {
 impl PeakMin {
     pub fn new(settings: &PeakMinSettings, mr: &SkyhookSettings, strut: &StrutSizing) -> Self {
         PeakMin {
-            settings_stroke_limit: settings.stroke_limit_m,
+            settings: *settings,
             mr: mr.bounds(strut),
             strut: *strut,
             limit: None,
@@ -103,11 +103,8 @@ impl DamperLaw for PeakMin {
     }
     fn coefficient(&mut self, s: &StrutState) -> f64 {
         if s.stroke_rate > 0.0 {
-            let settings = PeakMinSettings {
-                stroke_limit_m: self.settings_stroke_limit,
-            };
             let target = HEADROOM
-                * settings.flat_top(
+                * self.settings.flat_top(
                     self.strut.mass_kg,
                     self.strut.spring_n_per_m,
                     s.stroke.max(0.0),

@@ -476,11 +476,8 @@ impl<'m> ThreeDLanding<'m> {
                 self.hysteresis[i] = w.advance(z, v, h);
             }
             forces[i] = f;
-            // A viscous force's work is booked at the step's start rate
-            // (the force follows the rate); a stiff hysteretic one's at the
-            // mean of the start and end rates, below: booked at either end
-            // alone, the books miss by 1% on the booster.
-            audit.damper_j += f.damping_n * r.state.stroke_rate * h * self.devices[i].start_share();
+            // The damper's work: its start share now, the rest after the step.
+            audit.damper_j += f.damping_n * r.state.stroke_rate * h * start_share(&self.devices[i]);
             let push = r.axis_world * f.total_n();
             self.world.bodies[self.body].add_force_at_point(-push, r.hip_world, false);
             let foot = &mut self.world.bodies[self.feet[i]];
@@ -521,7 +518,7 @@ impl<'m> ThreeDLanding<'m> {
                 audit.damper_j += forces[i].damping_n
                     * after.state.stroke_rate
                     * h
-                    * (1.0 - self.devices[i].start_share());
+                    * (1.0 - start_share(&self.devices[i]));
             }
             normals[i] = match m.ground_model {
                 GroundModel::Contact => ground[i],
@@ -546,6 +543,14 @@ impl<'m> ThreeDLanding<'m> {
             }
         }
     }
+}
+
+/// The share of a physics step's damper work booked at the step's start
+/// stroke rate; the rest is booked at its end rate. A viscous force follows
+/// the rate: all at the start. A stiff hysteretic one, half and half:
+/// booked at either end alone, the books miss by 1% on the booster.
+fn start_share(device: &Device) -> f64 {
+    if device.is_viscous() { 1.0 } else { 0.5 }
 }
 
 /// Land `model` with the `kind` law of `dampers` on every strut.
