@@ -358,7 +358,11 @@ fn bouc_wen_loop_dissipates_like_a_rounded_bingham_rectangle() {
             let k3 = w.z_rate(v(t + h / 2.0), z + h / 2.0 * k2);
             let k4 = w.z_rate(v(t + h), z + h * k3);
             let z_mid = z + h / 2.0 * k1;
-            let (f_mid, _) = device.force(c, v(t + h / 2.0), z_mid);
+            let state = touchdown::damper::device::DeviceState {
+                z: z_mid,
+                ..Default::default()
+            };
+            let (f_mid, _) = device.force(c, v(t + h / 2.0), &state);
             z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
             if i >= steps * (cycles - 1) / cycles {
                 work_last_cycle += f_mid * v(t + h / 2.0) * h;
@@ -383,7 +387,11 @@ fn bouc_wen_loop_dissipates_like_a_rounded_bingham_rectangle() {
 fn yielding_devices_do_not_create_energy() {
     use touchdown::damper::DeviceKind;
     use touchdown::trace::Trace;
-    for device in [DeviceKind::Bingham, DeviceKind::BoucWen] {
+    for device in [
+        DeviceKind::Bingham,
+        DeviceKind::BoucWen,
+        DeviceKind::Spencer,
+    ] {
         let v = on_device(device);
         for s in Scenario::study_scenarios() {
             let landing = OneDofLanding::new(&v, &s);
@@ -420,7 +428,11 @@ fn yielding_devices_do_not_create_energy() {
 #[test]
 fn yielding_devices_converge_in_dt() {
     use touchdown::damper::DeviceKind;
-    for device in [DeviceKind::Bingham, DeviceKind::BoucWen] {
+    for device in [
+        DeviceKind::Bingham,
+        DeviceKind::BoucWen,
+        DeviceKind::Spencer,
+    ] {
         let v = on_device(device);
         for s in Scenario::study_scenarios() {
             let mut fine = s.clone();
@@ -437,5 +449,92 @@ fn yielding_devices_converge_in_dt() {
                 }
             }
         }
+    }
+}
+
+/// Spencer et al. (1997)'s prototype, with their parameters, under their
+/// test stroke (2.5 Hz, 1.5 cm) at a steady field, 0 to 2.25 V: the loop
+/// is a Bingham rectangle of yield force F_y = c1/(c0+c1) alpha z_s with
+/// the post-yield dashpot c0 c1/(c0+c1) (the Bouc-Wen element saturated,
+/// c1 in series), so each cycle dissipates 4 F_y X + pi c omega X^2 (the k0
+/// spring gives back what it takes). The corners (z's rise over
+/// z_s / A = 21 um, c1's roll-off below F_y / c1 = 3.4 cm/s) and k0's share
+/// of the force keep it within 1% (measured: 0.3% at 2.25 V). The peak force, at the peak rate, is
+/// the post-yield force give or take k0's pull, k0 w <= k0 2 X.
+#[test]
+fn spencer_loop_at_the_published_test_is_a_rounded_rectangle() {
+    use touchdown::damper::Device;
+    use touchdown::damper::device::{DeviceState, Spencer, spencer_1997 as p};
+    let (c_min, c_max) = (0.0, 1.0);
+    let spencer = Spencer::prototype(c_min, c_max);
+    let device = Device::Spencer(spencer);
+    let omega = 2.0 * std::f64::consts::PI * p::TEST_HZ;
+    let x_amp = p::TEST_AMPLITUDE_M;
+    let mut last = 0.0;
+    for volts in [0.0, 0.75, 1.5, 2.25] {
+        let field = volts / p::V_MAX;
+        let (steps, cycles) = (40_000, 4);
+        let h = cycles as f64 * 2.0 * std::f64::consts::PI / omega / steps as f64;
+        let rate = |t: f64| x_amp * omega * (omega * t).cos();
+        let mut s = DeviceState {
+            field,
+            ..Default::default()
+        };
+        let (mut work, mut peak) = (0.0, 0.0f64);
+        for i in 0..steps {
+            let t = i as f64 * h;
+            let f = |t: f64, s: &DeviceState| device.force(field, rate(t), s);
+            let (f1, k1) = f(t, &s);
+            let (_, k2) = f(t + h / 2.0, &s.plus(h / 2.0, k1));
+            let (_, k3) = f(t + h / 2.0, &s.plus(h / 2.0, k2));
+            let (f4, k4) = f(t + h, &s.plus(h, k3));
+            let s_next = s.rk4(h, [k1, k2, k3, k4]);
+            if i >= steps * (cycles - 1) / cycles {
+                // Work over the step by the trapezoid on F and the exact stroke.
+                let dx = x_amp * ((omega * (t + h)).sin() - (omega * t).sin());
+                let f_end = device.force(field, rate(t + h), &s_next).0;
+                work += 0.5 * (f1 + f_end) * dx;
+                peak = peak.max(f4.abs());
+            }
+            s = s_next;
+        }
+        let (c0, c1) = (spencer.c0.at(field), spencer.c1.at(field));
+        let f_y = c1 / (c0 + c1) * spencer.alpha.at(field) * spencer.z_saturated();
+        let dashpot = c0 * c1 / (c0 + c1);
+        let want = 4.0 * f_y * x_amp + std::f64::consts::PI * dashpot * omega * x_amp * x_amp;
+        assert!(
+            (work / want - 1.0).abs() < 0.01,
+            "{volts} V: {work} J per cycle vs {want} J"
+        );
+        assert!(work > last, "{volts} V: dissipation grows with the field");
+        last = work;
+        let post_yield = spencer.post_yield_force(field, x_amp * omega);
+        let k0_pull = c1 / (c0 + c1) * spencer.k0 * 2.0 * x_amp;
+        assert!(
+            (peak - post_yield).abs() <= k0_pull,
+            "{volts} V: peak {peak} N vs post-yield {post_yield} N +- {k0_pull} N"
+        );
+    }
+}
+
+/// Spencer's coil: a step in the command brings the field to 1 - e^(-eta t)
+/// of the new value, and the field-on force with it.
+#[test]
+fn spencer_field_follows_the_command_through_the_coil_lag() {
+    use touchdown::damper::Device;
+    use touchdown::damper::device::{DeviceState, Spencer};
+    let device = Device::Spencer(Spencer::prototype(0.0, 1.0));
+    let eta = touchdown::damper::device::spencer_1997::ETA;
+    let mut s = DeviceState::default();
+    let h = 1e-4;
+    for i in 1..=200 {
+        s = device.advance(1.0, 0.0, s, h);
+        let want = 1.0 - (-eta * i as f64 * h).exp();
+        assert!(
+            (s.field - want).abs() < 1e-9,
+            "t {} ms: field {} vs {want}",
+            i as f64 * h * 1e3,
+            s.field
+        );
     }
 }

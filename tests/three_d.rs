@@ -304,40 +304,47 @@ fn frictionless_drift_conserves_horizontal_momentum() {
     assert!(rel(travel.y, want * sin) < 1e-6, "{travel:?}");
 }
 
-/// The Bouc-Wen MR device in 3D reduces to the 1-DOF leg: paper-leg on
-/// the series ground, tilt 0, both skyhook laws, S1..S3, within 1%; and
-/// the energy books, with its hysteretic work, close within 1%.
+/// The hysteretic MR devices (Bouc-Wen, Spencer) in 3D reduce to the 1-DOF
+/// leg: paper-leg on the series ground, tilt 0, both skyhook laws, S1..S3,
+/// within 1% (measured: Bouc-Wen 0.5%, Spencer 0.3%); and the energy books,
+/// with their hysteretic work, close within 1%.
 #[test]
-fn bouc_wen_device_reduces_to_the_1dof_leg() {
-    let mut v = vehicle("paper-leg", 4);
-    v.damper.device.model = touchdown::damper::DeviceKind::BoucWen;
-    for id in ["S1", "S2", "S3"] {
-        let s = Scenario::load(id).unwrap();
-        for kind in [DamperKind::Mr, DamperKind::SkyhookContinuous] {
-            let r1 = OneDofLanding::new(&v, &s).run(&v.damper, kind);
-            let (r3, _) = run(&v, &s, GroundModel::Series, kind);
-            for l in &r3.legs {
-                for (what, got, want) in [
-                    ("spring", l.peak_spring_n, r1.legs[0].peak_spring_n),
-                    ("total", l.peak_total_n, r1.legs[0].peak_total_n),
-                    ("stroke", l.max_stroke_m, r1.legs[0].max_stroke_m),
-                ] {
-                    assert!(
-                        rel(got, want) < 0.01,
-                        "{id} {kind:?} {what}: 3D {got} vs 1-DOF {want}"
-                    );
+fn hysteretic_devices_reduce_to_the_1dof_leg() {
+    use touchdown::damper::DeviceKind;
+    for device in [DeviceKind::BoucWen, DeviceKind::Spencer] {
+        let mut v = vehicle("paper-leg", 4);
+        v.damper.device.model = device;
+        for id in ["S1", "S2", "S3"] {
+            let s = Scenario::load(id).unwrap();
+            for kind in [DamperKind::Mr, DamperKind::SkyhookContinuous] {
+                let r1 = OneDofLanding::new(&v, &s).run(&v.damper, kind);
+                let (r3, _) = run(&v, &s, GroundModel::Series, kind);
+                for l in &r3.legs {
+                    for (what, got, want) in [
+                        ("spring", l.peak_spring_n, r1.legs[0].peak_spring_n),
+                        ("total", l.peak_total_n, r1.legs[0].peak_total_n),
+                        ("stroke", l.max_stroke_m, r1.legs[0].max_stroke_m),
+                    ] {
+                        assert!(
+                            rel(got, want) < 0.01,
+                            "{device:?} {id} {kind:?} {what}: 3D {got} vs 1-DOF {want}"
+                        );
+                    }
                 }
+                let e = r3.vehicle.unwrap().energy.relative_residual();
+                assert!(
+                    e.abs() < 0.01,
+                    "{device:?} {id} {kind:?}: energy residual {e:e}"
+                );
             }
-            let e = r3.vehicle.unwrap().energy.relative_residual();
-            assert!(e.abs() < 0.01, "{id} {kind:?}: energy residual {e:e}");
         }
+        // The splayed booster on its contact ground, tilted: the books close.
+        let mut b = vehicle("booster", 4);
+        b.damper.device.model = device;
+        let mut s = Scenario::nominal();
+        s.tilt_deg = 10.0;
+        let (r, _) = run(&b, &s, GroundModel::Contact, DamperKind::Mr);
+        let e = r.vehicle.unwrap().energy.relative_residual();
+        assert!(e.abs() < 0.01, "{device:?} booster: energy residual {e:e}");
     }
-    // The splayed booster on its contact ground, tilted: the books close.
-    let mut b = vehicle("booster", 4);
-    b.damper.device.model = touchdown::damper::DeviceKind::BoucWen;
-    let mut s = Scenario::nominal();
-    s.tilt_deg = 10.0;
-    let (r, _) = run(&b, &s, GroundModel::Contact, DamperKind::Mr);
-    let e = r.vehicle.unwrap().energy.relative_residual();
-    assert!(e.abs() < 0.01, "booster: energy residual {e:e}");
 }

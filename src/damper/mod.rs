@@ -160,14 +160,14 @@ impl DamperSettings {
         self.device.validate(origin)
     }
 
-    /// The 3D model drives the viscous and Bouc-Wen devices. Bingham's
+    /// The 3D model drives the viscous, Bouc-Wen and Spencer devices. Bingham's
     /// yield force on a 50 kg foot would need an implicit solve (tried as
     /// the strut joint's velocity motor: its locking and the skyhook's
     /// switching at zero stroke rate chatter, 26% off the 1-DOF leg).
     pub fn check_3d(&self) -> Result<(), crate::error::Error> {
         match self.device.model {
             DeviceKind::Bingham => Err(crate::error::Error::Usage(
-                "the bingham MR device runs in the 1-DOF model only; use --model 1dof, or --mr-device bouc-wen (its smooth relative) in 3D".into(),
+                "the bingham MR device runs in the 1-DOF model only; use --model 1dof, or --mr-device bouc-wen (its smooth relative) or spencer in 3D".into(),
             )),
             _ => Ok(()),
         }

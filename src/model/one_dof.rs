@@ -12,6 +12,7 @@
 //!   coefficient, precomputed once and applied with fused multiply-adds.
 //!   Steps that touch the clamp fall back to the stages.
 
+use crate::damper::device::{self, DeviceState};
 use crate::damper::{DamperKind, DamperLaw, DamperSettings, Device, StrutSizing, StrutState};
 use crate::description::{Scenario, Vehicle};
 use crate::metrics::LegMetricsAccumulator;
@@ -91,54 +92,68 @@ impl OneDof {
     }
 
     /// One RK4 step on a yielding device: leg state and the device's
-    /// hysteretic state z together, in `n` substeps of dt / n (the device's
+    /// internal state together, in `n` substeps of dt / n (the device's
     /// own dynamics can be faster than dt). The same arithmetic as
     /// [`OneDof::rk4`] for the leg, so a device that reduces to c s' gives
     /// the same bits.
-    fn step_device(&self, s: State, z: f64, c: f64, device: &Device, n: usize) -> (State, f64) {
+    fn step_device(
+        &self,
+        s: State,
+        d: DeviceState,
+        c: f64,
+        device: &Device,
+        n: usize,
+    ) -> (State, DeviceState) {
         let h = self.dt_s / n as f64;
         let inv_m = 1.0 / self.mass_kg;
         let g = self.gravity;
-        let f = |x: f64, v: f64, z: f64| {
-            let (damper, z_rate) = device.force(c, v, z);
+        let f = |x: f64, v: f64, d: DeviceState| {
+            let (damper, rate) = device.force(c, v, &d);
             let leg = if self.contact_clamp && x < 0.0 {
                 0.0
             } else {
                 self.stiffness_n_per_m * x + damper
             };
-            (g - leg * inv_m, z_rate)
+            (g - leg * inv_m, rate)
         };
-        let (mut s, mut z) = (s, z);
+        let (mut s, mut d) = (s, d);
         for _ in 0..n {
-            let (x1, v1, z1) = (s.x, s.v, z);
-            let (a1, w1) = f(x1, v1, z1);
-            let (x2, v2, z2) = (s.x + 0.5 * h * v1, s.v + 0.5 * h * a1, z + 0.5 * h * w1);
-            let (a2, w2) = f(x2, v2, z2);
-            let (x3, v3, z3) = (s.x + 0.5 * h * v2, s.v + 0.5 * h * a2, z + 0.5 * h * w2);
-            let (a3, w3) = f(x3, v3, z3);
-            let (x4, v4, z4) = (s.x + h * v3, s.v + h * a3, z + h * w3);
-            let (a4, w4) = f(x4, v4, z4);
-            z += h / 6.0 * (w1 + 2.0 * w2 + 2.0 * w3 + w4);
+            let (x1, v1, d1) = (s.x, s.v, d);
+            let (a1, w1) = f(x1, v1, d1);
+            let (x2, v2, d2) = (s.x + 0.5 * h * v1, s.v + 0.5 * h * a1, d.plus(0.5 * h, w1));
+            let (a2, w2) = f(x2, v2, d2);
+            let (x3, v3, d3) = (s.x + 0.5 * h * v2, s.v + 0.5 * h * a2, d.plus(0.5 * h, w2));
+            let (a3, w3) = f(x3, v3, d3);
+            let (x4, v4, d4) = (s.x + h * v3, s.v + h * a3, d.plus(h, w3));
+            let (a4, w4) = f(x4, v4, d4);
+            d = d.rk4(h, [w1, w2, w3, w4]);
             s = State {
                 x: s.x + h / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4),
                 v: s.v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
             };
         }
-        (s, z)
+        (s, d)
     }
 
     /// Substeps a device needs: its fastest rate times the substep kept
     /// under 0.5 (RK4 is stable to 2.8), judged at touchdown speed `v0`.
     fn device_substeps(&self, device: &Device, v0: f64) -> usize {
-        ((self.dt_s * device.rate(self.mass_kg, v0) / 0.5).ceil() as usize).max(1)
+        device::substeps(self.dt_s, device.rate(self.mass_kg, v0))
     }
 
     /// A sample on a device: the total force is the spring plus the
     /// device's force.
-    fn sample_device(&self, i: usize, s: State, z: f64, c: f64, device: &Device) -> LegSample {
+    fn sample_device(
+        &self,
+        i: usize,
+        s: State,
+        d: &DeviceState,
+        c: f64,
+        device: &Device,
+    ) -> LegSample {
         let mut sample = self.sample(i, s, c);
         if !(self.contact_clamp && s.x < 0.0) {
-            sample.total_n = self.stiffness_n_per_m * s.x + device.force(c, s.v, z).0;
+            sample.total_n = self.stiffness_n_per_m * s.x + device.force(c, s.v, d).0;
         }
         sample
     }
@@ -253,14 +268,14 @@ impl OneDof {
     {
         let mut maps: [StepMapCache; L] = std::array::from_fn(|_| StepMapCache::default());
         let mut s = initial;
-        // Yielding devices step their own way, with their state z.
+        // Yielding devices step their own way, with their internal state.
         let devices: [Device; L] = std::array::from_fn(|j| laws[j].device());
         let substeps: [usize; L] =
             std::array::from_fn(|j| lanes[j].device_substeps(&devices[j], s[j].v));
-        let mut z = [0.0; L];
+        let mut d = [DeviceState::default(); L];
         let mut c: [f64; L] = std::array::from_fn(|j| laws[j].coefficient(&strut(s[j])));
         for j in 0..L {
-            observers[j].observe(&lanes[j].sample_device(0, s[j], z[j], c[j], &devices[j]));
+            observers[j].observe(&lanes[j].sample_device(0, s[j], &d[j], c[j], &devices[j]));
         }
         for i in 1..=lanes[0].steps {
             for j in 0..L {
@@ -277,8 +292,8 @@ impl OneDof {
                     };
                     model.sample(i, s[j], c[j])
                 } else {
-                    (s[j], z[j]) = model.step_device(s[j], z[j], c[j], &devices[j], substeps[j]);
-                    model.sample_device(i, s[j], z[j], c[j], &devices[j])
+                    (s[j], d[j]) = model.step_device(s[j], d[j], c[j], &devices[j], substeps[j]);
+                    model.sample_device(i, s[j], &d[j], c[j], &devices[j])
                 };
                 observers[j].observe(&sample);
                 c[j] = laws[j].coefficient(&strut(s[j]));

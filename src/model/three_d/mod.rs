@@ -12,6 +12,7 @@ pub mod ground;
 pub mod strut;
 
 use crate::damper::DeviceKind;
+use crate::damper::device::DeviceState;
 use crate::damper::{
     Damper, DamperKind, DamperLaw, DamperSettings, Device, ForceLimitOutcome, StrutSizing,
     StrutState,
@@ -222,9 +223,9 @@ pub struct ThreeDLanding<'m> {
     ground_collider: Option<ColliderHandle>,
     struts: Vec<ImpulseJointHandle>,
     friction: Vec<ImpulseJointHandle>,
-    /// Each strut's damper device, and its hysteretic state (Bouc-Wen).
+    /// Each strut's damper device, and its internal state.
     devices: Vec<Device>,
-    hysteresis: Vec<f64>,
+    device_states: Vec<DeviceState>,
 }
 
 impl<'m> ThreeDLanding<'m> {
@@ -329,7 +330,7 @@ impl<'m> ThreeDLanding<'m> {
             struts,
             friction,
             devices: vec![Device::Viscous; model.legs()],
-            hysteresis: vec![0.0; model.legs()],
+            device_states: vec![DeviceState::default(); model.legs()],
         }
     }
 
@@ -467,13 +468,14 @@ impl<'m> ThreeDLanding<'m> {
         let mut ground = vec![0.0; m.legs()];
         for (i, r) in readings.iter().enumerate() {
             let mut f = StrutForce::compute(k, r, &mut laws[i]);
-            if let Device::BoucWen(w) = self.devices[i] {
+            let device = &self.devices[i];
+            if !device.is_viscous() {
                 // The force held through the step is the one at its middle:
-                // z there, from the stroke rate at its start.
-                let (z, v) = (self.hysteresis[i], r.state.stroke_rate);
-                let z_mid = w.advance(z, v, 0.5 * h);
-                f.damping_n = self.devices[i].force(f.c_ns_per_m, v, z_mid).0;
-                self.hysteresis[i] = w.advance(z, v, h);
+                // the device's state there, from the stroke rate at its start.
+                let (d, v, c) = (self.device_states[i], r.state.stroke_rate, f.c_ns_per_m);
+                let d_mid = device.advance(c, v, d, 0.5 * h);
+                f.damping_n = device.force(c, v, &d_mid).0;
+                self.device_states[i] = device.advance(c, v, d, h);
             }
             forces[i] = f;
             // The damper's work: its start share now, the rest after the step.
