@@ -187,7 +187,7 @@ pub struct VehicleArgs {
     /// MR actuation lag: first-order time constant from commanded to delivered coefficient (ms; 0 = the study's instantaneous switching).
     #[arg(long, value_name = "MS", allow_negative_numbers = true)]
     pub mr_lag_ms: Option<f64>,
-    /// The MR device model: viscous (the study's), bingham (1-DOF only) or bouc-wen.
+    /// The MR device model: viscous (the study's), bingham, bouc-wen or spencer.
     #[arg(long, value_enum)]
     pub mr_device: Option<crate::damper::DeviceKind>,
     /// Continuous skyhook: skyhook coefficient as a fraction of critical damping.
@@ -740,7 +740,6 @@ fn land(args: &LandArgs) -> Result<(), Error> {
         ModelKind::ThreeD => {
             let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
             let mu = scenario.mu.unwrap_or(vehicle.ground.mu);
-            vehicle.damper.check_3d()?;
             let model = ThreeDModel::new(&vehicle, &scenario, ground, mu)?;
             let (runs, frames): (Vec<LandingRun>, Vec<Vec<Frame>>) = kinds
                 .iter()
@@ -999,7 +998,6 @@ fn pareto(args: &ParetoArgs) -> Result<(), Error> {
         ModelKind::ThreeD => {
             let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
             let mu = scenario.mu.unwrap_or(vehicle.ground.mu);
-            vehicle.damper.check_3d()?;
             let model = ThreeDModel::new(&vehicle, &scenario, ground, mu)?;
             scenario_report.three_d = Some(ThreeDSetupReport::new(&model, &scenario));
             study::pareto::pareto(&model, &vehicle.damper, stroke_limit)

@@ -243,3 +243,43 @@ fn every_law_records() {
         );
     }
 }
+
+/// Every MR device records in both models: the logged total strut force
+/// peaks where the JSON report says it does (3D: each leg; 1-DOF: the leg).
+#[test]
+fn every_device_records_in_both_models() {
+    let dir = tempfile::tempdir().unwrap();
+    for model in ["3d", "1dof"] {
+        for device in ["bingham", "bouc-wen", "spencer"] {
+            let rrd = dir.path().join(format!("{model}-{device}.rrd"));
+            let out = ok(&[
+                "land",
+                "--model",
+                model,
+                "--mr-device",
+                device,
+                "--damper",
+                "mr",
+                "--rrd",
+                rrd.to_str().unwrap(),
+                "--json",
+            ]);
+            let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+            let back = read_back(&rrd);
+            let legs = doc["runs"][0]["legs"].as_array().unwrap();
+            assert_eq!(legs.len(), if model == "3d" { 4 } else { 1 });
+            for (i, leg) in legs.iter().enumerate() {
+                let path = match model {
+                    "3d" => format!("/plots/total_force_kN/mr/leg{i}"),
+                    _ => "/plots/total_force_kN/1dof/mr".to_string(),
+                };
+                let logged = series_max(&back, &path);
+                let reported = leg["peak_total_kn"].as_f64().unwrap();
+                assert!(
+                    (logged - reported).abs() < 1e-9 * reported,
+                    "{model} {device} leg {i}: logged {logged} vs reported {reported} kN"
+                );
+            }
+        }
+    }
+}

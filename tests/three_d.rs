@@ -304,14 +304,25 @@ fn frictionless_drift_conserves_horizontal_momentum() {
     assert!(rel(travel.y, want * sin) < 1e-6, "{travel:?}");
 }
 
-/// The hysteretic MR devices (Bouc-Wen, Spencer) in 3D reduce to the 1-DOF
-/// leg: paper-leg on the series ground, tilt 0, both skyhook laws, S1..S3,
-/// within 1% (measured: Bouc-Wen 0.5%, Spencer 0.3%); and the energy books,
-/// with their hysteretic work, close within 1%.
+/// The yielding MR devices in 3D reduce to the 1-DOF leg: paper-leg on the
+/// series ground, tilt 0, both skyhook laws, S1..S3, within 1% (measured:
+/// Bingham 0.3%, Bouc-Wen 0.5%, Spencer 0.3%); and the energy books, with
+/// their hysteretic and yield work, close within 1%. Bingham at S1 is the
+/// exception, 2.1% short on spring and stroke: its yield force stops the
+/// gentlest landing in 9 cm, where the 50 kg foot the 1-DOF leg does not
+/// have counts; a 10 kg foot brings it within 1%.
 #[test]
-fn hysteretic_devices_reduce_to_the_1dof_leg() {
+fn yielding_devices_reduce_to_the_1dof_leg() {
     use touchdown::damper::DeviceKind;
-    for device in [DeviceKind::BoucWen, DeviceKind::Spencer] {
+    let tolerance = |device, id| match (device, id) {
+        (DeviceKind::Bingham, "S1") => 0.025,
+        _ => 0.01,
+    };
+    for device in [
+        DeviceKind::Bingham,
+        DeviceKind::BoucWen,
+        DeviceKind::Spencer,
+    ] {
         let mut v = vehicle("paper-leg", 4);
         v.damper.device.model = device;
         for id in ["S1", "S2", "S3"] {
@@ -326,7 +337,7 @@ fn hysteretic_devices_reduce_to_the_1dof_leg() {
                         ("stroke", l.max_stroke_m, r1.legs[0].max_stroke_m),
                     ] {
                         assert!(
-                            rel(got, want) < 0.01,
+                            rel(got, want) < tolerance(device, id),
                             "{device:?} {id} {kind:?} {what}: 3D {got} vs 1-DOF {want}"
                         );
                     }
@@ -346,5 +357,25 @@ fn hysteretic_devices_reduce_to_the_1dof_leg() {
         let (r, _) = run(&b, &s, GroundModel::Contact, DamperKind::Mr);
         let e = r.vehicle.unwrap().energy.relative_residual();
         assert!(e.abs() < 0.01, "{device:?} booster: energy residual {e:e}");
+    }
+}
+
+/// Bingham's S1 gap to the 1-DOF leg is the foot's: with a 10 kg foot the
+/// two-state skyhook's peaks come within 1%.
+#[test]
+fn bingham_s1_gap_is_the_foot() {
+    let mut v = vehicle("paper-leg", 4);
+    v.damper.device.model = touchdown::damper::DeviceKind::Bingham;
+    v.gear.as_mut().unwrap().foot_mass_kg = 10.0;
+    let s = Scenario::load("S1").unwrap();
+    let r1 = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::Mr);
+    let (r3, _) = run(&v, &s, GroundModel::Series, DamperKind::Mr);
+    for l in &r3.legs {
+        for (what, got, want) in [
+            ("spring", l.peak_spring_n, r1.legs[0].peak_spring_n),
+            ("stroke", l.max_stroke_m, r1.legs[0].max_stroke_m),
+        ] {
+            assert!(rel(got, want) < 0.01, "{what}: 3D {got} vs 1-DOF {want}");
+        }
     }
 }

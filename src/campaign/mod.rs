@@ -77,10 +77,6 @@ pub fn run(
     samples: Range<usize>,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<LandingRow>, Error> {
-    // Dispersions never change the damper: check it once, not per sample.
-    if c.campaign.model == ModelKind::ThreeD {
-        c.vehicle.damper.check_3d()?;
-    }
     let size = chunk(c.campaign.model);
     let chunks: Vec<Range<usize>> = samples
         .clone()

@@ -148,6 +148,13 @@ pub struct Bingham {
     pub v_eps: f64,
 }
 
+impl Bingham {
+    /// The yield force u f_y under coefficient `c` (N).
+    pub fn yield_force(&self, c: f64) -> f64 {
+        self.command.u(c) * self.f_y
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoucWen {
     command: Command,

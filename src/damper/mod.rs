@@ -160,19 +160,6 @@ impl DamperSettings {
         self.device.validate(origin)
     }
 
-    /// The 3D model drives the viscous, Bouc-Wen and Spencer devices. Bingham's
-    /// yield force on a 50 kg foot would need an implicit solve (tried as
-    /// the strut joint's velocity motor: its locking and the skyhook's
-    /// switching at zero stroke rate chatter, 26% off the 1-DOF leg).
-    pub fn check_3d(&self) -> Result<(), crate::error::Error> {
-        match self.device.model {
-            DeviceKind::Bingham => Err(crate::error::Error::Usage(
-                "the bingham MR device runs in the 1-DOF model only; use --model 1dof, or --mr-device bouc-wen (its smooth relative) or spencer in 3D".into(),
-            )),
-            _ => Ok(()),
-        }
-    }
-
     /// The law of `kind`, sized for `strut`, with the MR device's actuation
     /// lag when it runs on it (every law but the passive one).
     pub fn build(&self, kind: DamperKind, strut: &StrutSizing) -> Damper {

@@ -128,10 +128,15 @@ impl ThreeDModel {
             }
         };
         // The Bouc-Wen element is a stiff spring (f_y / z_y) applied
-        // explicitly: twice the physics steps keep its landing within 1%
-        // of the 1-DOF leg's (first order in the step).
+        // explicitly, and Bingham's yield force is the strut joint's motor,
+        // solved in one sweep with the contact and the joint's other axes:
+        // twice the physics steps keep either landing within 1% of the
+        // 1-DOF leg's (with one, Bingham's S2 stroke is 5% long). Rapier's
+        // own substeps (solver iterations) converge Bingham as well but
+        // write back only the last substep's motor impulse, so its work
+        // would not be known.
         let substeps = match vehicle.damper.device.model {
-            DeviceKind::BoucWen => 2 * substeps,
+            DeviceKind::BoucWen | DeviceKind::Bingham => 2 * substeps,
             _ => substeps,
         };
         Ok(ThreeDModel {
@@ -469,7 +474,23 @@ impl<'m> ThreeDLanding<'m> {
         for (i, r) in readings.iter().enumerate() {
             let mut f = StrutForce::compute(k, r, &mut laws[i]);
             let device = &self.devices[i];
-            if !device.is_viscous() {
+            if let Device::Bingham(b) = device {
+                // The viscous part c0 s' acts as the viscous device's does.
+                // The yield force, far too stiff about zero rate to apply
+                // explicitly on a 50 kg foot, is the strut joint's velocity
+                // motor, solved with the bodies: force-based, of slope
+                // u f_y / v_eps about zero rate (Bingham's smoothing) and
+                // capped at u f_y.
+                f.damping_n = b.c0 * r.state.stroke_rate;
+                let yield_n = b.yield_force(f.c_ns_per_m);
+                let joint = self.world.impulse_joints.get_mut(self.struts[i], false);
+                joint
+                    .unwrap()
+                    .data
+                    .set_motor_model(JointAxis::LinX, MotorModel::ForceBased)
+                    .set_motor_velocity(JointAxis::LinX, 0.0, yield_n / b.v_eps)
+                    .set_motor_max_force(JointAxis::LinX, yield_n);
+            } else if !device.is_viscous() {
                 // The force held through the step is the one at its middle:
                 // the device's state there, from the stroke rate at its start.
                 let (d, v, c) = (self.device_states[i], r.state.stroke_rate, f.c_ns_per_m);
@@ -517,10 +538,17 @@ impl<'m> ThreeDLanding<'m> {
                     &self.world.bodies[self.body],
                     &self.world.bodies[self.feet[i]],
                 );
-                audit.damper_j += forces[i].damping_n
-                    * after.state.stroke_rate
-                    * h
-                    * (1.0 - start_share(&self.devices[i]));
+                let rate = after.state.stroke_rate;
+                audit.damper_j +=
+                    forces[i].damping_n * rate * h * (1.0 - start_share(&self.devices[i]));
+                if let Device::Bingham(_) = self.devices[i] {
+                    // The motor's impulse is the one on the body, along the
+                    // axis: resisting compression, it pulls the body back.
+                    let yield_n = -joint.data.motors[JointAxis::LinX as usize].impulse / h;
+                    forces[i].damping_n += yield_n;
+                    // Implicit: it acts at the step's end rate.
+                    audit.damper_j += yield_n * rate * h;
+                }
             }
             normals[i] = match m.ground_model {
                 GroundModel::Contact => ground[i],
@@ -547,12 +575,16 @@ impl<'m> ThreeDLanding<'m> {
     }
 }
 
-/// The share of a physics step's damper work booked at the step's start
-/// stroke rate; the rest is booked at its end rate. A viscous force follows
-/// the rate: all at the start. A stiff hysteretic one, half and half:
-/// booked at either end alone, the books miss by 1% on the booster.
+/// The share of a physics step's explicit damper work booked at the step's
+/// start stroke rate; the rest is booked at its end rate. A viscous force
+/// follows the rate: all at the start (Bingham's c0 s' too; its yield force
+/// is booked apart). A stiff hysteretic one, half and half: booked at either
+/// end alone, the books miss by 1% on the booster.
 fn start_share(device: &Device) -> f64 {
-    if device.is_viscous() { 1.0 } else { 0.5 }
+    match device {
+        Device::Viscous | Device::Bingham(_) => 1.0,
+        Device::BoucWen(_) | Device::Spencer(_) => 0.5,
+    }
 }
 
 /// Land `model` with the `kind` law of `dampers` on every strut.
