@@ -42,6 +42,11 @@ fn laws_and_devices(c: &mut Criterion) {
     let scenario = Scenario::nominal();
     let mut group = c.benchmark_group("one_dof_laws_3s");
     let base = Vehicle::study_leg();
+    let on = |device| {
+        let mut v = base.clone();
+        v.damper.device.model = device;
+        v
+    };
     let variants: Vec<(&str, Vehicle, DamperKind)> = vec![
         ("mr_baseline", base.clone(), DamperKind::Mr),
         (
@@ -60,24 +65,9 @@ fn laws_and_devices(c: &mut Criterion) {
             },
             DamperKind::Mr,
         ),
-        (
-            "mr_bingham",
-            {
-                let mut v = base.clone();
-                v.damper.device.model = DeviceKind::Bingham;
-                v
-            },
-            DamperKind::Mr,
-        ),
-        (
-            "mr_bouc_wen",
-            {
-                let mut v = base.clone();
-                v.damper.device.model = DeviceKind::BoucWen;
-                v
-            },
-            DamperKind::Mr,
-        ),
+        ("mr_bingham", on(DeviceKind::Bingham), DamperKind::Mr),
+        ("mr_bouc_wen", on(DeviceKind::BoucWen), DamperKind::Mr),
+        ("mr_spencer", on(DeviceKind::Spencer), DamperKind::Mr),
     ];
     for (name, v, kind) in &variants {
         let l = OneDofLanding::new(v, &scenario);

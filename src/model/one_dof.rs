@@ -135,10 +135,11 @@ impl OneDof {
         (s, d)
     }
 
-    /// Substeps a device needs: its fastest rate times the substep kept
-    /// under 0.5 (RK4 is stable to 2.8), judged at touchdown speed `v0`.
-    fn device_substeps(&self, device: &Device, v0: f64) -> usize {
-        device::substeps(self.dt_s, device.rate(self.mass_kg, v0))
+    /// Substeps a device needs this step: its fastest rate times the
+    /// substep kept under 0.5 (RK4 is stable to 2.8), judged at the step's
+    /// starting stroke rate `v` (the hysteretic rates grow with it).
+    fn device_substeps(&self, device: &Device, v: f64) -> usize {
+        device::substeps(self.dt_s, device.rate(self.mass_kg, v))
     }
 
     /// A sample on a device: the total force is the spring plus the
@@ -270,8 +271,6 @@ impl OneDof {
         let mut s = initial;
         // Yielding devices step their own way, with their internal state.
         let devices: [Device; L] = std::array::from_fn(|j| laws[j].device());
-        let substeps: [usize; L] =
-            std::array::from_fn(|j| lanes[j].device_substeps(&devices[j], s[j].v));
         let mut d = [DeviceState::default(); L];
         let mut c: [f64; L] = std::array::from_fn(|j| laws[j].coefficient(&strut(s[j])));
         for j in 0..L {
@@ -292,7 +291,8 @@ impl OneDof {
                     };
                     model.sample(i, s[j], c[j])
                 } else {
-                    (s[j], d[j]) = model.step_device(s[j], d[j], c[j], &devices[j], substeps[j]);
+                    let n = model.device_substeps(&devices[j], s[j].v);
+                    (s[j], d[j]) = model.step_device(s[j], d[j], c[j], &devices[j], n);
                     model.sample_device(i, s[j], &d[j], c[j], &devices[j])
                 };
                 observers[j].observe(&sample);
