@@ -74,6 +74,20 @@ fn bad_input_exits_2_naming_the_field() {
     );
     let no_splay = file("nosplay.toml", &booster.replace("splay_deg = 30.0", ""));
     let no_gear = file("nogear.toml", &booster.replace("[gear]", "[gearbox]"));
+    let spencer = |name: &str, table: &str| {
+        file(
+            name,
+            &format!(
+                "{vehicle}\n[damper.device]\nmodel = \"spencer\"\n\n[damper.device.spencer]\n{table}\n"
+            ),
+        )
+    };
+    let spencer_c1 = spencer("spencer-c1.toml", "c1a_ns_per_m = -28300.0");
+    let spencer_key = spencer("spencer-key.toml", "c2a_ns_per_m = 1.0");
+    let spencer_shape = spencer(
+        "spencer-shape.toml",
+        "gamma_per_m2 = 0.0\nbeta_per_m2 = 0.0",
+    );
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["land", "--mass", "-5000"], "--mass"),
         (vec!["land", "--mass", "0"], "--mass"),
@@ -132,6 +146,18 @@ fn bad_input_exits_2_naming_the_field() {
         (
             vec!["land", "--vehicle", &no_gear],
             "unknown field `gearbox`",
+        ),
+        (
+            vec!["land", "--model", "1dof", "--vehicle", &spencer_c1],
+            "damper.device.spencer.c1a_ns_per_m = -28300 is out of range; allowed: finite number, 0 < damper.device.spencer.c1a_ns_per_m (N s/m)",
+        ),
+        (
+            vec!["land", "--model", "1dof", "--vehicle", &spencer_key],
+            "unknown field `c2a_ns_per_m`",
+        ),
+        (
+            vec!["land", "--model", "1dof", "--vehicle", &spencer_shape],
+            "gamma_per_m2 + beta_per_m2 > 0",
         ),
         (vec!["land", "--legs", "2"], "--legs = 2"),
         (vec!["land", "--legs", "40"], "3 <= --legs <= 16"),

@@ -538,3 +538,51 @@ fn spencer_field_follows_the_command_through_the_coil_lag() {
         );
     }
 }
+
+/// Spencer's scaling to the leg is a similarity: the scaled damper under
+/// the stroke L x(t) gives S times the prototype's force under x(t), at
+/// every instant (L = v_ref / v_test, S = c_max v_ref over the prototype's
+/// full-field post-yield force at v_test); and its full-field post-yield
+/// force at v_ref is c_max v_ref. Unscaled, the settings are taken as given.
+#[test]
+fn spencer_scaling_is_a_similarity() {
+    use touchdown::damper::Device;
+    use touchdown::damper::device::{DeviceState, Spencer, SpencerSettings};
+    let settings = SpencerSettings::default();
+    let (c_min, c_max, v_ref) = (500.0, 42_723.0, 3.0);
+    let proto = Spencer::unscaled(&settings, c_min, c_max);
+    let leg = Spencer::scaled(&settings, c_min, c_max, v_ref);
+    let length = v_ref / settings.test_rate_mps;
+    let force = c_max * v_ref / proto.post_yield_force(1.0, settings.test_rate_mps);
+    assert!(rel(leg.post_yield_force(1.0, v_ref), c_max * v_ref) < 1e-12);
+    assert!(rel(leg.z_saturated(), length * proto.z_saturated()) < 1e-12);
+    let unscaled = SpencerSettings {
+        scale_to_leg: false,
+        ..settings.clone()
+    };
+    assert_eq!(Spencer::scaled(&unscaled, c_min, c_max, v_ref), proto);
+
+    // A command that switches, so the coil's lag is in it too.
+    let (p, l) = (Device::Spencer(proto), Device::Spencer(leg));
+    let omega = 2.0 * std::f64::consts::PI * 2.5;
+    let h = 1e-5;
+    let (mut sp, mut sl) = (DeviceState::default(), DeviceState::default());
+    for i in 0..40_000 {
+        let t = i as f64 * h;
+        let c = if (omega * t).sin() > 0.0 {
+            c_max
+        } else {
+            c_min
+        };
+        let v = 0.015 * omega * (omega * t).cos();
+        let (fp, _) = p.force(c, v, &sp);
+        let (fl, _) = l.force(c, length * v, &sl);
+        assert!(
+            (fl - force * fp).abs() <= 1e-9 * force * fp.abs().max(1.0),
+            "t {t}: {fl} N vs {} N",
+            force * fp
+        );
+        sp = p.advance(c, v, sp, h);
+        sl = l.advance(c, length * v, sl, h);
+    }
+}

@@ -1,0 +1,240 @@
+//! The MR damper as a device: how the coefficient a law commands (after
+//! the actuation lag) becomes a force. The study's device is viscous,
+//! F = c s'. Real MR fluid yields: the field sets a yield force rather than
+//! a viscosity. Three models of that, one file each, all driven by the
+//! command u = (c - c_min) / (c_max - c_min) in [0, 1]:
+//!
+//! - [`Bingham`]: F = c0 s' + u f_y sgn(s'), the plastic in its simplest form;
+//! - [`BoucWen`]: F = c0 s' + u (f_y / z_y) z, with Bouc-Wen's hysteretic
+//!   state z (Spencer et al. 1997's simple Bouc-Wen model);
+//! - [`Spencer`]: Spencer et al. (1997)'s modified Bouc-Wen model, with the
+//!   parameters they identified for their prototype damper (or another
+//!   damper's), scaled to the leg.
+//!
+//! Scaled to the landing leg: Bingham and Bouc-Wen take c0 = c_min (field
+//! off) and f_y so that the field-on force at the reference touchdown speed
+//! v_ref is the viscous device's, f_y + c_min v_ref = c_max v_ref; Spencer's
+//! damper keeps its loop's shape (see [`Spencer::scaled`]).
+
+mod bingham;
+mod bouc_wen;
+mod spencer;
+
+pub use bingham::Bingham;
+pub use bouc_wen::BoucWen;
+pub use spencer::{FieldLinear, Spencer, SpencerSettings, spencer_1997};
+
+use crate::description::field::{Bound, Field};
+use crate::error::{InputError, Origin};
+use serde::{Deserialize, Serialize};
+
+pub const V_REF: Field = Field::new("damper.device.v_ref_mps", "", "m/s").min(Bound::Open(0.0));
+/// Which device model the MR laws drive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum DeviceKind {
+    /// F = c s': the study's.
+    #[default]
+    Viscous,
+    /// Bingham plastic: yield force plus viscous c0.
+    Bingham,
+    /// Bouc-Wen hysteresis plus viscous c0.
+    BoucWen,
+    /// Spencer et al. (1997)'s modified Bouc-Wen model of a measured damper.
+    Spencer,
+}
+
+/// `[damper.device]` in a vehicle file (optional).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DeviceSettings {
+    #[serde(default)]
+    pub model: DeviceKind,
+    /// Touchdown speed at which the yielding devices match the viscous
+    /// one's field-on force (m/s).
+    #[serde(default = "DeviceSettings::default_v_ref")]
+    pub v_ref_mps: f64,
+    /// Bingham: the stroke rate below which sgn(s') is smoothed to s'/v_eps,
+    /// so that the yield force is continuous for the integrator (m/s).
+    #[serde(default = "DeviceSettings::default_v_eps")]
+    pub bingham_v_eps_mps: f64,
+    /// Bouc-Wen: the hysteretic state's saturation z_y (m).
+    #[serde(default = "DeviceSettings::default_z_yield")]
+    pub bouc_wen_yield_stroke_m: f64,
+    /// Spencer: the damper's parameters, `[damper.device.spencer]`.
+    #[serde(default)]
+    pub spencer: SpencerSettings,
+}
+
+impl Default for DeviceSettings {
+    fn default() -> Self {
+        DeviceSettings {
+            model: DeviceKind::Viscous,
+            v_ref_mps: Self::default_v_ref(),
+            bingham_v_eps_mps: Self::default_v_eps(),
+            bouc_wen_yield_stroke_m: Self::default_z_yield(),
+            spencer: SpencerSettings::default(),
+        }
+    }
+}
+
+impl DeviceSettings {
+    fn default_v_ref() -> f64 {
+        3.0
+    }
+    fn default_v_eps() -> f64 {
+        0.02
+    }
+    fn default_z_yield() -> f64 {
+        0.005
+    }
+
+    pub fn validate(&self, origin: &Origin) -> Result<(), InputError> {
+        V_REF.check(self.v_ref_mps, origin)?;
+        bingham::V_EPS.check(self.bingham_v_eps_mps, origin)?;
+        bouc_wen::Z_YIELD.check(self.bouc_wen_yield_stroke_m, origin)?;
+        self.spencer.validate(origin)
+    }
+
+    /// The device for an MR damper of range [c_min, c_max].
+    pub fn build(&self, c_min: f64, c_max: f64) -> Device {
+        let command = Command { c_min, c_max };
+        let f_y = (c_max - c_min) * self.v_ref_mps;
+        match self.model {
+            DeviceKind::Viscous => Device::Viscous,
+            DeviceKind::Bingham => Device::Bingham(Bingham {
+                command,
+                c0: c_min,
+                f_y,
+                v_eps: self.bingham_v_eps_mps,
+            }),
+            DeviceKind::BoucWen => Device::BoucWen(BoucWen::new(
+                command,
+                c_min,
+                f_y,
+                self.bouc_wen_yield_stroke_m,
+            )),
+            DeviceKind::Spencer => {
+                Device::Spencer(Spencer::scaled(&self.spencer, c_min, c_max, self.v_ref_mps))
+            }
+        }
+    }
+}
+
+/// The command u in [0, 1] from a coefficient in [c_min, c_max].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Command {
+    pub(super) c_min: f64,
+    pub(super) c_max: f64,
+}
+
+impl Command {
+    #[inline]
+    pub(super) fn u(&self, c: f64) -> f64 {
+        if self.c_max > self.c_min {
+            ((c - self.c_min) / (self.c_max - self.c_min)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    }
+}
+
+/// A device's internal state (all zero for the viscous and Bingham ones).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DeviceState {
+    /// Bouc-Wen's hysteretic displacement z (m).
+    pub z: f64,
+    /// Spencer: the stretch x - y across the Bouc-Wen element (m).
+    pub stretch: f64,
+    /// Spencer: the field the coil has reached, 0 to 1 of full.
+    pub field: f64,
+}
+
+impl DeviceState {
+    /// This state moved on by `h` at `rate` (an Euler stage).
+    #[inline(always)]
+    pub fn plus(self, h: f64, rate: DeviceState) -> Self {
+        DeviceState {
+            z: self.z + h * rate.z,
+            stretch: self.stretch + h * rate.stretch,
+            field: self.field + h * rate.field,
+        }
+    }
+
+    /// RK4's update from the four stage rates.
+    #[inline(always)]
+    pub fn rk4(self, h: f64, k: [DeviceState; 4]) -> Self {
+        let combine = |f: fn(&DeviceState) -> f64, x: f64| {
+            x + h / 6.0 * (f(&k[0]) + 2.0 * f(&k[1]) + 2.0 * f(&k[2]) + f(&k[3]))
+        };
+        DeviceState {
+            z: combine(|s| s.z, self.z),
+            stretch: combine(|s| s.stretch, self.stretch),
+            field: combine(|s| s.field, self.field),
+        }
+    }
+}
+
+/// A damper device.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Device {
+    Viscous,
+    Bingham(Bingham),
+    BoucWen(BoucWen),
+    Spencer(Spencer),
+}
+
+impl Device {
+    #[inline(always)]
+    pub fn is_viscous(&self) -> bool {
+        matches!(self, Device::Viscous)
+    }
+
+    /// The damper force (N), positive resisting compression, and the
+    /// state's rate, for the coefficient `c` held this step, stroke rate
+    /// `v` and internal state `s`.
+    #[inline]
+    pub fn force(&self, c: f64, v: f64, s: &DeviceState) -> (f64, DeviceState) {
+        match self {
+            Device::Viscous => (c * v, DeviceState::default()),
+            Device::Bingham(b) => b.force(c, v),
+            Device::BoucWen(w) => w.force(c, v, s),
+            Device::Spencer(p) => p.force(c, v, s),
+        }
+    }
+
+    /// The state after `h` at a stroke rate `v` and coefficient `c` held
+    /// through it: RK4, in as many substeps as the device's own rate needs
+    /// (the 3D model, whose bodies move in Rapier, steps the device so).
+    pub fn advance(&self, c: f64, v: f64, s: DeviceState, h: f64) -> DeviceState {
+        let n = substeps(h, self.rate(f64::INFINITY, v));
+        let h = h / n as f64;
+        let rate = |s: DeviceState| self.force(c, v, &s).1;
+        let mut s = s;
+        for _ in 0..n {
+            let k1 = rate(s);
+            let k2 = rate(s.plus(0.5 * h, k1));
+            let k3 = rate(s.plus(0.5 * h, k2));
+            let k4 = rate(s.plus(h, k3));
+            s = s.rk4(h, [k1, k2, k3, k4]);
+        }
+        s
+    }
+
+    /// The fastest rate of the device's own dynamics on a mass `m` moving
+    /// at up to `v` (1/s): what the integrator's step must resolve.
+    pub fn rate(&self, m: f64, v: f64) -> f64 {
+        match self {
+            Device::Viscous => 0.0,
+            Device::Bingham(b) => b.rate(m),
+            Device::BoucWen(w) => w.rate(m, v),
+            Device::Spencer(p) => p.rate(m, v),
+        }
+    }
+}
+
+/// Substeps of `h` that keep `rate` x substep under 0.5 (RK4 is stable to
+/// 2.8 on the real axis).
+pub fn substeps(h: f64, rate: f64) -> usize {
+    ((h * rate / 0.5).ceil() as usize).max(1)
+}
