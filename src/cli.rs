@@ -1056,6 +1056,36 @@ fn plot(args: &PlotArgs) -> Result<(), Error> {
             sink::plot::figure_3(&title, &sweep)?,
         ),
     ];
+    let spencer = sink::plot::LoopAxes {
+        stroke: ("displacement (cm)", 1e2),
+        rate: ("velocity (cm/s)", 1e2),
+        force: ("force (kN)", 1e-3),
+    };
+    figures.push((
+        "spencer-1997-loops.svg",
+        sink::plot::device_loops(
+            "Spencer et al. (1997)'s prototype: 2.5 Hz, 1.5 cm, 0 to 2.25 V",
+            &study::loops::spencer_test(),
+            &spencer,
+        )?,
+    ));
+    let amplitude_m = 0.25;
+    let leg = sink::plot::LoopAxes {
+        stroke: ("stroke (cm)", 1e2),
+        rate: ("stroke rate (m/s)", 1.0),
+        force: ("damper force (kN)", 1e-3),
+    };
+    figures.push((
+        "leg-device-loops.svg",
+        sink::plot::device_loops(
+            &format!(
+                "The leg's MR device, field on: 25 cm stroke peaking at v_ref = {} m/s",
+                vehicle.damper.device.v_ref_mps
+            ),
+            &study::loops::leg_devices(&vehicle.damper, &landing.sizing, amplitude_m),
+            &leg,
+        )?,
+    ));
     if let Some(rows) = &rows {
         figures.push((
             "campaign-peak-leg-loads.svg",

@@ -345,29 +345,9 @@ fn bouc_wen_loop_dissipates_like_a_rounded_bingham_rectangle() {
     for (u, x_amp) in [(1.0, 0.1), (0.5, 0.1), (1.0, 0.05), (0.0, 0.1)] {
         let c = c_min + u * (c_max - c_min);
         let omega = 2.0 * std::f64::consts::PI * 2.0; // 2 Hz
-        let (steps, cycles) = (20_000, 3);
-        let h = cycles as f64 * 2.0 * std::f64::consts::PI / omega / steps as f64;
-        let mut z = 0.0;
-        let mut work_last_cycle = 0.0;
-        for i in 0..steps {
-            let t = i as f64 * h;
-            // RK4 for z under the prescribed rate; work by the midpoint rule.
-            let v = |t: f64| x_amp * omega * (omega * t).cos();
-            let k1 = w.z_rate(v(t), z);
-            let k2 = w.z_rate(v(t + h / 2.0), z + h / 2.0 * k1);
-            let k3 = w.z_rate(v(t + h / 2.0), z + h / 2.0 * k2);
-            let k4 = w.z_rate(v(t + h), z + h * k3);
-            let z_mid = z + h / 2.0 * k1;
-            let state = touchdown::damper::device::DeviceState {
-                z: z_mid,
-                ..Default::default()
-            };
-            let (f_mid, _) = device.force(c, v(t + h / 2.0), &state);
-            z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-            if i >= steps * (cycles - 1) / cycles {
-                work_last_cycle += f_mid * v(t + h / 2.0) * h;
-            }
-        }
+        let cycle =
+            touchdown::study::loops::sinusoid("", &device, c, x_amp, 2.0, Default::default());
+        let work_last_cycle = cycle.dissipated_j;
         let rectangle = 4.0 * u * f_y * x_amp;
         let ellipse = std::f64::consts::PI * w.c0 * omega * x_amp * x_amp;
         let want = rectangle + ellipse;
@@ -463,41 +443,16 @@ fn yielding_devices_converge_in_dt() {
 /// the post-yield force give or take k0's pull, k0 w <= k0 2 X.
 #[test]
 fn spencer_loop_at_the_published_test_is_a_rounded_rectangle() {
-    use touchdown::damper::Device;
-    use touchdown::damper::device::{DeviceState, Spencer, spencer_1997 as p};
-    let (c_min, c_max) = (0.0, 1.0);
-    let spencer = Spencer::prototype(c_min, c_max);
-    let device = Device::Spencer(spencer);
-    let omega = 2.0 * std::f64::consts::PI * p::TEST_HZ;
-    let x_amp = p::TEST_AMPLITUDE_M;
+    use touchdown::damper::device::Spencer;
+    let spencer = Spencer::prototype(0.0, 1.0);
+    let x_amp = touchdown::damper::device::spencer_1997::TEST_AMPLITUDE_M;
+    let omega = 2.0 * std::f64::consts::PI * touchdown::damper::device::spencer_1997::TEST_HZ;
+    let loops = touchdown::study::loops::spencer_test();
+    assert_eq!(loops.len(), 4);
     let mut last = 0.0;
-    for volts in [0.0, 0.75, 1.5, 2.25] {
-        let field = volts / p::V_MAX;
-        let (steps, cycles) = (40_000, 4);
-        let h = cycles as f64 * 2.0 * std::f64::consts::PI / omega / steps as f64;
-        let rate = |t: f64| x_amp * omega * (omega * t).cos();
-        let mut s = DeviceState {
-            field,
-            ..Default::default()
-        };
-        let (mut work, mut peak) = (0.0, 0.0f64);
-        for i in 0..steps {
-            let t = i as f64 * h;
-            let f = |t: f64, s: &DeviceState| device.force(field, rate(t), s);
-            let (f1, k1) = f(t, &s);
-            let (_, k2) = f(t + h / 2.0, &s.plus(h / 2.0, k1));
-            let (_, k3) = f(t + h / 2.0, &s.plus(h / 2.0, k2));
-            let (f4, k4) = f(t + h, &s.plus(h, k3));
-            let s_next = s.rk4(h, [k1, k2, k3, k4]);
-            if i >= steps * (cycles - 1) / cycles {
-                // Work over the step by the trapezoid on F and the exact stroke.
-                let dx = x_amp * ((omega * (t + h)).sin() - (omega * t).sin());
-                let f_end = device.force(field, rate(t + h), &s_next).0;
-                work += 0.5 * (f1 + f_end) * dx;
-                peak = peak.max(f4.abs());
-            }
-            s = s_next;
-        }
+    for (cycle, volts) in loops.iter().zip([0.0, 0.75, 1.5, 2.25]) {
+        let field = volts / touchdown::damper::device::spencer_1997::V_MAX;
+        let work = cycle.dissipated_j;
         let (c0, c1) = (spencer.c0.at(field), spencer.c1.at(field));
         let f_y = c1 / (c0 + c1) * spencer.alpha.at(field) * spencer.z_saturated();
         let dashpot = c0 * c1 / (c0 + c1);
@@ -508,6 +463,11 @@ fn spencer_loop_at_the_published_test_is_a_rounded_rectangle() {
         );
         assert!(work > last, "{volts} V: dissipation grows with the field");
         last = work;
+        let peak = cycle
+            .samples
+            .iter()
+            .map(|s| s.force_n.abs())
+            .fold(0.0, f64::max);
         let post_yield = spencer.post_yield_force(field, x_amp * omega);
         let k0_pull = c1 / (c0 + c1) * spencer.k0 * 2.0 * x_amp;
         assert!(

@@ -34,13 +34,15 @@ fn plots_are_the_studys_figures_and_repeat_to_the_byte() {
             "{}",
             String::from_utf8_lossy(&out.stderr)
         );
-        assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 4);
+        assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 6);
     }
     let names = [
         "figure-1-peak-spring-force.svg",
         "figure-2-time-histories.svg",
         "figure-3-passive-sweep.svg",
         "campaign-peak-leg-loads.svg",
+        "spencer-1997-loops.svg",
+        "leg-device-loops.svg",
     ];
     for name in names {
         let a = std::fs::read_to_string(p("a").join(name)).unwrap();
@@ -66,6 +68,21 @@ fn plots_are_the_studys_figures_and_repeat_to_the_byte() {
     }
     assert!(f3.iter().any(|t| t == "skyhook MR"));
     assert!(read(names[3]).contains("300 samples"));
+    // The loops: Spencer's four voltages, the leg's four devices, each with
+    // the work of its cycle.
+    let loops = texts(&read(names[4]));
+    for volts in ["0 V", "0.75 V", "1.5 V", "2.25 V"] {
+        assert!(
+            loops
+                .iter()
+                .any(|t| t.starts_with(&format!("{volts}: ")) && t.ends_with("J per cycle")),
+            "{volts}"
+        );
+    }
+    let leg = texts(&read(names[5]));
+    for device in ["viscous", "Bingham", "Bouc-Wen", "Spencer"] {
+        assert!(leg.iter().any(|t| t.starts_with(device)), "{device}");
+    }
     // A missing rows file: exit 2, nothing written.
     let out = touchdown(&[
         "plot",

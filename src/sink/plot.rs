@@ -491,3 +491,92 @@ pub fn pareto(title: &str, r: &crate::report::ParetoReport) -> Result<String, Er
         legend(&mut chart, SeriesLabelPosition::UpperRight)
     })
 }
+
+/// An energy in J or kJ, three significant figures or so.
+fn energy(j: f64) -> String {
+    if j.abs() < 1e3 {
+        format!("{j:.1} J")
+    } else {
+        format!("{:.1} kJ", j / 1e3)
+    }
+}
+
+/// The axes of a loop figure: each quantity's title and its factor from SI.
+pub struct LoopAxes {
+    pub stroke: (&'static str, f64),
+    pub rate: (&'static str, f64),
+    pub force: (&'static str, f64),
+}
+
+/// Device loops side by side: force against stroke (left) and against
+/// stroke rate (right), one line per loop, its dissipated work in the
+/// legend.
+pub fn device_loops(
+    title: &str,
+    loops: &[crate::study::loops::DeviceLoop],
+    axes: &LoopAxes,
+) -> Result<String, Error> {
+    use crate::study::loops::LoopSample;
+    const PALETTE: [RGBColor; 4] = [
+        RGBColor(31, 119, 180),
+        RGBColor(44, 160, 44),
+        RGBColor(255, 127, 14),
+        RGBColor(214, 39, 40),
+    ];
+    svg(|root| {
+        let (head, body) = root.split_vertically(40);
+        head.draw(&Text::new(
+            title.to_string(),
+            (20, 10),
+            ("sans-serif", 24).into_font(),
+        ))
+        .map_err(plot_err)?;
+        let panels = body.split_evenly((1, 2));
+        let span = |f: fn(&LoopSample) -> f64, k: f64, room: f64| {
+            let m = loops
+                .iter()
+                .flat_map(|l| l.samples.iter().map(move |s| (f(s) * k).abs()))
+                .fold(0.0, f64::max);
+            -m * 1.08..m * room
+        };
+        // Room above the loops for the legend.
+        let force = span(|s| s.force_n, axes.force.1, 1.45);
+        type Reader = fn(&LoopSample) -> f64;
+        let xs: [(&str, f64, Reader); 2] = [
+            (axes.stroke.0, axes.stroke.1, |s| s.stroke_m),
+            (axes.rate.0, axes.rate.1, |s| s.rate_mps),
+        ];
+        for (p, (x_name, k, x)) in panels.iter().zip(xs) {
+            let mut chart = ChartBuilder::on(p)
+                .margin(14)
+                .x_label_area_size(40)
+                .y_label_area_size(64)
+                .build_cartesian_2d(span(x, k, 1.08), force.clone())
+                .map_err(plot_err)?;
+            chart
+                .configure_mesh()
+                .x_desc(x_name)
+                .y_desc(axes.force.0)
+                .draw()
+                .map_err(plot_err)?;
+            for (l, c) in loops.iter().zip(PALETTE.iter().cycle()) {
+                let c = *c;
+                let closed = l.samples.iter().chain(l.samples.first());
+                chart
+                    .draw_series(LineSeries::new(
+                        closed.map(|s| (x(s) * k, s.force_n * axes.force.1)),
+                        c.stroke_width(2),
+                    ))
+                    .map_err(plot_err)?
+                    .label(format!("{}: {} per cycle", l.label, energy(l.dissipated_j)))
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2))
+                    });
+            }
+            if std::ptr::eq(p, &panels[0]) {
+                legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+            }
+        }
+        Ok(())
+    })
+}
