@@ -181,6 +181,9 @@ pub struct ScenarioReport {
     pub leg_stiffness_n_per_m: f64,
     pub effective_stiffness_n_per_m: f64,
     pub cmax_basis: &'static str,
+    /// The MR laws' device model and actuation lag (0 = instantaneous).
+    pub mr_device: &'static str,
+    pub mr_lag_ms: f64,
     pub dt_s: f64,
     pub duration_s: f64,
     /// 3D only: the resolved 3D setup.
@@ -240,6 +243,8 @@ impl ScenarioReport {
             leg_stiffness_n_per_m: vehicle.leg.stiffness_n_per_m,
             effective_stiffness_n_per_m: landing.sizing.effective_stiffness_n_per_m,
             cmax_basis: vehicle.damper.mr.cmax_basis.name(),
+            mr_device: vehicle.damper.device.model.name(),
+            mr_lag_ms: vehicle.damper.mr.lag_ms,
             dt_s: scenario.sim.dt_s,
             duration_s: scenario.sim.duration_s,
             three_d: None,

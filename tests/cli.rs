@@ -271,6 +271,8 @@ fn land_json_contract() {
     assert_eq!(doc["model"], "1dof");
     assert_eq!(doc["scenario"]["id"], "S2");
     assert_eq!(doc["scenario"]["ground_stiffness_n_per_m"], 800000.0);
+    assert_eq!(doc["scenario"]["mr_device"], "viscous");
+    assert_eq!(doc["scenario"]["mr_lag_ms"], 0.0);
     let runs = doc["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 2);
     assert_eq!(runs[0]["damper"], "mr");
@@ -341,6 +343,22 @@ fn flags_override_the_scenario_and_say_so() {
     ]);
     let s4 = json(&["land", "--model", "1dof", "--scenario", "S4", "--json"]);
     assert_eq!(custom["runs"], s4["runs"], "S2 on 2e6 N/m is S4");
+    // The MR device and lag are said too, on the terminal and in JSON.
+    let args = [
+        "land",
+        "--model",
+        "1dof",
+        "--mr-device",
+        "spencer",
+        "--mr-lag-ms",
+        "15",
+        "--no-rrd",
+    ];
+    let text = String::from_utf8(touchdown(&args).stdout).unwrap();
+    assert!(text.contains("MR device spencer, MR lag 15 ms"), "{text}");
+    let doc = json(&[&args[..], &["--json"]].concat());
+    assert_eq!(doc["scenario"]["mr_device"], "spencer");
+    assert_eq!(doc["scenario"]["mr_lag_ms"], 15.0);
     assert_eq!(custom["scenario"]["ground"], "custom");
 }
 

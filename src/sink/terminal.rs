@@ -98,9 +98,22 @@ fn scenario_line(s: &ScenarioReport) -> String {
     } else {
         format!(" (changed: {})", s.overrides.join(", "))
     };
+    // The MR device and lag, when they are not the study's.
+    let mut device = Vec::new();
+    if s.mr_device != "viscous" {
+        device.push(format!("MR device {}", s.mr_device));
+    }
+    if s.mr_lag_ms > 0.0 {
+        device.push(format!("MR lag {} ms", s.mr_lag_ms));
+    }
+    let device = if device.is_empty() {
+        String::new()
+    } else {
+        format!("; {}", device.join(", "))
+    };
     format!(
         "scenario {}{}{overrides}: v = {} m/s at tilt {} deg (v0 = {:.3} m/s), ground {} {:.0} kN/m\n\
-         vehicle {}: m = {} kg per leg, k = {:.1} kN/m, k_eff = {:.1} kN/m, c_max basis {}; dt {} ms, {} s\n",
+         vehicle {}: m = {} kg per leg, k = {:.1} kN/m, k_eff = {:.1} kN/m, c_max basis {}{device}; dt {} ms, {} s\n",
         s.id,
         if s.name.is_empty() {
             String::new()

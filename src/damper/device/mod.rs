@@ -44,6 +44,18 @@ pub enum DeviceKind {
     Spencer,
 }
 
+impl DeviceKind {
+    /// The name the flag and the TOML file use.
+    pub fn name(self) -> &'static str {
+        match self {
+            DeviceKind::Viscous => "viscous",
+            DeviceKind::Bingham => "bingham",
+            DeviceKind::BoucWen => "bouc-wen",
+            DeviceKind::Spencer => "spencer",
+        }
+    }
+}
+
 /// `[damper.device]` in a vehicle file (optional).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
