@@ -483,9 +483,9 @@ impl<'m> ThreeDLanding<'m> {
                 // capped at u f_y.
                 f.damping_n = b.c0 * r.state.stroke_rate;
                 let yield_n = b.yield_force(f.c_ns_per_m);
-                let joint = self.world.impulse_joints.get_mut(self.struts[i], false);
-                joint
-                    .unwrap()
+                let strut = self.world.impulse_joints.get_mut(self.struts[i], false);
+                strut
+                    .expect("every leg has its strut joint")
                     .data
                     .set_motor_model(JointAxis::LinX, MotorModel::ForceBased)
                     .set_motor_velocity(JointAxis::LinX, 0.0, yield_n / b.v_eps)
