@@ -437,21 +437,21 @@ fn yielding_devices_converge_in_dt() {
 /// is a Bingham rectangle of yield force F_y = c1/(c0+c1) alpha z_s with
 /// the post-yield dashpot c0 c1/(c0+c1) (the Bouc-Wen element saturated,
 /// c1 in series), so each cycle dissipates 4 F_y X + pi c omega X^2 (the k0
-/// spring gives back what it takes). The corners (z's rise over
+/// and k1 springs give back what they take). The corners (z's rise over
 /// z_s / A = 21 um, c1's roll-off below F_y / c1 = 3.4 cm/s) and k0's share
-/// of the force keep it within 1% (measured: 0.3% at 2.25 V). The peak force, at the peak rate, is
-/// the post-yield force give or take k0's pull, k0 w <= k0 2 X.
+/// of the force keep it within 1% (measured: 0.3% at 2.25 V). The loop's
+/// top and bottom are the post-yield force either way, shifted by the
+/// accumulator's -k1 x0, give or take k0's and k1's pull over the stroke.
 #[test]
 fn spencer_loop_at_the_published_test_is_a_rounded_rectangle() {
-    use touchdown::damper::device::Spencer;
+    use touchdown::damper::device::{Spencer, spencer_1997 as p};
     let spencer = Spencer::prototype(0.0, 1.0);
-    let x_amp = touchdown::damper::device::spencer_1997::TEST_AMPLITUDE_M;
-    let omega = 2.0 * std::f64::consts::PI * touchdown::damper::device::spencer_1997::TEST_HZ;
+    let (x_amp, omega) = (p::TEST_AMPLITUDE_M, 2.0 * std::f64::consts::PI * p::TEST_HZ);
     let loops = touchdown::study::loops::spencer_test();
     assert_eq!(loops.len(), 4);
     let mut last = 0.0;
     for (cycle, volts) in loops.iter().zip([0.0, 0.75, 1.5, 2.25]) {
-        let field = volts / touchdown::damper::device::spencer_1997::V_MAX;
+        let field = volts / p::V_MAX;
         let work = cycle.dissipated_j;
         let (c0, c1) = (spencer.c0.at(field), spencer.c1.at(field));
         let f_y = c1 / (c0 + c1) * spencer.alpha.at(field) * spencer.z_saturated();
@@ -463,17 +463,18 @@ fn spencer_loop_at_the_published_test_is_a_rounded_rectangle() {
         );
         assert!(work > last, "{volts} V: dissipation grows with the field");
         last = work;
-        let peak = cycle
-            .samples
-            .iter()
-            .map(|s| s.force_n.abs())
-            .fold(0.0, f64::max);
+        let forces = || cycle.samples.iter().map(|s| s.force_n);
+        let top = forces().fold(f64::MIN, f64::max);
+        let bottom = forces().fold(f64::MAX, f64::min);
         let post_yield = spencer.post_yield_force(field, x_amp * omega);
-        let k0_pull = c1 / (c0 + c1) * spencer.k0 * 2.0 * x_amp;
-        assert!(
-            (peak - post_yield).abs() <= k0_pull,
-            "{volts} V: peak {peak} N vs post-yield {post_yield} N +- {k0_pull} N"
-        );
+        let shift = -p::K1 * p::X0;
+        let pull = c1 / (c0 + c1) * spencer.k0 * 2.0 * x_amp + p::K1 * x_amp;
+        for (got, want) in [(top, post_yield + shift), (bottom, -post_yield + shift)] {
+            assert!(
+                (got - want).abs() <= pull,
+                "{volts} V: the loop reaches {got} N vs {want} N +- {pull} N"
+            );
+        }
     }
 }
 

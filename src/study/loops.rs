@@ -81,7 +81,9 @@ pub fn sinusoid(
 }
 
 /// Spencer et al. (1997)'s prototype under their test stroke (2.5 Hz,
-/// 1.5 cm) at 0, 0.75, 1.5 and 2.25 V, each field steady from the start.
+/// 1.5 cm) at 0, 0.75, 1.5 and 2.25 V, each field steady from the start,
+/// with their accumulator k1 (x - x0) added as their rig measured it (a
+/// spring: it shifts the loop, its work over a cycle is nil).
 pub fn spencer_test() -> Vec<DeviceLoop> {
     use spencer_1997 as p;
     let device = Device::Spencer(Spencer::prototype(0.0, 1.0));
@@ -89,7 +91,7 @@ pub fn spencer_test() -> Vec<DeviceLoop> {
         .into_iter()
         .map(|volts| {
             let field = volts / p::V_MAX;
-            sinusoid(
+            let mut cycle = sinusoid(
                 &format!("{volts} V"),
                 &device,
                 field,
@@ -99,7 +101,11 @@ pub fn spencer_test() -> Vec<DeviceLoop> {
                     field,
                     ..Default::default()
                 },
-            )
+            );
+            for s in &mut cycle.samples {
+                s.force_n += p::K1 * (s.stroke_m - p::X0);
+            }
+            cycle
         })
         .collect()
 }

@@ -31,6 +31,10 @@ pub mod spencer_1997 {
     pub const BETA: f64 = 363.0e4; // 1/m^2
     pub const A: f64 = 301.0;
     pub const ETA: f64 = 190.0; // 1/s
+    /// Their accumulator, k1 (x - x0): left out of the leg's device (the
+    /// strut's spring is the leg's own), drawn in their test's loops.
+    pub const K1: f64 = 5.00e2; // N/m
+    pub const X0: f64 = 0.143; // m
     /// The largest voltage of their tests: the command u = 1.
     pub const V_MAX: f64 = 2.25;
     /// Their test stroke: 2.5 Hz sinusoid of amplitude 1.5 cm.
