@@ -110,5 +110,28 @@ fn landing_3d(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, landing_3d, engine_floor);
+/// The yielding MR devices in 3D, against the viscous one in the same run.
+fn devices_3d(c: &mut Criterion) {
+    use touchdown::damper::DeviceKind;
+    let mut group = c.benchmark_group("landing_3s_devices");
+    group.sample_size(10);
+    let mut tilted = Scenario::nominal();
+    tilted.tilt_deg = 10.0;
+    for device in [
+        DeviceKind::Viscous,
+        DeviceKind::Bingham,
+        DeviceKind::BoucWen,
+        DeviceKind::Spencer,
+    ] {
+        let mut booster = Vehicle::load("booster").unwrap();
+        booster.damper.device.model = device;
+        let model = ThreeDModel::new(&booster, &tilted, GroundModel::Contact, 0.6).unwrap();
+        group.bench_function(device.name(), |b| {
+            b.iter(|| land(black_box(&model), &booster.damper, DamperKind::Mr))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, landing_3d, engine_floor, devices_3d);
 criterion_main!(benches);
