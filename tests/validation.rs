@@ -49,12 +49,20 @@ fn checks_fail_at_a_coarse_step() {
 }
 
 #[test]
-fn validate_runs_all_five() {
+fn validate_runs_all_seven() {
     let checks = validate(&Vehicle::study_leg(), &Scenario::nominal());
     let names: Vec<_> = checks.iter().map(|c| c.name).collect();
     assert_eq!(
         names,
-        ["undamped", "energy", "underdamped", "static", "convergence"]
+        [
+            "undamped",
+            "energy",
+            "underdamped",
+            "static",
+            "convergence",
+            "bouc-wen",
+            "spencer"
+        ]
     );
     assert!(checks.iter().all(|c| c.pass));
 }

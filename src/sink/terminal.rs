@@ -498,13 +498,14 @@ pub fn validate(r: &ValidateReport) -> String {
             c.name.into(),
             c.what.into(),
             format!("{:.3e}", c.error),
-            format!("{:.0e}", c.bound),
+            // The bound as given: 1e-11, 5e-3, 1.5e-1.
+            format!("{:e}", c.bound),
             c.unit.into(),
             if c.pass { "pass" } else { "FAIL" }.into(),
         ]);
     }
     format!(
-        "validation of the 1-DOF RK4 integrator against closed forms\n\n{}{}\n",
+        "validation against closed forms: the 1-DOF RK4 integrator and the yielding MR devices\n\n{}{}\n",
         t.render(),
         if r.pass {
             "all checks pass"

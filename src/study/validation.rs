@@ -1,7 +1,8 @@
 //! The study's validation of its integrator, as measured checks: each has
-//! an error, the bound the study holds it to, and a verdict.
+//! an error, the bound the study holds it to, and a verdict; and the same
+//! for the yielding MR devices' loops.
 
-use crate::damper::{DamperKind, Passive, PassiveSettings};
+use crate::damper::{DamperKind, DamperLaw, Passive, PassiveSettings};
 use crate::description::{Scenario, Vehicle};
 use crate::model::one_dof::{Integrator, OneDof, OneDofLanding, State};
 use crate::trace::Trace;
@@ -184,6 +185,59 @@ pub fn convergence(vehicle: &Vehicle, scenario: &Scenario) -> Check {
     )
 }
 
+/// The Bouc-Wen device of the vehicle's MR damper, field on, under a
+/// 10 cm, 2 Hz stroke: its loop's work against Bingham's rectangle plus the
+/// viscous ellipse, 4 f_y X + pi c0 omega X^2; its rounded corners bound
+/// the gap to 3 z_y / X.
+pub fn bouc_wen_loop(vehicle: &Vehicle, scenario: &Scenario) -> Check {
+    use crate::damper::device::{DeviceKind, DeviceSettings};
+    let (x_amp, hz) = (0.1, 2.0);
+    let landing = OneDofLanding::new(vehicle, scenario);
+    let (c_min, c_max) = vehicle
+        .damper
+        .build(DamperKind::Mr, &landing.sizing)
+        .bounds();
+    let settings = DeviceSettings {
+        model: DeviceKind::BoucWen,
+        ..vehicle.damper.device.clone()
+    };
+    let device = settings.build(c_min, c_max);
+    let cycle = crate::study::loops::sinusoid("", &device, c_max, x_amp, hz, Default::default());
+    let f_y = (c_max - c_min) * settings.v_ref_mps;
+    let omega = 2.0 * std::f64::consts::PI * hz;
+    let want = 4.0 * f_y * x_amp + std::f64::consts::PI * c_min * omega * x_amp * x_amp;
+    Check::new(
+        "bouc-wen",
+        "loop's work vs rectangle + ellipse, 10 cm at 2 Hz",
+        (cycle.dissipated_j / want - 1.0).abs(),
+        3.0 * settings.bouc_wen_yield_stroke_m / x_amp,
+        "relative",
+    )
+}
+
+/// Spencer et al. (1997)'s prototype at their test stroke and 2.25 V: its
+/// loop's work against the rectangle of its saturated yield force plus the
+/// ellipse of its post-yield dashpot (the corners and k0 within 1%).
+pub fn spencer_loop() -> Check {
+    use crate::damper::device::{Spencer, spencer_1997 as p};
+    let spencer = Spencer::prototype(0.0, 1.0);
+    let cycle = crate::study::loops::spencer_test()
+        .pop()
+        .expect("the test's four voltages");
+    let (c0, c1) = (spencer.c0.at(1.0), spencer.c1.at(1.0));
+    let f_y = c1 / (c0 + c1) * spencer.alpha.at(1.0) * spencer.z_saturated();
+    let (x_amp, omega) = (p::TEST_AMPLITUDE_M, 2.0 * std::f64::consts::PI * p::TEST_HZ);
+    let want =
+        4.0 * f_y * x_amp + std::f64::consts::PI * c0 * c1 / (c0 + c1) * omega * x_amp * x_amp;
+    Check::new(
+        "spencer",
+        "1997 prototype's loop work vs rectangle + ellipse, 2.25 V",
+        (cycle.dissipated_j / want - 1.0).abs(),
+        1e-2,
+        "relative",
+    )
+}
+
 /// All checks, at the study's 1 ms step, on the nominal scenario.
 pub fn validate(vehicle: &Vehicle, scenario: &Scenario) -> Vec<Check> {
     let dt = scenario.sim.dt_s;
@@ -193,5 +247,7 @@ pub fn validate(vehicle: &Vehicle, scenario: &Scenario) -> Vec<Check> {
         underdamped(vehicle, dt),
         static_equilibrium(vehicle, scenario),
         convergence(vehicle, scenario),
+        bouc_wen_loop(vehicle, scenario),
+        spencer_loop(),
     ]
 }
