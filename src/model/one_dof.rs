@@ -12,7 +12,7 @@
 //!   coefficient, precomputed once and applied with fused multiply-adds.
 //!   Steps that touch the clamp fall back to the stages.
 
-use crate::damper::device::{self, DeviceState};
+use crate::damper::device::{self, DeviceModel, DeviceState, StageState};
 use crate::damper::{DamperKind, DamperLaw, DamperSettings, Device, StrutSizing, StrutState};
 use crate::description::{Scenario, Vehicle};
 use crate::metrics::LegMetricsAccumulator;
@@ -93,9 +93,8 @@ impl OneDof {
 
     /// One RK4 step on a yielding device: leg state and the device's
     /// internal state together, in `n` substeps of dt / n (the device's
-    /// own dynamics can be faster than dt). The same arithmetic as
-    /// [`OneDof::rk4`] for the leg, so a device that reduces to c s' gives
-    /// the same bits.
+    /// own dynamics can be faster than dt). Each device is stepped through
+    /// its own model, so the stages carry only the state it has.
     fn step_device(
         &self,
         s: State,
@@ -104,10 +103,33 @@ impl OneDof {
         device: &Device,
         n: usize,
     ) -> (State, DeviceState) {
+        match device {
+            Device::Viscous => (self.step(s, c), d),
+            Device::Bingham(b) => (self.rk4_on(b, s, (), c, n).0, d),
+            Device::BoucWen(w) => {
+                let (s, z) = self.rk4_on(w, s, d.z, c, n);
+                (s, DeviceState { z, ..d })
+            }
+            Device::Spencer(p) => self.rk4_on(p, s, d, c, n),
+        }
+    }
+
+    /// RK4 in `n` substeps on `device` with its state `d`: the same
+    /// arithmetic as [`OneDof::rk4`] for the leg, so a device that reduces
+    /// to c s' gives the same bits.
+    #[inline(always)]
+    fn rk4_on<D: DeviceModel>(
+        &self,
+        device: &D,
+        s: State,
+        d: D::State,
+        c: f64,
+        n: usize,
+    ) -> (State, D::State) {
         let h = self.dt_s / n as f64;
         let inv_m = 1.0 / self.mass_kg;
         let g = self.gravity;
-        let f = |x: f64, v: f64, d: DeviceState| {
+        let f = |x: f64, v: f64, d: D::State| {
             let (damper, rate) = device.force(c, v, &d);
             let leg = if self.contact_clamp && x < 0.0 {
                 0.0

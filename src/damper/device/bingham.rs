@@ -2,7 +2,7 @@
 //! simplest form. sgn is smoothed to s' / sqrt(s'^2 + v_eps^2) so that RK4
 //! sees a continuous force.
 
-use super::{Command, DeviceState};
+use super::{Command, DeviceModel};
 use crate::description::field::{Bound, Field};
 
 pub const V_EPS: Field =
@@ -26,19 +26,19 @@ impl Bingham {
         self.command.u(c) * self.f_y
     }
 
-    #[inline]
-    pub(super) fn force(&self, c: f64, v: f64) -> (f64, DeviceState) {
-        // sqrt, not hypot: a third less time, and no rate here comes near
-        // overflowing.
-        let smooth = v / (v * v + self.v_eps * self.v_eps).sqrt();
-        (
-            self.c0 * v + self.yield_force(c) * smooth,
-            DeviceState::default(),
-        )
-    }
-
     /// The smoothed yield force's slope at rest on a mass `m` (1/s).
     pub(super) fn rate(&self, m: f64) -> f64 {
         self.f_y / (self.v_eps * m)
+    }
+}
+
+impl DeviceModel for Bingham {
+    type State = ();
+    #[inline]
+    fn force(&self, c: f64, v: f64, _: &()) -> (f64, ()) {
+        // sqrt, not hypot: a third less time, and no rate here comes near
+        // overflowing.
+        let smooth = v / (v * v + self.v_eps * self.v_eps).sqrt();
+        (self.c0 * v + self.yield_force(c) * smooth, ())
     }
 }

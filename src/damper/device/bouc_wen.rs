@@ -5,7 +5,7 @@
 //! force u alpha z_y = u f_y is reached after a stroke of a few z_y: as
 //! z_y -> 0 the model tends to Bingham.
 
-use super::{Command, DeviceState};
+use super::{Command, DeviceModel};
 use crate::description::field::{Bound, Field};
 
 pub const Z_YIELD: Field =
@@ -45,19 +45,19 @@ impl BoucWen {
         self.a * v - self.beta * v.abs() * z * z.abs() - self.gamma * v * z * z
     }
 
-    #[inline]
-    pub(super) fn force(&self, c: f64, v: f64, s: &DeviceState) -> (f64, DeviceState) {
-        let u = self.command.u(c);
-        let rate = DeviceState {
-            z: self.z_rate(v, s.z),
-            ..Default::default()
-        };
-        (self.c0 * v + u * self.alpha * s.z, rate)
-    }
-
     /// dz/dt's own rate near saturation at stroke rate `v`, and the yield
     /// element's stiffness on a mass `m` (1/s).
     pub(super) fn rate(&self, m: f64, v: f64) -> f64 {
         (2.0 * (self.beta + self.gamma) * v.abs() * self.z_y).max((self.alpha * self.a / m).sqrt())
+    }
+}
+
+impl DeviceModel for BoucWen {
+    /// z (m).
+    type State = f64;
+    #[inline]
+    fn force(&self, c: f64, v: f64, z: &f64) -> (f64, f64) {
+        let u = self.command.u(c);
+        (self.c0 * v + u * self.alpha * z, self.z_rate(v, *z))
     }
 }

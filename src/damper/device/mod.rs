@@ -187,6 +187,54 @@ impl DeviceState {
     }
 }
 
+/// A device's internal state as RK4's stages carry it: moved on by a
+/// stage, and combined from four stage rates.
+pub trait StageState: Copy {
+    fn plus(self, h: f64, rate: Self) -> Self;
+    fn rk4(self, h: f64, k: [Self; 4]) -> Self;
+}
+
+/// No state (Bingham).
+impl StageState for () {
+    #[inline(always)]
+    fn plus(self, _: f64, _: ()) {}
+    #[inline(always)]
+    fn rk4(self, _: f64, _: [(); 4]) {}
+}
+
+/// One number (Bouc-Wen's z).
+impl StageState for f64 {
+    #[inline(always)]
+    fn plus(self, h: f64, rate: f64) -> f64 {
+        self + h * rate
+    }
+    #[inline(always)]
+    fn rk4(self, h: f64, k: [f64; 4]) -> f64 {
+        self + h / 6.0 * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3])
+    }
+}
+
+impl StageState for DeviceState {
+    #[inline(always)]
+    fn plus(self, h: f64, rate: Self) -> Self {
+        DeviceState::plus(self, h, rate)
+    }
+    #[inline(always)]
+    fn rk4(self, h: f64, k: [Self; 4]) -> Self {
+        DeviceState::rk4(self, h, k)
+    }
+}
+
+/// One device model's dynamics, with its own state type, so that an
+/// integrator stepping it is compiled for it (no dispatch in the stages,
+/// no state it does not have).
+pub trait DeviceModel {
+    type State: StageState;
+    /// The force (N), positive resisting compression, and the state's rate,
+    /// under the coefficient `c` at stroke rate `v`.
+    fn force(&self, c: f64, v: f64, s: &Self::State) -> (f64, Self::State);
+}
+
 /// A damper device.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Device {
@@ -209,9 +257,18 @@ impl Device {
     pub fn force(&self, c: f64, v: f64, s: &DeviceState) -> (f64, DeviceState) {
         match self {
             Device::Viscous => (c * v, DeviceState::default()),
-            Device::Bingham(b) => b.force(c, v),
-            Device::BoucWen(w) => w.force(c, v, s),
-            Device::Spencer(p) => p.force(c, v, s),
+            Device::Bingham(b) => (DeviceModel::force(b, c, v, &()).0, DeviceState::default()),
+            Device::BoucWen(w) => {
+                let (force, z) = DeviceModel::force(w, c, v, &s.z);
+                (
+                    force,
+                    DeviceState {
+                        z,
+                        ..Default::default()
+                    },
+                )
+            }
+            Device::Spencer(p) => DeviceModel::force(p, c, v, s),
         }
     }
 

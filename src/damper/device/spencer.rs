@@ -13,7 +13,7 @@
 //! The defaults are the parameters they identified for their prototype
 //! damper; `[damper.device.spencer]` takes another damper's.
 
-use super::{Command, DeviceState};
+use super::{Command, DeviceModel, DeviceState};
 use crate::description::field::{Bound, Field, conflict};
 use crate::error::{InputError, Origin};
 use serde::{Deserialize, Serialize};
@@ -253,10 +253,24 @@ impl Spencer {
         c1 / (c0 + c1) * (self.alpha.at(field) * self.z_saturated() * v.signum() + c0 * v)
     }
 
+    /// For the full field: z's saturating rate 2 (beta + gamma) |v| z_s at
+    /// stroke rate `v`, the Bouc-Wen element's stiffness on a mass `m`, and
+    /// z's pull through the stretch, A alpha / (c0 + c1) (1/s).
+    pub(super) fn rate(&self, m: f64, v: f64) -> f64 {
+        let (c0, c1, alpha) = (self.c0.at(1.0), self.c1.at(1.0), self.alpha.at(1.0));
+        (2.0 * (self.beta + self.gamma) * v.abs() * self.z_saturated())
+            .max((alpha * self.a / m).sqrt())
+            .max(self.a * alpha / (c0 + c1))
+            .max(self.field_rate)
+    }
+}
+
+impl DeviceModel for Spencer {
+    type State = DeviceState;
     /// The force and the state's rate, at stroke rate `v` under the
     /// coefficient `c`.
     #[inline]
-    pub(super) fn force(&self, c: f64, v: f64, s: &DeviceState) -> (f64, DeviceState) {
+    fn force(&self, c: f64, v: f64, s: &DeviceState) -> (f64, DeviceState) {
         let field = s.field;
         let (c0, c1, alpha) = (self.c0.at(field), self.c1.at(field), self.alpha.at(field));
         let inv = 1.0 / (c0 + c1);
@@ -274,16 +288,5 @@ impl Spencer {
                 field: self.field_rate * (self.command.u(c) - field),
             },
         )
-    }
-
-    /// For the full field: z's saturating rate 2 (beta + gamma) |v| z_s at
-    /// stroke rate `v`, the Bouc-Wen element's stiffness on a mass `m`, and
-    /// z's pull through the stretch, A alpha / (c0 + c1) (1/s).
-    pub(super) fn rate(&self, m: f64, v: f64) -> f64 {
-        let (c0, c1, alpha) = (self.c0.at(1.0), self.c1.at(1.0), self.alpha.at(1.0));
-        (2.0 * (self.beta + self.gamma) * v.abs() * self.z_saturated())
-            .max((alpha * self.a / m).sqrt())
-            .max(self.a * alpha / (c0 + c1))
-            .max(self.field_rate)
     }
 }
