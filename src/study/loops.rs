@@ -2,7 +2,9 @@
 //! steady command, the force-stroke and force-rate loops a damper test rig
 //! draws (Spencer et al. 1997 drew theirs at 2.5 Hz, 1.5 cm, 0 to 2.25 V).
 
-use crate::damper::device::{DeviceKind, DeviceSettings, DeviceState, Spencer, spencer_1997};
+use crate::damper::device::{
+    DeviceKind, DeviceSettings, DeviceState, Spencer, StageState, spencer_1997,
+};
 use crate::damper::{DamperKind, DamperLaw, DamperSettings, Device, StrutSizing};
 use std::f64::consts::PI;
 

@@ -162,35 +162,11 @@ pub struct DeviceState {
     pub field: f64,
 }
 
-impl DeviceState {
-    /// This state moved on by `h` at `rate` (an Euler stage).
-    #[inline(always)]
-    pub fn plus(self, h: f64, rate: DeviceState) -> Self {
-        DeviceState {
-            z: self.z + h * rate.z,
-            stretch: self.stretch + h * rate.stretch,
-            field: self.field + h * rate.field,
-        }
-    }
-
-    /// RK4's update from the four stage rates.
-    #[inline(always)]
-    pub fn rk4(self, h: f64, k: [DeviceState; 4]) -> Self {
-        let combine = |f: fn(&DeviceState) -> f64, x: f64| {
-            x + h / 6.0 * (f(&k[0]) + 2.0 * f(&k[1]) + 2.0 * f(&k[2]) + f(&k[3]))
-        };
-        DeviceState {
-            z: combine(|s| s.z, self.z),
-            stretch: combine(|s| s.stretch, self.stretch),
-            field: combine(|s| s.field, self.field),
-        }
-    }
-}
-
-/// A device's internal state as RK4's stages carry it: moved on by a
-/// stage, and combined from four stage rates.
+/// A device's internal state as RK4's stages carry it.
 pub trait StageState: Copy {
+    /// This state moved on by `h` at `rate` (an Euler stage).
     fn plus(self, h: f64, rate: Self) -> Self;
+    /// RK4's update from the four stage rates.
     fn rk4(self, h: f64, k: [Self; 4]) -> Self;
 }
 
@@ -217,11 +193,22 @@ impl StageState for f64 {
 impl StageState for DeviceState {
     #[inline(always)]
     fn plus(self, h: f64, rate: Self) -> Self {
-        DeviceState::plus(self, h, rate)
+        DeviceState {
+            z: self.z + h * rate.z,
+            stretch: self.stretch + h * rate.stretch,
+            field: self.field + h * rate.field,
+        }
     }
     #[inline(always)]
     fn rk4(self, h: f64, k: [Self; 4]) -> Self {
-        DeviceState::rk4(self, h, k)
+        let combine = |f: fn(&DeviceState) -> f64, x: f64| {
+            x + h / 6.0 * (f(&k[0]) + 2.0 * f(&k[1]) + 2.0 * f(&k[2]) + f(&k[3]))
+        };
+        DeviceState {
+            z: combine(|s| s.z, self.z),
+            stretch: combine(|s| s.stretch, self.stretch),
+            field: combine(|s| s.field, self.field),
+        }
     }
 }
 
