@@ -1069,6 +1069,24 @@ fn plot(args: &PlotArgs) -> Result<(), Error> {
             &spencer,
         )?,
     ));
+    let record = study::measured::dyke_1996();
+    figures.push((
+        "spencer-1997-vs-measured.svg",
+        sink::plot::measured_record(
+            "Dyke's measured MR damper (0-50 Hz, 0/2.25 V) against Spencer's published model",
+            &record,
+            &[
+                (
+                    "Spencer (1997), published parameters",
+                    study::measured::spencer_prediction(&record),
+                ),
+                (
+                    "Bingham fitted to this record",
+                    study::measured::bingham_fit(&record),
+                ),
+            ],
+        )?,
+    ));
     let amplitude_m = 0.25;
     let leg = sink::plot::LoopAxes {
         stroke: ("stroke (cm)", 1e2),

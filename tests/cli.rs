@@ -477,7 +477,7 @@ fn validate_passes_and_reports_each_check() {
     assert_eq!(out.status.code(), Some(0));
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
     let checks = doc["checks"].as_array().unwrap();
-    assert_eq!(checks.len(), 7);
+    assert_eq!(checks.len(), 8);
     for c in checks {
         assert!(c["name"].is_string() && c["error"].is_f64() && c["bound"].is_f64());
         assert_eq!(c["pass"], true, "{c}");

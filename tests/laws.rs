@@ -547,3 +547,27 @@ fn spencer_scaling_is_a_similarity() {
         sl = l.advance(c, length * v, sl, h);
     }
 }
+
+/// Spencer's model with their published parameters, driven through a
+/// measured record of the very damper they identified it on (Dyke's 0-50 Hz
+/// white-noise test, the coil switched between 0 and 2.25 V; not the 2.5 Hz
+/// sinusoids the parameters came from), predicts the measured force better
+/// than a viscous or a Bingham damper fitted to that record itself, and
+/// explains over 90% of its variance (normalised RMS error under 0.3;
+/// measured 0.25, against 0.40 for the fitted Bingham and 0.44 for the fitted
+/// viscous damper). What it misses is mostly the fluid's response to the
+/// coil switching, which the first-order eta filter only approximates.
+#[test]
+fn spencer_predicts_a_measured_record_of_its_damper() {
+    use touchdown::study::measured as m;
+    let record = m::dyke_1996();
+    assert_eq!(record.len(), 602);
+    let spencer = m::normalised_error(&record, &m::spencer_prediction(&record));
+    let bingham = m::normalised_error(&record, &m::bingham_fit(&record));
+    let viscous = m::normalised_error(&record, &m::viscous_fit(&record));
+    assert!(spencer < 0.3, "Spencer: {spencer}");
+    assert!(
+        spencer < bingham && bingham < viscous,
+        "Spencer {spencer}, fitted Bingham {bingham}, fitted viscous {viscous}"
+    );
+}

@@ -34,7 +34,7 @@ fn plots_are_the_studys_figures_and_repeat_to_the_byte() {
             "{}",
             String::from_utf8_lossy(&out.stderr)
         );
-        assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 6);
+        assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 7);
     }
     let names = [
         "figure-1-peak-spring-force.svg",
@@ -43,6 +43,7 @@ fn plots_are_the_studys_figures_and_repeat_to_the_byte() {
         "campaign-peak-leg-loads.svg",
         "spencer-1997-loops.svg",
         "leg-device-loops.svg",
+        "spencer-1997-vs-measured.svg",
     ];
     for name in names {
         let a = std::fs::read_to_string(p("a").join(name)).unwrap();
@@ -79,6 +80,13 @@ fn plots_are_the_studys_figures_and_repeat_to_the_byte() {
             "{volts}"
         );
     }
+    let measured = texts(&read(names[6]));
+    assert!(measured.iter().any(|t| t == "measured"));
+    assert!(
+        measured.iter().any(
+            |t| t.starts_with("Spencer (1997), published parameters: normalised RMS error 0.2")
+        )
+    );
     let leg = texts(&read(names[5]));
     for device in ["viscous", "Bingham", "Bouc-Wen", "Spencer"] {
         assert!(leg.iter().any(|t| t.starts_with(device)), "{device}");

@@ -49,7 +49,7 @@ fn checks_fail_at_a_coarse_step() {
 }
 
 #[test]
-fn validate_runs_all_seven() {
+fn validate_runs_all_eight() {
     let checks = validate(&Vehicle::study_leg(), &Scenario::nominal());
     let names: Vec<_> = checks.iter().map(|c| c.name).collect();
     assert_eq!(
@@ -61,7 +61,8 @@ fn validate_runs_all_seven() {
             "static",
             "convergence",
             "bouc-wen",
-            "spencer"
+            "spencer",
+            "measured"
         ]
     );
     assert!(checks.iter().all(|c| c.pass));

@@ -580,3 +580,58 @@ pub fn device_loops(
         Ok(())
     })
 }
+
+/// A measured damper record against models: force over time, the measured
+/// force in black and each model's prediction in colour, its normalised
+/// RMS error in the legend.
+pub fn measured_record(
+    title: &str,
+    record: &[crate::study::measured::RecordSample],
+    models: &[(&str, Vec<f64>)],
+) -> Result<String, Error> {
+    use crate::study::measured::normalised_error;
+    const PALETTE: [RGBColor; 3] = [MR, PASSIVE, RGBColor(44, 160, 44)];
+    svg(|root| {
+        let t_end = record.last().map_or(1.0, |s| s.t_s);
+        let m = record
+            .iter()
+            .map(|s| s.force_n.abs())
+            .chain(models.iter().flat_map(|(_, p)| p.iter().map(|f| f.abs())))
+            .fold(0.0, f64::max)
+            / 1e3;
+        let mut chart = ChartBuilder::on(root)
+            .margin(14)
+            .caption(title, ("sans-serif", 22))
+            .x_label_area_size(40)
+            .y_label_area_size(64)
+            .build_cartesian_2d(0.0..t_end, -m * 1.08..m * 1.45)
+            .map_err(plot_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("time (s)")
+            .y_desc("force (kN)")
+            .draw()
+            .map_err(plot_err)?;
+        chart
+            .draw_series(LineSeries::new(
+                record.iter().map(|s| (s.t_s, s.force_n / 1e3)),
+                BLACK.stroke_width(3),
+            ))
+            .map_err(plot_err)?
+            .label("measured")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK.stroke_width(3)));
+        for ((label, predicted), c) in models.iter().zip(PALETTE) {
+            let error = normalised_error(record, predicted);
+            chart
+                .draw_series(LineSeries::new(
+                    record.iter().zip(predicted).map(|(s, f)| (s.t_s, f / 1e3)),
+                    c.stroke_width(2),
+                ))
+                .map_err(plot_err)?
+                .label(format!("{label}: normalised RMS error {error:.2}"))
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2)));
+        }
+        legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+        Ok(())
+    })
+}

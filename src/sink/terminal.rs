@@ -483,6 +483,19 @@ pub fn sensitivity(r: &SensitivityReport) -> String {
     )
 }
 
+/// Four significant figures at most, trailing zeros dropped: 1e-11,
+/// 1.5e-1, 3.97e-1.
+fn short_exp(x: f64) -> String {
+    let s = format!("{x:.3e}");
+    match s.split_once('e') {
+        Some((mantissa, exp)) => {
+            let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+            format!("{mantissa}e{exp}")
+        }
+        None => s,
+    }
+}
+
 pub fn validate(r: &ValidateReport) -> String {
     let mut t = TextTable::new(&[
         ("check", ""),
@@ -498,14 +511,13 @@ pub fn validate(r: &ValidateReport) -> String {
             c.name.into(),
             c.what.into(),
             format!("{:.3e}", c.error),
-            // The bound as given: 1e-11, 5e-3, 1.5e-1.
-            format!("{:e}", c.bound),
+            short_exp(c.bound),
             c.unit.into(),
             if c.pass { "pass" } else { "FAIL" }.into(),
         ]);
     }
     format!(
-        "validation against closed forms: the 1-DOF RK4 integrator and the yielding MR devices\n\n{}{}\n",
+        "validation: the 1-DOF RK4 integrator and the MR devices, against closed forms and a measured record\n\n{}{}\n",
         t.render(),
         if r.pass {
             "all checks pass"

@@ -3,6 +3,7 @@
 //! and the integrator's validation against closed forms.
 
 pub mod loops;
+pub mod measured;
 pub mod pareto;
 pub mod sensitivity;
 pub mod sweep;

@@ -238,6 +238,20 @@ pub fn spencer_loop() -> Check {
     )
 }
 
+/// Spencer's published model against a measured record of its damper: its
+/// normalised RMS error must beat a Bingham damper fitted to the record.
+pub fn spencer_measured() -> Check {
+    use crate::study::measured as m;
+    let record = m::dyke_1996();
+    Check::new(
+        "measured",
+        "Spencer vs Dyke's measured force, bound: a Bingham fit's",
+        m::normalised_error(&record, &m::spencer_prediction(&record)),
+        m::normalised_error(&record, &m::bingham_fit(&record)),
+        "nRMS",
+    )
+}
+
 /// All checks, at the study's 1 ms step, on the nominal scenario.
 pub fn validate(vehicle: &Vehicle, scenario: &Scenario) -> Vec<Check> {
     let dt = scenario.sim.dt_s;
@@ -249,5 +263,6 @@ pub fn validate(vehicle: &Vehicle, scenario: &Scenario) -> Vec<Check> {
         convergence(vehicle, scenario),
         bouc_wen_loop(vehicle, scenario),
         spencer_loop(),
+        spencer_measured(),
     ]
 }
