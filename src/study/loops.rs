@@ -3,7 +3,7 @@
 //! draws (Spencer et al. 1997 drew theirs at 2.5 Hz, 1.5 cm, 0 to 2.25 V).
 
 use crate::damper::device::{
-    DeviceKind, DeviceSettings, DeviceState, Spencer, StageState, spencer_1997,
+    DeviceKind, DeviceSettings, DeviceState, Spencer, spencer_1997, substeps,
 };
 use crate::damper::{DamperKind, DamperLaw, DamperSettings, Device, StrutSizing};
 use std::f64::consts::PI;
@@ -34,9 +34,10 @@ const STEPS_PER_CYCLE: usize = 10_000;
 const CYCLES: usize = 4;
 
 /// Drive `device` at the coefficient `c` held, from the state `initial`,
-/// through `CYCLES` cycles of x = X sin(2 pi f t), in RK4 steps with the
-/// prescribed rate at each stage; return the last cycle, its work by the
-/// trapezoid on the force against the exact stroke.
+/// through `CYCLES` cycles of x = X sin(2 pi f t), in RK4 steps (and
+/// substeps where the device's rate asks) with the prescribed rate at each
+/// stage; return the last cycle, its work by the trapezoid on the force
+/// against the exact stroke.
 pub fn sinusoid(
     label: &str,
     device: &Device,
@@ -49,29 +50,24 @@ pub fn sinusoid(
     let h = 1.0 / hz / STEPS_PER_CYCLE as f64;
     let stroke = |t: f64| amplitude_m * (omega * t).sin();
     let rate = |t: f64| amplitude_m * omega * (omega * t).cos();
-    let f = |t: f64, s: &DeviceState| device.force(c, rate(t), s);
+    let force = |t: f64, s: &DeviceState| device.force(c, rate(t), s).0;
+    let n = substeps(h, device.rate(f64::INFINITY, amplitude_m * omega));
     let mut s = initial;
     let mut samples = Vec::with_capacity(STEPS_PER_CYCLE + 1);
     let mut work = 0.0;
     let last = (CYCLES - 1) * STEPS_PER_CYCLE;
     for i in 0..CYCLES * STEPS_PER_CYCLE {
         let t = i as f64 * h;
-        let (force, k1) = f(t, &s);
+        let next = device.driven(c, s, h, n, |tau| rate(t + tau));
         if i >= last {
+            let f = force(t, &s);
             samples.push(LoopSample {
                 t_s: t,
                 stroke_m: stroke(t),
                 rate_mps: rate(t),
-                force_n: force,
+                force_n: f,
             });
-        }
-        let (_, k2) = f(t + h / 2.0, &s.plus(h / 2.0, k1));
-        let (_, k3) = f(t + h / 2.0, &s.plus(h / 2.0, k2));
-        let (_, k4) = f(t + h, &s.plus(h, k3));
-        let next = s.rk4(h, [k1, k2, k3, k4]);
-        if i >= last {
-            let force_end = f(t + h, &next).0;
-            work += 0.5 * (force + force_end) * (stroke(t + h) - stroke(t));
+            work += 0.5 * (f + force(t + h, &next)) * (stroke(t + h) - stroke(t));
         }
         s = next;
     }

@@ -7,7 +7,7 @@
 //! best either can do on it.
 
 use crate::damper::Device;
-use crate::damper::device::{DeviceState, Spencer, StageState, spencer_1997, substeps};
+use crate::damper::device::{DeviceState, Spencer, spencer_1997, substeps};
 
 /// One sample of a record, in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,18 +72,8 @@ pub fn spencer_prediction(record: &[RecordSample]) -> Vec<f64> {
         let span = next.t_s - s.t_s;
         let fastest = s.rate_mps.abs().max(next.rate_mps.abs());
         let n = substeps(span, device.rate(f64::INFINITY, fastest));
-        let h = span / n as f64;
-        let c = command(s);
         let rate_at = |tau: f64| s.rate_mps + (next.rate_mps - s.rate_mps) * tau / span;
-        let f = |tau: f64, d: &DeviceState| device.force(c, rate_at(tau), d).1;
-        for j in 0..n {
-            let tau = j as f64 * h;
-            let k1 = f(tau, &state);
-            let k2 = f(tau + h / 2.0, &state.plus(h / 2.0, k1));
-            let k3 = f(tau + h / 2.0, &state.plus(h / 2.0, k2));
-            let k4 = f(tau + h, &state.plus(h, k3));
-            state = state.rk4(h, [k1, k2, k3, k4]);
-        }
+        state = device.driven(command(s), state, span, n, rate_at);
     }
     predicted
 }

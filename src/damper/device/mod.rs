@@ -264,14 +264,30 @@ impl Device {
     /// (the 3D model, whose bodies move in Rapier, steps the device so).
     pub fn advance(&self, c: f64, v: f64, s: DeviceState, h: f64) -> DeviceState {
         let n = substeps(h, self.rate(f64::INFINITY, v));
-        let h = h / n as f64;
-        let rate = |s: DeviceState| self.force(c, v, &s).1;
+        self.driven(c, s, h, n, |_| v)
+    }
+
+    /// The state after `span` under the coefficient `c` held and a stroke
+    /// rate prescribed over it, `rate_at(tau)` for tau in [0, span]: RK4 in
+    /// `n` substeps, each stage at its own time (a test rig's stroke, a
+    /// measured record).
+    pub fn driven(
+        &self,
+        c: f64,
+        s: DeviceState,
+        span: f64,
+        n: usize,
+        rate_at: impl Fn(f64) -> f64,
+    ) -> DeviceState {
+        let h = span / n as f64;
+        let f = |tau: f64, s: DeviceState| self.force(c, rate_at(tau), &s).1;
         let mut s = s;
-        for _ in 0..n {
-            let k1 = rate(s);
-            let k2 = rate(s.plus(0.5 * h, k1));
-            let k3 = rate(s.plus(0.5 * h, k2));
-            let k4 = rate(s.plus(h, k3));
+        for j in 0..n {
+            let tau = j as f64 * h;
+            let k1 = f(tau, s);
+            let k2 = f(tau + 0.5 * h, s.plus(0.5 * h, k1));
+            let k3 = f(tau + 0.5 * h, s.plus(0.5 * h, k2));
+            let k4 = f(tau + h, s.plus(h, k3));
             s = s.rk4(h, [k1, k2, k3, k4]);
         }
         s
