@@ -283,6 +283,9 @@ pub struct TableScenarioReport {
 pub struct TableReport {
     pub vehicle: String,
     pub cmax_basis: &'static str,
+    /// The MR law's device and actuation lag (the study's: viscous, 0).
+    pub mr_device: &'static str,
+    pub mr_lag_ms: f64,
     pub scenarios: Vec<TableScenarioReport>,
 }
 
@@ -291,6 +294,8 @@ impl TableReport {
         TableReport {
             vehicle: vehicle.name.clone(),
             cmax_basis: vehicle.damper.mr.cmax_basis.name(),
+            mr_device: vehicle.damper.device.model.name(),
+            mr_lag_ms: vehicle.damper.mr.lag_ms,
             scenarios: rows
                 .iter()
                 .map(|r| TableScenarioReport {

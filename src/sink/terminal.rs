@@ -98,19 +98,7 @@ fn scenario_line(s: &ScenarioReport) -> String {
     } else {
         format!(" (changed: {})", s.overrides.join(", "))
     };
-    // The MR device and lag, when they are not the study's.
-    let mut device = Vec::new();
-    if s.mr_device != "viscous" {
-        device.push(format!("MR device {}", s.mr_device));
-    }
-    if s.mr_lag_ms > 0.0 {
-        device.push(format!("MR lag {} ms", s.mr_lag_ms));
-    }
-    let device = if device.is_empty() {
-        String::new()
-    } else {
-        format!("; {}", device.join(", "))
-    };
+    let device = mr_device(s.mr_device, s.mr_lag_ms);
     format!(
         "scenario {}{}{overrides}: v = {} m/s at tilt {} deg (v0 = {:.3} m/s), ground {} {:.0} kN/m\n\
          vehicle {}: m = {} kg per leg, k = {:.1} kN/m, k_eff = {:.1} kN/m, c_max basis {}{device}; dt {} ms, {} s\n",
@@ -133,6 +121,23 @@ fn scenario_line(s: &ScenarioReport) -> String {
         s.dt_s * 1e3,
         s.duration_s,
     )
+}
+
+/// "; MR device bouc-wen, MR lag 15 ms", or nothing for the study's
+/// instantaneous viscous damper.
+fn mr_device(device: &str, lag_ms: f64) -> String {
+    let mut parts = Vec::new();
+    if device != "viscous" {
+        parts.push(format!("MR device {device}"));
+    }
+    if lag_ms > 0.0 {
+        parts.push(format!("MR lag {lag_ms} ms"));
+    }
+    if parts.is_empty() {
+        String::new()
+    } else {
+        format!("; {}", parts.join(", "))
+    }
 }
 
 fn model_name(model: &str) -> &str {
@@ -405,10 +410,11 @@ pub fn table(r: &TableReport) -> String {
         ]);
     }
     format!(
-        "Table 2, 1-DOF RK4: skyhook MR vs passive (vehicle {}, c_max basis {})\n\
+        "Table 2, 1-DOF RK4: skyhook MR vs passive (vehicle {}, c_max basis {}{})\n\
          red = reduction by MR; vs study = largest difference from the printed table\n\n{}",
         r.vehicle,
         r.cmax_basis,
+        mr_device(r.mr_device, r.mr_lag_ms),
         t.render()
     )
 }
