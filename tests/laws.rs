@@ -554,14 +554,14 @@ fn spencer_scaling_is_a_similarity() {
 /// sinusoids the parameters came from), predicts the measured force better
 /// than a viscous or a Bingham damper fitted to that record itself, and
 /// explains over 90% of its variance (normalised RMS error under 0.3;
-/// measured 0.25, against 0.40 for the fitted Bingham and 0.44 for the fitted
+/// measured 0.24, against 0.39 for the fitted Bingham and 0.44 for the fitted
 /// viscous damper). What it misses is mostly the fluid's response to the
 /// coil switching, which the first-order eta filter only approximates.
 #[test]
 fn spencer_predicts_a_measured_record_of_its_damper() {
     use touchdown::study::measured as m;
     let record = m::dyke_1996();
-    assert_eq!(record.len(), 602);
+    assert_eq!(record.len(), 905);
     let spencer = m::normalised_error(&record, &m::spencer_prediction(&record));
     let bingham = m::normalised_error(&record, &m::bingham_fit(&record));
     let viscous = m::normalised_error(&record, &m::viscous_fit(&record));

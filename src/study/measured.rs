@@ -23,7 +23,7 @@ pub struct RecordSample {
 
 const DYKE_1996: &str = include_str!("../../data/dyke-1996-mr-damper-white-noise.csv");
 
-/// The first 0.2 s of Dyke's `ranran_50` record (0-50 Hz white-noise
+/// The first 0.3 s of Dyke's `ranran_50` record (0-50 Hz white-noise
 /// displacement, coil switched between 0 and 2.25 V).
 pub fn dyke_1996() -> Vec<RecordSample> {
     DYKE_1996
