@@ -2,6 +2,9 @@
 //! series/contact equivalence, symmetry, statics, the energy books and
 //! time-step convergence.
 
+mod common;
+
+use common::rel;
 use touchdown::damper::DamperKind;
 use touchdown::description::{GroundModel, Scenario, Vehicle};
 use touchdown::model::LandingRun;
@@ -25,10 +28,6 @@ fn run(
 ) -> (LandingRun, Vec<Frame>) {
     let model = ThreeDModel::new(v, s, ground, v.ground.mu).unwrap();
     land(&model, &v.damper, kind)
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    ((a - b) / b).abs()
 }
 
 fn with_ground(mut s: Scenario, kg: f64) -> Scenario {

@@ -5,6 +5,11 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// |a - b| / |b|.
+pub fn rel(a: f64, b: f64) -> f64 {
+    ((a - b) / b).abs()
+}
+
 /// Run the `touchdown` binary.
 pub fn touchdown(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_touchdown"))
