@@ -378,3 +378,35 @@ fn bingham_s1_gap_is_the_foot() {
         }
     }
 }
+
+/// The yielding devices' 3D landings converge: halving dt moves every leg's
+/// peaks by under 0.5% (paper-leg, S2, both skyhook laws; measured under
+/// 0.1%).
+#[test]
+fn yielding_devices_converge_in_dt_in_3d() {
+    use touchdown::damper::DeviceKind;
+    let s = Scenario::load("S2").unwrap();
+    let mut fine = s.clone();
+    fine.sim.dt_s = s.sim.dt_s / 2.0;
+    for device in [
+        DeviceKind::Bingham,
+        DeviceKind::BoucWen,
+        DeviceKind::Spencer,
+    ] {
+        let mut v = vehicle("paper-leg", 4);
+        v.damper.device.model = device;
+        for kind in [DamperKind::Mr, DamperKind::SkyhookContinuous] {
+            let (a, _) = run(&v, &s, GroundModel::Series, kind);
+            let (b, _) = run(&v, &fine, GroundModel::Series, kind);
+            for (x, y) in a.legs.iter().zip(&b.legs) {
+                for (what, p, q) in [
+                    ("spring", x.peak_spring_n, y.peak_spring_n),
+                    ("total", x.peak_total_n, y.peak_total_n),
+                    ("stroke", x.max_stroke_m, y.max_stroke_m),
+                ] {
+                    assert!(rel(p, q) < 5e-3, "{device:?} {kind:?} {what}: {p} vs {q}");
+                }
+            }
+        }
+    }
+}
