@@ -117,12 +117,7 @@ fn devices_3d(c: &mut Criterion) {
     group.sample_size(10);
     let mut tilted = Scenario::nominal();
     tilted.tilt_deg = 10.0;
-    for device in [
-        DeviceKind::Viscous,
-        DeviceKind::Bingham,
-        DeviceKind::BoucWen,
-        DeviceKind::Spencer,
-    ] {
+    for device in DeviceKind::ALL {
         let mut booster = Vehicle::load("booster").unwrap();
         booster.damper.device.model = device;
         let model = ThreeDModel::new(&booster, &tilted, GroundModel::Contact, 0.6).unwrap();

@@ -88,11 +88,7 @@ fn bouc_wen_loop_dissipates_like_a_rounded_bingham_rectangle() {
 fn yielding_devices_do_not_create_energy() {
     use touchdown::damper::DeviceKind;
     use touchdown::trace::Trace;
-    for device in [
-        DeviceKind::Bingham,
-        DeviceKind::BoucWen,
-        DeviceKind::Spencer,
-    ] {
+    for device in DeviceKind::YIELDING {
         let v = on_device(device);
         for s in Scenario::study_scenarios() {
             let landing = OneDofLanding::new(&v, &s);
@@ -129,11 +125,7 @@ fn yielding_devices_do_not_create_energy() {
 #[test]
 fn yielding_devices_converge_in_dt() {
     use touchdown::damper::DeviceKind;
-    for device in [
-        DeviceKind::Bingham,
-        DeviceKind::BoucWen,
-        DeviceKind::Spencer,
-    ] {
+    for device in DeviceKind::YIELDING {
         let v = on_device(device);
         for s in Scenario::study_scenarios() {
             let mut fine = s.clone();

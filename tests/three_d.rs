@@ -317,11 +317,7 @@ fn yielding_devices_reduce_to_the_1dof_leg() {
         (DeviceKind::Bingham, "S1") => 0.025,
         _ => 0.01,
     };
-    for device in [
-        DeviceKind::Bingham,
-        DeviceKind::BoucWen,
-        DeviceKind::Spencer,
-    ] {
+    for device in DeviceKind::YIELDING {
         let mut v = vehicle("paper-leg", 4);
         v.damper.device.model = device;
         for id in ["S1", "S2", "S3"] {
@@ -388,11 +384,7 @@ fn yielding_devices_converge_in_dt_in_3d() {
     let s = Scenario::load("S2").unwrap();
     let mut fine = s.clone();
     fine.sim.dt_s = s.sim.dt_s / 2.0;
-    for device in [
-        DeviceKind::Bingham,
-        DeviceKind::BoucWen,
-        DeviceKind::Spencer,
-    ] {
+    for device in DeviceKind::YIELDING {
         let mut v = vehicle("paper-leg", 4);
         v.damper.device.model = device;
         for kind in [DamperKind::Mr, DamperKind::SkyhookContinuous] {

@@ -118,34 +118,29 @@ pub fn leg_devices(
     amplitude_m: f64,
 ) -> Vec<DeviceLoop> {
     let hz = dampers.device.v_ref_mps / (2.0 * PI * amplitude_m);
-    [
-        DeviceKind::Viscous,
-        DeviceKind::Bingham,
-        DeviceKind::BoucWen,
-        DeviceKind::Spencer,
-    ]
-    .into_iter()
-    .map(|model| {
-        let settings = DamperSettings {
-            device: DeviceSettings {
-                model,
-                ..dampers.device.clone()
-            },
-            ..dampers.clone()
-        };
-        let law = settings.build(DamperKind::Mr, strut);
-        let (_, c_max) = law.bounds();
-        let label = match model {
-            DeviceKind::Viscous => "viscous (the study's)",
-            DeviceKind::Bingham => "Bingham",
-            DeviceKind::BoucWen => "Bouc-Wen",
-            DeviceKind::Spencer => "Spencer (1997), scaled",
-        };
-        let initial = DeviceState {
-            field: 1.0,
-            ..Default::default()
-        };
-        sinusoid(label, &law.device(), c_max, amplitude_m, hz, initial)
-    })
-    .collect()
+    DeviceKind::ALL
+        .into_iter()
+        .map(|model| {
+            let settings = DamperSettings {
+                device: DeviceSettings {
+                    model,
+                    ..dampers.device.clone()
+                },
+                ..dampers.clone()
+            };
+            let law = settings.build(DamperKind::Mr, strut);
+            let (_, c_max) = law.bounds();
+            let label = match model {
+                DeviceKind::Viscous => "viscous (the study's)",
+                DeviceKind::Bingham => "Bingham",
+                DeviceKind::BoucWen => "Bouc-Wen",
+                DeviceKind::Spencer => "Spencer (1997), scaled",
+            };
+            let initial = DeviceState {
+                field: 1.0,
+                ..Default::default()
+            };
+            sinusoid(label, &law.device(), c_max, amplitude_m, hz, initial)
+        })
+        .collect()
 }

@@ -45,6 +45,20 @@ pub enum DeviceKind {
 }
 
 impl DeviceKind {
+    /// Every device model, the study's first.
+    pub const ALL: [DeviceKind; 4] = [
+        DeviceKind::Viscous,
+        DeviceKind::Bingham,
+        DeviceKind::BoucWen,
+        DeviceKind::Spencer,
+    ];
+    /// The yielding ones.
+    pub const YIELDING: [DeviceKind; 3] = [
+        DeviceKind::Bingham,
+        DeviceKind::BoucWen,
+        DeviceKind::Spencer,
+    ];
+
     /// The name the flag and the TOML file use.
     pub fn name(self) -> &'static str {
         match self {
