@@ -137,37 +137,42 @@ fn continuous_skyhook_in_3d_varies_c() {
 
 /// For S1..S9: the force-limiting law keeps the peak total force at or
 /// under its target, or reports the target infeasible; and it is
-/// infeasible exactly when the peak passes the target.
+/// infeasible exactly when the peak passes the target. On the viscous
+/// device and on the Bingham one, whose force the law predicts as it is.
 #[test]
 fn force_limit_holds_its_target_or_says_it_cannot() {
-    let mut feasible = 0;
-    for target in [90e3, 120e3, 160e3, 250e3] {
-        for s in Scenario::study_scenarios() {
-            let mut v = Vehicle::study_leg();
-            v.damper.force_limit.target_n = target;
-            let run = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::ForceLimit);
-            let outcome = run.force_limit.expect("the force limit reports");
-            assert_eq!(outcome.target_n, target);
-            let peak = run.peak_total_n();
-            if outcome.infeasible_steps == 0 {
-                assert!(peak <= target, "{} at {target}: peak {peak}", s.id);
-                feasible += 1;
-            } else {
-                assert!(
-                    peak > target,
-                    "{} at {target}: said infeasible at {peak}",
-                    s.id
-                );
-                // What made it so: the spring alone passed the target.
-                assert!(run.peak_spring_n() > target * 0.99, "{} at {target}", s.id);
+    use touchdown::damper::DeviceKind;
+    for device in [DeviceKind::Viscous, DeviceKind::Bingham] {
+        let mut feasible = 0;
+        for target in [90e3, 120e3, 160e3, 250e3] {
+            for s in Scenario::study_scenarios() {
+                let mut v = Vehicle::study_leg();
+                v.damper.device.model = device;
+                v.damper.force_limit.target_n = target;
+                let run = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::ForceLimit);
+                let outcome = run.force_limit.expect("the force limit reports");
+                assert_eq!(outcome.target_n, target);
+                let peak = run.peak_total_n();
+                let case = format!("{device:?} {} at {target}", s.id);
+                if outcome.infeasible_steps == 0 {
+                    assert!(peak <= target, "{case}: peak {peak}");
+                    feasible += 1;
+                } else {
+                    assert!(peak > target, "{case}: said infeasible at {peak}");
+                    // What made it so: the spring alone passed the target.
+                    assert!(run.peak_spring_n() > target * 0.99, "{case}");
+                }
+                // Below the target it is the two-state skyhook's stroke, or more.
+                let mr = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::Mr);
+                assert!(run.max_stroke_m() >= mr.max_stroke_m() - 1e-9, "{case}");
             }
-            // Below the target it is the two-state skyhook's stroke, or more.
-            let mr = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::Mr);
-            assert!(run.max_stroke_m() >= mr.max_stroke_m() - 1e-9);
         }
+        // Both outcomes occur (the 6 m/s landings cannot be held to 90 kN).
+        assert!(
+            feasible > 0 && feasible < 36,
+            "{device:?}: {feasible} of 36 feasible"
+        );
     }
-    // Both outcomes occur (the 6 m/s landings cannot be held to 90 kN).
-    assert!(feasible > 0 && feasible < 36, "{feasible} of 36 feasible");
 }
 
 /// A target is feasible exactly when it is above the flat-top optimum F*

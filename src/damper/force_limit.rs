@@ -10,9 +10,13 @@
 //! concave in c. It takes the largest c in [c_min, c_max] that keeps both
 //! at or under the target. When even c_min passes it (the spring alone is
 //! there) the target cannot be held: the law counts such steps, and the
-//! run reports the target infeasible.
+//! run reports the target infeasible. On a Bingham device it predicts the
+//! device's own force, c0 s' + u f_y sgn(s'), the same way.
 
-use super::{DamperKind, DamperLaw, ForceLimitOutcome, SkyhookSettings, StrutSizing, StrutState};
+use super::device::{Bingham, DeviceModel};
+use super::{
+    DamperKind, DamperLaw, Device, ForceLimitOutcome, SkyhookSettings, StrutSizing, StrutState,
+};
 use crate::description::field::{Bound, Field};
 use crate::error::{InputError, Origin};
 use crate::units::GRAVITY;
@@ -64,6 +68,10 @@ pub struct ForceLimit {
     h: f64,
     /// Steps in which even c_min would pass the target.
     saturated_steps: usize,
+    /// A Bingham device, whose force the law can predict as it is; on the
+    /// viscous device and the hysteretic ones (whose force depends on a
+    /// state the law does not see) it predicts c s'.
+    bingham: Option<Bingham>,
 }
 
 impl ForceLimit {
@@ -85,7 +93,47 @@ impl ForceLimit {
             spring: strut.spring_n_per_m,
             h: strut.dt_s,
             saturated_steps: 0,
+            bingham: None,
         }
+    }
+
+    /// The law on `device`: it predicts a Bingham device's own force.
+    pub fn on_device(mut self, device: &Device) -> Self {
+        self.bingham = match device {
+            Device::Bingham(b) => Some(*b),
+            _ => None,
+        };
+        self
+    }
+
+    /// On a Bingham device: the largest c in [c_min, c_max] whose force
+    /// k s + c0 s' + u f_y sgn(s') stays at or under `limit` now and at the
+    /// step's predicted end (bisection: the force grows with c).
+    fn on_bingham(&mut self, b: &Bingham, s: &StrutState, limit: f64) -> f64 {
+        let (x, v, h, m, k) = (s.stroke, s.stroke_rate, self.h, self.mass, self.spring);
+        let force = |c: f64, v: f64| b.force(c, v, &()).0;
+        let holds = |c: f64| {
+            let now = k * x + force(c, v);
+            let v_end = v + h * (GRAVITY - now / m);
+            now <= limit && k * (x + h * v) + force(c, v_end) <= limit
+        };
+        if holds(self.c_max) {
+            return self.c_max;
+        }
+        if !holds(self.c_min) {
+            self.saturated_steps += 1;
+            return self.c_min;
+        }
+        let (mut lo, mut hi) = (self.c_min, self.c_max);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if holds(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
     }
 
     /// Raise the target to `target` if that is higher.
@@ -110,6 +158,9 @@ impl DamperLaw for ForceLimit {
             return self.c_min;
         }
         let limit = self.target * (1.0 - MARGIN);
+        if let Some(b) = self.bingham {
+            return self.on_bingham(&b, s, limit);
+        }
         // The force now, k s + c s', is at the target at this c.
         let now = (limit - self.spring * s.stroke) / s.stroke_rate;
         let c_max = self.c_max.min(now);

@@ -172,6 +172,12 @@ impl DamperSettings {
                 self.device.build(c_min, c_max),
             ),
         };
+        // The force-limiting laws predict the device's force where they can.
+        let law = match law {
+            Law::ForceLimit(l) => Law::ForceLimit(l.on_device(&device)),
+            Law::PeakMin(l) => Law::PeakMin(l.on_device(&device)),
+            other => other,
+        };
         Damper { law, lag, device }
     }
 

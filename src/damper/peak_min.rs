@@ -16,8 +16,8 @@
 //! and the target follows it up).
 
 use super::{
-    DamperKind, DamperLaw, ForceLimit, ForceLimitOutcome, ForceLimitSettings, SkyhookSettings,
-    StrutSizing, StrutState,
+    DamperKind, DamperLaw, Device, ForceLimit, ForceLimitOutcome, ForceLimitSettings,
+    SkyhookSettings, StrutSizing, StrutState,
 };
 use crate::description::field::{Bound, Field};
 use crate::error::{InputError, Origin};
@@ -84,6 +84,8 @@ pub struct PeakMin {
     strut: StrutSizing,
     /// The force limit, once v0 is known.
     limit: Option<ForceLimit>,
+    /// The device the force limit predicts on.
+    device: Device,
 }
 
 impl PeakMin {
@@ -93,7 +95,14 @@ impl PeakMin {
             mr: mr.bounds(strut),
             strut: *strut,
             limit: None,
+            device: Device::Viscous,
         }
+    }
+
+    /// The law on `device` (see [`ForceLimit::on_device`]).
+    pub fn on_device(mut self, device: &Device) -> Self {
+        self.device = *device;
+        self
     }
 }
 
@@ -113,11 +122,14 @@ impl DamperLaw for PeakMin {
             match &mut self.limit {
                 Some(l) => l.raise_target(target),
                 None => {
-                    self.limit = Some(ForceLimit::with_range(
-                        &ForceLimitSettings { target_n: target },
-                        self.mr,
-                        &self.strut,
-                    ))
+                    self.limit = Some(
+                        ForceLimit::with_range(
+                            &ForceLimitSettings { target_n: target },
+                            self.mr,
+                            &self.strut,
+                        )
+                        .on_device(&self.device),
+                    )
                 }
             }
         }

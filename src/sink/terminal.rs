@@ -215,8 +215,8 @@ fn law_notes(runs: &[RunReport]) -> String {
             } else {
                 format!(
                     "{}: peak total {peak:.1} kN, {:.1}% over the {target:.1} kN target: the law \
-                     predicts each step with a viscous 1-DOF leg, which the 3D model (foot, other \
-                     legs) or a yielding MR device departs from\n",
+                     predicts each step with a 1-DOF leg on a viscous or Bingham device, which \
+                     the 3D model (foot, other legs) or a hysteretic MR device departs from\n",
                     run.damper,
                     100.0 * (peak / target - 1.0)
                 )
