@@ -59,6 +59,21 @@ fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, at: SeriesLabelPosition) -> Res
         .map_err(plot_err)
 }
 
+/// A line series and its legend entry, a short stroke of the same style.
+fn labelled_line<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
+    points: impl IntoIterator<Item = (f64, f64)>,
+    style: ShapeStyle,
+    label: impl Into<String>,
+) -> Result<(), Error> {
+    chart
+        .draw_series(LineSeries::new(points, style))
+        .map_err(plot_err)?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], style));
+    Ok(())
+}
+
 /// Axes of peak spring (x) against peak total force (y), in kN: the plane
 /// of the sweep and the Pareto study.
 fn spring_total_chart<'a, 'b>(
@@ -225,16 +240,12 @@ pub fn figure_2(title: &str, runs: &[(DamperKind, &Trace)]) -> Result<String, Er
             mesh.draw().map_err(plot_err)?;
             for (kind, trace) in runs {
                 let c = colour(*kind);
-                chart
-                    .draw_series(LineSeries::new(
-                        trace.samples.iter().map(|s| (s.t_s, f(s))),
-                        c.stroke_width(2),
-                    ))
-                    .map_err(plot_err)?
-                    .label(format!("{} (line: p99)", legend_name(*kind)))
-                    .legend(move |(x, y)| {
-                        PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2))
-                    });
+                labelled_line(
+                    &mut chart,
+                    trace.samples.iter().map(|s| (s.t_s, f(s))),
+                    c.stroke_width(2),
+                    format!("{} (line: p99)", legend_name(*kind)),
+                )?;
             }
             if first {
                 legend(&mut chart, SeriesLabelPosition::UpperRight)?;
@@ -270,14 +281,12 @@ pub fn figure_3(title: &str, sweep: &Sweep) -> Result<String, Error> {
             &format!("Figure 3. Passive sweep and the MR point, {title}"),
             (0.0..xmax, 0.0..ymax),
         )?;
-        chart
-            .draw_series(LineSeries::new(
-                pts.iter().map(|p| (p.0, p.1)),
-                PASSIVE.stroke_width(2),
-            ))
-            .map_err(plot_err)?
-            .label("passive, c swept")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], PASSIVE.stroke_width(2)));
+        labelled_line(
+            &mut chart,
+            pts.iter().map(|p| (p.0, p.1)),
+            PASSIVE.stroke_width(2),
+            "passive, c swept",
+        )?;
         chart
             .draw_series(pts.iter().map(|&(x, y, c)| {
                 EmptyElement::at((x, y))
@@ -453,23 +462,19 @@ pub fn pareto(title: &str, r: &crate::report::ParetoReport) -> Result<String, Er
                 .filter(|p| p.0 <= xmax && p.1 <= ymax)
                 .collect::<Vec<_>>()
         };
-        chart
-            .draw_series(LineSeries::new(
-                line(&r.passive_front),
-                PASSIVE.stroke_width(2),
-            ))
-            .map_err(plot_err)?
-            .label("passive front")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], PASSIVE.stroke_width(2)));
+        labelled_line(
+            &mut chart,
+            line(&r.passive_front),
+            PASSIVE.stroke_width(2),
+            "passive front",
+        )?;
         let fl = colour(DamperKind::ForceLimit);
-        chart
-            .draw_series(LineSeries::new(
-                line(&r.force_limit_front),
-                fl.stroke_width(2),
-            ))
-            .map_err(plot_err)?
-            .label("force-limit front (target swept)")
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], fl.stroke_width(2)));
+        labelled_line(
+            &mut chart,
+            line(&r.force_limit_front),
+            fl.stroke_width(2),
+            "force-limit front (target swept)",
+        )?;
         for (v, (name, x, y)) in r.laws.iter().zip(&law_points) {
             let kind = DamperKind::ALL
                 .into_iter()
@@ -562,16 +567,12 @@ pub fn device_loops(
             for (l, c) in loops.iter().zip(PALETTE.iter().cycle()) {
                 let c = *c;
                 let closed = l.samples.iter().chain(l.samples.first());
-                chart
-                    .draw_series(LineSeries::new(
-                        closed.map(|s| (x(s) * k, s.force_n * axes.force.1)),
-                        c.stroke_width(2),
-                    ))
-                    .map_err(plot_err)?
-                    .label(format!("{}: {} per cycle", l.label, energy(l.dissipated_j)))
-                    .legend(move |(x, y)| {
-                        PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2))
-                    });
+                labelled_line(
+                    &mut chart,
+                    closed.map(|s| (x(s) * k, s.force_n * axes.force.1)),
+                    c.stroke_width(2),
+                    format!("{}: {} per cycle", l.label, energy(l.dissipated_j)),
+                )?;
             }
             if std::ptr::eq(p, &panels[0]) {
                 legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
@@ -612,24 +613,20 @@ pub fn measured_record(
             .y_desc("force (kN)")
             .draw()
             .map_err(plot_err)?;
-        chart
-            .draw_series(LineSeries::new(
-                record.iter().map(|s| (s.t_s, s.force_n / 1e3)),
-                BLACK.stroke_width(3),
-            ))
-            .map_err(plot_err)?
-            .label("measured")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK.stroke_width(3)));
+        labelled_line(
+            &mut chart,
+            record.iter().map(|s| (s.t_s, s.force_n / 1e3)),
+            BLACK.stroke_width(3),
+            "measured",
+        )?;
         for ((label, predicted), c) in models.iter().zip(PALETTE) {
             let error = normalised_error(record, predicted);
-            chart
-                .draw_series(LineSeries::new(
-                    record.iter().zip(predicted).map(|(s, f)| (s.t_s, f / 1e3)),
-                    c.stroke_width(2),
-                ))
-                .map_err(plot_err)?
-                .label(format!("{label}: normalised RMS error {error:.2}"))
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2)));
+            labelled_line(
+                &mut chart,
+                record.iter().zip(predicted).map(|(s, f)| (s.t_s, f / 1e3)),
+                c.stroke_width(2),
+                format!("{label}: normalised RMS error {error:.2}"),
+            )?;
         }
         legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         Ok(())
