@@ -163,7 +163,10 @@ fn spencer_loop_at_the_published_test_is_a_rounded_rectangle() {
     let loops = touchdown::study::loops::spencer_test();
     assert_eq!(loops.len(), 4);
     let mut last = 0.0;
-    for (cycle, volts) in loops.iter().zip([0.0, 0.75, 1.5, 2.25]) {
+    for (cycle, volts) in loops
+        .iter()
+        .zip(touchdown::study::loops::SPENCER_TEST_VOLTS)
+    {
         let field = volts / p::V_MAX;
         let work = cycle.dissipated_j;
         let (c0, c1) = (spencer.c0.at(field), spencer.c1.at(field));

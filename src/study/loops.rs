@@ -78,34 +78,37 @@ pub fn sinusoid(
     }
 }
 
+/// The voltages of Spencer et al. (1997)'s tests (V).
+pub const SPENCER_TEST_VOLTS: [f64; 4] = [0.0, 0.75, 1.5, 2.25];
+
 /// Spencer et al. (1997)'s prototype under their test stroke (2.5 Hz,
-/// 1.5 cm) at 0, 0.75, 1.5 and 2.25 V, each field steady from the start,
-/// with their accumulator k1 (x - x0) added as their rig measured it (a
-/// spring: it shifts the loop, its work over a cycle is nil).
+/// 1.5 cm) at each of their test voltages.
 pub fn spencer_test() -> Vec<DeviceLoop> {
+    SPENCER_TEST_VOLTS.map(spencer_test_at).into()
+}
+
+/// Spencer's prototype under their test stroke at `volts`, the field steady
+/// from the start, with their accumulator k1 (x - x0) added as their rig
+/// measured it (a spring: it shifts the loop, its work over a cycle is nil).
+pub fn spencer_test_at(volts: f64) -> DeviceLoop {
     use spencer_1997 as p;
     let device = Device::Spencer(Spencer::prototype(0.0, 1.0));
-    [0.0, 0.75, 1.5, 2.25]
-        .into_iter()
-        .map(|volts| {
-            let field = volts / p::V_MAX;
-            let mut cycle = sinusoid(
-                &format!("{volts} V"),
-                &device,
-                field,
-                p::TEST_AMPLITUDE_M,
-                p::TEST_HZ,
-                DeviceState {
-                    field,
-                    ..Default::default()
-                },
-            );
-            for s in &mut cycle.samples {
-                s.force_n += p::K1 * (s.stroke_m - p::X0);
-            }
-            cycle
-        })
-        .collect()
+    let field = volts / p::V_MAX;
+    let mut cycle = sinusoid(
+        &format!("{volts} V"),
+        &device,
+        field,
+        p::TEST_AMPLITUDE_M,
+        p::TEST_HZ,
+        DeviceState {
+            field,
+            ..Default::default()
+        },
+    );
+    for s in &mut cycle.samples {
+        s.force_n += p::K1 * (s.stroke_m - p::X0);
+    }
+    cycle
 }
 
 /// The leg's MR damper as each device model, field on, under a stroke of

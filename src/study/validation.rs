@@ -221,9 +221,7 @@ pub fn bouc_wen_loop(vehicle: &Vehicle, scenario: &Scenario) -> Check {
 pub fn spencer_loop() -> Check {
     use crate::damper::device::{Spencer, spencer_1997 as p};
     let spencer = Spencer::prototype(0.0, 1.0);
-    let cycle = crate::study::loops::spencer_test()
-        .pop()
-        .expect("the test's four voltages");
+    let cycle = crate::study::loops::spencer_test_at(p::V_MAX);
     let (c0, c1) = (spencer.c0.at(1.0), spencer.c1.at(1.0));
     let f_y = c1 / (c0 + c1) * spencer.alpha.at(1.0) * spencer.z_saturated();
     let (x_amp, omega) = (p::TEST_AMPLITUDE_M, 2.0 * std::f64::consts::PI * p::TEST_HZ);
