@@ -738,9 +738,7 @@ fn land(args: &LandArgs) -> Result<(), Error> {
             Ok(())
         }
         ModelKind::ThreeD => {
-            let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
-            let mu = scenario.mu.unwrap_or(vehicle.ground.mu);
-            let model = ThreeDModel::new(&vehicle, &scenario, ground, mu)?;
+            let model = ThreeDModel::resolved(&vehicle, &scenario)?;
             let (runs, frames): (Vec<LandingRun>, Vec<Vec<Frame>>) = kinds
                 .iter()
                 .map(|&kind| three_d::land(&model, &vehicle.damper, kind))
@@ -996,9 +994,7 @@ fn pareto(args: &ParetoArgs) -> Result<(), Error> {
             stroke_limit,
         ),
         ModelKind::ThreeD => {
-            let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
-            let mu = scenario.mu.unwrap_or(vehicle.ground.mu);
-            let model = ThreeDModel::new(&vehicle, &scenario, ground, mu)?;
+            let model = ThreeDModel::resolved(&vehicle, &scenario)?;
             scenario_report.three_d = Some(ThreeDSetupReport::new(&model, &scenario));
             study::pareto::pareto(&model, &vehicle.damper, stroke_limit)
         }

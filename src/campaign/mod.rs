@@ -113,8 +113,7 @@ pub fn land_sample(c: &LoadedCampaign, index: usize) -> Result<Vec<LandingRow>, 
                 .collect()
         }
         ModelKind::ThreeD => {
-            let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
-            let model = ThreeDModel::new(&vehicle, &scenario, ground, draw.mu)?;
+            let model = ThreeDModel::resolved(&vehicle, &scenario)?;
             campaign
                 .dampers
                 .iter()

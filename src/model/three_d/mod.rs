@@ -72,6 +72,14 @@ const PHYSICS_STEPS_PER_SAMPLE: usize = 2;
 const GROUND_OMEGA_DT: f64 = 0.2;
 
 impl ThreeDModel {
+    /// The model of `vehicle` landing in `scenario` on the ground model and
+    /// friction the scenario names, or else the vehicle's.
+    pub fn resolved(vehicle: &Vehicle, scenario: &Scenario) -> Result<Self, Error> {
+        let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
+        let mu = scenario.mu.unwrap_or(vehicle.ground.mu);
+        Self::new(vehicle, scenario, ground, mu)
+    }
+
     pub fn new(
         vehicle: &Vehicle,
         scenario: &Scenario,
