@@ -1,85 +1,157 @@
-//! 3D speed: one 3 s 4-leg landing, against the 1-DOF landing of the same
-//! scenario as a baseline run in the same process; and the same landing
-//! recorded to an .rrd, against itself unrecorded.
+//! 3D speed.
+//!
+//! First, the targets: CPU time of one `land --legs 4 --tilt 10 --damper
+//! mr` landing and of a 3D campaign's landing on one thread, each beside
+//! MuJoCo's C engine landing the same booster (`../shared/peers/
+//! mujoco_speed.py`, `rollout_cpu_ms`), measured in the same run,
+//! interleaved, as ratios. MuJoCo is timed when a Python with `mujoco` is
+//! found (`TOUCHDOWN_MUJOCO_PYTHON`, else `.venv-peers/bin/python`; the
+//! README says how to make it); without it the table says so.
+//!
+//! Then criterion's figures: the landing against the 1-DOF landing of the
+//! same scenario as a baseline in the same process; the landing recorded to
+//! an .rrd; the yielding devices against the viscous one.
 
-use criterion::{Criterion, criterion_group, criterion_main};
-use rapier3d_f64::prelude::*;
+use criterion::{Criterion, criterion_group};
 use std::hint::black_box;
+use std::path::PathBuf;
+use std::process::Command;
+use touchdown::campaign;
 use touchdown::damper::DamperKind;
-use touchdown::description::{GroundModel, Scenario, Vehicle};
+use touchdown::description::{Campaign, GroundModel, Scenario, Vehicle};
+use touchdown::model::ModelKind;
 use touchdown::model::one_dof::OneDofLanding;
 use touchdown::model::three_d::{ThreeDModel, land};
 use touchdown::sink::rerun::{self as rerun_sink, Recording, RecordingTarget};
 
-/// The engine's floor under the 3D landing: a Rapier world of the same five
-/// bodies stepped as often as one landing steps it (3,000 samples x 2),
-/// with no joints, with the four strut joints, and with the four friction
-/// joints as well, and no forces or reads of ours.
-fn rapier_floor(joints: usize) -> PhysicsWorld {
-    let mut world = PhysicsWorld::new();
-    let ip = &mut world.integration_parameters;
-    ip.dt = 0.5e-3;
-    ip.num_solver_iterations = 1;
-    ip.max_ccd_substeps = 0;
-    let body = world.bodies.insert(
-        RigidBodyBuilder::dynamic()
-            .can_sleep(false)
-            .additional_mass(2e4),
-    );
-    let ground = world.bodies.insert(RigidBodyBuilder::fixed());
-    for i in 0..4 {
-        let at = Vector::new(i as f64, 0.0, -4.0);
-        let foot = world.bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .can_sleep(false)
-                .additional_mass(50.0)
-                .translation(at),
-        );
-        if joints >= 4 {
-            let strut = PrismaticJointBuilder::new(-Vector::Z)
-                .local_anchor1(at)
-                .limits([-1.5, 0.0]);
-            world.impulse_joints.insert(body, foot, strut, true);
-        }
-        if joints >= 8 {
-            let mut friction = GenericJoint::new(JointAxesMask::empty());
-            for axis in [JointAxis::LinX, JointAxis::LinY] {
-                friction
-                    .set_motor_model(axis, MotorModel::ForceBased)
-                    .set_motor_velocity(axis, 0.0, 1e15)
-                    .set_motor_max_force(axis, 1e4);
-            }
-            world.impulse_joints.insert(ground, foot, friction, true);
-        }
-    }
-    world
+/// This thread's CPU time (s).
+fn thread_cpu_s() -> f64 {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
 }
 
-fn engine_floor(c: &mut Criterion) {
-    let mut group = c.benchmark_group("rapier_floor_6000_steps");
-    group.sample_size(20);
-    for joints in [0, 4, 8] {
-        group.bench_function(format!("{joints}_joints"), |b| {
-            b.iter_batched_ref(
-                || rapier_floor(joints),
-                |world| {
-                    for _ in 0..6000 {
-                        world.step();
-                    }
-                },
-                criterion::BatchSize::LargeInput,
-            )
-        });
+fn median(mut x: Vec<f64>) -> f64 {
+    x.sort_by(f64::total_cmp);
+    x[x.len() / 2]
+}
+
+fn tilted() -> Scenario {
+    let mut s = Scenario::nominal();
+    s.tilt_deg = 10.0;
+    s
+}
+
+/// Median CPU ms of one `land --legs 4 --tilt 10 --damper mr` landing.
+fn touchdown_landing_ms(reps: usize) -> f64 {
+    let booster = Vehicle::load("booster").unwrap();
+    let model = ThreeDModel::resolved(&booster, &tilted()).unwrap();
+    median(
+        (0..reps)
+            .map(|_| {
+                let t0 = thread_cpu_s();
+                black_box(land(black_box(&model), &booster.damper, DamperKind::Mr));
+                (thread_cpu_s() - t0) * 1e3
+            })
+            .collect(),
+    )
+}
+
+/// CPU ms per landing of a 3D campaign (the shipped dispersed S2, both
+/// laws) on one thread.
+fn touchdown_campaign_ms(samples: usize, reps: usize) -> f64 {
+    let mut shipped = Campaign::load("dispersed-s2").unwrap();
+    shipped.campaign.model = ModelKind::ThreeD;
+    let landings = (samples * shipped.campaign.dampers.len()) as f64;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    median(
+        (0..reps)
+            .map(|_| {
+                pool.install(|| {
+                    let t0 = thread_cpu_s();
+                    black_box(campaign::run(&shipped, 0..samples, &|_| {}));
+                    (thread_cpu_s() - t0) * 1e3 / landings
+                })
+            })
+            .collect(),
+    )
+}
+
+fn mujoco_python() -> Option<PathBuf> {
+    std::env::var_os("TOUCHDOWN_MUJOCO_PYTHON")
+        .map(PathBuf::from)
+        .or_else(|| {
+            let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(".venv-peers/bin/python");
+            p.exists().then_some(p)
+        })
+}
+
+/// MuJoCo's median CPU ms per landing, from the shared peer script.
+fn mujoco_ms(python: &PathBuf) -> Result<f64, String> {
+    let peers = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/peers");
+    let out = Command::new(python)
+        .arg("-c")
+        .arg(format!(
+            "import sys; sys.path.insert(0, {:?}); import mujoco_speed as m; print(m.rollout_cpu_ms(reps=5))",
+            peers.display().to_string()
+        ))
+        .output()
+        .map_err(|e| format!("cannot run {}: {e}", python.display()))?;
+    if !out.status.success() {
+        return Err(String::from_utf8_lossy(&out.stderr).trim().to_string());
     }
-    group.finish();
+    String::from_utf8_lossy(&out.stdout)
+        .trim()
+        .parse()
+        .map_err(|e| format!("MuJoCo's figure did not parse: {e}"))
+}
+
+/// The targets' table: touchdown and MuJoCo, interleaved, three rounds.
+fn versus_mujoco() {
+    println!("== 3D speed against MuJoCo (CPU ms per 3 s landing, same run)");
+    let python = mujoco_python();
+    let (mut ours, mut camp, mut theirs) = (vec![], vec![], vec![]);
+    for _ in 0..3 {
+        if let Some(p) = &python {
+            match mujoco_ms(p) {
+                Ok(ms) => theirs.push(ms),
+                Err(e) => println!("   MuJoCo not measured: {e}"),
+            }
+        }
+        ours.push(touchdown_landing_ms(15));
+        camp.push(touchdown_campaign_ms(16, 3));
+    }
+    let (ours, camp) = (median(ours), median(camp));
+    if theirs.is_empty() {
+        println!("   MuJoCo not measured: no Python with mujoco (see the README's Speed section)");
+        println!("   touchdown land --legs 4 --tilt 10 --damper mr: {ours:.2} ms");
+        println!("   touchdown 3D campaign, one thread, per landing: {camp:.2} ms");
+        return;
+    }
+    let mj = median(theirs);
+    println!("   MuJoCo 3.x C rollout (its own contact, Euler, 1 ms): {mj:.2} ms");
+    println!(
+        "   touchdown land --legs 4 --tilt 10 --damper mr:       {ours:.2} ms = {:.2}x MuJoCo (target <= 1.0x)",
+        ours / mj
+    );
+    println!(
+        "   touchdown 3D campaign, one thread, per landing:     {camp:.2} ms = {:.2}x MuJoCo (target <= 0.6x)",
+        camp / mj
+    );
 }
 
 fn landing_3d(c: &mut Criterion) {
     let mut group = c.benchmark_group("landing_3s");
     group.sample_size(20);
     let booster = Vehicle::load("booster").unwrap();
-    let mut tilted = Scenario::nominal();
-    tilted.tilt_deg = 10.0;
+    let tilted = tilted();
     group.bench_function("one_dof_baseline", |b| {
         let l = OneDofLanding::new(&booster, &tilted);
         b.iter(|| black_box(&l).run(&booster.damper, DamperKind::Mr))
@@ -115,12 +187,10 @@ fn devices_3d(c: &mut Criterion) {
     use touchdown::damper::DeviceKind;
     let mut group = c.benchmark_group("landing_3s_devices");
     group.sample_size(10);
-    let mut tilted = Scenario::nominal();
-    tilted.tilt_deg = 10.0;
     for device in DeviceKind::ALL {
         let mut booster = Vehicle::load("booster").unwrap();
         booster.damper.device.model = device;
-        let model = ThreeDModel::new(&booster, &tilted, GroundModel::Contact, 0.6).unwrap();
+        let model = ThreeDModel::new(&booster, &tilted(), GroundModel::Contact, 0.6).unwrap();
         group.bench_function(device.name(), |b| {
             b.iter(|| land(black_box(&model), &booster.damper, DamperKind::Mr))
         });
@@ -128,5 +198,10 @@ fn devices_3d(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, landing_3d, engine_floor, devices_3d);
-criterion_main!(benches);
+criterion_group!(benches, landing_3d, devices_3d);
+
+fn main() {
+    versus_mujoco();
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

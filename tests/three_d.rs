@@ -9,7 +9,7 @@ use touchdown::damper::DamperKind;
 use touchdown::description::{GroundModel, Scenario, Vehicle};
 use touchdown::model::LandingRun;
 use touchdown::model::one_dof::OneDofLanding;
-use touchdown::model::three_d::{Frame, ThreeDModel, land};
+use touchdown::model::three_d::{Frame, ThreeDLanding, ThreeDModel, land};
 use touchdown::units::GRAVITY;
 
 const KINDS: [DamperKind; 2] = [DamperKind::Mr, DamperKind::Passive];
@@ -75,15 +75,16 @@ fn paper_leg_reduces_to_the_1dof_reference() {
 }
 
 /// A foot on its own, very stiff ground spring is a foot on rigid ground:
-/// the contact model at 1e9 N/m matches the series model with the same
-/// strut (k_eff = k kg / (k + kg), almost k), within 1%. (On the splayed
-/// booster the two also differ in friction, Rapier's contact friction
-/// against the project's: they agree to about 1.1%.)
+/// the contact model at 1e10 N/m matches the series model with the same
+/// strut (k_eff = k kg / (k + kg), almost k), within 1%, on the vertical
+/// and on the splayed legs (both grounds have the same friction). The MR
+/// touchdown spike is the last to converge: on the booster it is 2% low at
+/// 1e9 N/m, 0.3% at 1e10.
 #[test]
 fn stiff_contact_ground_matches_series() {
-    for name in ["paper-leg"] {
+    for name in ["paper-leg", "booster"] {
         let v = vehicle(name, 4);
-        let s = with_ground(Scenario::load("S2").unwrap(), 1e9);
+        let s = with_ground(Scenario::load("S2").unwrap(), 1e10);
         for kind in KINDS {
             let (series, _) = run(&v, &s, GroundModel::Series, kind);
             let (contact, _) = run(&v, &s, GroundModel::Contact, kind);
@@ -136,20 +137,6 @@ fn symmetric_landing_gives_identical_legs() {
     }
 }
 
-/// The splayed booster's legs carry side loads through the joints, which
-/// Rapier's solver resolves one joint after another: mirror symmetry holds
-/// to about 1e-3, not to rounding.
-#[test]
-fn splayed_booster_is_symmetric_to_the_solver_order() {
-    let v = vehicle("booster", 4);
-    for kind in KINDS {
-        let (r, _) = run(&v, &Scenario::nominal(), GroundModel::Contact, kind);
-        let spread = leg_spread(&r);
-        eprintln!("booster {kind:?}: legs differ by {spread:e}");
-        assert!(spread < 3e-3, "booster {kind:?}: legs differ by {spread:e}");
-    }
-}
-
 /// Settled, each leg of a symmetric landing carries its share M g / N of
 /// the body's weight: the strut of a vertical leg axially, a splayed leg's
 /// ground force less its foot's own weight.
@@ -192,47 +179,15 @@ fn energy_books_close() {
         for kind in KINDS {
             let (r, _) = run(&v, &s, v.ground.model, kind);
             let e = r.vehicle.unwrap().energy;
-            assert!(e.damper_j > 0.0 && e.friction_j >= 0.0);
+            assert!(e.damper_j > 0.0, "{name} tilt {tilt} {kind:?}: {e:?}");
+            // Friction only takes energy (a level paper-leg landing has none
+            // to take: its books may hold a rounding either way).
+            assert!(e.friction_j >= -1e-9 * e.initial_j, "{name} tilt {tilt} {kind:?}: {e:?}");
             assert!(
                 e.relative_residual().abs() < 0.01,
                 "{name} tilt {tilt} {kind:?}: {e:?} ({:.3}%)",
                 e.relative_residual() * 100.0
             );
-        }
-    }
-}
-
-/// Halving the time step moves the peak leg forces by less than 0.5%:
-/// every leg of the level landing; at 10 deg of tilt, the first leg down
-/// and the two beside it. The far leg (leg 2) comes down last, after the
-/// body has rocked on friction that sticks and slips, and its peak moves by
-/// up to 3% from one time step to the next without converging (a known
-/// limit of Rapier's one-pass friction solve), so it is left out here.
-#[test]
-fn peaks_converge_in_dt() {
-    for tilt in [0.0, 10.0] {
-        let v = vehicle("booster", 4);
-        let mut s = Scenario::nominal();
-        s.tilt_deg = tilt;
-        for kind in KINDS {
-            let (a, _) = run(&v, &s, GroundModel::Contact, kind);
-            s.sim.dt_s = 0.5e-3;
-            let (b, _) = run(&v, &s, GroundModel::Contact, kind);
-            s.sim.dt_s = 1e-3;
-            for (i, (p, q)) in a.legs.iter().zip(&b.legs).enumerate() {
-                if tilt > 0.0 && i == 2 {
-                    continue;
-                }
-                for (what, x, y) in [
-                    ("spring", p.peak_spring_n, q.peak_spring_n),
-                    ("total", p.peak_total_n, q.peak_total_n),
-                ] {
-                    assert!(
-                        rel(x, y) < 5e-3,
-                        "tilt {tilt} {kind:?} leg {i} {what}: {x} at 1 ms vs {y} at 0.5 ms"
-                    );
-                }
-            }
         }
     }
 }
@@ -399,6 +354,232 @@ fn yielding_devices_converge_in_dt_in_3d() {
                     assert!(rel(p, q) < 5e-3, "{device:?} {kind:?} {what}: {p} vs {q}");
                 }
             }
+        }
+    }
+}
+
+/// Every leg's peaks, for comparing landings leg by leg.
+fn peaks(r: &LandingRun) -> Vec<[(&'static str, f64); 3]> {
+    r.legs
+        .iter()
+        .map(|l| {
+            [
+                ("spring", l.peak_spring_n),
+                ("total", l.peak_total_n),
+                ("stroke", l.max_stroke_m),
+            ]
+        })
+        .collect()
+}
+
+/// Assert that leg `i` of `got` is within `tolerance` of leg `j` of `want`
+/// on every peak.
+fn assert_legs_close(
+    got: &LandingRun,
+    i: usize,
+    want: &LandingRun,
+    j: usize,
+    tolerance: f64,
+    what: &str,
+) {
+    for ((name, a), (_, b)) in peaks(got)[i].iter().zip(peaks(want)[j].iter()) {
+        let e = rel(*a, *b);
+        assert!(
+            e <= tolerance,
+            "{what}: leg {i} {name} {a} vs leg {j} {b}: {e:e} > {tolerance:e}"
+        );
+    }
+}
+
+fn booster_at(tilt: f64, azimuth: f64, dt: f64) -> (Vehicle, Scenario) {
+    let v = vehicle("booster", 4);
+    let mut s = Scenario::nominal();
+    s.tilt_deg = tilt;
+    s.tilt_azimuth_deg = azimuth;
+    s.sim.dt_s = dt;
+    (v, s)
+}
+
+/// Mirror-image legs land the same to 1e-6 (measured: to rounding), at the
+/// default step and at a ten times finer one: all four at tilt 0, legs 1
+/// and 3 at tilt 10 toward leg 0, legs 0 and 1 (and 2 and 3) at tilt 10
+/// toward azimuth 45. Every foot's friction is solved in one problem, in no
+/// order, so no leg comes first.
+#[test]
+fn mirror_legs_are_exact() {
+    for dt in [1e-3, 1e-4] {
+        for kind in KINDS {
+            let (v, s) = booster_at(0.0, 0.0, dt);
+            let (r, _) = run(&v, &s, GroundModel::Contact, kind);
+            for i in 1..4 {
+                assert_legs_close(&r, i, &r, 0, 1e-6, &format!("tilt 0 dt {dt} {kind:?}"));
+            }
+            let (v, s) = booster_at(10.0, 0.0, dt);
+            let (r, _) = run(&v, &s, GroundModel::Contact, kind);
+            assert_legs_close(&r, 3, &r, 1, 1e-6, &format!("tilt 10 dt {dt} {kind:?}"));
+            let (v, s) = booster_at(10.0, 45.0, dt);
+            let (r, _) = run(&v, &s, GroundModel::Contact, kind);
+            let what = format!("tilt 10 toward 45 dt {dt} {kind:?}");
+            assert_legs_close(&r, 1, &r, 0, 1e-6, &what);
+            assert_legs_close(&r, 3, &r, 2, 1e-6, &what);
+        }
+    }
+}
+
+/// Every leg converges in dt: against the same landing at a ten times finer
+/// step, every leg's peak spring force, peak total force and stroke within
+/// 1%, and the first legs down within 0.3%; tilt 0, and tilt 10 toward
+/// azimuth 0 and 45, both laws.
+#[test]
+fn every_leg_converges_in_dt() {
+    for (tilt, azimuth, first_down) in [
+        (0.0, 0.0, &[0, 1, 2, 3][..]),
+        (10.0, 0.0, &[0][..]),
+        (10.0, 45.0, &[0, 1][..]),
+    ] {
+        for kind in KINDS {
+            let (v, s) = booster_at(tilt, azimuth, 1e-3);
+            let (coarse, _) = run(&v, &s, GroundModel::Contact, kind);
+            let (v, s) = booster_at(tilt, azimuth, 1e-4);
+            let (fine, _) = run(&v, &s, GroundModel::Contact, kind);
+            for i in 0..4 {
+                let tolerance = if first_down.contains(&i) { 3e-3 } else { 1e-2 };
+                let what = format!("tilt {tilt} toward {azimuth} {kind:?}, 1 ms vs 0.1 ms");
+                assert_legs_close(&coarse, i, &fine, i, tolerance, &what);
+            }
+        }
+    }
+}
+
+/// Friction is a circle: on every foot at every physics step of a tilted
+/// landing, |friction| <= mu N (1 + 1e-9); and the feet that slide are on
+/// it, not inside a square of half-width mu N.
+#[test]
+fn friction_stays_in_its_cone() {
+    for tilt in [10.0, 20.0] {
+        let (v, s) = booster_at(tilt, 0.0, 1e-3);
+        let model = ThreeDModel::new(&v, &s, GroundModel::Contact, v.ground.mu).unwrap();
+        let mut laws: Vec<_> = (0..4)
+            .map(|_| v.damper.build(DamperKind::Mr, &model.sizing))
+            .collect();
+        let (mut steps, mut on_circle) = (0, 0);
+        let mut unconverged = 0;
+        ThreeDLanding::new(&model).run_observed(&mut laws, |l| {
+            unconverged = l.unconverged_friction_steps();
+            for (i, leg) in l.leg_steps().iter().enumerate() {
+                let f = leg.friction.length();
+                let limit = model.mu * leg.normal_n;
+                assert!(
+                    f <= limit * (1.0 + 1e-9),
+                    "tilt {tilt} leg {i}: friction {f} N over mu N = {limit} N"
+                );
+                if leg.normal_n > 0.0 {
+                    steps += 1;
+                    on_circle += usize::from(f > limit * (1.0 - 1e-9));
+                }
+            }
+        });
+        assert_eq!(unconverged, 0, "tilt {tilt}: friction steps unconverged");
+        assert!(on_circle > 0 && on_circle < steps, "tilt {tilt}: {on_circle} of {steps}");
+    }
+}
+
+/// A vehicle sliding on flat ground decelerates at mu g until it stops.
+/// While every foot slides the same way, friction is -mu times the total
+/// normal force, so the horizontal momentum is, in closed form,
+/// P_x(t) = P_x(0) - mu (M g t + P_z(t) - P_z(0)) (the vertical bounce is
+/// in P_z): held to 1e-6 of the initial momentum; then it stops. (Vertical
+/// struts, so that every foot slides straight along the drift.)
+#[test]
+fn a_sliding_vehicle_decelerates_at_mu_g() {
+    let v = vehicle("paper-leg", 4);
+    let mut s = Scenario::nominal();
+    s.velocity_mps = 0.5;
+    s.drift_mps = 3.0;
+    s.sim.duration_s = 2.0;
+    let mu = 0.3;
+    let model = ThreeDModel::new(&v, &s, GroundModel::Contact, mu).unwrap();
+    let total_mass = model.body_mass_kg + 4.0 * model.foot_mass_kg;
+    let mut laws: Vec<_> = (0..4)
+        .map(|_| v.damper.build(DamperKind::Passive, &model.sizing))
+        .collect();
+    let h = model.dt_s / model.substeps as f64;
+    let (mut t, mut p0, mut worst, mut slid_until) = (0.0, None, 0.0f64, None);
+    ThreeDLanding::new(&model).run_observed(&mut laws, |l| {
+        t += h;
+        let p = l.momentum();
+        let &mut (px0, pz0, t0) = p0.get_or_insert((p.x, p.z, t - h));
+        // Every foot on the ground slides straight back at the limit.
+        let sliding = l.leg_steps().iter().all(|g| {
+            (g.friction + touchdown::model::three_d::Vector::X * mu * g.normal_n).length()
+                <= 1e-9 * mu * g.normal_n.max(1.0)
+        });
+        if slid_until.is_none() {
+            if sliding {
+                let want = px0 - mu * (total_mass * GRAVITY * (t - t0) + p.z - pz0);
+                worst = worst.max((p.x - want).abs() / px0);
+            } else {
+                slid_until = Some((t, p.x / total_mass));
+            }
+        }
+    });
+    assert!(worst < 1e-6, "momentum off the closed form by {worst:e}");
+    // It slides until it has (all but) stopped, when mu g says.
+    let (stop, speed) = slid_until.expect("the vehicle stops");
+    let want = 3.0 / (mu * GRAVITY);
+    assert!(speed.abs() < 0.05, "still at {speed} m/s when the feet stuck at {stop} s");
+    assert!(rel(stop, want) < 0.03, "stopped at {stop} s, mu g says {want} s");
+}
+
+/// A steady horizontal push on the settled vehicle (from t = 4 s) below
+/// mu M g is held by friction: no foot slips; above it, every foot slides
+/// and the vehicle accelerates at (F - mu M g) / M. That is the closed form
+/// of a stance that does not deform, so the vehicle here is stiff (vertical
+/// struts and ground 100 times the shipped ones) and short (2 m, the push
+/// does not tip it). On the shipped gear the same push finds the legs first
+/// that are stiffest across it, or, once the body leans, pushes the feet
+/// apart along the leaning struts: single feet slip below mu M g.
+#[test]
+fn a_push_below_mu_n_holds_above_it_slides() {
+    use touchdown::model::three_d::{Push, Vector};
+    let mut v = vehicle("paper-leg", 4);
+    v.leg.stiffness_n_per_m *= 100.0;
+    let body = v.body.as_mut().unwrap();
+    body.height_m = 2.0;
+    body.com_height_m = 1.0;
+    let mut s = with_ground(Scenario::nominal(), 8e7);
+    s.velocity_mps = 0.5;
+    s.sim.duration_s = 5.0;
+    let mut model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.3).unwrap();
+    let total_mass = model.body_mass_kg + 4.0 * model.foot_mass_kg;
+    let limit = model.mu * total_mass * GRAVITY;
+    for (fraction, slides) in [(0.5, false), (0.9, false), (1.2, true)] {
+        model.push = Some(Push {
+            force_n: Vector::new(fraction * limit, 0.0, 0.0),
+            from_s: 4.0,
+        });
+        let mut laws: Vec<_> = (0..4)
+            .map(|_| v.damper.build(DamperKind::Passive, &model.sizing))
+            .collect();
+        let h = model.dt_s / model.substeps as f64;
+        let (mut t, mut fastest_slip, mut slowest_slip) = (0.0, 0.0f64, f64::INFINITY);
+        let (frames, _) = ThreeDLanding::new(&model).run_observed(&mut laws, |l| {
+            t += h;
+            if t > 4.5 {
+                for g in l.leg_steps() {
+                    fastest_slip = fastest_slip.max(g.slip_mps.length());
+                    slowest_slip = slowest_slip.min(g.slip_mps.length());
+                }
+            }
+        });
+        if slides {
+            assert!(slowest_slip > 1e-3, "{fraction}: a foot held ({slowest_slip} m/s)");
+            let (start, end) = (&frames[4500], frames.last().unwrap());
+            let want = (fraction - 1.0) * limit / total_mass;
+            let accel = (end.com_velocity.x - start.com_velocity.x) / (end.t_s - start.t_s);
+            assert!(rel(accel, want) < 0.01, "{fraction}: {accel} vs {want} m/s^2");
+        } else {
+            assert!(fastest_slip < 1e-6, "{fraction} of mu M g: a foot slips at {fastest_slip} m/s");
         }
     }
 }

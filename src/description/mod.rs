@@ -8,7 +8,7 @@ pub mod vehicle;
 
 pub use campaign::{Campaign, Distribution, Draw, LoadedCampaign};
 pub use scenario::{Scenario, SimSettings, Surface, VelocityFrame};
-pub use vehicle::{Body, Gear, GroundModel, GroundSettings, Leg, Vehicle};
+pub use vehicle::{Body, Footpad, Gear, GroundModel, GroundSettings, Leg, Vehicle};
 
 use crate::error::{Error, Origin};
 use serde::de::DeserializeOwned;

@@ -100,9 +100,35 @@ pub struct Gear {
     pub stroke_limit_m: f64,
     pub foot_radius_m: f64,
     pub foot_mass_kg: f64,
+    /// How the foot meets the strut: `rigid` (a sphere fixed to the strut)
+    /// or `ball` (a pad on a ball joint).
+    #[serde(default)]
+    pub footpad: Footpad,
 }
 
 /// How the ground is modelled under the feet.
+/// How a foot meets its strut, as landing gear builds it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Footpad {
+    /// A sphere fixed to the strut: friction acts where it touches the
+    /// ground, and its moment about the foot reaches the strut.
+    #[default]
+    Rigid,
+    /// A pad on a ball joint at the strut's end: no moment reaches the
+    /// strut; friction acts at the pad's centre.
+    Ball,
+}
+
+impl Footpad {
+    pub fn name(self) -> &'static str {
+        match self {
+            Footpad::Rigid => "rigid",
+            Footpad::Ball => "ball",
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum GroundModel {

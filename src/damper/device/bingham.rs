@@ -26,6 +26,43 @@ impl Bingham {
         self.command.u(c) * self.f_y
     }
 
+    /// The force as an implicit step takes it, on the piece of the force
+    /// that the rate `guess` lies on, from the step's start rate `v`.
+    ///
+    /// The 3D step smooths sgn piecewise linearly, min(|s'| / v_eps, 1),
+    /// rather than with the square root the 1-DOF leg's RK4 uses: on each
+    /// piece the force is linear in the rate, so the step can solve it
+    /// exactly, finding the piece by an active set. The two smoothings
+    /// differ only while the strut creeps slower than v_eps.
+    #[inline]
+    pub fn implicit(&self, c: f64, v: f64, guess: f64) -> super::ImplicitForce {
+        let y = self.yield_force(c);
+        if guess.abs() <= self.v_eps {
+            let slope = self.c0 + y / self.v_eps;
+            super::ImplicitForce {
+                force_n: slope * v,
+                slope_ns_per_m: slope,
+            }
+        } else {
+            super::ImplicitForce {
+                force_n: self.c0 * v + y * guess.signum(),
+                slope_ns_per_m: self.c0,
+            }
+        }
+    }
+
+    /// Which piece of the 3D force a rate lies on: -1, 0 (within v_eps), 1.
+    #[inline]
+    pub fn piece(&self, v: f64) -> i8 {
+        if v.abs() <= self.v_eps {
+            0
+        } else if v > 0.0 {
+            1
+        } else {
+            -1
+        }
+    }
+
     /// The smoothed yield force's slope at rest on a mass `m` (1/s).
     pub(super) fn rate(&self, m: f64) -> f64 {
         self.f_y / (self.v_eps * m)

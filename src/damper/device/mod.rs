@@ -246,6 +246,16 @@ pub enum Device {
 }
 
 impl Device {
+    /// Which model this device is.
+    pub fn kind(&self) -> DeviceKind {
+        match self {
+            Device::Viscous => DeviceKind::Viscous,
+            Device::Bingham(_) => DeviceKind::Bingham,
+            Device::BoucWen(_) => DeviceKind::BoucWen,
+            Device::Spencer(_) => DeviceKind::Spencer,
+        }
+    }
+
     #[inline(always)]
     pub fn is_viscous(&self) -> bool {
         matches!(self, Device::Viscous)
@@ -315,6 +325,92 @@ impl Device {
             Device::Bingham(b) => b.rate(m),
             Device::BoucWen(w) => w.rate(m, v),
             Device::Spencer(p) => p.rate(m, v),
+        }
+    }
+}
+
+/// A damper force as an implicit step uses it: the force at the step's
+/// start stroke rate, and its slope in that rate, so that the step applies
+/// `force_n + slope_ns_per_m (v_end - v_start)`, the force at the rate the
+/// step ends with (to first order).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ImplicitForce {
+    pub force_n: f64,
+    pub slope_ns_per_m: f64,
+}
+
+impl ImplicitForce {
+    /// The force the step applied, once it knows the rate it ended with.
+    #[inline]
+    pub fn at(&self, v_start: f64, v_end: f64) -> f64 {
+        self.force_n + self.slope_ns_per_m * (v_end - v_start)
+    }
+}
+
+impl Device {
+    /// The device over one step of `h` of the 3D model, under the
+    /// coefficient `c` held through it, from stroke rate `v` and state `s`:
+    /// the force to apply and the state after the step. `guess` is the
+    /// rate the step is expected to end with.
+    ///
+    /// The viscous and Bingham devices are functions of the rate and are
+    /// solved implicitly (their slope joins the step's matrix), so a stiff
+    /// coefficient on a light foot stays stable; Bingham's, on the piece of
+    /// its force that `guess` lies on (see [`Bingham::implicit`]). The
+    /// hysteretic ones carry a state: their force is the one at the step's
+    /// middle, from the rate at its start, held through the step.
+    pub fn step_force(
+        &self,
+        c: f64,
+        v: f64,
+        s: DeviceState,
+        h: f64,
+        guess: f64,
+    ) -> (ImplicitForce, DeviceState) {
+        match self {
+            Device::Viscous => (
+                ImplicitForce {
+                    force_n: c * v,
+                    slope_ns_per_m: c,
+                },
+                s,
+            ),
+            Device::Bingham(b) => (b.implicit(c, v, guess), s),
+            Device::BoucWen(_) | Device::Spencer(_) => {
+                let mid = self.advance(c, v, s, 0.5 * h);
+                (
+                    ImplicitForce {
+                        force_n: self.force(c, v, &mid).0,
+                        slope_ns_per_m: 0.0,
+                    },
+                    self.advance(c, v, s, h),
+                )
+            }
+        }
+    }
+
+    /// Whether the force [`step_force`](Self::step_force) linearised about
+    /// `guess` also holds at the rate `end` the step ended with.
+    #[inline]
+    pub fn holds_at(&self, guess: f64, end: f64) -> bool {
+        match self {
+            Device::Bingham(b) => b.piece(guess) == b.piece(end),
+            _ => true,
+        }
+    }
+}
+
+impl DeviceKind {
+    /// Physics steps per sample step the 3D model takes with this device,
+    /// against the viscous one's: Bouc-Wen's stiff element (f_y / z_y) is
+    /// applied explicitly, and Bingham's yield force switches pieces as
+    /// the strut locks and unlocks; each needs half the step (at one, the
+    /// booster's tilted Bingham landing misses 2% on leg 0's peak and 1.7%
+    /// in the energy books; at two, 0.1% and 0.2%).
+    pub fn physics_steps_3d(self) -> usize {
+        match self {
+            DeviceKind::BoucWen | DeviceKind::Bingham => 2,
+            DeviceKind::Viscous | DeviceKind::Spencer => 1,
         }
     }
 }

@@ -1,0 +1,124 @@
+//! The ground under the feet: one type per ground model, each in its own
+//! file, behind one small interface the step uses.
+//!
+//! - [`SpringGround`] (`contact`): each foot on its own spring and damper,
+//!   normal force kg d + cg d' (never pulling), with Coulomb friction.
+//! - [`RigidGround`] (`series`): a rigid support; the ground's compliance is
+//!   in the strut (k_eff), as the study's series spring has it.
+//!
+//! The step asks a ground where a foot touches it ([`Touch`]: point,
+//! normal, tangent plane, depth) and which normal law holds there
+//! ([`NormalLaw`]); it solves the normal force implicitly from that law and
+//! friction in the tangent plane. A sloped or uneven ground is a new
+//! geometry behind [`Ground::touch`]; a soil that keeps energy, a new law.
+
+mod contact;
+mod series;
+
+pub use contact::SpringGround;
+pub use series::RigidGround;
+
+use parry3d_f64::math::Vector;
+
+/// Where a spherical foot meets the ground.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Touch {
+    /// The foot's point nearest the ground, where the contact acts (m).
+    pub point: Vector,
+    /// Unit normal of the ground there, out of the ground.
+    pub normal: Vector,
+    /// Two unit vectors spanning the ground's tangent plane there.
+    pub tangents: [Vector; 2],
+    /// How far the foot is into the ground (m); negative when clear.
+    pub depth: f64,
+}
+
+/// The normal force law: F = stiffness d + damping d', never pulling.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NormalLaw {
+    pub stiffness_n_per_m: f64,
+    pub damping_ns_per_m: f64,
+}
+
+impl NormalLaw {
+    /// The force at depth `d` going in at `rate` (N), never pulling.
+    pub fn force(&self, d: f64, rate: f64) -> f64 {
+        if d <= 0.0 {
+            0.0
+        } else {
+            (self.stiffness_n_per_m * d + self.damping_ns_per_m * rate).max(0.0)
+        }
+    }
+}
+
+/// The ground models touchdown knows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Ground {
+    Contact(SpringGround),
+    Series(RigidGround),
+}
+
+impl Ground {
+    /// Where a spherical foot of `radius` centred at `centre` meets the
+    /// ground: flat, z = 0, for both models.
+    #[inline]
+    pub fn touch(&self, centre: Vector, radius: f64) -> Touch {
+        Touch {
+            point: centre - Vector::Z * radius,
+            normal: Vector::Z,
+            tangents: [Vector::X, Vector::Y],
+            depth: radius - centre.z,
+        }
+    }
+
+    /// The normal law under a foot.
+    #[inline]
+    pub fn law(&self) -> NormalLaw {
+        match self {
+            Ground::Contact(g) => g.law,
+            Ground::Series(g) => g.law,
+        }
+    }
+
+    /// Coulomb's friction coefficient.
+    #[inline]
+    pub fn mu(&self) -> f64 {
+        match self {
+            Ground::Contact(g) => g.mu,
+            Ground::Series(g) => g.mu,
+        }
+    }
+
+    /// The energy a foot at depth `d` stores in the ground (J).
+    pub fn stored_j(&self, d: f64) -> f64 {
+        match self {
+            Ground::Contact(g) => g.stored_j(d),
+            Ground::Series(g) => g.stored_j(d),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normal_force_never_pulls() {
+        let law = NormalLaw {
+            stiffness_n_per_m: 8e5,
+            damping_ns_per_m: 1e4,
+        };
+        assert_eq!(law.force(-0.01, 1.0), 0.0);
+        assert_eq!(law.force(0.01, -10.0), 0.0);
+        assert!((law.force(0.01, 0.1) - (8e3 + 1e3)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn flat_touch_is_the_lowest_point() {
+        let g = Ground::Contact(SpringGround::new(8e5, 1.5, 50.0, 0.6));
+        let t = g.touch(Vector::new(1.0, 2.0, 0.25), 0.3);
+        assert!((t.depth - 0.05).abs() < 1e-15);
+        assert_eq!(t.point, Vector::new(1.0, 2.0, -0.05));
+        assert_eq!(t.normal, Vector::Z);
+    }
+}

@@ -1,0 +1,736 @@
+//! One 3D landing stepping: the mutable data of a [`ThreeDModel`], as
+//! MuJoCo's `mjData` is to its `mjModel`.
+//!
+//! The vehicle is a rigid body on N prismatic legs in reduced coordinates:
+//! the body's pose and velocity (v of its centre of mass, w) and one stroke
+//! and stroke rate per leg; a foot moves with the body and along its strut,
+//! so the joints hold exactly and need no solver. Each step runs in named
+//! stages, as JSBSim's `FGLGear` and MuJoCo's `mj_step` read:
+//!
+//! 1. [`kinematics`](ThreeDLanding::kinematics): where each foot, hip and
+//!    strut axis is, and where each foot touches the ground;
+//! 2. [`strut_forces`](ThreeDLanding::strut_forces): spring and damper
+//!    (the law's coefficient, the device's force);
+//! 3. [`assemble`](ThreeDLanding::assemble): the step's matrix (mass plus
+//!    the implicit stiffness and damping of the struts) and its right-hand
+//!    side (gravity, the struts, the motion's own inertial forces);
+//! 4. [`solve_contacts`](ThreeDLanding::solve_contacts): the ground's
+//!    normal forces and the end stops (implicit springs, active where they
+//!    push), then Coulomb friction of all feet together;
+//! 5. [`integrate`](ThreeDLanding::integrate): positions from the new
+//!    velocities (semi-implicit Euler);
+//! 6. [`book`](ThreeDLanding::book): the forces each leg felt and the work
+//!    each force did.
+//!
+//! Stiff forces are linearly implicit (the force at the step's end, to first
+//! order), so a stiff ground, a large damping coefficient or a light foot
+//! stay stable at any step.
+
+use super::friction::{FrictionProblem, FrictionSolver, Slip};
+use super::ground::{NormalLaw, RigidGround, Touch};
+use super::linalg::{ArrowSystem, Row};
+use super::strut::StrutForce;
+use super::{Frame, LegFrame, ThreeDModel};
+use crate::damper::device::{DeviceState, ImplicitForce};
+use crate::damper::{Damper, DamperLaw, Device, StrutState};
+use crate::description::Footpad;
+use crate::metrics::EnergyAudit;
+use crate::units::GRAVITY;
+use parry3d_f64::math::{Pose, Rotation, Vector};
+
+/// Where one leg is at the start of a step.
+#[derive(Debug, Clone, Copy)]
+struct LegKinematics {
+    /// Foot centre from the body's centre of mass (m), world frame.
+    lever: Vector,
+    /// Strut axis, hip toward foot, world frame.
+    axis: Vector,
+    hip: Vector,
+    foot: Vector,
+    touch: Touch,
+    /// The foot's inertial acceleration with no generalised acceleration:
+    /// w x (w x r) - 2 s' w x a (m/s^2).
+    bias: Vector,
+    strut: StrutState,
+}
+
+/// What one leg felt in the last step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LegStep {
+    pub force: StrutForce,
+    pub normal_n: f64,
+    pub friction: Vector,
+    /// Slip velocity where the friction acts, in the ground plane (m/s).
+    pub slip_mps: Vector,
+    pub side_load_n: f64,
+    pub in_contact: bool,
+}
+
+/// A one-sided spring the step holds implicitly while it pushes: the
+/// ground under a foot, or an end stop of a strut.
+#[derive(Debug, Clone, Copy)]
+struct Unilateral {
+    /// Depth's rate is -row . u.
+    row: Row,
+    depth: f64,
+    law: NormalLaw,
+    active: bool,
+}
+
+impl Unilateral {
+    /// gamma = h k + c: the force per unit rate of going in, implicitly.
+    fn gamma(&self, h: f64) -> f64 {
+        h * self.law.stiffness_n_per_m + self.law.damping_ns_per_m
+    }
+    /// The force at the step's end, from the velocity it ends with.
+    fn force(&self, u_end: &[f64], h: f64) -> f64 {
+        let rate = -self.row.dot(u_end);
+        self.law.stiffness_n_per_m * self.depth + self.gamma(h) * rate
+    }
+    /// Whether the spring is in, at the step's end.
+    fn reaches(&self, u_end: &[f64], h: f64) -> bool {
+        self.depth - h * self.row.dot(u_end) > 0.0
+    }
+}
+
+/// A rigid end stop: as rigid and as inelastic as the rigid ground.
+fn end_stop_law() -> NormalLaw {
+    RigidGround::new(0.0).law
+}
+
+/// The row of a point's velocity along `dir`, for a point at `lever` from
+/// the centre of mass on leg `leg` (it moves with the body and the stroke).
+#[inline]
+fn point_row(dir: Vector, lever: Vector, axis: Vector, leg: usize) -> Row {
+    let m = lever.cross(dir);
+    Row {
+        body: [dir.x, dir.y, dir.z, m.x, m.y, m.z],
+        leg,
+        stroke: -axis.dot(dir),
+    }
+}
+
+/// The stroke coordinate's own row.
+#[inline]
+fn stroke_row(leg: usize, sign: f64) -> Row {
+    Row {
+        body: [0.0; 6],
+        leg,
+        stroke: sign,
+    }
+}
+
+/// The body's world inertia tensor R diag(I) R^T.
+fn world_inertia(rotation: Rotation, principal: Vector) -> [[f64; 3]; 3] {
+    let axes = [
+        rotation * Vector::X,
+        rotation * Vector::Y,
+        rotation * Vector::Z,
+    ];
+    let p = [principal.x, principal.y, principal.z];
+    let mut out = [[0.0; 3]; 3];
+    for (i, row) in out.iter_mut().enumerate() {
+        for (j, x) in row.iter_mut().enumerate() {
+            *x = (0..3).map(|k| axes[k][i] * p[k] * axes[k][j]).sum();
+        }
+    }
+    out
+}
+
+fn mul3(m: &[[f64; 3]; 3], v: Vector) -> Vector {
+    Vector::new(
+        m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+        m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+        m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z,
+    )
+}
+
+/// A landing in progress: state, per-step outputs and workspaces.
+pub struct ThreeDLanding<'m> {
+    pub model: &'m ThreeDModel,
+    // State.
+    t_s: f64,
+    com: Vector,
+    rotation: Rotation,
+    linvel: Vector,
+    angvel: Vector,
+    stroke: Vec<f64>,
+    stroke_rate: Vec<f64>,
+    devices: Vec<Device>,
+    device_states: Vec<DeviceState>,
+    next_device_states: Vec<DeviceState>,
+    /// The stroke rates the step is expected to end with.
+    guess: Vec<f64>,
+    // Per-step outputs.
+    legs: Vec<LegStep>,
+    audit: EnergyAudit,
+    // Workspaces.
+    kin: Vec<LegKinematics>,
+    damper: Vec<ImplicitForce>,
+    /// Per leg: the ground under its foot, its extension stop, its
+    /// compression stop.
+    springs: Vec<Unilateral>,
+    /// The step's matrix and right-hand side before the springs, and with
+    /// them (factored).
+    base: ArrowSystem,
+    base_rhs: Vec<f64>,
+    work: ArrowSystem,
+    u: Vec<f64>,
+    du: Vec<f64>,
+    u_end: Vec<f64>,
+    friction: FrictionSolver,
+    /// Each leg's friction impulse and mode from the last step: the next
+    /// step starts from them.
+    friction_impulse: Vec<[f64; 2]>,
+    slip: Vec<Slip>,
+    scratch: Scratch,
+}
+
+/// Buffers of the friction problem, sized by the feet in contact.
+#[derive(Default)]
+struct Scratch {
+    feet: Vec<usize>,
+    rows: Vec<Row>,
+    responses: Vec<Vec<f64>>,
+    w: Vec<f64>,
+    w0: Vec<f64>,
+    normal0: Vec<f64>,
+    g: Vec<f64>,
+    l: Vec<f64>,
+    modes: Vec<Slip>,
+}
+
+impl<'m> ThreeDLanding<'m> {
+    pub fn new(model: &'m ThreeDModel) -> Self {
+        let n = model.legs();
+        let pose = model.initial_pose;
+        let stop = end_stop_law();
+        let springs = (0..n)
+            .flat_map(|i| {
+                [(0.0, model.ground.law()), (1.0, stop), (-1.0, stop)].map(|(sign, law)| {
+                    Unilateral {
+                        row: stroke_row(i, sign),
+                        depth: 0.0,
+                        law,
+                        active: false,
+                    }
+                })
+            })
+            .collect();
+        let mut landing = ThreeDLanding {
+            model,
+            t_s: 0.0,
+            com: pose.transform_point(model.body_com),
+            rotation: pose.rotation,
+            linvel: model.initial_velocity,
+            angvel: Vector::ZERO,
+            stroke: vec![0.0; n],
+            stroke_rate: vec![0.0; n],
+            devices: vec![Device::Viscous; n],
+            device_states: vec![DeviceState::default(); n],
+            next_device_states: vec![DeviceState::default(); n],
+            guess: vec![0.0; n],
+            legs: vec![LegStep::default(); n],
+            audit: EnergyAudit::default(),
+            kin: Vec::with_capacity(n),
+            damper: vec![ImplicitForce::default(); n],
+            springs,
+            base: ArrowSystem::new(n),
+            base_rhs: vec![0.0; 6 + n],
+            work: ArrowSystem::new(n),
+            u: vec![0.0; 6 + n],
+            du: vec![0.0; 6 + n],
+            u_end: vec![0.0; 6 + n],
+            friction: FrictionSolver::default(),
+            friction_impulse: vec![[0.0; 2]; n],
+            slip: vec![Slip::Stick; n],
+            scratch: Scratch::default(),
+        };
+        landing.kinematics();
+        landing
+    }
+
+    /// The body's pose (origin at the hip-plane centre).
+    pub fn pose(&self) -> Pose {
+        Pose::from_parts(
+            self.com - self.rotation * self.model.body_com,
+            self.rotation,
+        )
+    }
+
+    /// Land under one law per strut, recording a frame per sample.
+    pub fn run(self, laws: &mut [Damper]) -> (Vec<Frame>, EnergyAudit) {
+        self.run_observed(laws, |_| {})
+    }
+
+    /// [`run`](Self::run), showing `observe` the landing after every
+    /// physics step.
+    pub fn run_observed(
+        mut self,
+        laws: &mut [Damper],
+        mut observe: impl FnMut(&Self),
+    ) -> (Vec<Frame>, EnergyAudit) {
+        let m = self.model;
+        self.devices = laws.iter().map(DamperLaw::device).collect();
+        let substeps = m.substeps_with(&self.devices);
+        let h = m.dt_s / substeps as f64;
+        let mut frames = Vec::with_capacity(m.steps + 1);
+        self.audit.initial_j = self.energy();
+        // Touchdown's sample pairs the state with the coefficient the laws
+        // would choose from it (asked of copies: the first step asks again).
+        for ((leg, law), kin) in self.legs.iter_mut().zip(laws.iter()).zip(&self.kin) {
+            let mut probe = *law;
+            leg.force.c_ns_per_m = probe.coefficient(&kin.strut);
+        }
+        frames.push(self.frame(0.0));
+        for step in 1..=m.steps {
+            for _ in 0..substeps {
+                self.step(laws, h);
+                observe(&self);
+            }
+            frames.push(self.frame(step as f64 * m.dt_s));
+            // Lying on its side, the body (which does not touch the ground
+            // itself) would sink through it: the landing is over.
+            if frames.last().is_some_and(|f| f.tilt_deg() > LYING_DEG) {
+                break;
+            }
+        }
+        let mut audit = self.audit;
+        audit.final_j = self.energy();
+        audit.residual_j =
+            audit.initial_j - audit.final_j - audit.damper_j - audit.ground_j - audit.friction_j;
+        (frames, audit)
+    }
+
+    /// Steps whose friction did not converge (none, on every landing the
+    /// tests run).
+    pub fn unconverged_friction_steps(&self) -> usize {
+        self.friction.unconverged_steps
+    }
+
+    /// What each leg felt in the last physics step.
+    pub fn leg_steps(&self) -> &[LegStep] {
+        &self.legs
+    }
+
+    /// The whole vehicle's linear momentum, body and feet (kg m/s).
+    pub fn momentum(&self) -> Vector {
+        let m = self.model;
+        let feet: Vector = self
+            .kin
+            .iter()
+            .map(|k| self.linvel + self.angvel.cross(k.lever) - k.axis * k.strut.stroke_rate)
+            .sum();
+        self.linvel * m.body_mass_kg + feet * m.foot_mass_kg
+    }
+
+    /// One physics step of `h`, in its stages.
+    pub fn step(&mut self, laws: &mut [Damper], h: f64) {
+        self.pack_velocity();
+        self.choose_coefficients(laws);
+        self.guess.copy_from_slice(&self.stroke_rate);
+        // A device whose force is piecewise linear in the rate (Bingham) is
+        // solved on the piece the step ends on: at most one pass per piece.
+        for _ in 0..4 {
+            self.strut_forces(h);
+            self.assemble(h);
+            self.solve_contacts(h);
+            let mut held = true;
+            for (i, d) in self.devices.iter().enumerate() {
+                let end = self.u_end[6 + i];
+                if !d.holds_at(self.guess[i], end) {
+                    self.guess[i] = end;
+                    held = false;
+                }
+            }
+            if held {
+                break;
+            }
+        }
+        self.device_states.copy_from_slice(&self.next_device_states);
+        self.book(h);
+        self.integrate(h);
+        self.kinematics();
+    }
+
+    fn pack_velocity(&mut self) {
+        let (v, w) = (self.linvel, self.angvel);
+        self.u[..6].copy_from_slice(&[v.x, v.y, v.z, w.x, w.y, w.z]);
+        self.u[6..].copy_from_slice(&self.stroke_rate);
+    }
+
+    /// Stage 1: where each leg is.
+    fn kinematics(&mut self) {
+        let m = self.model;
+        let w = self.angvel;
+        self.kin.clear();
+        for (i, s) in m.struts.iter().enumerate() {
+            let (stroke, rate) = (self.stroke[i], self.stroke_rate[i]);
+            let axis = self.rotation * s.axis;
+            let lever = self.rotation * (s.extended_foot - m.body_com) - axis * stroke;
+            let hip_lever = self.rotation * (s.hip - m.body_com);
+            let foot = self.com + lever;
+            let hip_velocity = self.linvel + w.cross(hip_lever);
+            self.kin.push(LegKinematics {
+                lever,
+                axis,
+                hip: self.com + hip_lever,
+                foot,
+                touch: m.ground.touch(foot, m.foot_radius_m),
+                bias: w.cross(w.cross(lever)) - 2.0 * rate * w.cross(axis),
+                strut: StrutState {
+                    stroke,
+                    stroke_rate: rate,
+                    body_rate: hip_velocity.dot(axis),
+                },
+            });
+        }
+    }
+
+    /// Stage 2a: each law's coefficient for the step, from the strut's
+    /// state at its start (the study's rule), asked once per step.
+    fn choose_coefficients(&mut self, laws: &mut [Damper]) {
+        for ((law, kin), leg) in laws.iter_mut().zip(&self.kin).zip(self.legs.iter_mut()) {
+            leg.force.c_ns_per_m = law.coefficient(&kin.strut);
+        }
+    }
+
+    /// Stage 2b: each strut's damper force under that coefficient.
+    fn strut_forces(&mut self, h: f64) {
+        for i in 0..self.devices.len() {
+            let c = self.legs[i].force.c_ns_per_m;
+            let v = self.kin[i].strut.stroke_rate;
+            let (force, next) =
+                self.devices[i].step_force(c, v, self.device_states[i], h, self.guess[i]);
+            self.next_device_states[i] = next;
+            self.damper[i] = force;
+        }
+    }
+
+    /// Stage 3: the matrix M + h D + h^2 K of the body and struts, and h
+    /// times the generalised forces less h K u (the springs' share at the
+    /// step's end).
+    fn assemble(&mut self, h: f64) {
+        let m = self.model;
+        let gravity = Vector::new(0.0, 0.0, -GRAVITY);
+        let inertia = world_inertia(self.rotation, m.body_inertia);
+        let w = self.angvel;
+        self.base.clear();
+        self.base_rhs.iter_mut().for_each(|x| *x = 0.0);
+        let mut body = [[0.0; 6]; 6];
+        let spin = m.foot_spin_inertia() * m.legs() as f64;
+        for j in 0..3 {
+            body[j][j] = m.body_mass_kg;
+            for k in 0..3 {
+                body[3 + j][3 + k] = inertia[j][k];
+            }
+            body[3 + j][3 + j] += spin;
+        }
+        self.base.add_body(&body);
+        let push = m.push.filter(|p| self.t_s >= p.from_s).map_or(Vector::ZERO, |p| p.force_n);
+        let weight = gravity * m.body_mass_kg + push;
+        let gyro = w.cross(mul3(&inertia, w));
+        for (x, f) in self.base_rhs[..6]
+            .iter_mut()
+            .zip([weight.x, weight.y, weight.z, -gyro.x, -gyro.y, -gyro.z])
+        {
+            *x += h * f;
+        }
+        let k = m.strut_stiffness_n_per_m;
+        for (i, kin) in self.kin.iter().enumerate() {
+            // The foot's mass, through its velocity's three rows; its weight
+            // less the inertial force of the moving frame.
+            let force = (gravity - kin.bias) * m.foot_mass_kg;
+            for dir in [Vector::X, Vector::Y, Vector::Z] {
+                let row = point_row(dir, kin.lever, kin.axis, i);
+                self.base.add_outer(&row, m.foot_mass_kg);
+                ArrowSystem::add_row_to(&mut self.base_rhs, &row, h * force.dot(dir));
+            }
+            // The strut: -(k s + F_d) on the stroke, implicit in both.
+            let d = &self.damper[i];
+            let s = &kin.strut;
+            self.base.add_stroke(i, h * d.slope_ns_per_m + h * h * k);
+            self.base_rhs[6 + i] -= h * (k * s.stroke + d.force_n + h * k * s.stroke_rate);
+        }
+    }
+
+    /// Stage 4: ground normals and end stops, active where they push at the
+    /// step's end; then friction. Leaves the velocity change in `du` and
+    /// the velocity the step ends with in `u_end`.
+    fn solve_contacts(&mut self, h: f64) {
+        let m = self.model;
+        for (i, kin) in self.kin.iter().enumerate() {
+            let [ground, extension, compression] = &mut self.springs[3 * i..3 * i + 3] else {
+                unreachable!("three springs per leg")
+            };
+            ground.row = point_row(kin.touch.normal, kin.lever, kin.axis, i);
+            ground.depth = kin.touch.depth;
+            extension.depth = -kin.strut.stroke;
+            compression.depth = kin.strut.stroke - m.stroke_limit_m;
+        }
+        for s in self.springs.iter_mut() {
+            s.active = s.reaches(&self.u, h);
+        }
+        // Two passes: friction can unload a foot the first pass held.
+        for _pass in 0..2 {
+            let mut released = 0u64;
+            for _ in 0..=self.springs.len() {
+                self.solve_with_springs(h);
+                let mut changed = false;
+                for (j, s) in self.springs.iter_mut().enumerate() {
+                    let bit = 1u64 << (j % 64);
+                    let want = if s.active {
+                        s.force(&self.u_end, h) > 0.0
+                    } else {
+                        // Once let go for pulling, it stays let go this step.
+                        released & bit == 0 && s.reaches(&self.u_end, h)
+                    };
+                    if s.active && !want {
+                        released |= bit;
+                    }
+                    changed |= want != s.active;
+                    s.active = want;
+                }
+                if !changed {
+                    break;
+                }
+            }
+            self.solve_friction(h);
+            let pulling = self
+                .springs
+                .iter_mut()
+                .filter(|s| s.active && s.force(&self.u_end, h) < 0.0)
+                .map(|s| s.active = false)
+                .count();
+            if pulling == 0 {
+                break;
+            }
+        }
+    }
+
+    /// Factor the matrix with the active springs and solve the
+    /// frictionless step.
+    fn solve_with_springs(&mut self, h: f64) {
+        self.work.clone_from(&self.base);
+        self.du.copy_from_slice(&self.base_rhs);
+        for s in self.springs.iter().filter(|s| s.active) {
+            let gamma = s.gamma(h);
+            self.work.add_outer(&s.row, h * gamma);
+            let rate = -s.row.dot(&self.u);
+            let f = s.law.stiffness_n_per_m * s.depth + gamma * rate;
+            ArrowSystem::add_row_to(&mut self.du, &s.row, h * f);
+        }
+        self.work.factor();
+        self.work.solve(&mut self.du);
+        for ((e, u), d) in self.u_end.iter_mut().zip(&self.u).zip(&self.du) {
+            *e = u + d;
+        }
+    }
+
+    /// The friction rows of leg `i`'s contact: the slip velocity along the
+    /// ground's two tangents, at the contact point (rigid foot) or at the
+    /// pad's centre (ball-jointed pad).
+    fn tangent_rows(&self, i: usize) -> [Row; 2] {
+        let kin = &self.kin[i];
+        let lever = match self.model.footpad {
+            Footpad::Rigid => kin.lever + (kin.touch.point - kin.foot),
+            Footpad::Ball => kin.lever,
+        };
+        kin.touch
+            .tangents
+            .map(|t| point_row(t, lever, kin.axis, i))
+    }
+
+    /// Coulomb friction of every foot the ground holds, together.
+    fn solve_friction(&mut self, h: f64) {
+        let n = self.model.legs();
+        let mu_h = self.model.ground.mu() * h;
+        let mut sc = std::mem::take(&mut self.scratch);
+        sc.feet.clear();
+        sc.feet
+            .extend((0..n).filter(|&i| self.springs[3 * i].active));
+        let m = sc.feet.len();
+        if m == 0 || mu_h == 0.0 {
+            self.friction_impulse.iter_mut().for_each(|x| *x = [0.0; 2]);
+            self.slip.iter_mut().for_each(|x| *x = Slip::Stick);
+            self.scratch = sc;
+            return;
+        }
+        sc.rows.clear();
+        for &i in &sc.feet {
+            sc.rows.extend(self.tangent_rows(i));
+        }
+        // Each row's response: the velocity change per unit impulse.
+        sc.responses.resize_with(2 * m, Vec::new);
+        for (y, r) in sc.responses.iter_mut().zip(&sc.rows) {
+            y.clear();
+            y.resize(6 + n, 0.0);
+            ArrowSystem::add_row_to(y, r, 1.0);
+            self.work.solve(y);
+        }
+        let n2 = 2 * m;
+        sc.w.resize(n2 * n2, 0.0);
+        sc.w0.resize(n2, 0.0);
+        sc.g.resize(m * n2, 0.0);
+        sc.normal0.resize(m, 0.0);
+        sc.l.resize(n2, 0.0);
+        sc.modes.resize(m, Slip::Stick);
+        for (j, r) in sc.rows.iter().enumerate() {
+            sc.w0[j] = r.dot(&self.u_end);
+            for (k, y) in sc.responses.iter().enumerate() {
+                sc.w[j * n2 + k] = r.dot(y);
+            }
+        }
+        for (a, &i) in sc.feet.iter().enumerate() {
+            let ground = &self.springs[3 * i];
+            sc.normal0[a] = ground.force(&self.u_end, h);
+            let gamma = ground.gamma(h);
+            for (k, y) in sc.responses.iter().enumerate() {
+                sc.g[a * n2 + k] = gamma * ground.row.dot(y);
+            }
+            sc.l[2 * a..2 * a + 2].copy_from_slice(&self.friction_impulse[i]);
+            sc.modes[a] = self.slip[i];
+        }
+        // Impulse along -row raises the depth rate: dN = -gamma row.y dl.
+        for g in sc.g.iter_mut() {
+            *g = -*g;
+        }
+        self.friction.solve(
+            &FrictionProblem {
+                w: &sc.w,
+                w0: &sc.w0,
+                normal0: &sc.normal0,
+                g: &sc.g,
+                mu_h,
+            },
+            &mut sc.l,
+            &mut sc.modes,
+        );
+        for (y, l) in sc.responses.iter().zip(&sc.l) {
+            for ((d, e), yk) in self.du.iter_mut().zip(self.u_end.iter_mut()).zip(y) {
+                *d += l * yk;
+                *e += l * yk;
+            }
+        }
+        self.friction_impulse.iter_mut().for_each(|x| *x = [0.0; 2]);
+        self.slip.iter_mut().for_each(|x| *x = Slip::Stick);
+        for (a, &i) in sc.feet.iter().enumerate() {
+            self.friction_impulse[i] = [sc.l[2 * a], sc.l[2 * a + 1]];
+            self.slip[i] = sc.modes[a];
+        }
+        self.scratch = sc;
+    }
+
+    /// Stage 6: what each leg felt over the step, and the work books.
+    fn book(&mut self, h: f64) {
+        let m = self.model;
+        let gravity = Vector::new(0.0, 0.0, -GRAVITY);
+        for i in 0..m.legs() {
+            let kin = self.kin[i];
+            let rate_end = self.u_end[6 + i];
+            let damping = self.damper[i].at(kin.strut.stroke_rate, rate_end);
+            self.audit.damper_j += damping * rate_end * h;
+            let ground = self.springs[3 * i];
+            let (normal, friction, slip_mps) = if ground.active {
+                let f = ground.force(&self.u_end, h);
+                let rate = -ground.row.dot(&self.u_end);
+                self.audit.ground_j += ground.law.damping_ns_per_m * rate * rate * h;
+                let [lx, ly] = self.friction_impulse[i];
+                let rows = self.tangent_rows(i);
+                let slip = [rows[0].dot(&self.u_end), rows[1].dot(&self.u_end)];
+                self.audit.friction_j -= lx * slip[0] + ly * slip[1];
+                let t = kin.touch.tangents;
+                (f, (t[0] * lx + t[1] * ly) / h, t[0] * slip[0] + t[1] * slip[1])
+            } else {
+                (0.0, Vector::ZERO, Vector::ZERO)
+            };
+            // The joint's force on the foot: what its acceleration needs
+            // beyond gravity, the ground, and the strut's axial forces.
+            let mut dv = Vector::ZERO;
+            for dir in [Vector::X, Vector::Y, Vector::Z] {
+                dv += dir * point_row(dir, kin.lever, kin.axis, i).dot(&self.du);
+            }
+            let accel = dv / h + kin.bias;
+            let joint = (accel - gravity) * m.foot_mass_kg - kin.touch.normal * normal - friction;
+            let side = joint - kin.axis * joint.dot(kin.axis);
+            let leg = &mut self.legs[i];
+            leg.force.damping_n = damping;
+            leg.normal_n = normal;
+            leg.friction = friction;
+            leg.slip_mps = slip_mps;
+            leg.side_load_n = side.length();
+            leg.in_contact = ground.active;
+        }
+    }
+
+    /// Stage 5: positions from the velocities the step ends with.
+    fn integrate(&mut self, h: f64) {
+        let e = &self.u_end;
+        self.linvel = Vector::new(e[0], e[1], e[2]);
+        self.angvel = Vector::new(e[3], e[4], e[5]);
+        self.stroke_rate.copy_from_slice(&e[6..]);
+        self.com += self.linvel * h;
+        self.rotation = (Rotation::from_scaled_axis(self.angvel * h) * self.rotation).normalize();
+        for (s, v) in self.stroke.iter_mut().zip(&self.stroke_rate) {
+            *s += v * h;
+        }
+        self.t_s += h;
+    }
+
+    /// Kinetic and potential energy of the body and feet, plus what the
+    /// struts and the ground store (J).
+    fn energy(&self) -> f64 {
+        let m = self.model;
+        let inertia = world_inertia(self.rotation, m.body_inertia);
+        let w = self.angvel;
+        let mut e = 0.5 * m.body_mass_kg * self.linvel.length_squared()
+            + 0.5 * w.dot(mul3(&inertia, w))
+            + m.body_mass_kg * GRAVITY * self.com.z;
+        for kin in &self.kin {
+            let v = self.linvel + w.cross(kin.lever) - kin.axis * kin.strut.stroke_rate;
+            e += 0.5 * m.foot_mass_kg * v.length_squared()
+                + 0.5 * m.foot_spin_inertia() * w.length_squared()
+                + m.foot_mass_kg * GRAVITY * kin.foot.z
+                + 0.5 * m.strut_stiffness_n_per_m * kin.strut.stroke.powi(2)
+                + m.ground.stored_j(kin.touch.depth);
+        }
+        e
+    }
+
+    /// The sample the landing is at, at time `t`.
+    fn frame(&self, t: f64) -> Frame {
+        let k = self.model.strut_stiffness_n_per_m;
+        Frame {
+            t_s: t,
+            pose: self.pose(),
+            com: self.com,
+            com_velocity: self.linvel,
+            angvel: self.angvel,
+            legs: self
+                .kin
+                .iter()
+                .zip(&self.legs)
+                .map(|(kin, leg)| LegFrame {
+                    state: kin.strut,
+                    // The spring at the sample, with the damper force the
+                    // step that ended there applied.
+                    force: StrutForce {
+                        spring_n: k * kin.strut.stroke,
+                        ..leg.force
+                    },
+                    hip: kin.hip,
+                    foot: kin.foot,
+                    ground_normal_n: leg.normal_n,
+                    friction_n: leg.friction,
+                    side_load_n: leg.side_load_n,
+                    // Touching, to within a micrometre: the lowest foot
+                    // touches at t = 0 with no load yet.
+                    in_contact: leg.in_contact || kin.touch.depth > -1e-6,
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Past this tilt the booster lies on its side and the run stops (deg).
+const LYING_DEG: f64 = 90.0;

@@ -1,0 +1,249 @@
+//! The small linear algebra of one 3D step, allocation-free after the first
+//! step.
+//!
+//! The landing's generalised velocity is the body's (v, w: six numbers)
+//! followed by one stroke rate per leg. Every force the step treats
+//! implicitly (strut, end stops, ground normal, friction) couples a leg only
+//! with the body and with itself, so the step's matrix is *block-arrow*: a
+//! dense 6x6 body block, a 6-vector per leg coupling it to the body, and one
+//! number per leg on the diagonal. [`ArrowSystem`] eliminates the legs (a
+//! Schur complement onto the body), factors the 6x6 by Cholesky and
+//! back-substitutes: O(legs) per solve, and every leg is treated by the same
+//! arithmetic, in no order that favours one over another.
+
+/// A row of a Jacobian: the coefficients of the body's six velocities and
+/// of one leg's stroke rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Row {
+    pub body: [f64; 6],
+    pub leg: usize,
+    pub stroke: f64,
+}
+
+impl Row {
+    /// This row times the generalised velocity `u`.
+    #[inline]
+    pub fn dot(&self, u: &[f64]) -> f64 {
+        let mut sum = self.stroke * u[6 + self.leg];
+        for (a, b) in self.body.iter().zip(u) {
+            sum += a * b;
+        }
+        sum
+    }
+}
+
+/// A symmetric positive-definite block-arrow matrix and a right-hand side.
+#[derive(Debug, Clone)]
+pub struct ArrowSystem {
+    body: [[f64; 6]; 6],
+    coupling: Vec<[f64; 6]>,
+    diagonal: Vec<f64>,
+    /// Cholesky factor of the body's Schur complement (lower triangle).
+    factor: [[f64; 6]; 6],
+}
+
+impl ArrowSystem {
+    pub fn new(legs: usize) -> Self {
+        ArrowSystem {
+            body: [[0.0; 6]; 6],
+            coupling: vec![[0.0; 6]; legs],
+            diagonal: vec![0.0; legs],
+            factor: [[0.0; 6]; 6],
+        }
+    }
+
+    pub fn clear(&mut self) {
+        self.body = [[0.0; 6]; 6];
+        self.coupling.iter_mut().for_each(|c| *c = [0.0; 6]);
+        self.diagonal.iter_mut().for_each(|d| *d = 0.0);
+    }
+
+    /// Add `a` to the body block.
+    pub fn add_body(&mut self, a: &[[f64; 6]; 6]) {
+        for (row, add) in self.body.iter_mut().zip(a) {
+            for (x, y) in row.iter_mut().zip(add) {
+                *x += y;
+            }
+        }
+    }
+
+    /// Add `alpha` to leg `i`'s diagonal entry.
+    pub fn add_stroke(&mut self, i: usize, alpha: f64) {
+        self.diagonal[i] += alpha;
+    }
+
+    /// Add `alpha r r^T`.
+    pub fn add_outer(&mut self, r: &Row, alpha: f64) {
+        for (j, row) in self.body.iter_mut().enumerate() {
+            let s = alpha * r.body[j];
+            for (x, b) in row.iter_mut().zip(&r.body) {
+                *x += s * b;
+            }
+        }
+        let s = alpha * r.stroke;
+        for (c, b) in self.coupling[r.leg].iter_mut().zip(&r.body) {
+            *c += s * b;
+        }
+        self.diagonal[r.leg] += s * r.stroke;
+    }
+
+    /// Factor the matrix: eliminate the legs onto the body and Cholesky the
+    /// 6x6 that is left.
+    pub fn factor(&mut self) {
+        let mut s = self.body;
+        for (c, d) in self.coupling.iter().zip(&self.diagonal) {
+            for j in 0..6 {
+                let cj = c[j] / d;
+                for k in 0..=j {
+                    s[j][k] -= cj * c[k];
+                }
+            }
+        }
+        let l = &mut self.factor;
+        for j in 0..6 {
+            let mut sum = s[j][j];
+            for k in 0..j {
+                sum -= l[j][k] * l[j][k];
+            }
+            debug_assert!(sum > 0.0, "the step's matrix is positive definite");
+            l[j][j] = sum.sqrt();
+            for i in j + 1..6 {
+                let mut sum = s[i][j];
+                for k in 0..j {
+                    sum -= l[i][k] * l[j][k];
+                }
+                l[i][j] = sum / l[j][j];
+            }
+        }
+    }
+
+    /// Solve the factored system in place: `x` holds the right-hand side on
+    /// entry and the solution on return.
+    pub fn solve(&self, x: &mut [f64]) {
+        let (body, strokes) = x.split_at_mut(6);
+        // Body right-hand side less the legs' share.
+        for ((c, d), r) in self.coupling.iter().zip(&self.diagonal).zip(strokes.iter()) {
+            let f = r / d;
+            for (b, cj) in body.iter_mut().zip(c) {
+                *b -= cj * f;
+            }
+        }
+        let l = &self.factor;
+        for i in 0..6 {
+            let mut sum = body[i];
+            for k in 0..i {
+                sum -= l[i][k] * body[k];
+            }
+            body[i] = sum / l[i][i];
+        }
+        for i in (0..6).rev() {
+            let mut sum = body[i];
+            for k in i + 1..6 {
+                sum -= l[k][i] * body[k];
+            }
+            body[i] = sum / l[i][i];
+        }
+        for ((c, d), r) in self.coupling.iter().zip(&self.diagonal).zip(strokes) {
+            let mut dot = 0.0;
+            for (cj, b) in c.iter().zip(body.iter()) {
+                dot += cj * b;
+            }
+            *r = (*r - dot) / d;
+        }
+    }
+
+    /// Add `alpha r` to a right-hand side.
+    pub fn add_row_to(rhs: &mut [f64], r: &Row, alpha: f64) {
+        for (x, b) in rhs.iter_mut().zip(&r.body) {
+            *x += alpha * b;
+        }
+        rhs[6 + r.leg] += alpha * r.stroke;
+    }
+}
+
+/// Solve the dense n x n system `a x = b` in place by LU with partial
+/// pivoting (`a` row-major, destroyed; `b` becomes x). Returns false when
+/// the matrix is singular.
+pub fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
+    for col in 0..n {
+        let pivot = (col..n)
+            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
+            .expect("a non-empty column");
+        if a[pivot * n + col] == 0.0 || !a[pivot * n + col].is_finite() {
+            return false;
+        }
+        if pivot != col {
+            for k in 0..n {
+                a.swap(col * n + k, pivot * n + k);
+            }
+            b.swap(col, pivot);
+        }
+        let p = a[col * n + col];
+        for i in col + 1..n {
+            let f = a[i * n + col] / p;
+            if f != 0.0 {
+                for k in col..n {
+                    a[i * n + k] -= f * a[col * n + k];
+                }
+                b[i] -= f * b[col];
+            }
+        }
+    }
+    for i in (0..n).rev() {
+        let mut sum = b[i];
+        for k in i + 1..n {
+            sum -= a[i * n + k] * b[k];
+        }
+        b[i] = sum / a[i * n + i];
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The arrow solve against a dense solve of the same matrix.
+    #[test]
+    fn arrow_solve_matches_dense() {
+        let legs = 3;
+        let n = 6 + legs;
+        let mut sys = ArrowSystem::new(legs);
+        let mut dense = vec![0.0; n * n];
+        let mut body = [[0.0; 6]; 6];
+        for (i, row) in body.iter_mut().enumerate() {
+            row[i] = 10.0 + i as f64;
+        }
+        sys.add_body(&body);
+        for i in 0..6 {
+            dense[i * n + i] += body[i][i];
+        }
+        for leg in 0..legs {
+            sys.add_stroke(leg, 2.0 + leg as f64);
+            dense[(6 + leg) * n + 6 + leg] += 2.0 + leg as f64;
+            let r = Row {
+                body: [0.3, -0.2, 0.5, 0.1 * leg as f64, 0.7, -0.4],
+                leg,
+                stroke: -0.8,
+            };
+            sys.add_outer(&r, 3.0);
+            let mut full = vec![0.0; n];
+            full[..6].copy_from_slice(&r.body);
+            full[6 + leg] = r.stroke;
+            for i in 0..n {
+                for j in 0..n {
+                    dense[i * n + j] += 3.0 * full[i] * full[j];
+                }
+            }
+        }
+        sys.factor();
+        let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut x = rhs.clone();
+        sys.solve(&mut x);
+        let mut y = rhs.clone();
+        assert!(lu_solve(&mut dense, &mut y, n));
+        for (a, b) in x.iter().zip(&y) {
+            assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        }
+    }
+}
