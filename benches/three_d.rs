@@ -76,7 +76,7 @@ fn touchdown_campaign_ms(samples: usize, reps: usize) -> f64 {
             .map(|_| {
                 pool.install(|| {
                     let t0 = thread_cpu_s();
-                    black_box(campaign::run(&shipped, 0..samples, &|_| {}));
+                    black_box(campaign::run(&shipped, 0..samples, &|_| {}).unwrap());
                     (thread_cpu_s() - t0) * 1e3 / landings
                 })
             })

@@ -27,7 +27,7 @@ use std::path::PathBuf;
     version,
     about = "Rocket boosters landing on legs: skyhook MR vs passive dampers",
     long_about = "Rocket boosters landing on legs: the study's 1-DOF MR vs passive damper model, \
-                  reproduced exactly; a full 3D booster in Rapier; control laws, MR lag and \
+                  reproduced exactly; a full 3D booster on N legs with friction; control laws, MR lag and \
                   yielding MR devices beyond the study; Monte Carlo campaigns.\n\nUnits: SI inside and in flags; tables print kN, cm, ms \
                   as the study does. Exit codes: 0 ok, 1 a validation check failed, 2 bad input \
                   or unwritable output."

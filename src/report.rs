@@ -195,6 +195,8 @@ pub struct ScenarioReport {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ThreeDSetupReport {
     pub legs: usize,
+    /// How the feet meet the struts: `rigid` or `ball`.
+    pub footpad: &'static str,
     pub ground_model: &'static str,
     pub mu: f64,
     pub tilt_azimuth_deg: f64,
@@ -205,6 +207,7 @@ pub struct ThreeDSetupReport {
     pub foot_mass_kg: f64,
     /// The strut's spring in the model: k, or k_eff on the series ground.
     pub strut_stiffness_n_per_m: f64,
+    /// With the viscous device; Bouc-Wen and Bingham take twice as many.
     pub physics_steps_per_sample: usize,
 }
 
@@ -212,6 +215,7 @@ impl ThreeDSetupReport {
     pub fn new(model: &ThreeDModel, scenario: &Scenario) -> Self {
         ThreeDSetupReport {
             legs: model.legs(),
+            footpad: model.footpad.name(),
             ground_model: model.ground_model.name(),
             mu: model.mu,
             tilt_azimuth_deg: scenario.tilt_azimuth_deg,

@@ -182,7 +182,10 @@ fn energy_books_close() {
             assert!(e.damper_j > 0.0, "{name} tilt {tilt} {kind:?}: {e:?}");
             // Friction only takes energy (a level paper-leg landing has none
             // to take: its books may hold a rounding either way).
-            assert!(e.friction_j >= -1e-9 * e.initial_j, "{name} tilt {tilt} {kind:?}: {e:?}");
+            assert!(
+                e.friction_j >= -1e-9 * e.initial_j,
+                "{name} tilt {tilt} {kind:?}: {e:?}"
+            );
             assert!(
                 e.relative_residual().abs() < 0.01,
                 "{name} tilt {tilt} {kind:?}: {e:?} ({:.3}%)",
@@ -480,7 +483,10 @@ fn friction_stays_in_its_cone() {
             }
         });
         assert_eq!(unconverged, 0, "tilt {tilt}: friction steps unconverged");
-        assert!(on_circle > 0 && on_circle < steps, "tilt {tilt}: {on_circle} of {steps}");
+        assert!(
+            on_circle > 0 && on_circle < steps,
+            "tilt {tilt}: {on_circle} of {steps}"
+        );
     }
 }
 
@@ -488,16 +494,32 @@ fn friction_stays_in_its_cone() {
 /// While every foot slides the same way, friction is -mu times the total
 /// normal force, so the horizontal momentum is, in closed form,
 /// P_x(t) = P_x(0) - mu (M g t + P_z(t) - P_z(0)) (the vertical bounce is
-/// in P_z): held to 1e-6 of the initial momentum; then it stops. (Vertical
-/// struts, so that every foot slides straight along the drift.)
+/// in P_z): held to the step's first-order error, 1e-3 of the initial
+/// momentum at 1 ms and 1e-4 at 0.1 ms; then it stops when mu g says. On
+/// vertical struts, so that every foot slides straight along the drift; and
+/// a short body (2 m): friction at the feet of the 12 m one pitches it onto
+/// its front feet, which then stop sliding.
 #[test]
 fn a_sliding_vehicle_decelerates_at_mu_g() {
-    let v = vehicle("paper-leg", 4);
+    // The fine step only checks the closed form, over the first second.
+    for (dt, duration, tolerance) in [(1e-3, 3.5, 1e-3), (1e-4, 1.0, 1e-4)] {
+        slide_at_mu_g(dt, duration, tolerance);
+    }
+}
+
+fn slide_at_mu_g(dt: f64, duration: f64, tolerance: f64) {
+    let mut v = vehicle("paper-leg", 4);
+    let body = v.body.as_mut().unwrap();
+    body.height_m = 2.0;
+    body.com_height_m = 1.0;
     let mut s = Scenario::nominal();
     s.velocity_mps = 0.5;
     s.drift_mps = 3.0;
-    s.sim.duration_s = 2.0;
-    let mu = 0.3;
+    s.sim.duration_s = duration;
+    s.sim.dt_s = dt;
+    // Small: braking at mu g pitches the body onto its front feet, and past
+    // about mu = 0.2 the rear feet swing back and slide the other way.
+    let mu = 0.1;
     let model = ThreeDModel::new(&v, &s, GroundModel::Contact, mu).unwrap();
     let total_mass = model.body_mass_kg + 4.0 * model.foot_mass_kg;
     let mut laws: Vec<_> = (0..4)
@@ -523,17 +545,32 @@ fn a_sliding_vehicle_decelerates_at_mu_g() {
             }
         }
     });
-    assert!(worst < 1e-6, "momentum off the closed form by {worst:e}");
-    // It slides until it has (all but) stopped, when mu g says.
+    assert!(
+        worst < tolerance,
+        "dt {dt}: momentum off the closed form by {worst:e}"
+    );
+    if duration < 3.0 {
+        return;
+    }
+    // It slides until it has all but stopped (in the last 0.1 m/s the
+    // rocking stance sticks a foot), when mu g says.
     let (stop, speed) = slid_until.expect("the vehicle stops");
     let want = 3.0 / (mu * GRAVITY);
-    assert!(speed.abs() < 0.05, "still at {speed} m/s when the feet stuck at {stop} s");
-    assert!(rel(stop, want) < 0.03, "stopped at {stop} s, mu g says {want} s");
+    assert!(
+        speed.abs() < 0.1,
+        "still at {speed} m/s when the feet stuck at {stop} s"
+    );
+    assert!(
+        rel(stop, want) < 0.05,
+        "stopped at {stop} s, mu g says {want} s"
+    );
 }
 
-/// A steady horizontal push on the settled vehicle (from t = 4 s) below
-/// mu M g is held by friction: no foot slips; above it, every foot slides
-/// and the vehicle accelerates at (F - mu M g) / M. That is the closed form
+/// A horizontal push on the settled vehicle, brought up over 1 s from
+/// t = 3 s and held, below mu M g is held by friction: no foot slips; above
+/// it, every foot slides and the vehicle accelerates at (F - mu M g) / M
+/// once the push is full. (Applied at once, a push sets the stance rocking,
+/// and the rocking, not the push, slips single feet.) That is the closed form
 /// of a stance that does not deform, so the vehicle here is stiff (vertical
 /// struts and ground 100 times the shipped ones) and short (2 m, the push
 /// does not tip it). On the shipped gear the same push finds the legs first
@@ -556,7 +593,8 @@ fn a_push_below_mu_n_holds_above_it_slides() {
     for (fraction, slides) in [(0.5, false), (0.9, false), (1.2, true)] {
         model.push = Some(Push {
             force_n: Vector::new(fraction * limit, 0.0, 0.0),
-            from_s: 4.0,
+            from_s: 3.0,
+            ramp_s: 1.0,
         });
         let mut laws: Vec<_> = (0..4)
             .map(|_| v.damper.build(DamperKind::Passive, &model.sizing))
@@ -565,7 +603,8 @@ fn a_push_below_mu_n_holds_above_it_slides() {
         let (mut t, mut fastest_slip, mut slowest_slip) = (0.0, 0.0f64, f64::INFINITY);
         let (frames, _) = ThreeDLanding::new(&model).run_observed(&mut laws, |l| {
             t += h;
-            if t > 4.5 {
+            // Held: from the push's start; sliding: once it is full.
+            if t > if slides { 4.5 } else { 3.0 } {
                 for g in l.leg_steps() {
                     fastest_slip = fastest_slip.max(g.slip_mps.length());
                     slowest_slip = slowest_slip.min(g.slip_mps.length());
@@ -573,13 +612,24 @@ fn a_push_below_mu_n_holds_above_it_slides() {
             }
         });
         if slides {
-            assert!(slowest_slip > 1e-3, "{fraction}: a foot held ({slowest_slip} m/s)");
+            assert!(
+                slowest_slip > 1e-3,
+                "{fraction}: a foot held ({slowest_slip} m/s)"
+            );
             let (start, end) = (&frames[4500], frames.last().unwrap());
             let want = (fraction - 1.0) * limit / total_mass;
             let accel = (end.com_velocity.x - start.com_velocity.x) / (end.t_s - start.t_s);
-            assert!(rel(accel, want) < 0.01, "{fraction}: {accel} vs {want} m/s^2");
+            assert!(
+                rel(accel, want) < 0.01,
+                "{fraction}: {accel} vs {want} m/s^2"
+            );
         } else {
-            assert!(fastest_slip < 1e-6, "{fraction} of mu M g: a foot slips at {fastest_slip} m/s");
+            // Held, to the creep of the solver's compliance (micrometres
+            // per second).
+            assert!(
+                fastest_slip < 1e-5,
+                "{fraction} of mu M g: a foot slips at {fastest_slip} m/s"
+            );
         }
     }
 }

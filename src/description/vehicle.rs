@@ -133,7 +133,7 @@ impl Footpad {
 #[serde(rename_all = "kebab-case")]
 pub enum GroundModel {
     /// The study's: ground stiffness folded into the strut (k_eff), rigid
-    /// ground under the feet (a Rapier contact).
+    /// ground under the feet.
     Series,
     /// Each foot on its own ground spring (kg x penetration, never pulling),
     /// in series with the strut through the foot, with Coulomb friction.

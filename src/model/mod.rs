@@ -2,7 +2,8 @@
 //! and emits samples.
 //!
 //! - [`one_dof`]: the study's 1-DOF leg, integrated with RK4: the reference.
-//! - [`three_d`]: a rigid booster on N legs in Rapier.
+//! - [`three_d`]: a rigid booster on N prismatic legs, reduced coordinates,
+//!   implicit contact and friction.
 
 pub mod one_dof;
 pub mod three_d;
@@ -21,7 +22,7 @@ pub enum ModelKind {
     #[value(name = "1dof")]
     #[serde(rename = "1dof")]
     OneDof,
-    /// A rigid booster on N prismatic-joint legs in Rapier.
+    /// A rigid booster on N prismatic legs with contact and friction.
     #[value(name = "3d")]
     #[serde(rename = "3d")]
     ThreeD,

@@ -184,7 +184,7 @@ fn series(
     send_over_time(rec, path, times, columns)
 }
 
-fn v3(v: rapier3d_f64::math::Vector) -> [f32; 3] {
+fn v3(v: parry3d_f64::math::Vector) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
 }
 

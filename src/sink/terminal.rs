@@ -339,10 +339,11 @@ fn land_3d(r: &LandReport) -> String {
     let s = &r.scenario;
     let d = s.three_d.as_ref().expect("a 3D report has its setup");
     format!(
-        "3D landing (Rapier): vehicle {}, {} legs, {} ground {:.0} kN/m, mu {}\n\
+        "3D landing: vehicle {}, {} legs ({} feet), {} ground {:.0} kN/m, mu {}\n\
          scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0{}; dt {} ms ({} physics steps), {} s\n\n{}\n{}{}",
         s.vehicle,
         d.legs,
+        d.footpad,
         d.ground_model,
         s.ground_stiffness_n_per_m / 1e3,
         d.mu,

@@ -285,7 +285,7 @@ impl Device {
 
     /// The state after `h` at a stroke rate `v` and coefficient `c` held
     /// through it: RK4, in as many substeps as the device's own rate needs
-    /// (the 3D model, whose bodies move in Rapier, steps the device so).
+    /// (the 3D model steps its hysteretic devices so).
     pub fn advance(&self, c: f64, v: f64, s: DeviceState, h: f64) -> DeviceState {
         let n = substeps(h, self.rate(f64::INFINITY, v));
         self.driven(c, s, h, n, |_| v)

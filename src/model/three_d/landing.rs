@@ -28,7 +28,7 @@
 
 use super::friction::{FrictionProblem, FrictionSolver, Slip};
 use super::ground::{NormalLaw, RigidGround, Touch};
-use super::linalg::{ArrowSystem, Row};
+use super::linalg::{ArrowSystem, Projected, Row};
 use super::strut::StrutForce;
 use super::{Frame, LegFrame, ThreeDModel};
 use crate::damper::device::{DeviceState, ImplicitForce};
@@ -174,6 +174,7 @@ pub struct ThreeDLanding<'m> {
     /// them (factored).
     base: ArrowSystem,
     base_rhs: Vec<f64>,
+    base_rhs_scratch: Vec<f64>,
     work: ArrowSystem,
     u: Vec<f64>,
     du: Vec<f64>,
@@ -191,7 +192,7 @@ pub struct ThreeDLanding<'m> {
 struct Scratch {
     feet: Vec<usize>,
     rows: Vec<Row>,
-    responses: Vec<Vec<f64>>,
+    projected: Vec<Projected>,
     w: Vec<f64>,
     w0: Vec<f64>,
     normal0: Vec<f64>,
@@ -237,6 +238,7 @@ impl<'m> ThreeDLanding<'m> {
             springs,
             base: ArrowSystem::new(n),
             base_rhs: vec![0.0; 6 + n],
+            base_rhs_scratch: vec![0.0; 6 + n],
             work: ArrowSystem::new(n),
             u: vec![0.0; 6 + n],
             du: vec![0.0; 6 + n],
@@ -306,6 +308,12 @@ impl<'m> ThreeDLanding<'m> {
     /// tests run).
     pub fn unconverged_friction_steps(&self) -> usize {
         self.friction.unconverged_steps
+    }
+
+    /// Friction solves and their Newton iterations so far.
+    pub fn friction_stats(&self) -> (usize, usize, usize) {
+        let f = &self.friction;
+        (f.steps, f.newton_iterations, f.fallback_steps)
     }
 
     /// What each leg felt in the last physics step.
@@ -427,7 +435,7 @@ impl<'m> ThreeDLanding<'m> {
             body[3 + j][3 + j] += spin;
         }
         self.base.add_body(&body);
-        let push = m.push.filter(|p| self.t_s >= p.from_s).map_or(Vector::ZERO, |p| p.force_n);
+        let push = m.push.map_or(Vector::ZERO, |p| p.at(self.t_s));
         let weight = gravity * m.body_mass_kg + push;
         let gyro = w.cross(mul3(&inertia, w));
         for (x, f) in self.base_rhs[..6]
@@ -437,15 +445,48 @@ impl<'m> ThreeDLanding<'m> {
             *x += h * f;
         }
         let k = m.strut_stiffness_n_per_m;
+        let mf = m.foot_mass_kg;
         for (i, kin) in self.kin.iter().enumerate() {
-            // The foot's mass, through its velocity's three rows; its weight
-            // less the inertial force of the moving frame.
-            let force = (gravity - kin.bias) * m.foot_mass_kg;
-            for dir in [Vector::X, Vector::Y, Vector::Z] {
-                let row = point_row(dir, kin.lever, kin.axis, i);
-                self.base.add_outer(&row, m.foot_mass_kg);
-                ArrowSystem::add_row_to(&mut self.base_rhs, &row, h * force.dot(dir));
+            // The foot's mass, m J^T J for its velocity v + w x r - s' a:
+            // [[m I, -m [r]x], [m [r]x, m (|r|^2 I - r r^T)]] on the body,
+            // -m [a, r x a] coupling the stroke, m on it.
+            let (r, a) = (kin.lever, kin.axis);
+            let (rv, rr) = ([r.x, r.y, r.z], r.length_squared());
+            let mut foot = [[0.0; 6]; 6];
+            let skew = [[0.0, -r.z, r.y], [r.z, 0.0, -r.x], [-r.y, r.x, 0.0]];
+            for j in 0..3 {
+                foot[j][j] = mf;
+                for k in 0..3 {
+                    foot[j][3 + k] = -mf * skew[j][k];
+                    foot[3 + j][k] = mf * skew[j][k];
+                    let eye = if j == k { rr } else { 0.0 };
+                    foot[3 + j][3 + k] = mf * (eye - rv[j] * rv[k]);
+                }
             }
+            self.base.add_body(&foot);
+            let ra = r.cross(a);
+            self.base.add_coupling(
+                i,
+                &[
+                    -mf * a.x,
+                    -mf * a.y,
+                    -mf * a.z,
+                    -mf * ra.x,
+                    -mf * ra.y,
+                    -mf * ra.z,
+                ],
+            );
+            self.base.add_stroke(i, mf);
+            // Its weight less the inertial force of the moving frame.
+            let force = (gravity - kin.bias) * mf;
+            let torque = r.cross(force);
+            for (x, f) in self.base_rhs[..6]
+                .iter_mut()
+                .zip([force.x, force.y, force.z, torque.x, torque.y, torque.z])
+            {
+                *x += h * f;
+            }
+            self.base_rhs[6 + i] -= h * a.dot(force);
             // The strut: -(k s + F_d) on the stroke, implicit in both.
             let d = &self.damper[i];
             let s = &kin.strut;
@@ -536,9 +577,7 @@ impl<'m> ThreeDLanding<'m> {
             Footpad::Rigid => kin.lever + (kin.touch.point - kin.foot),
             Footpad::Ball => kin.lever,
         };
-        kin.touch
-            .tangents
-            .map(|t| point_row(t, lever, kin.axis, i))
+        kin.touch.tangents.map(|t| point_row(t, lever, kin.axis, i))
     }
 
     /// Coulomb friction of every foot the ground holds, together.
@@ -560,14 +599,11 @@ impl<'m> ThreeDLanding<'m> {
         for &i in &sc.feet {
             sc.rows.extend(self.tangent_rows(i));
         }
-        // Each row's response: the velocity change per unit impulse.
-        sc.responses.resize_with(2 * m, Vec::new);
-        for (y, r) in sc.responses.iter_mut().zip(&sc.rows) {
-            y.clear();
-            y.resize(6 + n, 0.0);
-            ArrowSystem::add_row_to(y, r, 1.0);
-            self.work.solve(y);
-        }
+        // Slip per impulse, W = T A^-1 T^T, and the normal forces' share,
+        // through the factored matrix's closed form.
+        sc.projected.clear();
+        sc.projected
+            .extend(sc.rows.iter().map(|r| self.work.project(r)));
         let n2 = 2 * m;
         sc.w.resize(n2 * n2, 0.0);
         sc.w0.resize(n2, 0.0);
@@ -575,25 +611,23 @@ impl<'m> ThreeDLanding<'m> {
         sc.normal0.resize(m, 0.0);
         sc.l.resize(n2, 0.0);
         sc.modes.resize(m, Slip::Stick);
-        for (j, r) in sc.rows.iter().enumerate() {
+        for (j, (r, pj)) in sc.rows.iter().zip(&sc.projected).enumerate() {
             sc.w0[j] = r.dot(&self.u_end);
-            for (k, y) in sc.responses.iter().enumerate() {
-                sc.w[j * n2 + k] = r.dot(y);
+            for (k, pk) in sc.projected.iter().enumerate() {
+                sc.w[j * n2 + k] = pj.through_inverse(pk);
             }
         }
         for (a, &i) in sc.feet.iter().enumerate() {
             let ground = &self.springs[3 * i];
             sc.normal0[a] = ground.force(&self.u_end, h);
+            // Impulse along -row raises the depth rate: dN = -gamma row A^-1 T^T dl.
             let gamma = ground.gamma(h);
-            for (k, y) in sc.responses.iter().enumerate() {
-                sc.g[a * n2 + k] = gamma * ground.row.dot(y);
+            let pn = self.work.project(&ground.row);
+            for (k, pk) in sc.projected.iter().enumerate() {
+                sc.g[a * n2 + k] = -gamma * pn.through_inverse(pk);
             }
             sc.l[2 * a..2 * a + 2].copy_from_slice(&self.friction_impulse[i]);
             sc.modes[a] = self.slip[i];
-        }
-        // Impulse along -row raises the depth rate: dN = -gamma row.y dl.
-        for g in sc.g.iter_mut() {
-            *g = -*g;
         }
         self.friction.solve(
             &FrictionProblem {
@@ -606,12 +640,19 @@ impl<'m> ThreeDLanding<'m> {
             &mut sc.l,
             &mut sc.modes,
         );
-        for (y, l) in sc.responses.iter().zip(&sc.l) {
-            for ((d, e), yk) in self.du.iter_mut().zip(self.u_end.iter_mut()).zip(y) {
-                *d += l * yk;
-                *e += l * yk;
-            }
+        // The velocity change of the impulses: one solve of T^T l.
+        let mut push = std::mem::take(&mut self.base_rhs_scratch);
+        push.clear();
+        push.resize(6 + n, 0.0);
+        for (r, l) in sc.rows.iter().zip(&sc.l) {
+            ArrowSystem::add_row_to(&mut push, r, *l);
         }
+        self.work.solve(&mut push);
+        for ((d, e), y) in self.du.iter_mut().zip(self.u_end.iter_mut()).zip(&push) {
+            *d += y;
+            *e += y;
+        }
+        self.base_rhs_scratch = push;
         self.friction_impulse.iter_mut().for_each(|x| *x = [0.0; 2]);
         self.slip.iter_mut().for_each(|x| *x = Slip::Stick);
         for (a, &i) in sc.feet.iter().enumerate() {
@@ -640,7 +681,11 @@ impl<'m> ThreeDLanding<'m> {
                 let slip = [rows[0].dot(&self.u_end), rows[1].dot(&self.u_end)];
                 self.audit.friction_j -= lx * slip[0] + ly * slip[1];
                 let t = kin.touch.tangents;
-                (f, (t[0] * lx + t[1] * ly) / h, t[0] * slip[0] + t[1] * slip[1])
+                (
+                    f,
+                    (t[0] * lx + t[1] * ly) / h,
+                    t[0] * slip[0] + t[1] * slip[1],
+                )
             } else {
                 (0.0, Vector::ZERO, Vector::ZERO)
             };

@@ -11,6 +11,9 @@
 //! back-substitutes: O(legs) per solve, and every leg is treated by the same
 //! arithmetic, in no order that favours one over another.
 
+// Index loops here read as the formulas they compute (L[i][k] z[k]).
+#![allow(clippy::needless_range_loop)]
+
 /// A row of a Jacobian: the coefficients of the body's six velocities and
 /// of one leg's stroke rate.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,6 +67,13 @@ impl ArrowSystem {
             for (x, y) in row.iter_mut().zip(add) {
                 *x += y;
             }
+        }
+    }
+
+    /// Add leg `i`'s coupling to the body.
+    pub fn add_coupling(&mut self, i: usize, c: &[f64; 6]) {
+        for (x, y) in self.coupling[i].iter_mut().zip(c) {
+            *x += y;
         }
     }
 
@@ -152,6 +162,29 @@ impl ArrowSystem {
         }
     }
 
+    /// The row `r` projected for products through the inverse: its body
+    /// part with its own leg eliminated, through the Cholesky factor,
+    /// z = L^-1 (b - c_leg t / d_leg).
+    pub fn project(&self, r: &Row) -> Projected {
+        let c = &self.coupling[r.leg];
+        let d = self.diagonal[r.leg];
+        let f = r.stroke / d;
+        let mut z = [0.0; 6];
+        let l = &self.factor;
+        for i in 0..6 {
+            let mut sum = r.body[i] - c[i] * f;
+            for k in 0..i {
+                sum -= l[i][k] * z[k];
+            }
+            z[i] = sum / l[i][i];
+        }
+        Projected {
+            z,
+            leg: r.leg,
+            stroke_over_root_d: r.stroke / d.sqrt(),
+        }
+    }
+
     /// Add `alpha r` to a right-hand side.
     pub fn add_row_to(rhs: &mut [f64], r: &Row, alpha: f64) {
         for (x, b) in rhs.iter_mut().zip(&r.body) {
@@ -161,15 +194,84 @@ impl ArrowSystem {
     }
 }
 
+/// A row ready for products r A^-1 r' (see [`ArrowSystem::project`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Projected {
+    z: [f64; 6],
+    leg: usize,
+    stroke_over_root_d: f64,
+}
+
+impl Projected {
+    /// r A^-1 r': through the body, z . z', and through a shared leg,
+    /// t t' / d.
+    #[inline]
+    pub fn through_inverse(&self, other: &Projected) -> f64 {
+        let mut sum = 0.0;
+        for (a, b) in self.z.iter().zip(&other.z) {
+            sum += a * b;
+        }
+        if self.leg == other.leg {
+            sum += self.stroke_over_root_d * other.stroke_over_root_d;
+        }
+        sum
+    }
+}
+
+/// Solve the dense symmetric positive-definite n x n system `a x = b` in
+/// place by Cholesky (`a` row-major, destroyed; `b` becomes x). Returns
+/// false when the matrix is not positive definite.
+pub fn cholesky_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for k in 0..j {
+            d -= a[j * n + k] * a[j * n + k];
+        }
+        if d <= 0.0 || !d.is_finite() {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j * n + j] = d;
+        for i in j + 1..n {
+            let mut sum = a[i * n + j];
+            for k in 0..j {
+                sum -= a[i * n + k] * a[j * n + k];
+            }
+            a[i * n + j] = sum / d;
+        }
+    }
+    for i in 0..n {
+        let mut sum = b[i];
+        for k in 0..i {
+            sum -= a[i * n + k] * b[k];
+        }
+        b[i] = sum / a[i * n + i];
+    }
+    for i in (0..n).rev() {
+        let mut sum = b[i];
+        for k in i + 1..n {
+            sum -= a[k * n + i] * b[k];
+        }
+        b[i] = sum / a[i * n + i];
+    }
+    true
+}
+
 /// Solve the dense n x n system `a x = b` in place by LU with partial
 /// pivoting (`a` row-major, destroyed; `b` becomes x). Returns false when
 /// the matrix is singular.
 pub fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
     for col in 0..n {
-        let pivot = (col..n)
-            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
-            .expect("a non-empty column");
-        if a[pivot * n + col] == 0.0 || !a[pivot * n + col].is_finite() {
+        let mut pivot = col;
+        let mut best = a[col * n + col].abs();
+        for i in col + 1..n {
+            let x = a[i * n + col].abs();
+            if x > best {
+                best = x;
+                pivot = i;
+            }
+        }
+        if best == 0.0 || !best.is_finite() {
             return false;
         }
         if pivot != col {
@@ -203,7 +305,8 @@ pub fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
 mod tests {
     use super::*;
 
-    /// The arrow solve against a dense solve of the same matrix.
+    /// The arrow solve against a dense solve of the same matrix, and the
+    /// projected products r A^-1 r' against the solve.
     #[test]
     fn arrow_solve_matches_dense() {
         let legs = 3;
@@ -244,6 +347,24 @@ mod tests {
         assert!(lu_solve(&mut dense, &mut y, n));
         for (a, b) in x.iter().zip(&y) {
             assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        }
+        let rows = [0, 1, 2].map(|leg| Row {
+            body: [0.1, 0.2 * leg as f64, -0.3, 0.4, 0.0, 0.5],
+            leg,
+            stroke: 0.7 + leg as f64,
+        });
+        for a in &rows {
+            for b in &rows {
+                let mut y = vec![0.0; n];
+                ArrowSystem::add_row_to(&mut y, b, 1.0);
+                sys.solve(&mut y);
+                let want = a.dot(&y);
+                let got = sys.project(a).through_inverse(&sys.project(b));
+                assert!(
+                    (got - want).abs() < 1e-12 * want.abs().max(1.0),
+                    "{got} vs {want}"
+                );
+            }
         }
     }
 }

@@ -23,7 +23,9 @@ pub mod landing;
 mod linalg;
 pub mod strut;
 
-use crate::damper::{Damper, DamperKind, DamperLaw, DamperSettings, Device, ForceLimitOutcome, StrutSizing};
+use crate::damper::{
+    Damper, DamperKind, DamperLaw, DamperSettings, Device, ForceLimitOutcome, StrutSizing,
+};
 use crate::description::{Footpad, GroundModel, Scenario, Vehicle, VelocityFrame};
 use crate::error::Error;
 pub use crate::metrics::EnergyAudit;
@@ -192,7 +194,12 @@ impl ThreeDModel {
     /// Physics steps per sample for struts on `devices`: the most any of
     /// them asks for.
     pub fn substeps_with(&self, devices: &[Device]) -> usize {
-        self.substeps * devices.iter().map(|d| d.kind().physics_steps_3d()).max().unwrap_or(1)
+        self.substeps
+            * devices
+                .iter()
+                .map(|d| d.kind().physics_steps_3d())
+                .max()
+                .unwrap_or(1)
     }
 
     /// The spin inertia a foot adds to the body's (kg m^2): a rigid sphere
@@ -205,11 +212,27 @@ impl ThreeDModel {
     }
 }
 
-/// A steady force on the body's centre of mass from a moment on.
+/// A force on the body's centre of mass from a moment on, growing linearly
+/// to its full value over `ramp_s` and held.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Push {
     pub force_n: Vector,
     pub from_s: f64,
+    pub ramp_s: f64,
+}
+
+impl Push {
+    /// The force at time `t` (N).
+    pub fn at(&self, t: f64) -> Vector {
+        let x = if self.ramp_s > 0.0 {
+            (t - self.from_s) / self.ramp_s
+        } else if t >= self.from_s {
+            1.0
+        } else {
+            0.0
+        };
+        self.force_n * x.clamp(0.0, 1.0)
+    }
 }
 
 /// One leg at one sample.

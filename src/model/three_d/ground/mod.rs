@@ -118,7 +118,7 @@ mod tests {
         let g = Ground::Contact(SpringGround::new(8e5, 1.5, 50.0, 0.6));
         let t = g.touch(Vector::new(1.0, 2.0, 0.25), 0.3);
         assert!((t.depth - 0.05).abs() < 1e-15);
-        assert_eq!(t.point, Vector::new(1.0, 2.0, -0.05));
+        assert!((t.point - Vector::new(1.0, 2.0, -0.05)).length() < 1e-15);
         assert_eq!(t.normal, Vector::Z);
     }
 }
