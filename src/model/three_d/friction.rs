@@ -35,24 +35,17 @@
 //! feet apart moves nothing). The impulses are then the smallest that hold;
 //! a held foot creeps at eps |l|, micrometres per second at most.
 //!
-//! The fast path, taken first: Newton's method on the impulses and the
-//! normal forces together, with an active set of sliding feet, from the last
-//! step's answer, each step projected onto the cones: exact, 1 to 3
-//! iterations. Where it has not converged in 8, the projected Newton above
-//! solves the step. (Without the projection, full steps past a mode change
-//! overshot the cones threefold and cycled on 5 to 15% of the steps of the
-//! nearly level dispersed landings; a smoothed |w| in the slip velocities
-//! was robust but took hundreds of iterations per step.)
+//! The fast path, taken first: semismooth Newton on Alart and Curnier's
+//! fixed point l = P(l - r w(l)), normal forces included, from the last
+//! step's answer: exact, 1 to 3 iterations. Where it has not converged in 8,
+//! the projected Newton above solves the step. (Tried before it: Newton on
+//! the slide equations l = -mu h N w / |w| with an active set, which took a
+//! sliding direction from a vanishing slip, overshot the cones threefold and
+//! cycled on 5 to 15% of the steps of the nearly level dispersed landings;
+//! and a smoothed |w| in the slip velocities, robust but hundreds of
+//! iterations per step.)
 
 use super::linalg::{cholesky_solve, lu_solve};
-
-/// Whether a foot sticks or slides.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Slip {
-    #[default]
-    Stick,
-    Slide,
-}
 
 /// One step's friction problem for `m` feet in contact (2m unknowns).
 pub struct FrictionProblem<'a> {
@@ -106,6 +99,8 @@ pub struct FrictionSolver {
     residual: Vec<f64>,
     slip: Vec<f64>,
     normal: Vec<f64>,
+    r: Vec<f64>,
+    start: Vec<f64>,
     /// Steps the fast path left to the fallback.
     pub fallback_steps: usize,
     /// Steps solved, and those that ended unconverged (none, on every
@@ -119,29 +114,23 @@ pub struct FrictionSolver {
 }
 
 impl FrictionSolver {
-    /// Solve `p` for the impulses `l` (2m) and the feet's `modes` (m); on
-    /// entry, both hold a warm start.
-    pub fn solve(&mut self, p: &FrictionProblem, l: &mut [f64], modes: &mut [Slip]) {
+    /// Solve `p` for the impulses `l` (2m; on entry, a warm start).
+    pub fn solve(&mut self, p: &FrictionProblem, l: &mut [f64]) {
         let n = l.len();
-        let m = n / 2;
-        if m == 0 {
+        if n == 0 {
             return;
         }
         self.steps += 1;
-        let start: Vec<f64> = l.to_vec();
-        if self.active_set(p, l, modes) {
+        let eps = 1e-6 * (0..n).map(|j| p.w[j * n + j]).fold(0.0, f64::max);
+        self.start.clear();
+        self.start.extend_from_slice(l);
+        if self.semismooth(p, eps, l) {
             self.finish(p, l);
             return;
         }
         self.fallback_steps += 1;
-        l.copy_from_slice(&start);
+        l.copy_from_slice(&self.start);
         self.projected_newton(p, l);
-        for (i, mode) in modes.iter_mut().enumerate() {
-            *mode = match self.freedom[i] {
-                Freedom::OnCircle => Slip::Slide,
-                Freedom::Free => Slip::Stick,
-            };
-        }
     }
 
     /// The fallback: the quadratic programme by projected Newton, with the
@@ -190,135 +179,132 @@ impl FrictionSolver {
         project(l, &self.caps);
     }
 
-    /// The fast path: Newton's method on the impulses and the normal forces
-    /// together, with an active set of sliding feet, from the last step's
-    /// impulses and modes, each step projected onto the cones (a full step
-    /// past a mode change can overshoot them threefold, and then cycle).
-    /// Whether it converged.
-    fn active_set(&mut self, p: &FrictionProblem, l: &mut [f64], modes: &mut [Slip]) -> bool {
-        let m = modes.len();
-        let n = 2 * m;
-        let scale = (0..n).map(|j| p.w[j * n + j]).fold(0.0, f64::max);
-        let eps = 1e-6 * scale;
-        self.caps.resize(m, 0.0);
+    /// The fast path: semismooth Newton on Alart and Curnier's fixed point
+    /// F(l) = l - P(l - r w(l)) = 0, P each foot's projection onto its disc
+    /// (radius mu h N(l)), r per foot the inverse of its own slip per
+    /// impulse. A foot sticks where sigma = l - r w is inside its disc and
+    /// slides toward -sigma otherwise: the mode never hangs on the direction
+    /// of a vanishing slip. From the last step's impulses, with a
+    /// backtracking line search on |F|. Whether it converged.
+    fn semismooth(&mut self, p: &FrictionProblem, eps: f64, l: &mut [f64]) -> bool {
+        let n = l.len();
+        let m = n / 2;
         self.jacobian.resize(n * n, 0.0);
         self.residual.resize(n, 0.0);
         self.slip.resize(n, 0.0);
         self.normal.resize(m, 0.0);
+        self.r.resize(m, 0.0);
+        for i in 0..m {
+            let trace = p.w[2 * i * n + 2 * i] + p.w[(2 * i + 1) * n + 2 * i + 1];
+            self.r[i] = 2.0 / (trace + 2.0 * eps);
+        }
         let w_scale = p.w0.iter().fold(1e-3, |a: f64, b| a.max(b.abs()));
+        let mut norm = self.fixed_point(p, eps, l);
         for _ in 0..MAX_ACTIVE_SET {
-            self.evaluate(p, l);
-            let mut changed = false;
-            for (i, mode) in modes.iter_mut().enumerate() {
-                let (lx, ly) = (l[2 * i], l[2 * i + 1]);
-                let (wx, wy) = (self.slip[2 * i], self.slip[2 * i + 1]);
-                let cap = p.mu_h * self.normal[i];
-                let next = match *mode {
-                    Slip::Stick if (lx * lx + ly * ly).sqrt() > cap * (1.0 + 1e-12) => Slip::Slide,
-                    Slip::Slide
-                        if (wx * wx + wy * wy).sqrt() < 1e-14 * w_scale
-                            || wx * lx + wy * ly > 0.0 =>
-                    {
-                        Slip::Stick
-                    }
-                    same => same,
-                };
-                changed |= next != *mode;
-                *mode = next;
-            }
-            let converged = self.linearise(p, l, modes, eps, w_scale);
-            self.newton_iterations += 1;
-            if converged && !changed {
+            if self.converged(p, w_scale) {
                 return true;
             }
-            for r in self.residual.iter_mut() {
-                *r = -*r;
-            }
-            if !lu_solve(&mut self.jacobian, &mut self.residual, n) {
+            self.newton_iterations += 1;
+            self.fixed_point_jacobian(p, eps, l);
+            self.step.clear();
+            self.step.extend(self.residual.iter().map(|f| -f));
+            if !lu_solve(&mut self.jacobian, &mut self.step, n) {
                 return false;
             }
-            for (x, d) in l.iter_mut().zip(&self.residual) {
-                *x += d;
+            self.trial.clear();
+            self.trial.extend_from_slice(l);
+            let mut t = 1.0;
+            loop {
+                for ((x, li), d) in l.iter_mut().zip(&self.trial).zip(&self.step) {
+                    *x = li + t * d;
+                }
+                let next = self.fixed_point(p, eps, l);
+                if next <= (1.0 - 1e-4 * t) * norm || t < 1e-3 {
+                    norm = next;
+                    break;
+                }
+                t *= 0.5;
             }
-            self.evaluate(p, l);
-            for (c, normal) in self.caps.iter_mut().zip(&self.normal) {
-                *c = p.mu_h * normal;
-            }
-            project(l, &self.caps);
         }
-        false
+        self.converged(p, w_scale)
     }
 
-    /// Slip velocities and normal forces at the impulses `l`.
-    fn evaluate(&mut self, p: &FrictionProblem, l: &[f64]) {
+    /// F(l) into `residual` (and the slips and normal forces at l); |F|.
+    fn fixed_point(&mut self, p: &FrictionProblem, eps: f64, l: &[f64]) -> f64 {
         let n = l.len();
-        for (j, w) in self.slip.iter_mut().enumerate() {
-            *w = p.w0[j] + dot(&p.w[j * n..(j + 1) * n], l);
+        for j in 0..n {
+            self.slip[j] = p.w0[j] + dot(&p.w[j * n..(j + 1) * n], l) + eps * l[j];
         }
-        for (i, f) in self.normal.iter_mut().enumerate() {
-            *f = (p.normal0[i] + dot(&p.g[i * n..(i + 1) * n], l)).max(0.0);
+        let mut sum = 0.0;
+        for i in 0..n / 2 {
+            self.normal[i] = (p.normal0[i] + dot(&p.g[i * n..(i + 1) * n], l)).max(0.0);
+            let cap = p.mu_h * self.normal[i];
+            let r = self.r[i];
+            let sigma = [
+                l[2 * i] - r * self.slip[2 * i],
+                l[2 * i + 1] - r * self.slip[2 * i + 1],
+            ];
+            let s = (sigma[0] * sigma[0] + sigma[1] * sigma[1]).sqrt();
+            let f = if s > cap { cap / s } else { 1.0 };
+            for a in 0..2 {
+                let fa = l[2 * i + a] - f * sigma[a];
+                self.residual[2 * i + a] = fa;
+                sum += fa * fa;
+            }
         }
+        sum.sqrt()
     }
 
-    /// The residual and its Jacobian at `l` under `modes`; whether the
-    /// residual is within tolerance.
-    fn linearise(
-        &mut self,
-        p: &FrictionProblem,
-        l: &[f64],
-        modes: &[Slip],
-        eps: f64,
-        w_scale: f64,
-    ) -> bool {
+    /// Whether F(l) is solved: F is r w on a held foot, so its slip to
+    /// SLIP_TOLERANCE of the step's scale; on a sliding foot, its impulse
+    /// to that plus a part in 1e10 of its cap.
+    fn converged(&self, p: &FrictionProblem, w_scale: f64) -> bool {
+        (0..self.normal.len()).all(|i| {
+            let f = (self.residual[2 * i].powi(2) + self.residual[2 * i + 1].powi(2)).sqrt();
+            let cap = p.mu_h * self.normal[i];
+            f <= SLIP_TOLERANCE * w_scale * self.r[i] + 1e-10 * cap
+        })
+    }
+
+    /// dF/dl at l, into `jacobian` (after `fixed_point` at the same l).
+    fn fixed_point_jacobian(&mut self, p: &FrictionProblem, eps: f64, l: &[f64]) {
         let n = l.len();
-        let mut converged = true;
         self.jacobian.iter_mut().for_each(|x| *x = 0.0);
-        for (i, mode) in modes.iter().enumerate() {
-            let rows = [2 * i, 2 * i + 1];
-            match mode {
-                Slip::Stick => {
-                    for r in rows {
-                        self.residual[r] = self.slip[r] + eps * l[r];
-                        self.jacobian[r * n..(r + 1) * n].copy_from_slice(&p.w[r * n..(r + 1) * n]);
-                        self.jacobian[r * n + r] += eps;
-                    }
-                    let res =
-                        (self.residual[rows[0]].powi(2) + self.residual[rows[1]].powi(2)).sqrt();
-                    converged &= res <= 1e-13 * w_scale;
-                }
-                Slip::Slide => {
-                    let (wx, wy) = (self.slip[rows[0]], self.slip[rows[1]]);
-                    let speed = (wx * wx + wy * wy).sqrt();
-                    let dir = [wx / speed, wy / speed];
-                    let cap = p.mu_h * self.normal[i];
-                    let loaded = p.normal0[i] + dot(&p.g[i * n..(i + 1) * n], l) > 0.0;
-                    for (a, r) in rows.into_iter().enumerate() {
-                        self.residual[r] = l[r] + cap * dir[a];
-                        let row = &mut self.jacobian[r * n..(r + 1) * n];
-                        row[r] += 1.0;
-                        if loaded {
-                            for (x, g) in row.iter_mut().zip(&p.g[i * n..(i + 1) * n]) {
-                                *x += p.mu_h * dir[a] * g;
-                            }
+        for i in 0..n / 2 {
+            let r = self.r[i];
+            let cap = p.mu_h * self.normal[i];
+            let sigma = [
+                l[2 * i] - r * self.slip[2 * i],
+                l[2 * i + 1] - r * self.slip[2 * i + 1],
+            ];
+            let s = (sigma[0] * sigma[0] + sigma[1] * sigma[1]).sqrt();
+            // d sigma / dl = I - r (W + eps I), rows of foot i.
+            let dsigma = |a: usize, k: usize| {
+                let eye = if k == 2 * i + a { 1.0 } else { 0.0 };
+                eye - r * (p.w[(2 * i + a) * n + k] + if k == 2 * i + a { eps } else { 0.0 })
+            };
+            for a in 0..2 {
+                let row = 2 * i + a;
+                for k in 0..n {
+                    let eye = if k == row { 1.0 } else { 0.0 };
+                    self.jacobian[row * n + k] = if s <= cap {
+                        // F = l - sigma = r w.
+                        eye - dsigma(a, k)
+                    } else {
+                        // F = l - cap sigma / |sigma|.
+                        let hat = [sigma[0] / s, sigma[1] / s];
+                        let mut dproj = 0.0;
+                        for b in 0..2 {
+                            let proj = (if a == b { 1.0 } else { 0.0 }) - hat[a] * hat[b];
+                            dproj += cap / s * proj * dsigma(b, k);
                         }
-                        // d(w/|w|)/dw = (I - d d^T) / |w|, through dw/dl = W.
-                        for (b, rb) in rows.into_iter().enumerate() {
-                            let proj = (if a == b { 1.0 } else { 0.0 }) - dir[a] * dir[b];
-                            let f = cap * proj / speed;
-                            if f != 0.0 {
-                                for (x, w) in row.iter_mut().zip(&p.w[rb * n..(rb + 1) * n]) {
-                                    *x += f * w;
-                                }
-                            }
-                        }
-                    }
-                    let res =
-                        (self.residual[rows[0]].powi(2) + self.residual[rows[1]].powi(2)).sqrt();
-                    converged &= res <= 1e-10 * cap.max(f64::MIN_POSITIVE);
+                        let loaded = p.normal0[i] + dot(&p.g[i * n..(i + 1) * n], l) > 0.0;
+                        let dcap = if loaded { p.mu_h * p.g[i * n + k] } else { 0.0 };
+                        eye - dproj - hat[a] * dcap
+                    };
                 }
             }
         }
-        converged
     }
 
     /// q(l) = 1/2 l^T (W + eps I) l + w0^T l.
@@ -480,7 +466,7 @@ mod tests {
         };
         let mut l = [0.0; 2];
         let mut solver = FrictionSolver::default();
-        solver.solve(&p, &mut l, &mut [Slip::Stick]);
+        solver.solve(&p, &mut l);
         assert_eq!(solver.unconverged_steps, 0);
         l
     }

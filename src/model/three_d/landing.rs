@@ -26,7 +26,7 @@
 //! order), so a stiff ground, a large damping coefficient or a light foot
 //! stay stable at any step.
 
-use super::friction::{FrictionProblem, FrictionSolver, Slip};
+use super::friction::{FrictionProblem, FrictionSolver};
 use super::ground::{NormalLaw, RigidGround, Touch};
 use super::linalg::{ArrowSystem, Projected, Row};
 use super::strut::StrutForce;
@@ -180,10 +180,9 @@ pub struct ThreeDLanding<'m> {
     du: Vec<f64>,
     u_end: Vec<f64>,
     friction: FrictionSolver,
-    /// Each leg's friction impulse and mode from the last step: the next
-    /// step starts from them.
+    /// Each leg's friction impulse from the last step: the next step starts
+    /// from it.
     friction_impulse: Vec<[f64; 2]>,
-    slip: Vec<Slip>,
     scratch: Scratch,
 }
 
@@ -198,7 +197,6 @@ struct Scratch {
     normal0: Vec<f64>,
     g: Vec<f64>,
     l: Vec<f64>,
-    modes: Vec<Slip>,
 }
 
 impl<'m> ThreeDLanding<'m> {
@@ -245,7 +243,6 @@ impl<'m> ThreeDLanding<'m> {
             u_end: vec![0.0; 6 + n],
             friction: FrictionSolver::default(),
             friction_impulse: vec![[0.0; 2]; n],
-            slip: vec![Slip::Stick; n],
             scratch: Scratch::default(),
         };
         landing.kinematics();
@@ -591,7 +588,6 @@ impl<'m> ThreeDLanding<'m> {
         let m = sc.feet.len();
         if m == 0 || mu_h == 0.0 {
             self.friction_impulse.iter_mut().for_each(|x| *x = [0.0; 2]);
-            self.slip.iter_mut().for_each(|x| *x = Slip::Stick);
             self.scratch = sc;
             return;
         }
@@ -610,7 +606,6 @@ impl<'m> ThreeDLanding<'m> {
         sc.g.resize(m * n2, 0.0);
         sc.normal0.resize(m, 0.0);
         sc.l.resize(n2, 0.0);
-        sc.modes.resize(m, Slip::Stick);
         for (j, (r, pj)) in sc.rows.iter().zip(&sc.projected).enumerate() {
             sc.w0[j] = r.dot(&self.u_end);
             for (k, pk) in sc.projected.iter().enumerate() {
@@ -627,7 +622,6 @@ impl<'m> ThreeDLanding<'m> {
                 sc.g[a * n2 + k] = -gamma * pn.through_inverse(pk);
             }
             sc.l[2 * a..2 * a + 2].copy_from_slice(&self.friction_impulse[i]);
-            sc.modes[a] = self.slip[i];
         }
         self.friction.solve(
             &FrictionProblem {
@@ -638,7 +632,6 @@ impl<'m> ThreeDLanding<'m> {
                 mu_h,
             },
             &mut sc.l,
-            &mut sc.modes,
         );
         // The velocity change of the impulses: one solve of T^T l.
         let mut push = std::mem::take(&mut self.base_rhs_scratch);
@@ -654,10 +647,8 @@ impl<'m> ThreeDLanding<'m> {
         }
         self.base_rhs_scratch = push;
         self.friction_impulse.iter_mut().for_each(|x| *x = [0.0; 2]);
-        self.slip.iter_mut().for_each(|x| *x = Slip::Stick);
         for (a, &i) in sc.feet.iter().enumerate() {
             self.friction_impulse[i] = [sc.l[2 * a], sc.l[2 * a + 1]];
-            self.slip[i] = sc.modes[a];
         }
         self.scratch = sc;
     }
