@@ -269,7 +269,6 @@ impl FrictionSolver {
     /// dF/dl at l, into `jacobian` (after `fixed_point` at the same l).
     fn fixed_point_jacobian(&mut self, p: &FrictionProblem, eps: f64, l: &[f64]) {
         let n = l.len();
-        self.jacobian.iter_mut().for_each(|x| *x = 0.0);
         for i in 0..n / 2 {
             let r = self.r[i];
             let cap = p.mu_h * self.normal[i];
@@ -278,31 +277,46 @@ impl FrictionSolver {
                 l[2 * i + 1] - r * self.slip[2 * i + 1],
             ];
             let s = (sigma[0] * sigma[0] + sigma[1] * sigma[1]).sqrt();
-            // d sigma / dl = I - r (W + eps I), rows of foot i.
-            let dsigma = |a: usize, k: usize| {
-                let eye = if k == 2 * i + a { 1.0 } else { 0.0 };
-                eye - r * (p.w[(2 * i + a) * n + k] + if k == 2 * i + a { eps } else { 0.0 })
-            };
+            // Held: F = l - sigma = r (W + eps I) l + r w0.
             for a in 0..2 {
                 let row = 2 * i + a;
-                for k in 0..n {
-                    let eye = if k == row { 1.0 } else { 0.0 };
-                    self.jacobian[row * n + k] = if s <= cap {
-                        // F = l - sigma = r w.
-                        eye - dsigma(a, k)
-                    } else {
-                        // F = l - cap sigma / |sigma|.
-                        let hat = [sigma[0] / s, sigma[1] / s];
-                        let mut dproj = 0.0;
-                        for b in 0..2 {
-                            let proj = (if a == b { 1.0 } else { 0.0 }) - hat[a] * hat[b];
-                            dproj += cap / s * proj * dsigma(b, k);
-                        }
-                        let loaded = p.normal0[i] + dot(&p.g[i * n..(i + 1) * n], l) > 0.0;
-                        let dcap = if loaded { p.mu_h * p.g[i * n + k] } else { 0.0 };
-                        eye - dproj - hat[a] * dcap
-                    };
+                let (w, jac) = (
+                    &p.w[row * n..(row + 1) * n],
+                    &mut self.jacobian[row * n..(row + 1) * n],
+                );
+                for (j, x) in jac.iter_mut().zip(w) {
+                    *j = r * x;
                 }
+                jac[row] += r * eps;
+            }
+            if s <= cap {
+                continue;
+            }
+            // Sliding: F = l - cap sigma / |sigma|, and d sigma = dl - (r w
+            // rows) dl: dF = dl - (cap / s) (I - h h^T) d sigma - h dcap.
+            let hat = [sigma[0] / s, sigma[1] / s];
+            let f = cap / s;
+            let p2 = [
+                [1.0 - hat[0] * hat[0], -hat[0] * hat[1]],
+                [-hat[1] * hat[0], 1.0 - hat[1] * hat[1]],
+            ];
+            let loaded = p.normal0[i] + dot(&p.g[i * n..(i + 1) * n], l) > 0.0;
+            let (rw, rest) = self.jacobian[2 * i * n..].split_at_mut(n);
+            let rw = [rw, &mut rest[..n]];
+            for k in 0..n {
+                // d sigma_b / dl_k = delta - r (W + eps I)_bk = delta - jac_bk.
+                let ds = [
+                    (if k == 2 * i { 1.0 } else { 0.0 }) - rw[0][k],
+                    (if k == 2 * i + 1 { 1.0 } else { 0.0 }) - rw[1][k],
+                ];
+                let dcap = if loaded { p.mu_h * p.g[i * n + k] } else { 0.0 };
+                let mut out = [0.0; 2];
+                for a in 0..2 {
+                    let eye = if k == 2 * i + a { 1.0 } else { 0.0 };
+                    out[a] = eye - f * (p2[a][0] * ds[0] + p2[a][1] * ds[1]) - hat[a] * dcap;
+                }
+                rw[0][k] = out[0];
+                rw[1][k] = out[1];
             }
         }
     }

@@ -41,8 +41,10 @@ pub struct ArrowSystem {
     body: [[f64; 6]; 6],
     coupling: Vec<[f64; 6]>,
     diagonal: Vec<f64>,
-    /// Cholesky factor of the body's Schur complement (lower triangle).
+    /// Cholesky factor of the body's Schur complement (lower triangle), and
+    /// the reciprocals of its diagonal (a multiply is cheaper than a divide).
     factor: [[f64; 6]; 6],
+    inverse_diagonal: [f64; 6],
 }
 
 impl ArrowSystem {
@@ -52,6 +54,7 @@ impl ArrowSystem {
             coupling: vec![[0.0; 6]; legs],
             diagonal: vec![0.0; legs],
             factor: [[0.0; 6]; 6],
+            inverse_diagonal: [0.0; 6],
         }
     }
 
@@ -117,12 +120,14 @@ impl ArrowSystem {
             }
             debug_assert!(sum > 0.0, "the step's matrix is positive definite");
             l[j][j] = sum.sqrt();
+            let inv = 1.0 / l[j][j];
+            self.inverse_diagonal[j] = inv;
             for i in j + 1..6 {
                 let mut sum = s[i][j];
                 for k in 0..j {
                     sum -= l[i][k] * l[j][k];
                 }
-                l[i][j] = sum / l[j][j];
+                l[i][j] = sum * inv;
             }
         }
     }
@@ -138,20 +143,20 @@ impl ArrowSystem {
                 *b -= cj * f;
             }
         }
-        let l = &self.factor;
+        let (l, inv) = (&self.factor, &self.inverse_diagonal);
         for i in 0..6 {
             let mut sum = body[i];
             for k in 0..i {
                 sum -= l[i][k] * body[k];
             }
-            body[i] = sum / l[i][i];
+            body[i] = sum * inv[i];
         }
         for i in (0..6).rev() {
             let mut sum = body[i];
             for k in i + 1..6 {
                 sum -= l[k][i] * body[k];
             }
-            body[i] = sum / l[i][i];
+            body[i] = sum * inv[i];
         }
         for ((c, d), r) in self.coupling.iter().zip(&self.diagonal).zip(strokes) {
             let mut dot = 0.0;
@@ -170,13 +175,13 @@ impl ArrowSystem {
         let d = self.diagonal[r.leg];
         let f = r.stroke / d;
         let mut z = [0.0; 6];
-        let l = &self.factor;
+        let (l, inv) = (&self.factor, &self.inverse_diagonal);
         for i in 0..6 {
             let mut sum = r.body[i] - c[i] * f;
             for k in 0..i {
                 sum -= l[i][k] * z[k];
             }
-            z[i] = sum / l[i][i];
+            z[i] = sum * inv[i];
         }
         Projected {
             z,
@@ -280,23 +285,26 @@ pub fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
             }
             b.swap(col, pivot);
         }
-        let p = a[col * n + col];
-        for i in col + 1..n {
-            let f = a[i * n + col] / p;
+        let inv = 1.0 / a[col * n + col];
+        let (upper, lower) = a.split_at_mut((col + 1) * n);
+        let pivot_row = &upper[col * n..];
+        for (i, row) in lower.chunks_exact_mut(n).enumerate() {
+            let f = row[col] * inv;
             if f != 0.0 {
-                for k in col..n {
-                    a[i * n + k] -= f * a[col * n + k];
+                for (x, y) in row[col..].iter_mut().zip(&pivot_row[col..]) {
+                    *x -= f * y;
                 }
-                b[i] -= f * b[col];
+                b[col + 1 + i] -= f * b[col];
             }
         }
     }
     for i in (0..n).rev() {
+        let row = &a[i * n..(i + 1) * n];
         let mut sum = b[i];
         for k in i + 1..n {
-            sum -= a[i * n + k] * b[k];
+            sum -= row[k] * b[k];
         }
-        b[i] = sum / a[i * n + i];
+        b[i] = sum / row[i];
     }
     true
 }
