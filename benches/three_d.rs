@@ -93,13 +93,14 @@ fn mujoco_python() -> Option<PathBuf> {
         })
 }
 
-/// MuJoCo's median CPU ms per landing, from the shared peer script.
-fn mujoco_ms(python: &PathBuf) -> Result<f64, String> {
+/// MuJoCo's version and median CPU ms per landing, from the shared peer
+/// script.
+fn mujoco_ms(python: &PathBuf) -> Result<(String, f64), String> {
     let peers = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/peers");
     let out = Command::new(python)
         .arg("-c")
         .arg(format!(
-            "import sys; sys.path.insert(0, {:?}); import mujoco_speed as m; print(m.rollout_cpu_ms(reps=5))",
+            "import sys; sys.path.insert(0, {:?}); import mujoco_speed as m; print(m.mujoco.__version__, m.rollout_cpu_ms(reps=5))",
             peers.display().to_string()
         ))
         .output()
@@ -107,10 +108,15 @@ fn mujoco_ms(python: &PathBuf) -> Result<f64, String> {
     if !out.status.success() {
         return Err(String::from_utf8_lossy(&out.stderr).trim().to_string());
     }
-    String::from_utf8_lossy(&out.stdout)
+    let text = String::from_utf8_lossy(&out.stdout);
+    let (version, ms) = text
         .trim()
+        .split_once(' ')
+        .ok_or_else(|| format!("MuJoCo's figure did not parse: {text}"))?;
+    let ms = ms
         .parse()
-        .map_err(|e| format!("MuJoCo's figure did not parse: {e}"))
+        .map_err(|e| format!("MuJoCo's figure did not parse: {e}"))?;
+    Ok((version.to_string(), ms))
 }
 
 /// The targets' table: touchdown and MuJoCo, interleaved, three rounds.
@@ -118,10 +124,14 @@ fn versus_mujoco() {
     println!("== 3D speed against MuJoCo (CPU ms per 3 s landing, same run)");
     let python = mujoco_python();
     let (mut ours, mut camp, mut theirs) = (vec![], vec![], vec![]);
+    let mut version = String::new();
     for _ in 0..3 {
         if let Some(p) = &python {
             match mujoco_ms(p) {
-                Ok(ms) => theirs.push(ms),
+                Ok((v, ms)) => {
+                    version = v;
+                    theirs.push(ms);
+                }
                 Err(e) => println!("   MuJoCo not measured: {e}"),
             }
         }
@@ -136,7 +146,7 @@ fn versus_mujoco() {
         return;
     }
     let mj = median(theirs);
-    println!("   MuJoCo 3.x C rollout (its own contact, Euler, 1 ms): {mj:.2} ms");
+    println!("   MuJoCo {version} C rollout (its own contact, Euler, 1 ms): {mj:.2} ms");
     println!(
         "   touchdown land --legs 4 --tilt 10 --damper mr:       {ours:.2} ms = {:.2}x MuJoCo (target <= 1.0x)",
         ours / mj

@@ -45,6 +45,9 @@
 //! and a smoothed |w| in the slip velocities, robust but hundreds of
 //! iterations per step.)
 
+// Index loops here read as the formulas they compute.
+#![allow(clippy::needless_range_loop)]
+
 use super::linalg::{cholesky_solve, lu_solve};
 
 /// One step's friction problem for `m` feet in contact (2m unknowns).
