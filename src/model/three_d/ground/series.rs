@@ -9,15 +9,18 @@
 //! damped support returns the foot upward at up to e^-2 of its impact speed,
 //! which adds to the strut's rate (the MR spike on S2 rose 6% at a 0.1 ms
 //! step). And a load change dF makes the foot creep at dF / c until the
-//! spring holds it: with c = 1e9 N s/m, 0.1 mm/s for 100 kN, where 1.4e7
-//! let the stroke rate dither by 5 mm/s at the bottom of the stroke.
+//! spring holds it: with c = 1e12 N s/m, 0.1 um/s for 100 kN, so that on a
+//! vertical strut v_body and v_stroke agree as on the 1-DOF leg's inertial
+//! ground. At 1.4e7 the stroke rate dithered by 5 mm/s at the bottom of the
+//! stroke. (The step's matrix takes h c = 5e8 against the 50 kg foot: the
+//! factor loses about 1e-12.)
 
 use super::NormalLaw;
 
 /// A 100 kN leg load sinks the foot a micrometre.
 const RIGID_N_PER_M: f64 = 1e11;
-/// Far past critical for any foot (ratio 220 for 50 kg).
-const RIGID_NS_PER_M: f64 = 1e9;
+/// Far past critical for any foot (ratio 220,000 for 50 kg).
+const RIGID_NS_PER_M: f64 = 1e12;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigidGround {
