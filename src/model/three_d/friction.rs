@@ -104,16 +104,9 @@ pub struct FrictionSolver {
     normal: Vec<f64>,
     r: Vec<f64>,
     start: Vec<f64>,
-    /// Steps the fast path left to the fallback.
-    pub fallback_steps: usize,
-    /// Steps solved, and those that ended unconverged (none, on every
-    /// landing the tests run).
-    pub steps: usize,
+    /// Steps that ended unconverged (none, on every landing the tests
+    /// run): their impulses are still kept inside the cones.
     pub unconverged_steps: usize,
-    /// Newton iterations, over all steps, and passes that ended with Newton
-    /// unconverged.
-    pub newton_iterations: usize,
-    pub newton_failures: usize,
 }
 
 impl FrictionSolver {
@@ -123,7 +116,6 @@ impl FrictionSolver {
         if n == 0 {
             return;
         }
-        self.steps += 1;
         let eps = 1e-6 * (0..n).map(|j| p.w[j * n + j]).fold(0.0, f64::max);
         self.start.clear();
         self.start.extend_from_slice(l);
@@ -131,7 +123,6 @@ impl FrictionSolver {
             self.finish(p, l);
             return;
         }
-        self.fallback_steps += 1;
         l.copy_from_slice(&self.start);
         self.projected_newton(p, l);
     }
@@ -161,7 +152,6 @@ impl FrictionSolver {
             }
             project(l, &self.caps);
             if !self.minimise(p, eps, l) {
-                self.newton_failures += 1;
                 break;
             }
         }
@@ -207,7 +197,6 @@ impl FrictionSolver {
             if self.converged(p, w_scale) {
                 return true;
             }
-            self.newton_iterations += 1;
             self.fixed_point_jacobian(p, eps, l);
             self.step.clear();
             self.step.extend(self.residual.iter().map(|f| -f));
@@ -377,7 +366,6 @@ impl FrictionSolver {
             if stationary {
                 return true;
             }
-            self.newton_iterations += 1;
             // The reduced Hessian Z^T H Z: H = W + eps I, plus on a circle
             // the constraint's curvature, the outward slip over the cap.
             let k = self.basis.len();

@@ -75,6 +75,8 @@ struct Unilateral {
     depth: f64,
     law: NormalLaw,
     active: bool,
+    /// Let go this step for pulling: not taken back in the same step.
+    released: bool,
 }
 
 impl Unilateral {
@@ -212,6 +214,7 @@ impl<'m> ThreeDLanding<'m> {
                         depth: 0.0,
                         law,
                         active: false,
+                        released: false,
                     }
                 })
             })
@@ -305,12 +308,6 @@ impl<'m> ThreeDLanding<'m> {
     /// tests run).
     pub fn unconverged_friction_steps(&self) -> usize {
         self.friction.unconverged_steps
-    }
-
-    /// Friction solves and their Newton iterations so far.
-    pub fn friction_stats(&self) -> (usize, usize, usize) {
-        let f = &self.friction;
-        (f.steps, f.newton_iterations, f.fallback_steps)
     }
 
     /// What each leg felt in the last physics step.
@@ -511,21 +508,18 @@ impl<'m> ThreeDLanding<'m> {
         }
         // Two passes: friction can unload a foot the first pass held.
         for _pass in 0..2 {
-            let mut released = 0u64;
+            self.springs.iter_mut().for_each(|s| s.released = false);
             for _ in 0..=self.springs.len() {
                 self.solve_with_springs(h);
                 let mut changed = false;
-                for (j, s) in self.springs.iter_mut().enumerate() {
-                    let bit = 1u64 << (j % 64);
+                for s in self.springs.iter_mut() {
                     let want = if s.active {
                         s.force(&self.u_end, h) > 0.0
                     } else {
                         // Once let go for pulling, it stays let go this step.
-                        released & bit == 0 && s.reaches(&self.u_end, h)
+                        !s.released && s.reaches(&self.u_end, h)
                     };
-                    if s.active && !want {
-                        released |= bit;
-                    }
+                    s.released |= s.active && !want;
                     changed |= want != s.active;
                     s.active = want;
                 }
