@@ -36,7 +36,7 @@ use crate::damper::{Damper, DamperLaw, Device, StrutState};
 use crate::description::Footpad;
 use crate::metrics::EnergyAudit;
 use crate::units::GRAVITY;
-use parry3d_f64::math::{Pose, Rotation, Vector};
+use parry3d_f64::math::{Matrix, Pose, Rotation, Vector};
 
 /// Where one leg is at the start of a step.
 #[derive(Debug, Clone, Copy)]
@@ -123,12 +123,8 @@ fn stroke_row(leg: usize, sign: f64) -> Row {
 }
 
 /// The body's world inertia tensor R diag(I) R^T.
-fn world_inertia(rotation: Rotation, principal: Vector) -> [[f64; 3]; 3] {
-    let axes = [
-        rotation * Vector::X,
-        rotation * Vector::Y,
-        rotation * Vector::Z,
-    ];
+fn world_inertia(rotation: &Matrix, principal: Vector) -> [[f64; 3]; 3] {
+    let axes = [rotation.x_axis, rotation.y_axis, rotation.z_axis];
     let p = [principal.x, principal.y, principal.z];
     let mut out = [[0.0; 3]; 3];
     for (i, row) in out.iter_mut().enumerate() {
@@ -154,6 +150,8 @@ pub struct ThreeDLanding<'m> {
     t_s: f64,
     com: Vector,
     rotation: Rotation,
+    /// The rotation as a matrix, from the last kinematics stage.
+    rotation_matrix: Matrix,
     linvel: Vector,
     angvel: Vector,
     stroke: Vec<f64>,
@@ -224,6 +222,7 @@ impl<'m> ThreeDLanding<'m> {
             t_s: 0.0,
             com: pose.transform_point(model.body_com),
             rotation: pose.rotation,
+            rotation_matrix: Matrix::from_quat(pose.rotation),
             linvel: model.initial_velocity,
             angvel: Vector::ZERO,
             stroke: vec![0.0; n],
@@ -365,12 +364,16 @@ impl<'m> ThreeDLanding<'m> {
     fn kinematics(&mut self) {
         let m = self.model;
         let w = self.angvel;
+        // One rotation matrix for the step: cheaper than a quaternion per
+        // vector.
+        self.rotation_matrix = Matrix::from_quat(self.rotation);
+        let r = self.rotation_matrix;
         self.kin.clear();
         for (i, s) in m.struts.iter().enumerate() {
             let (stroke, rate) = (self.stroke[i], self.stroke_rate[i]);
-            let axis = self.rotation * s.axis;
-            let lever = self.rotation * (s.extended_foot - m.body_com) - axis * stroke;
-            let hip_lever = self.rotation * (s.hip - m.body_com);
+            let axis = r * s.axis;
+            let lever = r * (s.extended_foot - m.body_com) - axis * stroke;
+            let hip_lever = r * (s.hip - m.body_com);
             let foot = self.com + lever;
             let hip_velocity = self.linvel + w.cross(hip_lever);
             self.kin.push(LegKinematics {
@@ -415,7 +418,7 @@ impl<'m> ThreeDLanding<'m> {
     fn assemble(&mut self, h: f64) {
         let m = self.model;
         let gravity = Vector::new(0.0, 0.0, -GRAVITY);
-        let inertia = world_inertia(self.rotation, m.body_inertia);
+        let inertia = world_inertia(&self.rotation_matrix, m.body_inertia);
         let w = self.angvel;
         self.base.clear();
         self.base_rhs.iter_mut().for_each(|x| *x = 0.0);
@@ -711,7 +714,7 @@ impl<'m> ThreeDLanding<'m> {
     /// struts and the ground store (J).
     fn energy(&self) -> f64 {
         let m = self.model;
-        let inertia = world_inertia(self.rotation, m.body_inertia);
+        let inertia = world_inertia(&self.rotation_matrix, m.body_inertia);
         let w = self.angvel;
         let mut e = 0.5 * m.body_mass_kg * self.linvel.length_squared()
             + 0.5 * w.dot(mul3(&inertia, w))
