@@ -8,19 +8,21 @@
 //! stages, as JSBSim's `FGLGear` and MuJoCo's `mj_step` read:
 //!
 //! 1. [`kinematics`](ThreeDLanding::kinematics): where each foot, hip and
-//!    strut axis is, and where each foot touches the ground;
-//! 2. [`strut_forces`](ThreeDLanding::strut_forces): spring and damper
-//!    (the law's coefficient, the device's force);
+//!    strut axis is, and where each foot touches the ground (done at the
+//!    end of the step before, for the next);
+//! 2. [`choose_coefficients`](ThreeDLanding::choose_coefficients) and
+//!    [`strut_forces`](ThreeDLanding::strut_forces): each law's coefficient
+//!    from the strut's state at the step's start, then each device's force;
 //! 3. [`assemble`](ThreeDLanding::assemble): the step's matrix (mass plus
 //!    the implicit stiffness and damping of the struts) and its right-hand
 //!    side (gravity, the struts, the motion's own inertial forces);
 //! 4. [`solve_contacts`](ThreeDLanding::solve_contacts): the ground's
 //!    normal forces and the end stops (implicit springs, active where they
 //!    push), then Coulomb friction of all feet together;
-//! 5. [`integrate`](ThreeDLanding::integrate): positions from the new
-//!    velocities (semi-implicit Euler);
-//! 6. [`book`](ThreeDLanding::book): the forces each leg felt and the work
-//!    each force did.
+//! 5. [`book`](ThreeDLanding::book): the forces each leg felt and the work
+//!    each force did, on the step's start kinematics;
+//! 6. [`integrate`](ThreeDLanding::integrate): positions from the new
+//!    velocities (semi-implicit Euler).
 //!
 //! Stiff forces are linearly implicit (the force at the step's end, to first
 //! order), so a stiff ground, a large damping coefficient or a light foot
