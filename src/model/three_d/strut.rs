@@ -3,7 +3,6 @@
 //! the spring, then the damping the law commands. The force acts along the
 //! strut axis, equal and opposite on the body (at the hip) and the foot.
 
-use crate::damper::{DamperLaw, StrutState};
 use parry3d_f64::math::Vector;
 
 /// Where a leg's strut sits on the body, in the body frame.
@@ -24,7 +23,8 @@ pub struct StrutForce {
     pub c_ns_per_m: f64,
     /// Step 2, the spring: k s (N).
     pub spring_n: f64,
-    /// Step 3, the damper: c s_dot (N).
+    /// Step 3, the damper: c s_dot on the viscous device, the device's own
+    /// force on the others (N).
     pub damping_n: f64,
 }
 
@@ -32,21 +32,5 @@ impl StrutForce {
     /// The axial force, positive pushing hip and foot apart (N).
     pub fn total_n(&self) -> f64 {
         self.spring_n + self.damping_n
-    }
-
-    /// Steps 2 and 3 for a strut of spring `k` under `law`.
-    pub fn compute<D: DamperLaw + ?Sized>(k: f64, state: &StrutState, law: &mut D) -> Self {
-        let c = law.coefficient(state);
-        Self::with_state(c, k, state)
-    }
-
-    /// The same coefficient applied to another state (for samples, which
-    /// pair the state a step ends in with the coefficient of that step).
-    pub fn with_state(c: f64, k: f64, state: &StrutState) -> Self {
-        StrutForce {
-            c_ns_per_m: c,
-            spring_n: k * state.stroke,
-            damping_n: c * state.stroke_rate,
-        }
     }
 }
