@@ -37,7 +37,7 @@ impl Bingham {
     #[inline]
     pub fn implicit(&self, c: f64, v: f64, guess: f64) -> super::ImplicitForce {
         let y = self.yield_force(c);
-        if guess.abs() <= self.v_eps {
+        if self.piece(guess) == 0 {
             let slope = self.c0 + y / self.v_eps;
             super::ImplicitForce {
                 force_n: slope * v,

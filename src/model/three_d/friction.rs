@@ -70,7 +70,7 @@ pub struct FrictionProblem<'a> {
 const SLIP_TOLERANCE: f64 = 1e-9;
 
 /// The fast path's Newton iterations before the fallback takes over.
-const MAX_ACTIVE_SET: usize = 8;
+const MAX_SEMISMOOTH: usize = 8;
 
 /// Projected Newton iterations per pass, and passes over the normal forces.
 const MAX_NEWTON: usize = 50;
@@ -101,12 +101,40 @@ pub struct FrictionSolver {
     jacobian: Vec<f64>,
     residual: Vec<f64>,
     slip: Vec<f64>,
-    normal: Vec<f64>,
     r: Vec<f64>,
     start: Vec<f64>,
     /// Steps that ended unconverged (none, on every landing the tests
     /// run): their impulses are still kept inside the cones.
     pub unconverged_steps: usize,
+}
+
+impl FrictionProblem<'_> {
+    /// The compliance that keeps W invertible: a millionth of the largest
+    /// slip per impulse.
+    fn eps(&self) -> f64 {
+        let n = self.w0.len();
+        1e-6 * (0..n).map(|j| self.w[j * n + j]).fold(0.0, f64::max)
+    }
+
+    /// Row `j` of the slip at the impulses `l`, with the compliance:
+    /// w0 + (W + eps I) l, the gradient of q.
+    #[inline]
+    fn slip(&self, j: usize, l: &[f64], eps: f64) -> f64 {
+        let n = l.len();
+        self.w0[j] + dot(&self.w[j * n..(j + 1) * n], l) + eps * l[j]
+    }
+
+    /// Foot `i`'s friction limit mu h N(l) at the impulses `l` (N s).
+    #[inline]
+    fn cap(&self, i: usize, l: &[f64]) -> f64 {
+        let n = l.len();
+        self.mu_h * (self.normal0[i] + dot(&self.g[i * n..(i + 1) * n], l)).max(0.0)
+    }
+
+    /// The step's slip scale, for tolerances (m/s; at least 1 mm/s).
+    fn slip_scale(&self) -> f64 {
+        self.w0.iter().fold(1e-3, |a: f64, b| a.max(b.abs()))
+    }
 }
 
 impl FrictionSolver {
@@ -116,7 +144,7 @@ impl FrictionSolver {
         if n == 0 {
             return;
         }
-        let eps = 1e-6 * (0..n).map(|j| p.w[j * n + j]).fold(0.0, f64::max);
+        let eps = p.eps();
         self.start.clear();
         self.start.extend_from_slice(l);
         if self.semismooth(p, eps, l) {
@@ -124,21 +152,19 @@ impl FrictionSolver {
             return;
         }
         l.copy_from_slice(&self.start);
-        self.projected_newton(p, l);
+        self.projected_newton(p, eps, l);
     }
 
     /// The fallback: the quadratic programme by projected Newton, with the
     /// normal forces as an outer fixed point.
-    fn projected_newton(&mut self, p: &FrictionProblem, l: &mut [f64]) {
-        let n = l.len();
-        let m = n / 2;
-        let eps = 1e-6 * (0..n).map(|j| p.w[j * n + j]).fold(0.0, f64::max);
+    fn projected_newton(&mut self, p: &FrictionProblem, eps: f64, l: &mut [f64]) {
+        let m = l.len() / 2;
         self.caps.resize(m, 0.0);
         let mut converged = false;
         for pass in 0..MAX_PASSES {
             let mut moved: f64 = 0.0;
             for i in 0..m {
-                let cap = p.mu_h * (p.normal0[i] + dot(&p.g[i * n..(i + 1) * n], l)).max(0.0);
+                let cap = p.cap(i, l);
                 if pass > 0 {
                     moved = moved.max((cap - self.caps[i]).abs() / cap.max(f64::MIN_POSITIVE));
                 }
@@ -164,11 +190,8 @@ impl FrictionSolver {
     /// Each impulse within its own foot's final cone, exactly (the solves
     /// hold it to a part in 1e10, or the fallback's caps to 1e-6).
     fn finish(&mut self, p: &FrictionProblem, l: &mut [f64]) {
-        let n = l.len();
-        self.caps.resize(n / 2, 0.0);
-        for (i, cap) in self.caps.iter_mut().enumerate() {
-            *cap = p.mu_h * (p.normal0[i] + dot(&p.g[i * n..(i + 1) * n], l)).max(0.0);
-        }
+        self.caps.clear();
+        self.caps.extend((0..l.len() / 2).map(|i| p.cap(i, l)));
         project(l, &self.caps);
     }
 
@@ -185,16 +208,16 @@ impl FrictionSolver {
         self.jacobian.resize(n * n, 0.0);
         self.residual.resize(n, 0.0);
         self.slip.resize(n, 0.0);
-        self.normal.resize(m, 0.0);
+        self.caps.resize(m, 0.0);
         self.r.resize(m, 0.0);
         for i in 0..m {
             let trace = p.w[2 * i * n + 2 * i] + p.w[(2 * i + 1) * n + 2 * i + 1];
             self.r[i] = 2.0 / (trace + 2.0 * eps);
         }
-        let w_scale = p.w0.iter().fold(1e-3, |a: f64, b| a.max(b.abs()));
+        let w_scale = p.slip_scale();
         let mut norm = self.fixed_point(p, eps, l);
-        for _ in 0..MAX_ACTIVE_SET {
-            if self.converged(p, w_scale) {
+        for _ in 0..MAX_SEMISMOOTH {
+            if self.converged(w_scale) {
                 return true;
             }
             self.fixed_point_jacobian(p, eps, l);
@@ -218,19 +241,19 @@ impl FrictionSolver {
                 t *= 0.5;
             }
         }
-        self.converged(p, w_scale)
+        self.converged(w_scale)
     }
 
-    /// F(l) into `residual` (and the slips and normal forces at l); |F|.
+    /// F(l) into `residual` (and the slips and caps at l); |F|.
     fn fixed_point(&mut self, p: &FrictionProblem, eps: f64, l: &[f64]) -> f64 {
         let n = l.len();
         for j in 0..n {
-            self.slip[j] = p.w0[j] + dot(&p.w[j * n..(j + 1) * n], l) + eps * l[j];
+            self.slip[j] = p.slip(j, l, eps);
         }
         let mut sum = 0.0;
         for i in 0..n / 2 {
-            self.normal[i] = (p.normal0[i] + dot(&p.g[i * n..(i + 1) * n], l)).max(0.0);
-            let cap = p.mu_h * self.normal[i];
+            let cap = p.cap(i, l);
+            self.caps[i] = cap;
             let r = self.r[i];
             let sigma = [
                 l[2 * i] - r * self.slip[2 * i],
@@ -250,11 +273,10 @@ impl FrictionSolver {
     /// Whether F(l) is solved: F is r w on a held foot, so its slip to
     /// SLIP_TOLERANCE of the step's scale; on a sliding foot, its impulse
     /// to that plus a part in 1e10 of its cap.
-    fn converged(&self, p: &FrictionProblem, w_scale: f64) -> bool {
-        (0..self.normal.len()).all(|i| {
+    fn converged(&self, w_scale: f64) -> bool {
+        (0..self.caps.len()).all(|i| {
             let f = (self.residual[2 * i].powi(2) + self.residual[2 * i + 1].powi(2)).sqrt();
-            let cap = p.mu_h * self.normal[i];
-            f <= SLIP_TOLERANCE * w_scale * self.r[i] + 1e-10 * cap
+            f <= SLIP_TOLERANCE * w_scale * self.r[i] + 1e-10 * self.caps[i]
         })
     }
 
@@ -263,7 +285,7 @@ impl FrictionSolver {
         let n = l.len();
         for i in 0..n / 2 {
             let r = self.r[i];
-            let cap = p.mu_h * self.normal[i];
+            let cap = self.caps[i];
             let sigma = [
                 l[2 * i] - r * self.slip[2 * i],
                 l[2 * i + 1] - r * self.slip[2 * i + 1],
@@ -292,7 +314,8 @@ impl FrictionSolver {
                 [1.0 - hat[0] * hat[0], -hat[0] * hat[1]],
                 [-hat[1] * hat[0], 1.0 - hat[1] * hat[1]],
             ];
-            let loaded = p.normal0[i] + dot(&p.g[i * n..(i + 1) * n], l) > 0.0;
+            // The cap follows the normal force while the foot is loaded.
+            let loaded = cap > 0.0;
             let (rw, rest) = self.jacobian[2 * i * n..].split_at_mut(n);
             let rw = [rw, &mut rest[..n]];
             for k in 0..n {
@@ -326,13 +349,13 @@ impl FrictionSolver {
     fn minimise(&mut self, p: &FrictionProblem, eps: f64, l: &mut [f64]) -> bool {
         let n = l.len();
         let m = n / 2;
-        let w_scale = p.w0.iter().fold(1e-3, |a: f64, b| a.max(b.abs()));
+        let w_scale = p.slip_scale();
         self.gradient.resize(n, 0.0);
         self.freedom.resize(m, Freedom::Free);
         for _ in 0..MAX_NEWTON {
             // The gradient: the slip at the step's end, plus eps l.
             for j in 0..n {
-                self.gradient[j] = p.w0[j] + dot(&p.w[j * n..(j + 1) * n], l) + eps * l[j];
+                self.gradient[j] = p.slip(j, l, eps);
             }
             // Which feet the slip holds on their circle, and the unknowns.
             self.basis.clear();

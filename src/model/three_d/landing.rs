@@ -125,24 +125,8 @@ fn stroke_row(leg: usize, sign: f64) -> Row {
 }
 
 /// The body's world inertia tensor R diag(I) R^T.
-fn world_inertia(rotation: &Matrix, principal: Vector) -> [[f64; 3]; 3] {
-    let axes = [rotation.x_axis, rotation.y_axis, rotation.z_axis];
-    let p = [principal.x, principal.y, principal.z];
-    let mut out = [[0.0; 3]; 3];
-    for (i, row) in out.iter_mut().enumerate() {
-        for (j, x) in row.iter_mut().enumerate() {
-            *x = (0..3).map(|k| axes[k][i] * p[k] * axes[k][j]).sum();
-        }
-    }
-    out
-}
-
-fn mul3(m: &[[f64; 3]; 3], v: Vector) -> Vector {
-    Vector::new(
-        m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
-        m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
-        m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z,
-    )
+fn world_inertia(rotation: &Matrix, principal: Vector) -> Matrix {
+    *rotation * Matrix::from_diagonal(principal) * rotation.transpose()
 }
 
 /// A landing in progress: state, per-step outputs and workspaces.
@@ -176,7 +160,8 @@ pub struct ThreeDLanding<'m> {
     /// them (factored).
     base: ArrowSystem,
     base_rhs: Vec<f64>,
-    base_rhs_scratch: Vec<f64>,
+    /// The velocity change of the step's friction impulses.
+    impulse_response: Vec<f64>,
     work: ArrowSystem,
     u: Vec<f64>,
     du: Vec<f64>,
@@ -240,7 +225,7 @@ impl<'m> ThreeDLanding<'m> {
             springs,
             base: ArrowSystem::new(n),
             base_rhs: vec![0.0; 6 + n],
-            base_rhs_scratch: vec![0.0; 6 + n],
+            impulse_response: vec![0.0; 6 + n],
             work: ArrowSystem::new(n),
             u: vec![0.0; 6 + n],
             du: vec![0.0; 6 + n],
@@ -429,14 +414,14 @@ impl<'m> ThreeDLanding<'m> {
         for j in 0..3 {
             body[j][j] = m.body_mass_kg;
             for k in 0..3 {
-                body[3 + j][3 + k] = inertia[j][k];
+                body[3 + j][3 + k] = inertia.col(k)[j];
             }
             body[3 + j][3 + j] += spin;
         }
         self.base.add_body(&body);
         let push = m.push.map_or(Vector::ZERO, |p| p.at(self.t_s));
         let weight = gravity * m.body_mass_kg + push;
-        let gyro = w.cross(mul3(&inertia, w));
+        let gyro = w.cross(inertia * w);
         for (x, f) in self.base_rhs[..6]
             .iter_mut()
             .zip([weight.x, weight.y, weight.z, -gyro.x, -gyro.y, -gyro.z])
@@ -551,11 +536,10 @@ impl<'m> ThreeDLanding<'m> {
         self.work.clone_from(&self.base);
         self.du.copy_from_slice(&self.base_rhs);
         for s in self.springs.iter().filter(|s| s.active) {
-            let gamma = s.gamma(h);
-            self.work.add_outer(&s.row, h * gamma);
-            let rate = -s.row.dot(&self.u);
-            let f = s.law.stiffness_n_per_m * s.depth + gamma * rate;
-            ArrowSystem::add_row_to(&mut self.du, &s.row, h * f);
+            // The force at the step's start rate, and its growth with the
+            // rate at the step's end, implicitly.
+            self.work.add_outer(&s.row, h * s.gamma(h));
+            ArrowSystem::add_row_to(&mut self.du, &s.row, h * s.force(&self.u, h));
         }
         self.work.factor();
         self.work.solve(&mut self.du);
@@ -633,7 +617,7 @@ impl<'m> ThreeDLanding<'m> {
             &mut sc.l,
         );
         // The velocity change of the impulses: one solve of T^T l.
-        let mut push = std::mem::take(&mut self.base_rhs_scratch);
+        let mut push = std::mem::take(&mut self.impulse_response);
         push.clear();
         push.resize(6 + n, 0.0);
         for (r, l) in sc.rows.iter().zip(&sc.l) {
@@ -644,7 +628,7 @@ impl<'m> ThreeDLanding<'m> {
             *d += y;
             *e += y;
         }
-        self.base_rhs_scratch = push;
+        self.impulse_response = push;
         self.friction_impulse.iter_mut().for_each(|x| *x = [0.0; 2]);
         for (a, &i) in sc.feet.iter().enumerate() {
             self.friction_impulse[i] = [sc.l[2 * a], sc.l[2 * a + 1]];
@@ -652,7 +636,7 @@ impl<'m> ThreeDLanding<'m> {
         self.scratch = sc;
     }
 
-    /// Stage 6: what each leg felt over the step, and the work books.
+    /// Stage 5: what each leg felt over the step, and the work books.
     fn book(&mut self, h: f64) {
         let m = self.model;
         let gravity = Vector::new(0.0, 0.0, -GRAVITY);
@@ -698,7 +682,7 @@ impl<'m> ThreeDLanding<'m> {
         }
     }
 
-    /// Stage 5: positions from the velocities the step ends with.
+    /// Stage 6: positions from the velocities the step ends with.
     fn integrate(&mut self, h: f64) {
         let e = &self.u_end;
         self.linvel = Vector::new(e[0], e[1], e[2]);
@@ -719,7 +703,7 @@ impl<'m> ThreeDLanding<'m> {
         let inertia = world_inertia(&self.rotation_matrix, m.body_inertia);
         let w = self.angvel;
         let mut e = 0.5 * m.body_mass_kg * self.linvel.length_squared()
-            + 0.5 * w.dot(mul3(&inertia, w))
+            + 0.5 * w.dot(inertia * w)
             + m.body_mass_kg * GRAVITY * self.com.z;
         for kin in &self.kin {
             let v = self.linvel + w.cross(kin.lever) - kin.axis * kin.strut.stroke_rate;
