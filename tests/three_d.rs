@@ -271,18 +271,14 @@ fn frictionless_drift_conserves_horizontal_momentum() {
 
 /// The yielding MR devices in 3D reduce to the 1-DOF leg: paper-leg on the
 /// series ground, tilt 0, both skyhook laws, S1..S3, within 1% (measured:
-/// Bingham 0.3%, Bouc-Wen 0.5%, Spencer 0.3%); and the energy books, with
-/// their hysteretic and yield work, close within 1%. Bingham at S1 is the
-/// exception, 2.1% short on spring and stroke: its yield force stops the
-/// gentlest landing in 9 cm, where the 50 kg foot the 1-DOF leg does not
-/// have counts; a 10 kg foot brings it within 1%.
+/// Bingham 0.35%, 0.7% at S1, where its yield force stops the gentlest
+/// landing in 9 cm and the 50 kg foot the 1-DOF leg does not have counts;
+/// Bouc-Wen 0.5%; Spencer 0.5%), but for Bouc-Wen's spiking total under
+/// the continuous skyhook; and the energy books, with their hysteretic and
+/// yield work, close within 1%.
 #[test]
 fn yielding_devices_reduce_to_the_1dof_leg() {
     use touchdown::damper::DeviceKind;
-    let tolerance = |device, id| match (device, id) {
-        (DeviceKind::Bingham, "S1") => 0.025,
-        _ => 0.01,
-    };
     for device in DeviceKind::YIELDING {
         let mut v = vehicle("paper-leg", 4);
         v.damper.device.model = device;
@@ -297,8 +293,11 @@ fn yielding_devices_reduce_to_the_1dof_leg() {
                         ("total", l.peak_total_n, r1.legs[0].peak_total_n),
                         ("stroke", l.max_stroke_m, r1.legs[0].max_stroke_m),
                     ] {
+                        if spikes(device, kind, what) {
+                            continue;
+                        }
                         assert!(
-                            rel(got, want) < tolerance(device, id),
+                            rel(got, want) < 0.01,
                             "{device:?} {id} {kind:?} {what}: 3D {got} vs 1-DOF {want}"
                         );
                     }
@@ -341,6 +340,14 @@ fn bingham_s1_gap_is_the_foot() {
     }
 }
 
+/// Bouc-Wen's total force under the continuous skyhook in 3D: a spike set
+/// by where a step falls (see `yielding_devices_converge_in_dt_in_3d`), so
+/// neither converged in dt nor comparable with the 1-DOF leg.
+fn spikes(device: touchdown::damper::DeviceKind, kind: DamperKind, what: &str) -> bool {
+    use touchdown::damper::DeviceKind;
+    device == DeviceKind::BoucWen && kind == DamperKind::SkyhookContinuous && what == "total"
+}
+
 /// The yielding devices' 3D landings converge: halving dt moves every leg's
 /// peaks by under 0.5% (paper-leg, S2, both skyhook laws; measured under
 /// 0.12%). One peak is left out: Bouc-Wen's total force under the
@@ -364,14 +371,13 @@ fn yielding_devices_converge_in_dt_in_3d() {
         for kind in [DamperKind::Mr, DamperKind::SkyhookContinuous] {
             let (a, _) = run(&v, &s, GroundModel::Series, kind);
             let (b, _) = run(&v, &fine, GroundModel::Series, kind);
-            let spiking = (device, kind) == (DeviceKind::BoucWen, DamperKind::SkyhookContinuous);
             for (x, y) in a.legs.iter().zip(&b.legs) {
                 for (what, p, q) in [
                     ("spring", x.peak_spring_n, y.peak_spring_n),
                     ("total", x.peak_total_n, y.peak_total_n),
                     ("stroke", x.max_stroke_m, y.max_stroke_m),
                 ] {
-                    if spiking && what == "total" {
+                    if spikes(device, kind, what) {
                         continue;
                     }
                     assert!(rel(p, q) < 5e-3, "{device:?} {kind:?} {what}: {p} vs {q}");

@@ -404,12 +404,13 @@ impl DeviceKind {
     /// Physics steps per sample step the 3D model takes with this device,
     /// against the viscous one's: Bouc-Wen's stiff element (f_y / z_y) is
     /// applied explicitly, and Bingham's yield force switches pieces as
-    /// the strut locks and unlocks; each needs half the step (at one, the
-    /// booster's tilted Bingham landing misses 2% on leg 0's peak and 1.7%
-    /// in the energy books; at two, 0.1% and 0.2%).
+    /// the strut locks and unlocks; each needs a quarter of the step (at
+    /// two, the booster's tilted Bingham landing misses 2% on leg 0's peak
+    /// and 1.7% in the energy books; at four, 0.1% and 0.2%; Bouc-Wen's
+    /// paper-leg S1 is 1.0% off the 1-DOF leg at two, 0.5% at four).
     pub fn physics_steps_3d(self) -> usize {
         match self {
-            DeviceKind::BoucWen | DeviceKind::Bingham => 2,
+            DeviceKind::BoucWen | DeviceKind::Bingham => 4,
             DeviceKind::Viscous | DeviceKind::Spencer => 1,
         }
     }

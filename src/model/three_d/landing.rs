@@ -26,7 +26,10 @@
 //!
 //! Stiff forces are linearly implicit (the force at the step's end, to first
 //! order), so a stiff ground, a large damping coefficient or a light foot
-//! stay stable at any step.
+//! stay stable at any step. The strut springs are explicit, as symplectic
+//! Euler has them: they set the body's bounce, which an implicit spring
+//! would damp; the model takes steps short enough for the foot's mode on
+//! its spring (`physics_steps` in the model).
 
 use super::friction::{FrictionProblem, FrictionSolver};
 use super::ground::{NormalLaw, RigidGround, Touch};
@@ -399,9 +402,8 @@ impl<'m> ThreeDLanding<'m> {
         }
     }
 
-    /// Stage 3: the matrix M + h D + h^2 K of the body and struts, and h
-    /// times the generalised forces less h K u (the springs' share at the
-    /// step's end).
+    /// Stage 3: the matrix M + h D of the body and struts (D the dampers'
+    /// slopes), and h times the generalised forces.
     fn assemble(&mut self, h: f64) {
         let m = self.model;
         let gravity = Vector::new(0.0, 0.0, -GRAVITY);
@@ -471,11 +473,13 @@ impl<'m> ThreeDLanding<'m> {
                 *x += h * f;
             }
             self.base_rhs[6 + i] -= h * a.dot(force);
-            // The strut: -(k s + F_d) on the stroke, implicit in both.
+            // The strut: -(k s + F_d) on the stroke. The spring is explicit
+            // (symplectic Euler): implicit, it would damp the body's bounce
+            // by h w^2 / 2 per second, 0.3% off the peaks at 1 ms. The
+            // damper is implicit: c / m_foot is ~1,000/s.
             let d = &self.damper[i];
-            let s = &kin.strut;
-            self.base.add_stroke(i, h * d.slope_ns_per_m + h * h * k);
-            self.base_rhs[6 + i] -= h * (k * s.stroke + d.force_n + h * k * s.stroke_rate);
+            self.base.add_stroke(i, h * d.slope_ns_per_m);
+            self.base_rhs[6 + i] -= h * (k * kin.strut.stroke + d.force_n);
         }
     }
 

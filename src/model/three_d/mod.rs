@@ -77,9 +77,20 @@ pub struct ThreeDModel {
     pub sizing: StrutSizing,
 }
 
-/// Physics steps per 1 ms sample: the step is first order, and two keep
-/// every leg's peaks within 0.3% of a ten times finer run.
-const PHYSICS_STEPS_PER_SAMPLE: usize = 2;
+/// The most h w a physics step may span of the foot's own mode on its strut
+/// spring, w = sqrt(k / m_reduced): the spring is explicit in the step
+/// (symplectic Euler), stable below 2; 0.5 keeps that mode's phase to
+/// 1% and leaves the booster (h w = 0.055 at 1 ms) one step per sample.
+const FOOT_MODE_STEP: f64 = 0.5;
+
+/// Physics steps per sample: one, or as many as the foot's mode on its
+/// strut spring needs (the ground, the end stops and the dampers are
+/// implicit and ask for none).
+fn physics_steps(dt_s: f64, strut_k: f64, foot_mass_kg: f64, body_mass_kg: f64) -> usize {
+    let reduced = foot_mass_kg * body_mass_kg / (foot_mass_kg + body_mass_kg);
+    let omega = (strut_k / reduced).sqrt();
+    ((dt_s * omega / FOOT_MODE_STEP).ceil() as usize).max(1)
+}
 
 impl ThreeDModel {
     /// The model of `vehicle` landing in `scenario` on the ground model and
@@ -137,9 +148,6 @@ impl ThreeDModel {
             VelocityFrame::Vertical => -Vector::Z * scenario.velocity_mps,
         } + Vector::new(drift.cos(), drift.sin(), 0.0) * scenario.drift_mps;
 
-        // The ground is implicit in the step: its stiffness asks for no
-        // extra steps.
-        let substeps = PHYSICS_STEPS_PER_SAMPLE;
         let (strut_k, ground) = match ground_model {
             GroundModel::Series => (k_eff, Ground::Series(RigidGround::new(mu))),
             GroundModel::Contact => (
@@ -152,6 +160,7 @@ impl ThreeDModel {
                 )),
             ),
         };
+        let substeps = physics_steps(scenario.sim.dt_s, strut_k, gear.foot_mass_kg, body_mass);
         Ok(ThreeDModel {
             struts,
             body_mass_kg: body_mass,
