@@ -168,6 +168,52 @@ fn settled_legs_carry_the_weight() {
     }
 }
 
+/// The strut spring is explicit in the step, so a stiff strut on a light
+/// foot takes the steps its mode asks for: ceil(dt sqrt(k / m_r) / 0.5),
+/// m_r the foot's mass reduced with the body's. A 1,000x stiffer booster
+/// strut (150 MN/m: 4 steps per 1 ms sample) lands stably, its books close
+/// within 1% and its peaks are within 1% of a ten times finer run
+/// (measured: 0.18% and 0.1%); a strut
+/// that would need more than 100 steps is refused, naming what to change.
+#[test]
+fn a_stiff_strut_takes_the_steps_its_foot_asks_for() {
+    let mut v = vehicle("booster", 4);
+    v.leg.stiffness_n_per_m = 1.5e8;
+    let s = Scenario::nominal();
+    let model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.6).unwrap();
+    let (m_foot, m_body) = (50.0, 4.0 * v.leg.mass_kg);
+    let reduced = m_foot * m_body / (m_foot + m_body);
+    let want = (1e-3 * (1.5e8 / reduced).sqrt() / 0.5).ceil() as usize;
+    assert_eq!((model.substeps, want), (4, 4));
+    let mut fine = s.clone();
+    fine.sim.dt_s = 1e-4;
+    for kind in KINDS {
+        let (coarse, _) = run(&v, &s, GroundModel::Contact, kind);
+        let e = coarse.vehicle.as_ref().unwrap().energy.relative_residual();
+        assert!(e.abs() < 0.01, "{kind:?}: energy residual {e:e}");
+        let (reference, _) = run(&v, &fine, GroundModel::Contact, kind);
+        assert_legs_close(
+            &coarse,
+            0,
+            &reference,
+            0,
+            0.01,
+            &format!("{kind:?} stiff strut"),
+        );
+    }
+    v.leg.stiffness_n_per_m = 1e14;
+    let refused = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.6).unwrap_err();
+    let message = refused.to_string();
+    for named in [
+        "leg.stiffness_n_per_m",
+        "gear.foot_mass_kg",
+        "--dt",
+        "at most 100",
+    ] {
+        assert!(message.contains(named), "{message}");
+    }
+}
+
 /// Energy at touchdown = energy at the end + what the dampers, the ground
 /// and friction dissipated, within 1% (measured: 0.06%), on rigid feet and
 /// on ball-jointed pads.

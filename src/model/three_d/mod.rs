@@ -83,13 +83,32 @@ pub struct ThreeDModel {
 /// 1% and leaves the booster (h w = 0.055 at 1 ms) one step per sample.
 const FOOT_MODE_STEP: f64 = 0.5;
 
+/// The most physics steps a sample may take: a 3 s landing at 1 ms is
+/// then 300,000 steps, about a second.
+pub const MAX_PHYSICS_STEPS: usize = 100;
+
 /// Physics steps per sample: one, or as many as the foot's mode on its
 /// strut spring needs (the ground, the end stops and the dampers are
-/// implicit and ask for none).
-fn physics_steps(dt_s: f64, strut_k: f64, foot_mass_kg: f64, body_mass_kg: f64) -> usize {
+/// implicit and ask for none); refused past [`MAX_PHYSICS_STEPS`].
+fn physics_steps(
+    dt_s: f64,
+    strut_k: f64,
+    foot_mass_kg: f64,
+    body_mass_kg: f64,
+) -> Result<usize, Error> {
     let reduced = foot_mass_kg * body_mass_kg / (foot_mass_kg + body_mass_kg);
     let omega = (strut_k / reduced).sqrt();
-    ((dt_s * omega / FOOT_MODE_STEP).ceil() as usize).max(1)
+    let steps = (dt_s * omega / FOOT_MODE_STEP).ceil().max(1.0);
+    if steps.is_finite() && steps <= MAX_PHYSICS_STEPS as f64 {
+        return Ok(steps as usize);
+    }
+    Err(Error::Usage(format!(
+        "the foot's mode on its strut spring (w = sqrt(k / m) = {omega:.4e} rad/s, from \
+         the strut's {strut_k:.4e} N/m and the {foot_mass_kg} kg foot) needs {steps:.3e} \
+         physics steps per {dt_s} s sample; at most {MAX_PHYSICS_STEPS} are allowed \
+         (dt w <= {}): lower leg.stiffness_n_per_m, raise gear.foot_mass_kg, or lower --dt",
+        MAX_PHYSICS_STEPS as f64 * FOOT_MODE_STEP
+    )))
 }
 
 impl ThreeDModel {
@@ -160,7 +179,7 @@ impl ThreeDModel {
                 )),
             ),
         };
-        let substeps = physics_steps(scenario.sim.dt_s, strut_k, gear.foot_mass_kg, body_mass);
+        let substeps = physics_steps(scenario.sim.dt_s, strut_k, gear.foot_mass_kg, body_mass)?;
         Ok(ThreeDModel {
             struts,
             body_mass_kg: body_mass,
