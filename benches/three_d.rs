@@ -119,13 +119,14 @@ fn mujoco_ms(python: &PathBuf) -> Result<(String, f64), String> {
     Ok((version.to_string(), ms))
 }
 
-/// The targets' table: touchdown and MuJoCo, interleaved, three rounds.
+/// The targets' table: touchdown and MuJoCo, interleaved, medians of five
+/// rounds (the shared VM has bursts of a second or so at two thirds speed).
 fn versus_mujoco() {
     println!("== 3D speed against MuJoCo (CPU ms per 3 s landing, same run)");
     let python = mujoco_python();
     let (mut ours, mut camp, mut theirs) = (vec![], vec![], vec![]);
     let mut version = String::new();
-    for _ in 0..3 {
+    for _ in 0..5 {
         if let Some(p) = &python {
             match mujoco_ms(p) {
                 Ok((v, ms)) => {

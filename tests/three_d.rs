@@ -401,7 +401,7 @@ fn spikes(device: touchdown::damper::DeviceKind, kind: DamperKind, what: &str) -
 /// where the stroke rate crosses zero at the bottom of the stroke while the
 /// body still moves (in 3D the two rates differ by the foot's motion; in
 /// 1-DOF they are one), and Bouc-Wen's saturated state turns the c_max a
-/// step may then get into its full yield force: a spike of up to 15% whose
+/// step may then get into its full yield force: a spike of up to 55% whose
 /// size depends on where a step falls against the crossing, so not on dt in
 /// any converging way (README, known limits). Its spring force and stroke
 /// converge, and are held.

@@ -340,7 +340,7 @@ fn land_3d(r: &LandReport) -> String {
     let d = s.three_d.as_ref().expect("a 3D report has its setup");
     format!(
         "3D landing: vehicle {}, {} legs ({} feet), {} ground {:.0} kN/m, mu {}\n\
-         scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0{}; dt {} ms ({} physics steps), {} s\n\n{}\n{}{}",
+         scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0{}; dt {} ms ({} physics step{} per sample), {} s\n\n{}\n{}{}",
         s.vehicle,
         d.legs,
         d.footpad,
@@ -367,6 +367,11 @@ fn land_3d(r: &LandReport) -> String {
         },
         s.dt_s * 1e3,
         d.physics_steps_per_sample,
+        if d.physics_steps_per_sample == 1 {
+            ""
+        } else {
+            "s"
+        },
         s.duration_s,
         t.render(),
         v.render(),
