@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{ok, read_with_python, touchdown};
+use common::{ok, touchdown};
 use std::path::Path;
 use touchdown::campaign::{self, summary};
 use touchdown::damper::DamperKind;
@@ -363,7 +363,7 @@ fn arrow_rows_are_the_csv_rows() {
         std::fs::read(p("all.arrow")).unwrap(),
         std::fs::read(p("merged.arrow")).unwrap()
     );
-    let table = read_with_python("arrow_read.py", Path::new(&p("all.arrow")));
+    let table = common::ipc::read_arrow(Path::new(&p("all.arrow")));
     let rows = campaign::shard::read_rows(Path::new(&p("all.csv"))).unwrap();
     assert_eq!(table["rows"], rows.len());
     assert_eq!(table["types"]["sample"], "uint64");

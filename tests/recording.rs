@@ -1,37 +1,17 @@
-//! Recordings, read back with the official Rerun reader (the `rerun-sdk`
-//! Python package of the crate's version), not with the writer that wrote
-//! them. The reader is looked for in $TOUCHDOWN_PYTHON, then .venv/bin/python
-//! (README: set-up).
+//! Recordings, read back with the rerun crate's own decoder
+//! (`common::rrd`), not with the writer that wrote them. The official
+//! Python reader reads the same files in `tests/readers.rs` (run by CI).
 
 mod common;
 
-use common::{ok, read_with_python, touchdown};
+use common::rrd::{Recorded, read_rrd};
+use common::{ok, touchdown};
 use serde_json::Value;
 use std::path::Path;
 use std::process::Command;
 
-fn read_back(rrd: &Path) -> Value {
-    read_with_python("rrd_read.py", rrd)
-}
-
-/// The entity paths a recording holds.
-fn entities(back: &Value) -> Vec<&str> {
-    back["entities"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|e| e.as_str().unwrap())
-        .collect()
-}
-
-/// The largest value a recorded series reached.
-fn series_max(back: &Value, path: &str) -> f64 {
-    back["series"][path]
-        .as_array()
-        .unwrap_or_else(|| panic!("{path} missing"))
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .fold(f64::MIN, f64::max)
+fn read_back(rrd: &Path) -> Recorded {
+    read_rrd(rrd)
 }
 
 #[test]
@@ -50,21 +30,21 @@ fn a_3d_recording_reads_back() {
     ]);
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
     let back = read_back(&rrd);
-    let entities = entities(&back);
+    let entities = &back.entities;
     for damper in ["mr", "passive"] {
         assert!(
-            entities.contains(&format!("/world/{damper}/booster").as_str()),
+            entities.contains(&format!("/world/{damper}/booster")),
             "{entities:?}"
         );
         for leg in 0..4 {
             for part in ["strut", "foot", "ground_force"] {
                 let path = format!("/world/{damper}/leg{leg}/{part}");
-                assert!(entities.contains(&path.as_str()), "missing {path}");
+                assert!(entities.contains(&path), "missing {path}");
             }
             let path = format!("/plots/spring_force_kN/{damper}/leg{leg}");
-            assert!(entities.contains(&path.as_str()), "missing {path}");
+            assert!(entities.contains(&path), "missing {path}");
         }
-        assert!(entities.contains(&format!("/plots/spring_force_kN/1dof/{damper}").as_str()));
+        assert!(entities.contains(&format!("/plots/spring_force_kN/1dof/{damper}")));
     }
     // One row per simulated sample: 3 s at 1 ms is 3001 samples.
     let samples = 3001;
@@ -73,7 +53,7 @@ fn a_3d_recording_reads_back() {
         "/world/mr/booster",
         "/world/passive/leg2/strut",
     ] {
-        assert_eq!(back["rows"][path], samples, "{path}");
+        assert_eq!(back.rows(path), samples, "{path}");
     }
     // A logged force equals the one in the JSON output (f64 in, f64 out).
     for (run, damper) in doc["runs"]
@@ -83,7 +63,7 @@ fn a_3d_recording_reads_back() {
         .zip(["mr", "passive"])
     {
         for leg in 0..4 {
-            let logged = series_max(&back, &format!("/plots/spring_force_kN/{damper}/leg{leg}"));
+            let logged = back.series_max(&format!("/plots/spring_force_kN/{damper}/leg{leg}"));
             let reported = run["legs"][leg]["peak_spring_kn"].as_f64().unwrap();
             assert_eq!(logged, reported, "{damper} leg {leg}");
         }
@@ -104,14 +84,9 @@ fn a_1dof_recording_reads_back() {
     ]);
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
     let back = read_back(&rrd);
-    let total = back["series"]["/plots/total_force_kN/1dof/mr"]
-        .as_array()
-        .unwrap();
+    let total = &back.series["/plots/total_force_kN/1dof/mr"];
     assert_eq!(total.len(), 3001);
-    let peak = total
-        .iter()
-        .map(|v| v.as_f64().unwrap().abs())
-        .fold(0.0, f64::max);
+    let peak = total.iter().map(|v| v.abs()).fold(0.0, f64::max);
     assert_eq!(peak, doc["runs"][0]["peak_total_kn"].as_f64().unwrap());
 }
 
@@ -145,7 +120,7 @@ fn table_and_sweep_record_their_landings() {
     for row in doc["scenarios"].as_array().unwrap() {
         let id = row["id"].as_str().unwrap();
         for damper in ["mr", "passive"] {
-            let logged = series_max(&back, &format!("/plots/spring_force_kN/{id}/{damper}"));
+            let logged = back.series_max(&format!("/plots/spring_force_kN/{id}/{damper}"));
             let printed = row[damper]["peak_spring_kn"].as_f64().unwrap();
             assert!(
                 (logged - printed).abs() <= 1e-9 * printed,
@@ -158,12 +133,12 @@ fn table_and_sweep_record_their_landings() {
     let back = read_back(&rrd);
     for c in ["500", "5000", "15000", "25000", "35000", "46556"] {
         assert_eq!(
-            back["rows"][format!("/plots/total_force_kN/passive/c{c}")],
+            back.rows(&format!("/plots/total_force_kN/passive/c{c}")),
             3001,
             "c = {c}"
         );
     }
-    assert_eq!(back["rows"]["/plots/total_force_kN/mr"], 3001);
+    assert_eq!(back.rows("/plots/total_force_kN/mr"), 3001);
 }
 
 /// --spawn with no viewer to start says how to get one, and exits 2.
@@ -228,8 +203,7 @@ fn every_law_records() {
         "--rrd",
         rrd.to_str().unwrap(),
     ]);
-    let v = read_back(&rrd);
-    let entities = entities(&v);
+    let entities = read_back(&rrd).entities;
     for law in [
         "mr",
         "passive",
@@ -273,7 +247,7 @@ fn every_device_records_in_both_models() {
                     "3d" => format!("/plots/total_force_kN/mr/leg{i}"),
                     _ => "/plots/total_force_kN/1dof/mr".to_string(),
                 };
-                let logged = series_max(&back, &path);
+                let logged = back.series_max(&path);
                 let reported = leg["peak_total_kn"].as_f64().unwrap();
                 assert!(
                     (logged - reported).abs() < 1e-9 * reported,

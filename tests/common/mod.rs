@@ -1,6 +1,11 @@
-//! What the integration tests share: the built binary, and the Python that
-//! holds the official readers (rerun-sdk, and pyarrow with it).
+//! What the integration tests share: the built binary, the readers of what
+//! it writes (`rrd`: the rerun crate's decoder; `ipc`: the arrow crate's),
+//! and, for the cross-check in `tests/readers.rs` only, the Python that
+//! holds the official ones (rerun-sdk, and pyarrow with it).
 #![allow(dead_code)] // each test file uses its own part
+
+pub mod ipc;
+pub mod rrd;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -29,7 +34,7 @@ pub fn ok(args: &[&str]) -> Output {
     out
 }
 
-/// $TOUCHDOWN_PYTHON, else the README's .venv (set-up 1).
+/// $TOUCHDOWN_PYTHON, else the .venv that `.ci/run` makes.
 pub fn python() -> PathBuf {
     if let Ok(p) = std::env::var("TOUCHDOWN_PYTHON") {
         return PathBuf::from(p);
@@ -37,7 +42,7 @@ pub fn python() -> PathBuf {
     let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
     assert!(
         venv.exists(),
-        "the Rerun reader and pyarrow are missing: python3 -m venv .venv && .venv/bin/pip install rerun-sdk==0.36.3 (or set TOUCHDOWN_PYTHON)"
+        "the official Python readers are missing (only tests/readers.rs needs them): python3 -m venv .venv && .venv/bin/pip install rerun-sdk==0.36.3 (or set TOUCHDOWN_PYTHON)"
     );
     venv
 }
