@@ -30,7 +30,11 @@ use std::path::PathBuf;
                   reproduced exactly; a full 3D booster on N legs with friction; control laws, MR lag and \
                   yielding MR devices beyond the study; Monte Carlo campaigns.\n\nUnits: SI inside and in flags; tables print kN, cm, ms \
                   as the study does. Exit codes: 0 ok, 1 a validation check failed, 2 bad input \
-                  or unwritable output."
+                  or unwritable output.",
+    after_help = "Examples:\n  \
+                  touchdown land --legs 4 --tilt 10          the 3D booster, tilted, MR vs passive (writes out/*.rrd)\n  \
+                  touchdown table                            the study's Table 2, reproduced\n  \
+                  touchdown batch --model 3d --samples 500   a dispersed 3D Monte Carlo campaign on every core"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -104,6 +108,7 @@ impl DamperChoice {
 
 /// Which scenario, and changes to it.
 #[derive(Debug, Clone, Default, Args)]
+#[command(next_help_heading = "Scenario")]
 pub struct ScenarioArgs {
     /// A shipped scenario id (S1..S9) or a scenario TOML file [default: S2].
     #[arg(long, short = 's', value_name = "ID|FILE")]
@@ -120,23 +125,38 @@ pub struct ScenarioArgs {
     /// Ground stiffness (N/m), instead of a preset.
     #[arg(long, value_name = "N_PER_M", allow_negative_numbers = true)]
     pub ground_stiffness: Option<f64>,
-    /// 3D: azimuth of the tilt from leg 0 (deg); 0 puts leg 0 down first.
-    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    /// Azimuth of the tilt from leg 0 (deg); 0 puts leg 0 down first.
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        help_heading = "3D"
+    )]
     pub tilt_azimuth: Option<f64>,
-    /// 3D: touchdown velocity along the vehicle axis (body) or straight down (vertical).
-    #[arg(long, value_enum)]
+    /// Touchdown velocity along the vehicle axis (body) or straight down (vertical).
+    #[arg(long, value_enum, help_heading = "3D")]
     pub velocity_frame: Option<VelocityFrame>,
-    /// 3D: horizontal drift speed at touchdown (m/s).
-    #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
+    /// Horizontal drift speed at touchdown (m/s).
+    #[arg(
+        long,
+        value_name = "M_PER_S",
+        allow_negative_numbers = true,
+        help_heading = "3D"
+    )]
     pub drift: Option<f64>,
-    /// 3D: direction of the drift from leg 0 (deg).
-    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    /// Direction of the drift from leg 0 (deg).
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        help_heading = "3D"
+    )]
     pub drift_azimuth: Option<f64>,
-    /// 3D: ground model [default: the vehicle's].
-    #[arg(long, value_enum)]
+    /// Ground model [default: the vehicle's].
+    #[arg(long, value_enum, help_heading = "3D")]
     pub ground_model: Option<GroundModel>,
-    /// 3D: friction coefficient of foot on ground [default: the vehicle's, 0.6].
-    #[arg(long, allow_negative_numbers = true)]
+    /// Friction coefficient of foot on ground [default: the vehicle's, 0.6].
+    #[arg(long, allow_negative_numbers = true, help_heading = "3D")]
     pub mu: Option<f64>,
     #[command(flatten)]
     pub sim: SimArgs,
@@ -144,6 +164,7 @@ pub struct ScenarioArgs {
 
 /// Time stepping.
 #[derive(Debug, Clone, Default, Args)]
+#[command(next_help_heading = "Time")]
 pub struct SimArgs {
     /// Time step (s) [default: the scenario's, 0.001].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
@@ -155,13 +176,14 @@ pub struct SimArgs {
 
 /// Which vehicle, and changes to it.
 #[derive(Debug, Clone, Default, Args)]
+#[command(next_help_heading = "Vehicle")]
 pub struct VehicleArgs {
     /// A shipped vehicle (booster, paper-leg, study-leg) or a vehicle TOML file
     /// [default: booster for the 3D model, study-leg for the 1-DOF model and the study's commands].
     #[arg(long, value_name = "NAME|FILE")]
     pub vehicle: Option<String>,
-    /// 3D: number of legs, overriding the vehicle's (3..16).
-    #[arg(long, value_name = "N")]
+    /// Number of legs, overriding the vehicle's (3..16).
+    #[arg(long, value_name = "N", help_heading = "3D")]
     pub legs: Option<usize>,
     /// Mass carried by one leg (kg).
     #[arg(long, value_name = "KG", allow_negative_numbers = true)]
@@ -170,36 +192,62 @@ pub struct VehicleArgs {
     #[arg(long, value_name = "N_PER_M", allow_negative_numbers = true)]
     pub leg_stiffness: Option<f64>,
     /// Passive damping coefficient (N s/m).
-    #[arg(long, value_name = "NS_PER_M", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "NS_PER_M",
+        allow_negative_numbers = true,
+        help_heading = "Dampers"
+    )]
     pub c_passive: Option<f64>,
     /// MR field-off coefficient (N s/m).
-    #[arg(long, value_name = "NS_PER_M", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "NS_PER_M",
+        allow_negative_numbers = true,
+        help_heading = "Dampers"
+    )]
     pub c_min: Option<f64>,
     /// MR field-on coefficient as a fraction of critical damping.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, help_heading = "Dampers")]
     pub zeta: Option<f64>,
     /// MR field-on coefficient (N s/m); overrides --zeta and --cmax-basis.
-    #[arg(long, value_name = "NS_PER_M", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "NS_PER_M",
+        allow_negative_numbers = true,
+        help_heading = "Dampers"
+    )]
     pub c_max: Option<f64>,
     /// Stiffness that critical damping refers to: k-eff (reproduces Table 2) or k (the study's printed 46,556 N s/m).
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, help_heading = "Dampers")]
     pub cmax_basis: Option<CmaxBasis>,
     /// MR actuation lag: first-order time constant from commanded to delivered coefficient (ms; 0 = the study's instantaneous switching).
-    #[arg(long, value_name = "MS", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "MS",
+        allow_negative_numbers = true,
+        help_heading = "Dampers"
+    )]
     pub mr_lag_ms: Option<f64>,
     /// The MR device model: viscous (the study's), bingham, bouc-wen or spencer.
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, help_heading = "Dampers")]
     pub mr_device: Option<crate::damper::DeviceKind>,
     /// Continuous skyhook: skyhook coefficient as a fraction of critical damping.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, help_heading = "Dampers")]
     pub zeta_sky: Option<f64>,
     /// Force-limiting law: the strut force to stay under (N).
-    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "N",
+        allow_negative_numbers = true,
+        help_heading = "Dampers"
+    )]
     pub force_target: Option<f64>,
 }
 
 /// How to print.
 #[derive(Debug, Clone, Default, Args)]
+#[command(next_help_heading = "Output")]
 pub struct OutputArgs {
     /// Print one JSON document instead of a table.
     #[arg(long, conflicts_with = "csv")]
@@ -217,13 +265,19 @@ pub struct LandArgs {
     /// The model to land with.
     #[arg(long, value_enum, default_value = "3d")]
     pub model: ModelKind,
-    /// Which damper law(s) to land with, comma-separated.
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "both")]
-    pub damper: Vec<DamperChoice>,
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     #[command(flatten)]
     pub vehicle: VehicleArgs,
+    /// Which damper law(s) to land with, comma-separated.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "both",
+        help_heading = "Dampers"
+    )]
+    pub damper: Vec<DamperChoice>,
     /// With --csv: the time histories (one row per sample) of each run.
     #[command(flatten)]
     pub output: OutputArgs,
@@ -233,6 +287,7 @@ pub struct LandArgs {
 
 /// Where the Rerun recording goes.
 #[derive(Debug, Clone, Default, Args)]
+#[command(next_help_heading = "Recording")]
 pub struct RecordingArgs {
     /// Write the Rerun recording here [default: out/<scenario>-<model>.rrd].
     #[arg(long, value_name = "PATH", conflicts_with_all = ["no_rrd", "spawn"])]
@@ -502,8 +557,13 @@ impl SimArgs {
     }
 }
 
-fn set<T>(slot: &mut T, value: Option<T>, name: &str, changed: &mut Vec<String>) {
-    if let Some(v) = value {
+/// Apply a flag's value. It counts as a change (named in the report, and
+/// hashed into the recording's name) only if it changes something:
+/// `--legs 4` on a four-legged vehicle is the vehicle as it is.
+fn set<T: PartialEq>(slot: &mut T, value: Option<T>, name: &str, changed: &mut Vec<String>) {
+    if let Some(v) = value
+        && *slot != v
+    {
         *slot = v;
         changed.push(name.to_string());
     }
@@ -536,24 +596,28 @@ impl ScenarioArgs {
             "drift-azimuth",
             &mut changed,
         );
-        if let Some(g) = self.ground_model {
-            s.ground_model = Some(g);
-            changed.push("ground-model".into());
-        }
-        if let Some(mu) = self.mu {
-            s.mu = Some(mu);
-            changed.push("mu".into());
-        }
-        if let Some(surface) = self.ground {
-            s.surface = Some(surface);
-            s.ground_stiffness_n_per_m = None;
-            changed.push("ground".into());
-        }
-        if let Some(kg) = self.ground_stiffness {
-            s.surface = None;
-            s.ground_stiffness_n_per_m = Some(kg);
-            changed.push("ground-stiffness".into());
-        }
+        set(
+            &mut s.ground_model,
+            self.ground_model.map(Some),
+            "ground-model",
+            &mut changed,
+        );
+        set(&mut s.mu, self.mu.map(Some), "mu", &mut changed);
+        // A preset and a stiffness are one setting: either replaces both.
+        let mut ground = (s.surface, s.ground_stiffness_n_per_m);
+        set(
+            &mut ground,
+            self.ground.map(|g| (Some(g), None)),
+            "ground",
+            &mut changed,
+        );
+        set(
+            &mut ground,
+            self.ground_stiffness.map(|kg| (None, Some(kg))),
+            "ground-stiffness",
+            &mut changed,
+        );
+        (s.surface, s.ground_stiffness_n_per_m) = ground;
         self.sim.apply(&mut s, &mut changed);
         if !changed.is_empty() {
             s.validate(&CLI)?;
@@ -570,7 +634,7 @@ impl VehicleArgs {
         let before = changed.len();
         if let Some(n) = self.legs {
             match v.gear.as_mut() {
-                Some(g) => g.legs = n,
+                Some(g) => set(&mut g.legs, Some(n), "legs", changed),
                 None => {
                     return Err(Error::Usage(format!(
                         "--legs needs a 3D vehicle; `{}` is a 1-DOF leg (try --vehicle booster)",
@@ -578,7 +642,6 @@ impl VehicleArgs {
                     )));
                 }
             }
-            changed.push("legs".into());
         }
         set(&mut v.leg.mass_kg, self.mass, "mass", changed);
         set(
@@ -606,10 +669,12 @@ impl VehicleArgs {
             "cmax-basis",
             changed,
         );
-        if let Some(c) = self.c_max {
-            v.damper.mr.c_max_ns_per_m = Some(c);
-            changed.push("c-max".into());
-        }
+        set(
+            &mut v.damper.mr.c_max_ns_per_m,
+            self.c_max.map(Some),
+            "c-max",
+            changed,
+        );
         set(
             &mut v.damper.mr.lag_ms,
             self.mr_lag_ms,

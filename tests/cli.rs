@@ -362,6 +362,86 @@ fn flags_override_the_scenario_and_say_so() {
     assert_eq!(custom["scenario"]["ground"], "custom");
 }
 
+/// A flag that sets what the inputs already hold changes nothing: not
+/// named among the changes, no hash in the recording's name (`--legs 4` on
+/// the four-legged booster, `--ground medium` on S2's medium ground); one
+/// that does change something is named.
+#[test]
+fn a_flag_equal_to_the_input_is_no_change() {
+    let same = json(&[
+        "land", "--legs", "4", "--ground", "medium", "--tilt", "0", "--no-rrd", "--json",
+    ]);
+    assert_eq!(same["scenario"]["overrides"], serde_json::json!([]));
+    let changed = json(&[
+        "land", "--legs", "3", "--ground", "hard", "--no-rrd", "--json",
+    ]);
+    assert_eq!(
+        changed["scenario"]["overrides"],
+        serde_json::json!(["ground", "legs"])
+    );
+    let cwd = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(["land", "--legs", "4", "--duration", "0.1", "--dt", "0.001"])
+        .current_dir(cwd.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    // S2's own duration is 3 s: 0.1 is a change, and hashes the name.
+    let names: Vec<String> = std::fs::read_dir(cwd.path().join("out"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names.len(), 1);
+    assert!(
+        names[0].starts_with("S2-3d-") && names[0].ends_with(".rrd"),
+        "{names:?}"
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(["land", "--legs", "4", "--dt", "0.001", "--scenario", "S1"])
+        .current_dir(cwd.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        cwd.path().join("out/S1-3d.rrd").is_file(),
+        "no hash for no change"
+    );
+}
+
+/// `touchdown --help` ends with example command lines; `land --help`
+/// groups its flags under headings.
+#[test]
+fn help_shows_examples_and_headings() {
+    let top = String::from_utf8(touchdown(&["--help"]).stdout).unwrap();
+    let examples = top.split("Examples:").nth(1).expect("an Examples section");
+    assert_eq!(
+        examples
+            .lines()
+            .filter(|l| l.trim_start().starts_with("touchdown "))
+            .count(),
+        3
+    );
+    assert!(examples.contains("touchdown land --legs 4 --tilt 10"));
+    let land = String::from_utf8(touchdown(&["land", "--help"]).stdout).unwrap();
+    let headings: Vec<&str> = land
+        .lines()
+        .filter(|l| l.ends_with(':') && !l.starts_with(' '))
+        .collect();
+    assert_eq!(
+        headings,
+        [
+            "Options:",
+            "Scenario:",
+            "3D:",
+            "Time:",
+            "Vehicle:",
+            "Dampers:",
+            "Output:",
+            "Recording:"
+        ]
+    );
+}
+
 #[test]
 fn table_json_and_csv() {
     let doc = json(&["table", "--json"]);
