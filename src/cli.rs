@@ -346,7 +346,7 @@ fn record_1dof(target: &RecordingTarget, name: &str, runs: &[RecordedRun]) -> Re
     for (group, label, damper, trace) in runs {
         rerun_sink::log_1dof_series(rec.stream(), group, label, damper, trace)?;
     }
-    rerun_sink::send_blueprint(rec.stream(), false)?;
+    rerun_sink::send_blueprint(rec.stream(), rerun_sink::Layout::Plots)?;
     rec.finish()
 }
 
@@ -827,7 +827,11 @@ fn land(args: &LandArgs) -> Result<(), Error> {
                     let (_, trace) = reference.run_traced(&vehicle.damper, *kind);
                     rerun_sink::log_1dof(rec.stream(), kind.name(), &trace)?;
                 }
-                rerun_sink::send_blueprint(rec.stream(), true)?;
+                let dampers: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+                rerun_sink::send_blueprint(
+                    rec.stream(),
+                    rerun_sink::Layout::Landing3d { dampers: &dampers },
+                )?;
                 rec.finish()?;
             }
             args.output.emit(&report, sink::terminal::land, |_| {

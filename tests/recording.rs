@@ -257,3 +257,59 @@ fn every_device_records_in_both_models() {
         }
     }
 }
+
+/// The first view a 3D recording opens with: the scene, and per law its
+/// legs' spring, total and ground forces, the spring and total beside the
+/// 1-DOF run of the same law; no force view draws more than five series
+/// (four legs and the reference), so its legend stays small.
+#[test]
+fn the_blueprint_shows_each_law_beside_its_1dof_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("landing.rrd");
+    ok(&[
+        "land",
+        "--legs",
+        "4",
+        "--tilt",
+        "10",
+        "--rrd",
+        rrd.to_str().unwrap(),
+    ]);
+    let back = read_back(&rrd);
+    let views = back.views();
+    let scene = &views["Landing (m)"];
+    assert_eq!(
+        (scene.class.as_str(), scene.origin.as_str()),
+        ("3D", "/world")
+    );
+    for damper in ["mr", "passive"] {
+        for (title, quantity, reference) in [
+            ("Spring force k s (kN)", "spring_force_kN", true),
+            ("Total strut force (kN)", "total_force_kN", true),
+            ("Ground normal force (kN)", "ground_normal_kN", false),
+        ] {
+            let name = format!("{title}: {damper}");
+            let view = views
+                .get(&name)
+                .unwrap_or_else(|| panic!("no view {name}: {views:?}"));
+            assert_eq!(view.class, "TimeSeries");
+            assert_eq!(view.origin, format!("/plots/{quantity}/{damper}"));
+            let one_dof = format!("/plots/{quantity}/1dof/{damper}");
+            assert_eq!(
+                view.contents.contains(&format!("+ {one_dof}")),
+                reference,
+                "{name}"
+            );
+            // What the view draws: the series under its origin, and the
+            // reference it adds.
+            let drawn: Vec<&String> = back
+                .series
+                .keys()
+                .filter(|e| {
+                    e.starts_with(&format!("{}/", view.origin)) || (reference && **e == one_dof)
+                })
+                .collect();
+            assert_eq!(drawn.len(), 4 + usize::from(reference), "{name}: {drawn:?}");
+        }
+    }
+}

@@ -396,37 +396,77 @@ fn plot(title: &str, quantity: &str) -> ContainerLike {
         .into()
 }
 
-/// The first view a user gets: the scene beside the force plots, with the
-/// other series in tabs. `scene` is false for 1-DOF-only recordings.
-pub fn send_blueprint(rec: &RecordingStream, scene: bool) -> Result<(), Error> {
-    let forces = Vertical::new([
-        plot("Spring force k s (kN)", "spring_force_kN"),
-        plot("Total strut force |k s + c s'| (kN)", "total_force_kN"),
-        plot("Ground normal force (kN)", "ground_normal_kN"),
-    ]);
-    let more = Tabs::new([
-        plot("Stroke (m)", "stroke_m"),
-        plot("Stroke rate (m/s)", "stroke_rate_mps"),
-        plot("Damping coefficient (N s/m)", "damping_Ns_per_m"),
-        plot("Vehicle height of CoM (m)", "vehicle/height_m"),
-        plot("Vehicle tilt (deg)", "vehicle/tilt_deg"),
-        plot(
-            "Vehicle vertical velocity (m/s)",
-            "vehicle/vertical_velocity_mps",
-        ),
-    ]);
-    let root: ContainerLike = if scene {
-        Horizontal::new([
-            Spatial3DView::new("Landing (m)")
-                .with_origin("/world")
-                .into(),
-            forces.into(),
-            more.into(),
-        ])
-        .with_column_shares([0.45, 0.35, 0.2])
+/// One damper's legs of one quantity, with the 1-DOF reference run of the
+/// same law beside them where there is one: five series, so that the
+/// legend (bottom right) stays clear of the touchdown peaks (top left).
+fn per_damper(title: &str, quantity: &str, damper: &str, reference: bool) -> ContainerLike {
+    let origin = format!("/plots/{quantity}/{damper}");
+    let mut contents = vec!["+ $origin/**".to_string()];
+    if reference {
+        contents.push(format!("+ /plots/{quantity}/1dof/{damper}"));
+    }
+    TimeSeriesView::new(format!("{title}: {damper}"))
+        .with_origin(origin)
+        .with_contents(contents)
         .into()
-    } else {
-        Horizontal::new([forces.into(), more.into()]).into()
+}
+
+/// What a recording's first view shows.
+#[derive(Debug, Clone, Copy)]
+pub enum Layout<'a> {
+    /// A 3D landing under these laws: the scene, then per law its legs'
+    /// spring, total and ground forces with the 1-DOF reference beside
+    /// them, the other series in tabs.
+    Landing3d { dampers: &'a [&'a str] },
+    /// 1-DOF runs only: one plot per quantity.
+    Plots,
+}
+
+/// The first view a user gets (see [`Layout`]).
+pub fn send_blueprint(rec: &RecordingStream, layout: Layout<'_>) -> Result<(), Error> {
+    let more = |extra: Vec<ContainerLike>| {
+        let mut tabs = extra;
+        tabs.extend([
+            plot("Stroke (m)", "stroke_m"),
+            plot("Stroke rate (m/s)", "stroke_rate_mps"),
+            plot("Damping coefficient (N s/m)", "damping_Ns_per_m"),
+            plot("Vehicle height of CoM (m)", "vehicle/height_m"),
+            plot("Vehicle tilt (deg)", "vehicle/tilt_deg"),
+            plot(
+                "Vehicle vertical velocity (m/s)",
+                "vehicle/vertical_velocity_mps",
+            ),
+        ]);
+        Tabs::new(tabs)
+    };
+    let root: ContainerLike = match layout {
+        Layout::Landing3d { dampers } => {
+            let columns = dampers.iter().map(|d| {
+                Vertical::new([
+                    per_damper("Spring force k s (kN)", "spring_force_kN", d, true),
+                    per_damper("Total strut force (kN)", "total_force_kN", d, true),
+                    per_damper("Ground normal force (kN)", "ground_normal_kN", d, false),
+                ])
+                .into()
+            });
+            let forces = Horizontal::new(columns.collect::<Vec<ContainerLike>>());
+            Horizontal::new([
+                Spatial3DView::new("Landing (m)")
+                    .with_origin("/world")
+                    .into(),
+                forces.into(),
+                more(vec![]).into(),
+            ])
+            .with_column_shares([0.36, 0.5, 0.14])
+            .into()
+        }
+        Layout::Plots => {
+            let forces = Vertical::new([
+                plot("Spring force k s (kN)", "spring_force_kN"),
+                plot("Total strut force |k s + c s'| (kN)", "total_force_kN"),
+            ]);
+            Horizontal::new([forces.into(), more(vec![]).into()]).into()
+        }
     };
     // The scene and plots get the room; the side panels start collapsed.
     Blueprint::new(root)

@@ -16,6 +16,18 @@ pub struct Recorded {
     pub entities: BTreeSet<String>,
     pub rows: BTreeMap<String, usize>,
     pub series: BTreeMap<String, Vec<f64>>,
+    /// The blueprint store: per entity, each string-valued component's
+    /// values (a view's name, class and origin, its contents' queries).
+    pub blueprint: BTreeMap<String, BTreeMap<String, Vec<String>>>,
+}
+
+/// A view of the recording's blueprint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct View {
+    pub name: String,
+    pub class: String,
+    pub origin: String,
+    pub contents: Vec<String>,
 }
 
 impl Recorded {
@@ -32,10 +44,56 @@ impl Recorded {
     pub fn rows(&self, path: &str) -> usize {
         self.rows.get(path).copied().unwrap_or(0)
     }
+
+    /// The blueprint's views, by name.
+    pub fn views(&self) -> BTreeMap<String, View> {
+        let one = |values: Option<&Vec<String>>| values.and_then(|v| v.last().cloned());
+        self.blueprint
+            .iter()
+            .filter_map(|(entity, parts)| {
+                let name = one(parts.get("ViewBlueprint:display_name"))?;
+                let contents = self
+                    .blueprint
+                    .get(&format!("{entity}/ViewContents"))
+                    .and_then(|c| c.get("ViewContents:query"))
+                    .cloned()
+                    .unwrap_or_default();
+                let view = View {
+                    name: name.clone(),
+                    class: one(parts.get("ViewBlueprint:class_identifier")).unwrap_or_default(),
+                    origin: one(parts.get("ViewBlueprint:space_origin")).unwrap_or_default(),
+                    contents,
+                };
+                Some((name, view))
+            })
+            .collect()
+    }
 }
 
-/// Decode `path` (an .rrd): the recording store's chunks; the blueprint's
-/// are left out.
+/// The strings a column holds: a list of strings per row, or one per row.
+fn strings(column: &dyn Array) -> Vec<String> {
+    use rerun::external::arrow::datatypes::DataType;
+    match column.data_type() {
+        DataType::Utf8 => {
+            let c = column.as_string::<i32>();
+            (0..c.len())
+                .filter(|&i| c.is_valid(i))
+                .map(|i| c.value(i).to_string())
+                .collect()
+        }
+        DataType::List(_) => {
+            let lists = column.as_list::<i32>();
+            (0..lists.len())
+                .filter(|&i| lists.is_valid(i))
+                .flat_map(|i| strings(lists.value(i).as_ref()))
+                .collect()
+        }
+        _ => vec![],
+    }
+}
+
+/// Decode `path` (an .rrd): the recording store's series and the
+/// blueprint's views.
 pub fn read_rrd(path: &Path) -> Recorded {
     let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let messages = DecoderApp::decode_eager(std::io::BufReader::new(file))
@@ -46,10 +104,24 @@ pub fn read_rrd(path: &Path) -> Recorded {
         let LogMsg::ArrowMsg(store, arrow) = msg else {
             continue;
         };
-        if store.kind() != rerun::StoreKind::Recording {
+        let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk decodes");
+        if store.kind() == rerun::StoreKind::Blueprint {
+            let batch = chunk.to_record_batch().expect("a chunk is a record batch");
+            let parts = back
+                .blueprint
+                .entry(chunk.entity_path().to_string())
+                .or_default();
+            for (field, column) in batch.schema().fields().iter().zip(batch.columns()) {
+                let values = strings(column.as_ref());
+                if !values.is_empty() {
+                    parts
+                        .entry(field.name().clone())
+                        .or_default()
+                        .extend(values);
+                }
+            }
             continue;
         }
-        let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk decodes");
         let entity = chunk.entity_path().to_string();
         // Rerun's own recording properties (/__properties), not touchdown's.
         if entity.starts_with("/__") {
