@@ -6,7 +6,8 @@
 //! mujoco_speed.py`, `rollout_cpu_ms`), measured in the same run,
 //! interleaved, as ratios. MuJoCo is timed when a Python with `mujoco` is
 //! found (`TOUCHDOWN_MUJOCO_PYTHON`, else `.venv-peers/bin/python`; the
-//! README says how to make it); without it the table says so.
+//! guide's speed page, docs/guide/speed.md, says how to make it); without
+//! it the table says so.
 //!
 //! Then criterion's figures: the landing against the 1-DOF landing of the
 //! same scenario as a baseline in the same process; the landing recorded to
@@ -141,7 +142,7 @@ fn versus_mujoco() {
     }
     let (ours, camp) = (median(ours), median(camp));
     if theirs.is_empty() {
-        println!("   MuJoCo not measured: no Python with mujoco (see the README's Speed section)");
+        println!("   MuJoCo not measured: no Python with mujoco (see docs/guide/speed.md)");
         println!("   touchdown land --legs 4 --tilt 10 --damper mr: {ours:.2} ms");
         println!("   touchdown 3D campaign, one thread, per landing: {camp:.2} ms");
         return;

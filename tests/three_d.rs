@@ -403,7 +403,7 @@ fn spikes(device: touchdown::damper::DeviceKind, kind: DamperKind, what: &str) -
 /// 1-DOF they are one), and Bouc-Wen's saturated state turns the c_max a
 /// step may then get into its full yield force: a spike of up to 55% whose
 /// size depends on where a step falls against the crossing, so not on dt in
-/// any converging way (README, known limits). Its spring force and stroke
+/// any converging way (docs/guide/validation-and-limits.md). Its spring force and stroke
 /// converge, and are held.
 #[test]
 fn yielding_devices_converge_in_dt_in_3d() {

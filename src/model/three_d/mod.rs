@@ -14,7 +14,7 @@
 //! solver visits the feet one after another, which breaks mirror symmetry
 //! (2% between mirror legs at a fine step) and leaves the far legs
 //! unconverged in dt; and it was slower than MuJoCo on this booster. The
-//! README's 3D section has the measurements.
+//! guide's 3D page (docs/guide/three-d.md) has the measurements.
 
 pub mod figures;
 pub mod friction;
