@@ -183,7 +183,7 @@ pub struct VehicleArgs {
     #[arg(long, value_name = "NAME|FILE")]
     pub vehicle: Option<String>,
     /// Number of legs, overriding the vehicle's (3..16).
-    #[arg(long, value_name = "N", help_heading = "3D")]
+    #[arg(long, value_name = "N", help_heading = "3D", allow_negative_numbers = true, value_parser = whole_number)]
     pub legs: Option<usize>,
     /// Mass carried by one leg (kg).
     #[arg(long, value_name = "KG", allow_negative_numbers = true)]
@@ -437,21 +437,21 @@ pub struct BatchArgs {
     #[arg(long, value_name = "NAME|FILE")]
     pub campaign: String,
     /// Number of samples [default: the campaign's].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole_number)]
     pub samples: Option<usize>,
     /// Random seed [default: the campaign's]; the same seed gives the same landings.
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true, value_parser = whole_number_u64)]
     pub seed: Option<u64>,
     /// The model to land with [default: the campaign's].
     #[arg(long, value_enum)]
     pub model: Option<ModelKind>,
     /// Land only shard I of N (0 <= I < N) of the samples; merge the shards' --rows with `touchdown merge`.
-    #[arg(long, value_name = "I/N")]
+    #[arg(long, value_name = "I/N", allow_hyphen_values = true)]
     pub shard: Option<Shard>,
     #[command(flatten)]
     pub outputs: RowFiles,
     /// Worker threads [default: one per core]; results do not depend on it.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole_number)]
     pub threads: Option<usize>,
     /// No progress bar and no timing line on stderr.
     #[arg(long, short = 'q')]
@@ -555,6 +555,23 @@ impl SimArgs {
             changed,
         );
     }
+}
+
+/// A count or a seed: a whole number >= 0, said so when it is not (clap
+/// would otherwise take `-1` for a flag and name neither).
+fn whole_number_u64(s: &str) -> Result<u64, String> {
+    s.trim().parse::<u64>().map_err(|_| {
+        let what = if s.trim().parse::<i128>().is_ok() {
+            "is negative"
+        } else {
+            "is not a whole number"
+        };
+        format!("`{s}` {what}; allowed: a whole number >= 0")
+    })
+}
+
+fn whole_number(s: &str) -> Result<usize, String> {
+    whole_number_u64(s).and_then(|n| usize::try_from(n).map_err(|_| format!("`{s}` is too large")))
 }
 
 /// Apply a flag's value. It counts as a change (named in the report, and
@@ -707,6 +724,12 @@ impl VehicleArgs {
 }
 
 impl OutputArgs {
+    /// Fail before any landing (and before a recording is written) when
+    /// `-o` cannot be written.
+    fn check(&self) -> Result<(), Error> {
+        self.output.as_deref().map_or(Ok(()), sink::check_writable)
+    }
+
     fn destination(&self) -> Destination {
         self.output
             .clone()
@@ -770,6 +793,9 @@ fn land(args: &LandArgs) -> Result<(), Error> {
     match args.model {
         ModelKind::OneDof => {
             let landing = OneDofLanding::new(&vehicle, &scenario);
+            for &kind in kinds {
+                landing.check_stable(&vehicle.damper, kind)?;
+            }
             let (runs, traces): (Vec<LandingRun>, Vec<Trace>) = kinds
                 .iter()
                 .map(|&kind| landing.run_traced(&vehicle.damper, kind))
@@ -851,6 +877,12 @@ fn table(args: &TableArgs) -> Result<(), Error> {
         args.sim.apply(s, &mut Vec::new());
         s.sim.validate(&CLI)?;
     }
+    for s in &scenarios {
+        let landing = OneDofLanding::new(&vehicle, s);
+        for kind in [DamperKind::Mr, DamperKind::Passive] {
+            landing.check_stable(&vehicle.damper, kind)?;
+        }
+    }
     let rows = study::table::table(&vehicle, &scenarios);
     let report = TableReport::new(&vehicle, &rows);
     let target = args.rrd.clone().map(RecordingTarget::File);
@@ -885,6 +917,13 @@ fn sweep(args: &SweepArgs) -> Result<(), Error> {
     check_list(&coefficients, &COEFFICIENTS)?;
     let (scenario, mut changed) = args.scenario.resolve()?;
     let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
+    let landing = OneDofLanding::new(&vehicle, &scenario);
+    landing.check_stable(&vehicle.damper, DamperKind::Mr)?;
+    for &c in &coefficients {
+        let mut dampers = vehicle.damper.clone();
+        dampers.passive.c_ns_per_m = c;
+        landing.check_stable(&dampers, DamperKind::Passive)?;
+    }
     let sweep = study::sweep::sweep(&vehicle, &scenario, &coefficients);
     let report = SweepReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &sweep);
     let target = args.rrd.clone().map(RecordingTarget::File);
@@ -1202,6 +1241,18 @@ fn progress_bar(samples: u64, quiet: bool) -> indicatif::ProgressBar {
 /// Run a parsed command. `Ok(code)` is the exit code of a run that went
 /// through: 0, or 1 when a validation check failed.
 pub fn run(cli: &Cli) -> Result<i32, Error> {
+    let output = match &cli.command {
+        Command::Plot(_) => None,
+        Command::Land(a) => Some(&a.output),
+        Command::Table(a) => Some(&a.output),
+        Command::Sweep(a) => Some(&a.output),
+        Command::Sensitivity(a) => Some(&a.output),
+        Command::Validate(a) => Some(&a.output),
+        Command::Batch(a) => Some(&a.output),
+        Command::Merge(a) => Some(&a.output),
+        Command::Pareto(a) => Some(&a.output),
+    };
+    output.map_or(Ok(()), OutputArgs::check)?;
     match &cli.command {
         Command::Land(a) => land(a).map(|_| 0),
         Command::Table(a) => table(a).map(|_| 0),

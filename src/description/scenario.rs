@@ -136,11 +136,16 @@ impl SimSettings {
     pub fn validate(&self, origin: &Origin) -> Result<(), Error> {
         DT.check(self.dt_s, origin)?;
         DURATION.check(self.duration_s, origin)?;
-        if self.steps() == 0 {
+        // Not steps() == 0: that rounds, and would run a 0.06 s landing
+        // as one 0.1 s step.
+        if self.duration_s < self.dt_s {
             return Err(conflict(
                 origin,
                 DURATION.name(origin),
-                &format!("= {} s is shorter than one step", self.duration_s),
+                &format!(
+                    "= {} s is shorter than one step of {} s",
+                    self.duration_s, self.dt_s
+                ),
                 "duration >= dt",
             )
             .into());

@@ -15,6 +15,7 @@
 use crate::damper::device::{self, DeviceModel, DeviceState, StageState};
 use crate::damper::{DamperKind, DamperLaw, DamperSettings, Device, StrutSizing, StrutState};
 use crate::description::{Scenario, Vehicle};
+use crate::error::Error;
 use crate::metrics::LegMetricsAccumulator;
 use crate::model::LandingRun;
 use crate::trace::{LegSample, Observer, Trace};
@@ -53,6 +54,10 @@ pub struct OneDof {
     pub steps: usize,
     pub integrator: Integrator,
 }
+
+/// The most dt |lambda| the 1-DOF step allows: RK4 is stable to 2.785 on
+/// the real axis and 2.828 on the imaginary one; this keeps a margin.
+pub const RK4_STEP_LIMIT: f64 = 2.5;
 
 /// Stage positions within this far of the clamp are done by the stages, so
 /// rounding in the map can never put a stage on the wrong side (m).
@@ -506,6 +511,39 @@ impl OneDofLanding {
 
     pub fn run(&self, dampers: &DamperSettings, kind: DamperKind) -> LandingRun {
         self.run_observed(dampers, kind, &mut NoObserver)
+    }
+
+    /// Refuse a landing RK4 cannot step: dt times the leg's fastest rate,
+    /// |lambda| of m x'' + c x' + k x = 0 under the law's largest
+    /// coefficient, must stay under [`RK4_STEP_LIMIT`]. Past it the run
+    /// blows up silently (a 1e8 N s/m passive damper printed 2.9e302 kN).
+    pub fn check_stable(&self, dampers: &DamperSettings, kind: DamperKind) -> Result<(), Error> {
+        let (_, c) = dampers.build(kind, &self.sizing).bounds();
+        let (m, k, h) = (
+            self.model.mass_kg,
+            self.model.stiffness_n_per_m,
+            self.model.dt_s,
+        );
+        let disc = c * c - 4.0 * m * k;
+        let rate = if disc > 0.0 {
+            (c + disc.sqrt()) / (2.0 * m)
+        } else {
+            (k / m).sqrt()
+        };
+        if h * rate <= RK4_STEP_LIMIT {
+            return Ok(());
+        }
+        let coefficient = match kind {
+            DamperKind::Passive => "damper.passive.c_ns_per_m (--c-passive)",
+            _ => "the MR c_max (--c-max, --zeta)",
+        };
+        Err(Error::Usage(format!(
+            "the 1-DOF RK4 step cannot follow this leg: dt x its fastest rate = {h} s x {rate:.4e} /s \
+             = {:.3e}, over the {RK4_STEP_LIMIT} RK4 is stable to (the {} law's c = {c:.4e} N s/m on \
+             m = {m} kg, k_eff = {k:.4e} N/m); lower {coefficient} or --dt, or raise leg.mass_kg",
+            h * rate,
+            kind.name()
+        )))
     }
 
     /// Land and keep the trace.

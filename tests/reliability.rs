@@ -1,0 +1,106 @@
+//! A corpus of hostile inputs (issue: reliability): each is refused with
+//! exit 2 and a message naming what to change and its range, or lands with
+//! finite figures. Nothing is left behind by a refused run.
+
+mod common;
+
+use common::touchdown;
+
+/// (arguments, what the message must name).
+const REFUSED: &[(&[&str], &[&str])] = &[
+    // 1-DOF RK4 past its stability limit: was 2.9e302 kN, exit 0.
+    (
+        &["land", "--model", "1dof", "--c-passive", "1e8", "--no-rrd"],
+        &["--c-passive", "--dt", "2.5"],
+    ),
+    (
+        &["land", "--model", "1dof", "--c-max", "3e7", "--no-rrd"],
+        &["--c-max", "2.5"],
+    ),
+    (
+        &["sweep", "--coefficients", "1e308"],
+        &["--c-passive", "2.5"],
+    ),
+    // A 3D strut whose foot mode needs too many steps: was a hang.
+    (
+        &["land", "--leg-stiffness", "1e308", "--no-rrd"],
+        &["leg.stiffness_n_per_m", "gear.foot_mass_kg", "at most 100"],
+    ),
+    // Negative counts: were "unexpected argument '-1'".
+    (
+        &["land", "--legs", "-1", "--no-rrd"],
+        &["--legs", "whole number >= 0"],
+    ),
+    (
+        &["batch", "--samples", "-1"],
+        &["--samples", "whole number >= 0"],
+    ),
+    (&["batch", "--seed", "-1"], &["--seed", "whole number >= 0"]),
+    (
+        &["batch", "--threads", "-1"],
+        &["--threads", "whole number >= 0"],
+    ),
+    (&["batch", "--shard", "-1/4"], &["--shard", "0 <= I < N"]),
+    // A duration shorter than one step: was run as one 0.1 s step.
+    (
+        &["land", "--dt", "0.1", "--duration", "0.06", "--no-rrd"],
+        &["--duration", "duration >= dt"],
+    ),
+];
+
+#[test]
+fn hostile_inputs_are_refused_naming_what_to_change() {
+    for (args, named) in REFUSED {
+        let out = touchdown(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        for n in *named {
+            assert!(err.contains(n), "{args:?}: {err:?} does not name {n}");
+        }
+        assert!(out.stdout.is_empty(), "{args:?}: printed a report");
+    }
+}
+
+/// Just inside the 1-DOF step's limit (dt |lambda| = 2.0) the landing is
+/// right: the passive spike c v0 of a 1e7 N s/m damper at 3 m/s, 30,000 kN.
+#[test]
+fn a_stiff_damper_inside_the_limit_lands_right() {
+    let out = touchdown(&[
+        "land",
+        "--model",
+        "1dof",
+        "--damper",
+        "passive",
+        "--c-passive",
+        "1e7",
+        "--json",
+        "--no-rrd",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let total = doc["runs"][0]["peak_total_kn"].as_f64().unwrap();
+    assert!((total - 30_000.0).abs() < 1e-6 * 30_000.0, "{total}");
+}
+
+/// A `land` whose `-o` cannot be written fails before it lands: no
+/// recording under out/, nothing at all in the folder it ran in.
+#[test]
+fn a_refused_output_leaves_no_recording() {
+    let cwd = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(["land", "--json", "-o", "nodir/x.json"])
+        .current_dir(cwd.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("nodir"));
+    assert_eq!(
+        std::fs::read_dir(cwd.path()).unwrap().count(),
+        0,
+        "left something"
+    );
+}
