@@ -261,7 +261,8 @@ fn every_device_records_in_both_models() {
 /// The first view a 3D recording opens with: the scene, and per law its
 /// legs' spring, total and ground forces, the spring and total beside the
 /// 1-DOF run of the same law; no force view draws more than five series
-/// (four legs and the reference), so its legend stays small.
+/// (four legs and the reference), so its legend stays small, and the
+/// legend sits top right, clear of the touchdown peaks.
 #[test]
 fn the_blueprint_shows_each_law_beside_its_1dof_run() {
     let dir = tempfile::tempdir().unwrap();
@@ -310,6 +311,9 @@ fn the_blueprint_shows_each_law_beside_its_1dof_run() {
                 })
                 .collect();
             assert_eq!(drawn.len(), 4 + usize::from(reference), "{name}: {drawn:?}");
+            // Its legend in the top right corner (Corner2D::RightTop), away
+            // from the peaks of the first half second.
+            assert_eq!(view.legend_corner.as_deref(), Some("2"), "{name}");
         }
     }
 }

@@ -469,14 +469,75 @@ pub fn send_blueprint(rec: &RecordingStream, layout: Layout<'_>) -> Result<(), E
         }
     };
     // The scene and plots get the room; the side panels start collapsed.
-    Blueprint::new(root)
+    let blueprint = Blueprint::new(root)
         .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
         .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
         .with_time_panel(
             TimePanel::new()
                 .with_state(PanelState::Collapsed)
                 .with_timeline(TIMELINE),
-        )
-        .send(rec, BlueprintActivation::default())
-        .map_err(|e| logged("blueprint", e))
+        );
+    send_with_legends_top_right(rec, &blueprint).map_err(|e| logged("blueprint", e))
+}
+
+/// Any of the errors the blueprint's round trip can give, as text.
+fn text(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+/// Send `blueprint` with every plot's legend in its top right corner: the
+/// peaks come in the first half second, top left, and the viewer's default
+/// corner (bottom left) covers the curves as they rise. The Rust builder
+/// has no setter for a view's `PlotLegend`, so the blueprint is built into
+/// memory, a `PlotLegend` is added at each view's blueprint entity (as
+/// Rerun's Python API logs it), and the whole is sent on.
+fn send_with_legends_top_right(rec: &RecordingStream, blueprint: &Blueprint) -> Result<(), String> {
+    use rerun::blueprint::components::Corner2D;
+    use rerun::external::re_sdk_types::blueprint::archetypes::PlotLegend;
+    use rerun::log::{Chunk, LogMsg, RowId};
+    let (scratch, storage) = RecordingStreamBuilder::new("touchdown")
+        .memory()
+        .map_err(text)?;
+    blueprint
+        .send(&scratch, BlueprintActivation::default())
+        .map_err(text)?;
+    scratch.flush_blocking().map_err(text)?;
+    let mut messages = Vec::new();
+    let mut activation = None;
+    let mut views = Vec::new();
+    for msg in storage.take() {
+        match msg {
+            LogMsg::BlueprintActivationCommand(cmd) => activation = Some(cmd),
+            LogMsg::ArrowMsg(ref store, ref arrow)
+                if store.kind() == rerun::StoreKind::Blueprint =>
+            {
+                let chunk = Chunk::from_arrow_msg(arrow).map_err(text)?;
+                let entity = chunk.entity_path().to_string();
+                let is_view = entity.starts_with("/view/") && entity.matches('/').count() == 2;
+                if is_view && !views.contains(&(store.clone(), entity.clone())) {
+                    views.push((store.clone(), entity));
+                }
+                messages.push(msg);
+            }
+            LogMsg::SetStoreInfo(ref info)
+                if info.info.store_id.kind() == rerun::StoreKind::Blueprint =>
+            {
+                messages.push(msg);
+            }
+            _ => {}
+        }
+    }
+    let time =
+        rerun::time::TimePoint::default().with(rerun::time::Timeline::new_sequence("blueprint"), 0);
+    let legend = PlotLegend::new().with_corner(Corner2D::RightTop);
+    for (store, view) in views {
+        let chunk = Chunk::builder(format!("{view}/PlotLegend").as_str())
+            .with_archetype(RowId::new(), time.clone(), &legend)
+            .build()
+            .map_err(text)?;
+        messages.push(LogMsg::ArrowMsg(store, chunk.to_arrow_msg().map_err(text)?));
+    }
+    let cmd = activation.ok_or("the blueprint came without its activation")?;
+    rec.send_blueprint(messages, cmd);
+    Ok(())
 }

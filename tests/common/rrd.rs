@@ -28,6 +28,9 @@ pub struct View {
     pub class: String,
     pub origin: String,
     pub contents: Vec<String>,
+    /// Its `PlotLegend` corner, as Rerun's `Corner2D` number (2: right
+    /// top), if the blueprint sets one.
+    pub legend_corner: Option<String>,
 }
 
 impl Recorded {
@@ -63,6 +66,10 @@ impl Recorded {
                     class: one(parts.get("ViewBlueprint:class_identifier")).unwrap_or_default(),
                     origin: one(parts.get("ViewBlueprint:space_origin")).unwrap_or_default(),
                     contents,
+                    legend_corner: self
+                        .blueprint
+                        .get(&format!("{entity}/PlotLegend"))
+                        .and_then(|l| one(l.get("PlotLegend:corner"))),
                 };
                 Some((name, view))
             })
@@ -86,6 +93,14 @@ fn strings(column: &dyn Array) -> Vec<String> {
             (0..lists.len())
                 .filter(|&i| lists.is_valid(i))
                 .flat_map(|i| strings(lists.value(i).as_ref()))
+                .collect()
+        }
+        // Enums (a legend's corner) are small integers.
+        DataType::UInt8 => {
+            let c = column.as_primitive::<rerun::external::arrow::datatypes::UInt8Type>();
+            (0..c.len())
+                .filter(|&i| c.is_valid(i))
+                .map(|i| c.value(i).to_string())
                 .collect()
         }
         _ => vec![],
