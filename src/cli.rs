@@ -541,7 +541,9 @@ pub struct ParetoArgs {
     pub output: OutputArgs,
 }
 
-const STROKE_LIMIT: Field = Field::new("", "--stroke-limit", "m").min(Bound::Open(0.0));
+const STROKE_LIMIT: Field = Field::new("", "--stroke-limit", "m")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(100.0));
 
 const CLI: Origin = Origin::CommandLine;
 
@@ -768,9 +770,15 @@ fn check_list(values: &[f64], field: &Field) -> Result<(), Error> {
     Ok(())
 }
 
-const COEFFICIENTS: Field = Field::new("", "--coefficients", "N s/m").min(Bound::Closed(0.0));
-const MASSES: Field = Field::new("", "--masses", "kg").min(Bound::Open(0.0));
-const STIFFNESSES: Field = Field::new("", "--stiffnesses", "N/m").min(Bound::Open(0.0));
+const COEFFICIENTS: Field = Field::new("", "--coefficients", "N s/m")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Closed(1e9));
+const MASSES: Field = Field::new("", "--masses", "kg")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(1e6));
+const STIFFNESSES: Field = Field::new("", "--stiffnesses", "N/m")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(1e10));
 
 /// Both laws' reductions, when both ran (MR first).
 fn reductions(runs: &[LandingRun]) -> Option<Reductions> {

@@ -19,12 +19,44 @@ const REFUSED: &[(&[&str], &[&str])] = &[
     ),
     (
         &["sweep", "--coefficients", "1e308"],
+        &["--coefficients", "<= 1e9"],
+    ),
+    (
+        &["sweep", "--coefficients", "5e8", "--dt", "0.01"],
         &["--c-passive", "2.5"],
     ),
     // A 3D strut whose foot mode needs too many steps: was a hang.
     (
-        &["land", "--leg-stiffness", "1e308", "--no-rrd"],
+        &[
+            "land",
+            "--leg-stiffness",
+            "1e10",
+            "--dt",
+            "0.01",
+            "--no-rrd",
+        ],
         &["leg.stiffness_n_per_m", "gear.foot_mass_kg", "at most 100"],
+    ),
+    // Finite values no landing leg has: were null figures with exit 0.
+    (
+        &["land", "--leg-stiffness", "1e308", "--no-rrd"],
+        &["--leg-stiffness", "<= 1e10"],
+    ),
+    (
+        &["land", "--mass", "1e308", "--no-rrd"],
+        &["--mass", "<= 1e6"],
+    ),
+    (
+        &["land", "--ground-stiffness", "1e308", "--no-rrd"],
+        &["--ground-stiffness", "<= 1e12"],
+    ),
+    (
+        &["land", "--c-max", "1e308", "--no-rrd"],
+        &["--c-max", "<= 1e9"],
+    ),
+    (
+        &["sensitivity", "--masses", "1e308"],
+        &["--masses", "<= 1e6"],
     ),
     // Negative counts: were "unexpected argument '-1'".
     (

@@ -22,8 +22,9 @@ use crate::error::{InputError, Origin};
 use crate::units::GRAVITY;
 use serde::{Deserialize, Serialize};
 
-pub const TARGET: Field =
-    Field::new("damper.force_limit.target_n", "--force-target", "N").min(Bound::Open(0.0));
+pub const TARGET: Field = Field::new("damper.force_limit.target_n", "--force-target", "N")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(1e10));
 
 /// Share of the target the prediction aims under: the explicit step's own
 /// error at 1 ms is a few newtons in 1e5; this keeps the sampled force at

@@ -5,8 +5,9 @@ use crate::description::field::{Bound, Field};
 use crate::error::{InputError, Origin};
 use serde::{Deserialize, Serialize};
 
-pub const C_PASSIVE: Field =
-    Field::new("damper.passive.c_ns_per_m", "--c-passive", "N s/m").min(Bound::Closed(0.0));
+pub const C_PASSIVE: Field = Field::new("damper.passive.c_ns_per_m", "--c-passive", "N s/m")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Closed(1e9));
 
 /// `[damper.passive]` in a vehicle file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -24,8 +24,9 @@ use crate::error::{InputError, Origin};
 use crate::units::GRAVITY;
 use serde::{Deserialize, Serialize};
 
-pub const STROKE_LIMIT: Field =
-    Field::new("damper.peak_min.stroke_limit_m", "", "m").min(Bound::Open(0.0));
+pub const STROKE_LIMIT: Field = Field::new("damper.peak_min.stroke_limit_m", "", "m")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(100.0));
 
 /// How far above the flat-top optimum the target sits: the device's
 /// c_max and the held-per-step coefficient cannot hold the force exactly flat.

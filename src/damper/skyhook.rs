@@ -9,16 +9,18 @@ use crate::description::field::{Bound, Field, conflict};
 use crate::error::{InputError, Origin};
 use serde::{Deserialize, Serialize};
 
-pub const C_MIN: Field =
-    Field::new("damper.mr.c_min_ns_per_m", "--c-min", "N s/m").min(Bound::Closed(0.0));
+pub const C_MIN: Field = Field::new("damper.mr.c_min_ns_per_m", "--c-min", "N s/m")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Closed(1e9));
 pub const ZETA: Field = Field::new("damper.mr.zeta", "--zeta", "fraction of critical damping")
     .min(Bound::Open(0.0))
     .max(Bound::Closed(10.0));
 pub const LAG: Field = Field::new("damper.mr.lag_ms", "--mr-lag-ms", "ms")
     .min(Bound::Closed(0.0))
     .max(Bound::Closed(1000.0));
-pub const C_MAX: Field =
-    Field::new("damper.mr.c_max_ns_per_m", "--c-max", "N s/m").min(Bound::Open(0.0));
+pub const C_MAX: Field = Field::new("damper.mr.c_max_ns_per_m", "--c-max", "N s/m")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(1e9));
 
 /// Which stiffness "critical damping" refers to when c_max is sized.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]

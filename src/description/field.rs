@@ -12,6 +12,17 @@ pub enum Bound {
     Unbounded,
 }
 
+/// A number as a person reads it in a message: 3000 and 0.85 as they
+/// are, 1e6 and 1e-300 in exponent form (not 300 digits).
+pub fn number(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e6).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// A numeric input: its TOML key, its flag, its unit and its allowed range.
 #[derive(Debug, Clone, Copy)]
 pub struct Field {
@@ -55,13 +66,13 @@ impl Field {
     pub fn allowed(&self, origin: &Origin) -> String {
         let name = self.name(origin);
         let lo = match self.min {
-            Bound::Open(v) => format!("{v} < "),
-            Bound::Closed(v) => format!("{v} <= "),
+            Bound::Open(v) => format!("{} < ", number(v)),
+            Bound::Closed(v) => format!("{} <= ", number(v)),
             Bound::Unbounded => String::new(),
         };
         let hi = match self.max {
-            Bound::Open(v) => format!(" < {v}"),
-            Bound::Closed(v) => format!(" <= {v}"),
+            Bound::Open(v) => format!(" < {}", number(v)),
+            Bound::Closed(v) => format!(" <= {}", number(v)),
             Bound::Unbounded => String::new(),
         };
         let unit = if self.unit.is_empty() {
@@ -99,7 +110,7 @@ impl Field {
         if above_min && below_max {
             Ok(value)
         } else {
-            Err(self.error(origin, format!("= {value} is out of range")))
+            Err(self.error(origin, format!("= {} is out of range", number(value))))
         }
     }
 

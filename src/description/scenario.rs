@@ -24,7 +24,9 @@ pub const MU: Field = Field::new("mu", "--mu", "friction coefficient")
     .min(Bound::Closed(0.0))
     .max(Bound::Closed(10.0));
 pub const GROUND_STIFFNESS: Field =
-    Field::new("ground_stiffness_n_per_m", "--ground-stiffness", "N/m").min(Bound::Open(0.0));
+    Field::new("ground_stiffness_n_per_m", "--ground-stiffness", "N/m")
+        .min(Bound::Open(0.0))
+        .max(Bound::Closed(1e12));
 pub const DT: Field = Field::new("sim.dt_s", "--dt", "s")
     .min(Bound::Open(0.0))
     .max(Bound::Closed(0.1));

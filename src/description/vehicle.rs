@@ -9,25 +9,43 @@ use crate::damper::DamperSettings;
 use crate::error::{Error, Origin};
 use serde::{Deserialize, Serialize};
 
-pub const MASS: Field = Field::new("leg.mass_kg", "--mass", "kg").min(Bound::Open(0.0));
-pub const LEG_STIFFNESS: Field =
-    Field::new("leg.stiffness_n_per_m", "--leg-stiffness", "N/m").min(Bound::Open(0.0));
+pub const MASS: Field = Field::new("leg.mass_kg", "--mass", "kg")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(1e6));
+pub const LEG_STIFFNESS: Field = Field::new("leg.stiffness_n_per_m", "--leg-stiffness", "N/m")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(1e10));
 
-pub const BODY_RADIUS: Field = Field::new("body.radius_m", "", "m").min(Bound::Open(0.0));
-pub const BODY_HEIGHT: Field = Field::new("body.height_m", "", "m").min(Bound::Open(0.0));
-pub const COM_HEIGHT: Field = Field::new("body.com_height_m", "", "m");
+pub const BODY_RADIUS: Field = Field::new("body.radius_m", "", "m")
+    .min(Bound::Closed(0.01))
+    .max(Bound::Closed(100.0));
+pub const BODY_HEIGHT: Field = Field::new("body.height_m", "", "m")
+    .min(Bound::Closed(0.01))
+    .max(Bound::Closed(1000.0));
+pub const COM_HEIGHT: Field = Field::new("body.com_height_m", "", "m")
+    .min(Bound::Closed(-1000.0))
+    .max(Bound::Closed(1000.0));
 pub const LEG_COUNT: Field = Field::new("gear.legs", "--legs", "")
     .min(Bound::Closed(3.0))
     .max(Bound::Closed(16.0));
-pub const HIP_RADIUS: Field = Field::new("gear.hip_radius_m", "", "m").min(Bound::Closed(0.0));
+pub const HIP_RADIUS: Field = Field::new("gear.hip_radius_m", "", "m")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Closed(100.0));
 pub const SPLAY: Field = Field::new("gear.splay_deg", "", "deg")
     .min(Bound::Closed(0.0))
     .max(Bound::Open(80.0));
-pub const EXTENDED_LENGTH: Field =
-    Field::new("gear.extended_length_m", "", "m").min(Bound::Open(0.0));
-pub const STROKE_LIMIT: Field = Field::new("gear.stroke_limit_m", "", "m").min(Bound::Open(0.0));
-pub const FOOT_RADIUS: Field = Field::new("gear.foot_radius_m", "", "m").min(Bound::Open(0.0));
-pub const FOOT_MASS: Field = Field::new("gear.foot_mass_kg", "", "kg").min(Bound::Open(0.0));
+pub const EXTENDED_LENGTH: Field = Field::new("gear.extended_length_m", "", "m")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(100.0));
+pub const STROKE_LIMIT: Field = Field::new("gear.stroke_limit_m", "", "m")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(100.0));
+pub const FOOT_RADIUS: Field = Field::new("gear.foot_radius_m", "", "m")
+    .min(Bound::Closed(0.001))
+    .max(Bound::Closed(10.0));
+pub const FOOT_MASS: Field = Field::new("gear.foot_mass_kg", "", "kg")
+    .min(Bound::Closed(0.001))
+    .max(Bound::Closed(1e6));
 pub const MU: Field = Field::new("ground.mu", "--mu", "")
     .min(Bound::Closed(0.0))
     .max(Bound::Closed(10.0));
