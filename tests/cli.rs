@@ -380,11 +380,10 @@ fn a_flag_equal_to_the_input_is_no_change() {
         serde_json::json!(["ground", "legs"])
     );
     let cwd = tempfile::tempdir().unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_touchdown"))
-        .args(["land", "--legs", "4", "--duration", "0.1", "--dt", "0.001"])
-        .current_dir(cwd.path())
-        .output()
-        .unwrap();
+    let out = common::touchdown_in(
+        cwd.path(),
+        &["land", "--legs", "4", "--duration", "0.1", "--dt", "0.001"],
+    );
     assert!(out.status.success(), "{}", stderr(&out));
     // S2's own duration is 3 s: 0.1 is a change, and hashes the name.
     let names: Vec<String> = std::fs::read_dir(cwd.path().join("out"))
@@ -396,11 +395,10 @@ fn a_flag_equal_to_the_input_is_no_change() {
         names[0].starts_with("S2-3d-") && names[0].ends_with(".rrd"),
         "{names:?}"
     );
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_touchdown"))
-        .args(["land", "--legs", "4", "--dt", "0.001", "--scenario", "S1"])
-        .current_dir(cwd.path())
-        .output()
-        .unwrap();
+    let out = common::touchdown_in(
+        cwd.path(),
+        &["land", "--legs", "4", "--dt", "0.001", "--scenario", "S1"],
+    );
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(
         cwd.path().join("out/S1-3d.rrd").is_file(),

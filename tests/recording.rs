@@ -14,22 +14,18 @@ fn read_back(rrd: &Path) -> Recorded {
     read_rrd(rrd)
 }
 
-#[test]
-fn a_3d_recording_reads_back() {
+/// `touchdown land ARGS --rrd FILE`: its output and the recording read back.
+fn land_recorded(args: &[&str]) -> (std::process::Output, Recorded) {
     let dir = tempfile::tempdir().unwrap();
     let rrd = dir.path().join("landing.rrd");
-    let out = ok(&[
-        "land",
-        "--legs",
-        "4",
-        "--tilt",
-        "10",
-        "--rrd",
-        rrd.to_str().unwrap(),
-        "--json",
-    ]);
+    let out = ok(&[&["land"], args, &["--rrd", rrd.to_str().unwrap()]].concat());
+    (out, read_back(&rrd))
+}
+
+#[test]
+fn a_3d_recording_reads_back() {
+    let (out, back) = land_recorded(&["--legs", "4", "--tilt", "10", "--json"]);
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
-    let back = read_back(&rrd);
     let entities = &back.entities;
     for damper in ["mr", "passive"] {
         assert!(
@@ -164,11 +160,7 @@ fn spawn_without_a_viewer_says_how_to_get_one() {
 #[test]
 fn land_records_by_default_under_out() {
     let cwd = tempfile::tempdir().unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_touchdown"))
-        .args(["land", "--scenario", "S1", "--json"])
-        .current_dir(cwd.path())
-        .output()
-        .unwrap();
+    let out = common::touchdown_in(cwd.path(), &["land", "--scenario", "S1", "--json"]);
     assert!(
         out.status.success(),
         "{}",
@@ -265,18 +257,7 @@ fn every_device_records_in_both_models() {
 /// legend sits top right, clear of the touchdown peaks.
 #[test]
 fn the_blueprint_shows_each_law_beside_its_1dof_run() {
-    let dir = tempfile::tempdir().unwrap();
-    let rrd = dir.path().join("landing.rrd");
-    ok(&[
-        "land",
-        "--legs",
-        "4",
-        "--tilt",
-        "10",
-        "--rrd",
-        rrd.to_str().unwrap(),
-    ]);
-    let back = read_back(&rrd);
+    let (_, back) = land_recorded(&["--legs", "4", "--tilt", "10"]);
     let views = back.views();
     let scene = &views["Landing (m)"];
     assert_eq!(

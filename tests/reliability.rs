@@ -123,11 +123,7 @@ fn a_stiff_damper_inside_the_limit_lands_right() {
 #[test]
 fn a_refused_output_leaves_no_recording() {
     let cwd = tempfile::tempdir().unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_touchdown"))
-        .args(["land", "--json", "-o", "nodir/x.json"])
-        .current_dir(cwd.path())
-        .output()
-        .unwrap();
+    let out = common::touchdown_in(cwd.path(), &["land", "--json", "-o", "nodir/x.json"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("nodir"));
     assert_eq!(

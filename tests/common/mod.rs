@@ -23,6 +23,16 @@ pub fn touchdown(args: &[&str]) -> Output {
         .expect("runs")
 }
 
+/// Run the `touchdown` binary in folder `cwd` (for what it writes to
+/// `out/` by default).
+pub fn touchdown_in(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("runs")
+}
+
 /// Run it and insist that it succeeds.
 pub fn ok(args: &[&str]) -> Output {
     let out = touchdown(args);
