@@ -424,9 +424,9 @@ pub enum Layout<'a> {
 
 /// The first view a user gets (see [`Layout`]).
 pub fn send_blueprint(rec: &RecordingStream, layout: Layout<'_>) -> Result<(), Error> {
-    let more = |extra: Vec<ContainerLike>| {
-        let mut tabs = extra;
-        tabs.extend([
+    // The other quantities, one tab each.
+    let more = || {
+        Tabs::new([
             plot("Stroke (m)", "stroke_m"),
             plot("Stroke rate (m/s)", "stroke_rate_mps"),
             plot("Damping coefficient (N s/m)", "damping_Ns_per_m"),
@@ -436,8 +436,7 @@ pub fn send_blueprint(rec: &RecordingStream, layout: Layout<'_>) -> Result<(), E
                 "Vehicle vertical velocity (m/s)",
                 "vehicle/vertical_velocity_mps",
             ),
-        ]);
-        Tabs::new(tabs)
+        ])
     };
     let root: ContainerLike = match layout {
         Layout::Landing3d { dampers } => {
@@ -455,7 +454,7 @@ pub fn send_blueprint(rec: &RecordingStream, layout: Layout<'_>) -> Result<(), E
                     .with_origin("/world")
                     .into(),
                 forces.into(),
-                more(vec![]).into(),
+                more().into(),
             ])
             .with_column_shares([0.36, 0.5, 0.14])
             .into()
@@ -465,7 +464,7 @@ pub fn send_blueprint(rec: &RecordingStream, layout: Layout<'_>) -> Result<(), E
                 plot("Spring force k s (kN)", "spring_force_kN"),
                 plot("Total strut force |k s + c s'| (kN)", "total_force_kN"),
             ]);
-            Horizontal::new([forces.into(), more(vec![]).into()]).into()
+            Horizontal::new([forces.into(), more().into()]).into()
         }
     };
     // The scene and plots get the room; the side panels start collapsed.
