@@ -132,3 +132,63 @@ fn a_refused_output_leaves_no_recording() {
         "left something"
     );
 }
+
+/// `merge` checks each row as a fresh landing's inputs are checked, and
+/// its figures finite: an edited row is refused naming the file, the row
+/// and the column, never summarised into a null.
+#[test]
+fn merge_refuses_rows_no_landing_gives() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows = dir.path().join("rows.csv");
+    let ok = touchdown(&[
+        "batch",
+        "--campaign",
+        "dispersed-s2",
+        "--samples",
+        "20",
+        "-q",
+        "--rows",
+        rows.to_str().unwrap(),
+    ]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let text = std::fs::read_to_string(&rows).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    // Row 3 of the file (the header is line 0) with one cell replaced.
+    let edited = |name: &str, value: &str| {
+        let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+        let mut cells: Vec<String> = lines[3].split(',').map(str::to_string).collect();
+        cells[column(name)] = value.to_string();
+        lines[3] = cells.join(",");
+        let path = dir.path().join(format!("{name}.csv"));
+        std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+        path
+    };
+    for (name, value, named) in [
+        ("peak_spring_n", "NaN", "not a finite number"),
+        ("peak_total_n", "inf", "not a finite number"),
+        ("max_stroke_m", "-5", "out of range"),
+        ("velocity_mps", "-1e308", "out of range"),
+        ("damper", "skyhook-continuous", "same laws"),
+    ] {
+        let path = edited(name, value);
+        let out = touchdown(&["merge", path.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name} = {value}: {err}");
+        assert!(err.contains(named), "{name} = {value}: {err}");
+        if name != "damper" {
+            assert!(err.contains("row 3") && err.contains(name), "{err}");
+        }
+    }
+    // The file as written merges.
+    let out = touchdown(&["merge", rows.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

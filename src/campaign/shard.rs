@@ -3,6 +3,9 @@
 //! exactly the rows (and so the summary) of one run on one machine.
 
 use super::LandingRow;
+use crate::damper::DamperKind;
+use crate::description::field::{Bound, Field};
+use crate::description::{scenario, vehicle};
 use crate::error::{Error, Origin};
 use std::ops::Range;
 use std::path::Path;
@@ -59,15 +62,61 @@ pub fn read_rows(path: &Path) -> Result<Vec<LandingRow>, Error> {
         .deserialize()
         .enumerate()
         .map(|(i, row)| {
-            row.map_err(|e| Error::Parse {
+            let row: LandingRow = row.map_err(|e| Error::Parse {
                 origin: origin.clone(),
                 message: format!(
                     "row {}: {e} (expected the rows of `touchdown batch --rows`)",
                     i + 1
                 ),
-            })
+            })?;
+            check_row(
+                &row,
+                &Origin::File(format!("{} row {}", path.display(), i + 1)),
+            )?;
+            Ok(row)
         })
         .collect()
+}
+
+/// A figure a landing can report: finite and not negative.
+const fn figure(column: &'static str, unit: &'static str) -> Field {
+    Field::new(column, "", unit).min(Bound::Closed(0.0))
+}
+
+/// A row read back passes the checks a fresh landing's inputs pass (each
+/// under its CSV column's name), and its figures are finite: a NaN, an
+/// infinity or a stroke of -5 is an edited or corrupt file, not a landing.
+fn check_row(r: &LandingRow, origin: &Origin) -> Result<(), Error> {
+    let inputs = [
+        (scenario::VELOCITY.keyed("velocity_mps"), r.velocity_mps),
+        (scenario::TILT.keyed("tilt_deg"), r.tilt_deg),
+        (
+            scenario::TILT_AZIMUTH.keyed("tilt_azimuth_deg"),
+            r.tilt_azimuth_deg,
+        ),
+        (scenario::DRIFT.keyed("drift_mps"), r.drift_mps),
+        (
+            scenario::DRIFT_AZIMUTH.keyed("drift_azimuth_deg"),
+            r.drift_azimuth_deg,
+        ),
+        (
+            scenario::GROUND_STIFFNESS.keyed("ground_stiffness_n_per_m"),
+            r.ground_stiffness_n_per_m,
+        ),
+        (scenario::MU.keyed("mu"), r.mu),
+        (vehicle::MASS.keyed("mass_kg"), r.mass_kg),
+    ];
+    let figures = [
+        (figure("peak_spring_n", "N"), r.peak_spring_n),
+        (figure("peak_total_n", "N"), r.peak_total_n),
+        (figure("max_stroke_m", "m"), r.max_stroke_m),
+        (Field::new("peak_decel_g", "", "g"), r.peak_decel_g),
+    ];
+    for (field, value) in inputs.into_iter().chain(figures) {
+        field.check(value, origin)?;
+    }
+    figure("settle_s", "s").check_opt(r.settle_s, origin)?;
+    Ok(())
 }
 
 /// Put shards' rows back together in sample order, checking that they are
@@ -110,6 +159,11 @@ pub fn merge(parts: Vec<(String, Vec<LandingRow>)>) -> Result<Vec<LandingRow>, E
     rows.sort_by_key(|(i, r)| (r.sample, *i));
     let rows: Vec<LandingRow> = rows.into_iter().map(|(_, r)| r).collect();
     let per_sample = rows.iter().filter(|r| r.sample == first.sample).count();
+    let reference_laws: Vec<DamperKind> = rows
+        .iter()
+        .take_while(|r| r.sample == rows[0].sample)
+        .map(|r| r.damper)
+        .collect();
     let mut expected = 0;
     for group in rows.chunk_by(|a, b| a.sample == b.sample) {
         let sample = group[0].sample;
@@ -127,6 +181,18 @@ pub fn merge(parts: Vec<(String, Vec<LandingRow>)>) -> Result<Vec<LandingRow>, E
                 "sample {sample} comes {} times: a shard was given twice, or shards of \
                  different runs were mixed",
                 group.len() / per_sample.max(1)
+            )));
+        }
+        // Every sample lands under the campaign's laws, sample 0's.
+        let group_laws: Vec<_> = group.iter().map(|r| r.damper).collect();
+        if group_laws != reference_laws {
+            let names = |l: &[DamperKind]| l.iter().map(|d| d.name()).collect::<Vec<_>>();
+            return Err(Error::Usage(format!(
+                "sample {sample} lands under {:?}, sample 0 under {:?}: every sample of a \
+                 campaign lands under the same laws; the file was edited, or shards of different \
+                 runs were mixed",
+                names(&group_laws),
+                names(&reference_laws)
             )));
         }
         expected += 1;

@@ -44,6 +44,13 @@ impl Field {
         }
     }
 
+    /// The same range under another name (a CSV column for a TOML key).
+    pub const fn keyed(mut self, key: &'static str) -> Self {
+        self.key = key;
+        self.flag = "";
+        self
+    }
+
     pub const fn min(mut self, b: Bound) -> Self {
         self.min = b;
         self
