@@ -789,7 +789,8 @@ fn reductions(runs: &[LandingRun]) -> Option<Reductions> {
     }))
 }
 
-fn land(args: &LandArgs) -> Result<(), Error> {
+/// Land; `Ok(false)` when some run's figures are not a landing.
+fn land(args: &LandArgs) -> Result<bool, Error> {
     let (scenario, mut changed) = args.scenario.resolve()?;
     // The study's leg for the study's model, the booster in 3D.
     let default_vehicle = match args.model {
@@ -834,7 +835,7 @@ fn land(args: &LandArgs) -> Result<(), Error> {
                 sink::csv::traces(kinds.iter().map(|k| k.name()).zip(&traces))
             })?;
             target.iter().for_each(announce);
-            Ok(())
+            Ok(report.runs.iter().all(|r| r.problems.is_empty()))
         }
         ModelKind::ThreeD => {
             let model = ThreeDModel::resolved(&vehicle, &scenario)?;
@@ -872,7 +873,7 @@ fn land(args: &LandArgs) -> Result<(), Error> {
                 sink::csv::frames(kinds.iter().map(|k| k.name()).zip(&frames))
             })?;
             target.iter().for_each(announce);
-            Ok(())
+            Ok(report.runs.iter().all(|r| r.problems.is_empty()))
         }
     }
 }
@@ -1262,7 +1263,9 @@ pub fn run(cli: &Cli) -> Result<i32, Error> {
     };
     output.map_or(Ok(()), OutputArgs::check)?;
     match &cli.command {
-        Command::Land(a) => land(a).map(|_| 0),
+        // A run whose figures are not a landing (LandingRun::problems) is
+        // reported, and fails like a failed validation.
+        Command::Land(a) => land(a).map(|clean| if clean { 0 } else { 1 }),
         Command::Table(a) => table(a).map(|_| 0),
         Command::Sweep(a) => sweep(a).map(|_| 0),
         Command::Sensitivity(a) => sensitivity(a).map(|_| 0),

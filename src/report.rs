@@ -108,11 +108,15 @@ pub struct RunReport {
     pub force_target_kn: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub infeasible_steps: Option<usize>,
+    /// Why these figures are not a landing (a non-finite figure, energy
+    /// books off): empty for a good run (`LandingRun::problems`).
+    pub problems: Vec<String>,
 }
 
 impl From<&LandingRun> for RunReport {
     fn from(run: &LandingRun) -> Self {
         RunReport {
+            problems: run.problems(),
             damper: run.damper.name(),
             c_min_ns_per_m: run.c_min_ns_per_m,
             c_max_ns_per_m: run.c_max_ns_per_m,

@@ -53,7 +53,53 @@ pub struct LandingRun {
     pub force_limit: Option<ForceLimitOutcome>,
 }
 
+/// The most a 3D landing's energy books may be off, as a share of the
+/// energy at touchdown, before its figures are not reported as a landing:
+/// every shipped landing closes within 0.07%, the tests hold 1%.
+pub const ENERGY_BOOKS_BOUND: f64 = 0.01;
+
 impl LandingRun {
+    /// What makes this run's figures not a landing, as MuJoCo's
+    /// `mj_checkPos/Vel/Acc` warn: a figure that is not a finite number
+    /// (the state diverged), or energy books off by more than
+    /// [`ENERGY_BOOKS_BOUND`]. Empty for every landing the tests run; the
+    /// report says each, and `land` exits 1.
+    pub fn problems(&self) -> Vec<String> {
+        let mut problems = Vec::new();
+        for (i, l) in self.legs.iter().enumerate() {
+            let figures = [
+                ("peak spring force", Some(l.peak_spring_n)),
+                ("peak total force", Some(l.peak_total_n)),
+                ("stroke", Some(l.max_stroke_m)),
+                ("side load", l.peak_side_load_n),
+                ("ground normal force", l.peak_ground_normal_n),
+            ];
+            for (what, value) in figures {
+                if let Some(v) = value.filter(|v| !v.is_finite()) {
+                    problems.push(format!("leg {i}: {what} is {v}: the landing diverged"));
+                }
+            }
+        }
+        if let Some(v) = &self.vehicle {
+            if !v.peak_decel_g.is_finite() {
+                problems.push(format!(
+                    "peak deceleration is {}: the landing diverged",
+                    v.peak_decel_g
+                ));
+            }
+            let books = v.energy.relative_residual();
+            if !books.is_finite() || books.abs() > ENERGY_BOOKS_BOUND {
+                problems.push(format!(
+                    "the energy books are off by {:.3}% of the energy at touchdown (bound {}%): \
+                     the step did not resolve this landing; lower --dt",
+                    books * 100.0,
+                    ENERGY_BOOKS_BOUND * 100.0
+                ));
+            }
+        }
+        problems
+    }
+
     fn max_over_legs(&self, f: impl Fn(&LegMetrics) -> f64) -> f64 {
         self.legs.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
     }
@@ -103,5 +149,33 @@ impl Lander for three_d::ThreeDModel {
     }
     fn leg_weight_n(&self) -> f64 {
         self.body_mass_kg * crate::units::GRAVITY / self.legs() as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::description::{GroundModel, Scenario, Vehicle};
+
+    /// A good landing has no problems; the same run with a figure gone to
+    /// NaN, or with its energy books 2% off, is not a landing, and says why.
+    #[test]
+    fn problems_name_a_diverged_figure_and_open_books() {
+        let booster = Vehicle::load("booster").unwrap();
+        let model =
+            three_d::ThreeDModel::new(&booster, &Scenario::nominal(), GroundModel::Contact, 0.6)
+                .unwrap();
+        let (good, _) = three_d::land(&model, &booster.damper, DamperKind::Mr);
+        assert_eq!(good.problems(), Vec::<String>::new());
+        let mut diverged = good.clone();
+        diverged.legs[2].peak_total_n = f64::NAN;
+        let p = diverged.problems();
+        assert_eq!(p.len(), 1, "{p:?}");
+        assert!(p[0].contains("leg 2") && p[0].contains("NaN"), "{p:?}");
+        let mut open = good.clone();
+        let energy = &mut open.vehicle.as_mut().unwrap().energy;
+        energy.residual_j = 0.02 * energy.initial_j;
+        let p = open.problems();
+        assert!(p.len() == 1 && p[0].contains("2.000%"), "{p:?}");
     }
 }

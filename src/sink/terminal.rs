@@ -197,6 +197,18 @@ pub fn land(r: &LandReport) -> String {
 
 /// What a law could not do, said under the table.
 fn law_notes(runs: &[RunReport]) -> String {
+    let problems: String = runs
+        .iter()
+        .flat_map(|run| {
+            run.problems
+                .iter()
+                .map(move |p| format!("NOT A LANDING: {}: {p}\n", run.damper))
+        })
+        .collect();
+    problems + &force_limit_notes(runs)
+}
+
+fn force_limit_notes(runs: &[RunReport]) -> String {
     runs.iter()
         .filter_map(|run| {
             let (target, steps) = (run.force_target_kn?, run.infeasible_steps?);
