@@ -58,15 +58,19 @@ pub struct VehicleMetrics {
 /// Energy bookkeeping of a 3D run (J).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct EnergyAudit {
-    /// Kinetic + potential + stored in springs, at t = 0 and at the end.
+    /// Kinetic + potential + stored in the strut springs, at t = 0 and at
+    /// the end.
     pub initial_j: f64,
     pub final_j: f64,
-    /// Dissipated by the strut dampers, the ground's damping and friction.
+    /// Dissipated by the strut dampers and friction; and the work done on
+    /// the ground and on the struts' end stops (a strut bottoming out, or
+    /// a foot snapping to full extension): all of their force's work, so
+    /// what they still hold at the end is in it, not in `final_j`.
     pub damper_j: f64,
     pub ground_j: f64,
     pub friction_j: f64,
-    /// What the books do not explain: impacts on the rigid ground and the
-    /// end stops, solver and integration error.
+    pub end_stop_j: f64,
+    /// What the books do not explain: solver and integration error.
     pub residual_j: f64,
 }
 

@@ -288,8 +288,12 @@ impl<'m> ThreeDLanding<'m> {
         }
         let mut audit = self.audit;
         audit.final_j = self.energy();
-        audit.residual_j =
-            audit.initial_j - audit.final_j - audit.damper_j - audit.ground_j - audit.friction_j;
+        audit.residual_j = audit.initial_j
+            - audit.final_j
+            - audit.damper_j
+            - audit.ground_j
+            - audit.friction_j
+            - audit.end_stop_j;
         (frames, audit)
     }
 
@@ -649,11 +653,24 @@ impl<'m> ThreeDLanding<'m> {
             let rate_end = self.u_end[6 + i];
             let damping = self.damper[i].at(kin.strut.stroke_rate, rate_end);
             self.audit.damper_j += damping * rate_end * h;
+            // The work done on the end stops while one holds the strut: the
+            // whole force, not only its damping, so what the stiff implicit
+            // spring takes in an impact is booked too (its stored energy is
+            // then not counted in `energy`).
+            for stop in &self.springs[3 * i + 1..3 * i + 3] {
+                if stop.active {
+                    let rate = -stop.row.dot(&self.u_end);
+                    self.audit.end_stop_j += stop.force(&self.u_end, h) * rate * h;
+                }
+            }
             let ground = self.springs[3 * i];
             let (normal, friction, slip_mps) = if ground.active {
                 let f = ground.force(&self.u_end, h);
                 let rate = -ground.row.dot(&self.u_end);
-                self.audit.ground_j += ground.law.damping_ns_per_m * rate * rate * h;
+                // The whole work of the ground's force, as for the end stops:
+                // its damping, what its stiff implicit spring takes, and what
+                // it still holds (not counted again in `energy`).
+                self.audit.ground_j += f * rate * h;
                 let [lx, ly] = self.friction_impulse[i];
                 let rows = self.tangent_rows(i);
                 let slip = [rows[0].dot(&self.u_end), rows[1].dot(&self.u_end)];
@@ -714,8 +731,7 @@ impl<'m> ThreeDLanding<'m> {
             e += 0.5 * m.foot_mass_kg * v.length_squared()
                 + 0.5 * m.foot_spin_inertia() * w.length_squared()
                 + m.foot_mass_kg * GRAVITY * kin.foot.z
-                + 0.5 * m.strut_stiffness_n_per_m * kin.strut.stroke.powi(2)
-                + m.ground.stored_j(kin.touch.depth);
+                + 0.5 * m.strut_stiffness_n_per_m * kin.strut.stroke.powi(2);
         }
         e
     }
