@@ -192,3 +192,55 @@ fn merge_refuses_rows_no_landing_gives() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+    /// Random vehicles, dampers and scenarios inside the documented
+    /// ranges, at the default step or finer: each landing is refused with
+    /// a reason (a step limit) or is a landing, every figure finite and the
+    /// 3D books within 1% (`LandingRun::problems` empty). Masses,
+    /// stiffnesses and coefficients are drawn log-uniform; 0.5 s of landing
+    /// keeps a case short (400 cases measured, 64 run). Left out: bodies
+    /// lighter than their feet (under 10 kg a leg against 50 kg feet),
+    /// where a 4 kg body at 88 m/s opens the books by 1.3%, and coarser
+    /// steps (at dt = 0.1 s, 30% for a 4 kg body at 42 m/s): the guard
+    /// reports those, and `land` exits 1.
+    #[test]
+    fn in_range_inputs_land_or_are_refused(
+        log_mass in 1.0f64..6.0,
+        log_leg_k in 2.0f64..10.0,
+        log_ground_k in 3.0f64..12.0,
+        log_c in 0.0f64..9.0,
+        velocity in 0.0f64..100.0,
+        tilt in 0.0f64..60.0,
+        mu in 0.0f64..2.0,
+        log_dt in -4.0f64..-3.0,
+    ) {
+        use touchdown::damper::DamperKind;
+        use touchdown::description::{GroundModel, Scenario, Vehicle};
+        use touchdown::model::one_dof::OneDofLanding;
+        use touchdown::model::three_d::{ThreeDModel, land};
+        let mut v = Vehicle::load("booster").unwrap();
+        v.leg.mass_kg = 10f64.powf(log_mass);
+        v.leg.stiffness_n_per_m = 10f64.powf(log_leg_k);
+        v.damper.passive.c_ns_per_m = 10f64.powf(log_c);
+        let mut s = Scenario::nominal();
+        s.surface = None;
+        s.ground_stiffness_n_per_m = Some(10f64.powf(log_ground_k));
+        s.velocity_mps = velocity;
+        s.tilt_deg = tilt;
+        s.sim.dt_s = 10f64.powf(log_dt);
+        s.sim.duration_s = 0.5f64.max(s.sim.dt_s);
+        for kind in [DamperKind::Mr, DamperKind::Passive] {
+            let one = OneDofLanding::new(&v, &s);
+            if one.check_stable(&v.damper, kind).is_ok() {
+                let run = one.run(&v.damper, kind);
+                proptest::prop_assert!(run.problems().is_empty(), "1-DOF {kind:?}: {:?}", run.problems());
+            }
+            if let Ok(model) = ThreeDModel::new(&v, &s, GroundModel::Contact, mu) {
+                let (run, _) = land(&model, &v.damper, kind);
+                proptest::prop_assert!(run.problems().is_empty(), "3D {kind:?}: {:?}", run.problems());
+            }
+        }
+    }
+}

@@ -216,7 +216,7 @@ fn a_stiff_strut_takes_the_steps_its_foot_asks_for() {
 
 /// Energy at touchdown = energy at the end + what the dampers and friction
 /// dissipated + the work done on the ground and the end stops, within 1%
-/// (measured: 0.016 to 0.052%), on rigid feet and on ball-jointed pads.
+/// (measured: -0.014 to -0.027%), on rigid feet and on ball-jointed pads.
 #[test]
 fn energy_books_close() {
     use touchdown::description::Footpad;

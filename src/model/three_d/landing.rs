@@ -652,29 +652,32 @@ impl<'m> ThreeDLanding<'m> {
             let kin = self.kin[i];
             let rate_end = self.u_end[6 + i];
             let damping = self.damper[i].at(kin.strut.stroke_rate, rate_end);
-            self.audit.damper_j += damping * rate_end * h;
+            // Each force's work over the step is its impulse times the
+            // mean of the start and end velocities along it: the exact
+            // share of the kinetic energy change (an impact stopped in one
+            // step ends at rest, yet took its energy).
+            let mid = |row: &Row| 0.5 * (row.dot(&self.u) + row.dot(&self.u_end));
+            self.audit.damper_j += damping * 0.5 * (kin.strut.stroke_rate + rate_end) * h;
             // The work done on the end stops while one holds the strut: the
             // whole force, not only its damping, so what the stiff implicit
             // spring takes in an impact is booked too (its stored energy is
             // then not counted in `energy`).
             for stop in &self.springs[3 * i + 1..3 * i + 3] {
                 if stop.active {
-                    let rate = -stop.row.dot(&self.u_end);
-                    self.audit.end_stop_j += stop.force(&self.u_end, h) * rate * h;
+                    self.audit.end_stop_j -= stop.force(&self.u_end, h) * mid(&stop.row) * h;
                 }
             }
             let ground = self.springs[3 * i];
             let (normal, friction, slip_mps) = if ground.active {
                 let f = ground.force(&self.u_end, h);
-                let rate = -ground.row.dot(&self.u_end);
                 // The whole work of the ground's force, as for the end stops:
                 // its damping, what its stiff implicit spring takes, and what
                 // it still holds (not counted again in `energy`).
-                self.audit.ground_j += f * rate * h;
+                self.audit.ground_j -= f * mid(&ground.row) * h;
                 let [lx, ly] = self.friction_impulse[i];
                 let rows = self.tangent_rows(i);
                 let slip = [rows[0].dot(&self.u_end), rows[1].dot(&self.u_end)];
-                self.audit.friction_j -= lx * slip[0] + ly * slip[1];
+                self.audit.friction_j -= lx * mid(&rows[0]) + ly * mid(&rows[1]);
                 let t = kin.touch.tangents;
                 (
                     f,
