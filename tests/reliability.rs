@@ -202,9 +202,9 @@ proptest::proptest! {
     /// stiffnesses and coefficients are drawn log-uniform; 0.5 s of landing
     /// keeps a case short (400 cases measured, 64 run). Left out: bodies
     /// lighter than their feet (under 10 kg a leg against 50 kg feet),
-    /// where a 4 kg body at 88 m/s opens the books by 1.3%, and coarser
-    /// steps (at dt = 0.1 s, 30% for a 4 kg body at 42 m/s): the guard
-    /// reports those, and `land` exits 1.
+    /// where a 4 kg body at 88 m/s opens the books by 1.3 to 2.3%, and
+    /// coarser steps (at dt = 0.1 s, 1.15% for a 4 kg body at 42 m/s): the
+    /// guard reports those, and `land` exits 1 (tested below).
     #[test]
     fn in_range_inputs_land_or_are_refused(
         log_mass in 1.0f64..6.0,
@@ -243,4 +243,70 @@ proptest::proptest! {
             }
         }
     }
+}
+
+/// A landing the step cannot resolve (a 4 kg body on 50 kg feet at 88 m/s,
+/// a corner the ranges allow) is not printed as a landing: its books are
+/// off by more than 1%, the report says NOT A LANDING and why, the JSON
+/// run lists the problem, and `land` exits 1 as a failed validation does.
+#[test]
+fn a_landing_the_step_cannot_resolve_says_so_and_exits_1() {
+    let args = [
+        "land",
+        "--mass",
+        "1",
+        "--c-passive",
+        "1",
+        "--leg-stiffness",
+        "100",
+        "--ground-stiffness",
+        "3.13e6",
+        "--velocity",
+        "88.56",
+        "--tilt",
+        "42.87",
+        "--mu",
+        "0",
+        "--no-rrd",
+    ];
+    let out = touchdown(&args);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("NOT A LANDING: mr: the energy books are off by"),
+        "{text}"
+    );
+    let out = touchdown(&[&args[..], &["--json"]].concat());
+    assert_eq!(out.status.code(), Some(1));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for run in doc["runs"].as_array().unwrap() {
+        let problems = run["problems"].as_array().unwrap();
+        assert!(
+            problems.len() == 1 && problems[0].as_str().unwrap().contains("bound 1%"),
+            "{run}"
+        );
+    }
+    // The same vehicle at the shipped booster's speed is a landing.
+    let out = touchdown(&[
+        "land",
+        "--mass",
+        "1",
+        "--c-passive",
+        "1",
+        "--leg-stiffness",
+        "100",
+        "--no-rrd",
+        "--json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
 }
