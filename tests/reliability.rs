@@ -245,6 +245,18 @@ proptest::proptest! {
     }
 }
 
+/// A 1 kg-a-leg body (4 kg on the booster's 50 kg feet), nearly undamped,
+/// on soft legs.
+const LIGHT_BODY: [&str; 7] = [
+    "land",
+    "--mass",
+    "1",
+    "--c-passive",
+    "1",
+    "--leg-stiffness",
+    "100",
+];
+
 /// A landing the step cannot resolve (a 4 kg body on 50 kg feet at 88 m/s,
 /// a corner the ranges allow) is not printed as a landing: its books are
 /// off by more than 1%, the report says NOT A LANDING and why, the JSON
@@ -252,23 +264,20 @@ proptest::proptest! {
 #[test]
 fn a_landing_the_step_cannot_resolve_says_so_and_exits_1() {
     let args = [
-        "land",
-        "--mass",
-        "1",
-        "--c-passive",
-        "1",
-        "--leg-stiffness",
-        "100",
-        "--ground-stiffness",
-        "3.13e6",
-        "--velocity",
-        "88.56",
-        "--tilt",
-        "42.87",
-        "--mu",
-        "0",
-        "--no-rrd",
-    ];
+        &LIGHT_BODY[..],
+        &[
+            "--ground-stiffness",
+            "3.13e6",
+            "--velocity",
+            "88.56",
+            "--tilt",
+            "42.87",
+            "--mu",
+            "0",
+            "--no-rrd",
+        ],
+    ]
+    .concat();
     let out = touchdown(&args);
     assert_eq!(
         out.status.code(),
@@ -292,17 +301,7 @@ fn a_landing_the_step_cannot_resolve_says_so_and_exits_1() {
         );
     }
     // The same vehicle at the shipped booster's speed is a landing.
-    let out = touchdown(&[
-        "land",
-        "--mass",
-        "1",
-        "--c-passive",
-        "1",
-        "--leg-stiffness",
-        "100",
-        "--no-rrd",
-        "--json",
-    ]);
+    let out = touchdown(&[&LIGHT_BODY[..], &["--no-rrd", "--json"]].concat());
     assert_eq!(
         out.status.code(),
         Some(0),

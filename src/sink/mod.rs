@@ -54,7 +54,8 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
 }
 
 /// The folder `path` is in (`.` for a bare file name).
-fn folder(path: &Path) -> PathBuf {
+/// The folder `path` goes into (`.` for a bare file name).
+pub(crate) fn folder(path: &Path) -> PathBuf {
     match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),

@@ -70,22 +70,8 @@ impl Recording {
                 })
             }
             RecordingTarget::File(path) => {
-                let dir = match path.parent() {
-                    Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-                    _ => PathBuf::from("."),
-                };
-                if !dir.is_dir() {
-                    return Err(write_error(
-                        path,
-                        format!(
-                            "folder {} does not exist; create it or choose another path",
-                            dir.display()
-                        ),
-                    ));
-                }
-                if path.is_dir() {
-                    return Err(write_error(path, "it is a directory; give a file name"));
-                }
+                super::check_writable(path)?;
+                let dir = super::folder(path);
                 let file_name = path
                     .file_name()
                     .map(|n| n.to_string_lossy().into_owned())
