@@ -328,6 +328,14 @@ impl RecordingArgs {
             name.push_str(&format!("-{:08x}", h.finish() as u32));
         }
         let dir = PathBuf::from("out");
+        if dir.exists() && !dir.is_dir() {
+            return Err(Error::Write {
+                path: dir,
+                source: std::io::Error::other(
+                    "it is a file, and recordings go into the folder out/ unless told: move the file away, or give --rrd PATH or --no-rrd",
+                ),
+            });
+        }
         std::fs::create_dir_all(&dir).map_err(|source| Error::Write {
             path: dir.clone(),
             source,
@@ -805,6 +813,7 @@ fn land(args: &LandArgs) -> Result<bool, Error> {
             for &kind in kinds {
                 landing.check_stable(&vehicle.damper, kind)?;
             }
+            landing.check_memory(kinds.len())?;
             let (runs, traces): (Vec<LandingRun>, Vec<Trace>) = kinds
                 .iter()
                 .map(|&kind| landing.run_traced(&vehicle.damper, kind))
@@ -839,6 +848,7 @@ fn land(args: &LandArgs) -> Result<bool, Error> {
         }
         ModelKind::ThreeD => {
             let model = ThreeDModel::resolved(&vehicle, &scenario)?;
+            model.check_memory(kinds.len())?;
             let (runs, frames): (Vec<LandingRun>, Vec<Vec<Frame>>) = kinds
                 .iter()
                 .map(|&kind| three_d::land(&model, &vehicle.damper, kind))
@@ -994,7 +1004,7 @@ fn validate(args: &ValidateArgs) -> Result<bool, Error> {
     Ok(report.pass)
 }
 
-fn batch(args: &BatchArgs) -> Result<(), Error> {
+fn batch(args: &BatchArgs) -> Result<bool, Error> {
     let mut c = Campaign::load(&args.campaign)?;
     if let Some(n) = args.samples {
         c.campaign.samples = n;
@@ -1055,10 +1065,11 @@ fn batch(args: &BatchArgs) -> Result<(), Error> {
         &summary,
         |s| format!("{heading}\n{}", sink::terminal::campaign_summary(s)),
         sink::csv::campaign_summary,
-    )
+    )?;
+    Ok(summary.all_landed())
 }
 
-fn merge(args: &MergeArgs) -> Result<(), Error> {
+fn merge(args: &MergeArgs) -> Result<bool, Error> {
     args.merged.check(&args.output)?;
     let parts = args
         .files
@@ -1078,7 +1089,8 @@ fn merge(args: &MergeArgs) -> Result<(), Error> {
             )
         },
         sink::csv::campaign_summary,
-    )
+    )?;
+    Ok(summary.all_landed())
 }
 
 fn pareto(args: &ParetoArgs) -> Result<(), Error> {
@@ -1270,8 +1282,8 @@ pub fn run(cli: &Cli) -> Result<i32, Error> {
         Command::Sweep(a) => sweep(a).map(|_| 0),
         Command::Sensitivity(a) => sensitivity(a).map(|_| 0),
         Command::Validate(a) => validate(a).map(|pass| if pass { 0 } else { 1 }),
-        Command::Batch(a) => batch(a).map(|_| 0),
-        Command::Merge(a) => merge(a).map(|_| 0),
+        Command::Batch(a) => batch(a).map(|landed| if landed { 0 } else { 1 }),
+        Command::Merge(a) => merge(a).map(|landed| if landed { 0 } else { 1 }),
         Command::Plot(a) => plot(a).map(|_| 0),
         Command::Pareto(a) => pareto(a).map(|_| 0),
     }

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let cli = touchdown::cli::Cli::parse();
+    touchdown::sink::temporary::remove_on_interrupt();
     match touchdown::cli::run(&cli) {
         Ok(code) => ExitCode::from(code as u8),
         Err(e) => {

@@ -108,6 +108,9 @@ pub struct RunReport {
     pub force_target_kn: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub infeasible_steps: Option<usize>,
+    /// Peak-minimising law only: the stroke it must stop within (cm).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stroke_limit_cm: Option<f64>,
     /// Why these figures are not a landing (a non-finite figure, energy
     /// books off): empty for a good run (`LandingRun::problems`).
     pub problems: Vec<String>,
@@ -126,6 +129,7 @@ impl From<&LandingRun> for RunReport {
             settle_s: run.vehicle.as_ref().map_or(run.settle_s(), |v| v.settle_s),
             force_target_kn: run.force_limit.map(|f| kn(f.target_n)),
             infeasible_steps: run.force_limit.map(|f| f.infeasible_steps),
+            stroke_limit_cm: run.force_limit.and_then(|f| f.stroke_limit_m).map(cm),
             peak_side_load_kn: run
                 .vehicle
                 .map(|_| kn(max_of(&run.legs, |l| l.peak_side_load_n))),

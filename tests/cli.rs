@@ -149,7 +149,7 @@ fn bad_input_exits_2_naming_the_field() {
         ),
         (
             vec!["land", "--model", "1dof", "--vehicle", &spencer_c1],
-            "damper.device.spencer.c1a_ns_per_m = -28300 is out of range; allowed: finite number, 0 < damper.device.spencer.c1a_ns_per_m (N s/m)",
+            "damper.device.spencer.c1a_ns_per_m = -28300 is out of range; allowed: finite number, 0 < damper.device.spencer.c1a_ns_per_m <= 1e9 (N s/m)",
         ),
         (
             vec!["land", "--model", "1dof", "--vehicle", &spencer_key],

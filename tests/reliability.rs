@@ -309,3 +309,294 @@ fn a_landing_the_step_cannot_resolve_says_so_and_exits_1() {
         String::from_utf8_lossy(&out.stdout)
     );
 }
+
+/// A one-line file of a megabyte is not quoted back whole: the message
+/// names the line and column and shows an excerpt around the error.
+#[test]
+fn a_long_line_is_quoted_as_an_excerpt() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("long.toml");
+    let line = format!("name = \"booster\" {}", "x".repeat(1_000_000));
+    std::fs::write(&path, &line).unwrap();
+    let out = touchdown(&["land", "--vehicle", path.to_str().unwrap(), "--no-rrd"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{}", &err[..err.len().min(500)]);
+    assert!(err.len() < 1000, "{} bytes of message", err.len());
+    assert!(
+        err.contains("line 1, column 18") && err.contains("excerpt") && err.contains("booster"),
+        "{err}"
+    );
+}
+
+/// A file named `out` where the recordings go by default is named, with
+/// the ways round it; nothing is written.
+#[test]
+fn a_file_named_out_is_explained() {
+    let cwd = tempfile::tempdir().unwrap();
+    std::fs::write(cwd.path().join("out"), b"mine").unwrap();
+    let out = common::touchdown_in(cwd.path(), &["land", "--model", "1dof"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("it is a file") && err.contains("--rrd PATH") && err.contains("--no-rrd"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(cwd.path().join("out")).unwrap(), b"mine");
+    assert_eq!(std::fs::read_dir(cwd.path()).unwrap().count(), 1);
+}
+
+/// What a cut-short, edited or mistaken rows file looks like to `merge`:
+/// each named for what it is.
+#[test]
+fn merge_says_what_is_wrong_with_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows = dir.path().join("rows.csv");
+    let ok = touchdown(&[
+        "batch",
+        "--campaign",
+        "dispersed-s2",
+        "--samples",
+        "10",
+        "-q",
+        "--rows",
+        rows.to_str().unwrap(),
+    ]);
+    assert!(ok.status.success());
+    let text = std::fs::read_to_string(&rows).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let write = |name: &str, lines: &[&str]| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+        path
+    };
+    // The last line lost (a run stopped, a full disk): sample 9 has one of
+    // its two landings.
+    let cut = write("cut.csv", &lines[..lines.len() - 1]);
+    // A sample index past the campaign's 10.
+    let past_line = lines[lines.len() - 1].replacen(",9,", ",10,", 1);
+    let past = write("past.csv", &[&lines[..], &[past_line.as_str()]].concat());
+    for (path, named) in [
+        (&cut, "sample 9 has 1 of its 2 landings"),
+        (
+            &past,
+            "sample 10 is past the end of a campaign of 10 samples",
+        ),
+        (&dir.path().to_path_buf(), "it is a folder"),
+    ] {
+        let out = touchdown(&["merge", path.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains(named), "{err}");
+    }
+}
+
+/// SIGINT while a recording is being written: the run exits as
+/// interrupted (130) and leaves nothing behind.
+#[cfg(target_os = "linux")]
+#[test]
+fn an_interrupted_run_leaves_nothing_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    // An hour of 1-DOF landing: seconds of recording to interrupt.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(["land", "--model", "1dof", "--duration", "3600"])
+        .args(["--rrd", "long.rrd"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    let temporary = || {
+        std::fs::read_dir(dir.path())
+            .unwrap()
+            .flatten()
+            .any(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+    };
+    while !temporary() {
+        assert!(
+            started.elapsed().as_secs() < 120,
+            "no temporary appeared in 2 minutes"
+        );
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+            panic!("finished before it could be interrupted: {status}: {err}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let killed = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{status}");
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().collect();
+    assert!(left.is_empty(), "left {left:?}");
+}
+
+/// A disk that fills while an output is written (a 64 KiB tmpfs; mounting
+/// one needs root, which CI has): the error says so, and nothing is left.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_disk_says_so_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let disk = dir.path().join("disk");
+    std::fs::create_dir(&disk).unwrap();
+    let mounted = std::process::Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=64k", "tmpfs"])
+        .arg(&disk)
+        .output();
+    if !mounted.is_ok_and(|o| o.status.success()) {
+        eprintln!("skipped: mounting a tmpfs needs root");
+        return;
+    }
+    let recording = disk.join("x.rrd");
+    let table = disk.join("x.csv");
+    let runs = [
+        touchdown(&["land", "--rrd", recording.to_str().unwrap()]),
+        touchdown(&["land", "--no-rrd", "--csv", "-o", table.to_str().unwrap()]),
+    ];
+    let left = std::fs::read_dir(&disk).unwrap().count();
+    let _ = std::process::Command::new("umount").arg(&disk).status();
+    for out in runs {
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains("No space left on device"), "{err}");
+    }
+    assert_eq!(left, 0, "left files on the full disk");
+}
+
+/// A landing whose samples would not fit in memory is refused before it
+/// starts, saying how much it needs (an hour at 0.1 ms: 36 million frames
+/// of two landings, tens of GB).
+#[test]
+fn a_landing_too_long_for_memory_is_refused() {
+    let out = touchdown(&["land", "--dt", "1e-4", "--duration", "3600", "--no-rrd"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("36000001 samples") && err.contains("GB of memory") && err.contains("free"),
+        "{err}"
+    );
+}
+
+/// At 20 m/s no force stops the study's leg in 1.5 m: the
+/// peak-minimising law says its stroke ran past the limit, never that it
+/// held the target it chased up.
+#[test]
+fn peak_min_says_when_its_stroke_limit_cannot_hold() {
+    let out = touchdown(&[
+        "land",
+        "--model",
+        "1dof",
+        "--damper",
+        "peak-min",
+        "--velocity",
+        "20",
+        "--no-rrd",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("past its 150.0 cm limit") && !text.contains("at or under"),
+        "{text}"
+    );
+    // At the shipped speed it holds: the stroke within the limit.
+    let out = touchdown(&[
+        "land", "--model", "1dof", "--damper", "peak-min", "--no-rrd", "--json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let run = &doc["runs"][0];
+    assert_eq!(run["stroke_limit_cm"].as_f64(), Some(150.0));
+    assert!(run["max_disp_cm"].as_f64().unwrap() <= 150.0, "{run}");
+}
+
+/// A campaign of landings the step cannot resolve (the light body of the
+/// guard test above, dispersed a little): each such row says why, the
+/// summary lists the samples and leaves them out of its figures, and
+/// `batch` and `merge` exit 1 as `land` does.
+#[test]
+fn a_campaign_says_which_samples_are_not_landings() {
+    let dir = tempfile::tempdir().unwrap();
+    let booster = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/booster.toml"),
+    )
+    .unwrap()
+    .replace("mass_kg = 5000.0", "mass_kg = 1.0")
+    .replace("stiffness_n_per_m = 150000.0", "stiffness_n_per_m = 100.0")
+    .replace("c_ns_per_m = 15000.0", "c_ns_per_m = 1.0");
+    std::fs::write(dir.path().join("light.toml"), booster).unwrap();
+    let campaign = dir.path().join("light-campaign.toml");
+    std::fs::write(
+        &campaign,
+        r#"name = "light"
+description = "a 4 kg body on 50 kg feet at 88 m/s"
+vehicle = "light.toml"
+scenario = "S2"
+dampers = ["passive"]
+model = "3d"
+samples = 4
+seed = 1
+
+[dispersions]
+velocity_mps = { dist = "uniform", min = 88.5, max = 88.6 }
+tilt_deg = { dist = "uniform", min = 42.8, max = 42.9 }
+tilt_azimuth_deg = { dist = "uniform", min = 0.0, max = 0.001 }
+ground_stiffness_n_per_m = { dist = "uniform", min = 3.12e6, max = 3.14e6 }
+mu = { dist = "uniform", min = 0.0, max = 0.0001 }
+mass_kg = { dist = "uniform", min = 1.0, max = 1.0001 }
+"#,
+    )
+    .unwrap();
+    let rows = dir.path().join("rows.csv");
+    let out = touchdown(&[
+        "batch",
+        "--campaign",
+        campaign.to_str().unwrap(),
+        "-q",
+        "--json",
+        "--rows",
+        rows.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let failed: Vec<u64> = doc["dampers"][0]["not_landings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert!(!failed.is_empty(), "{doc}");
+    let landed = doc["dampers"][0]["landings"].as_u64().unwrap();
+    assert_eq!(landed + failed.len() as u64, 4, "{doc}");
+    // The rows say why, in their own column.
+    let mut reader = csv::Reader::from_path(&rows).unwrap();
+    let column = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "problems")
+        .unwrap();
+    for record in reader.records() {
+        let record = record.unwrap();
+        let sample: u64 = record[4].parse().unwrap();
+        assert_eq!(
+            record[column].contains("energy books are off"),
+            failed.contains(&sample),
+            "{record:?}"
+        );
+    }
+    let out = touchdown(&["merge", rows.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("NOT A LANDING: passive:"));
+}

@@ -68,6 +68,18 @@ pub struct LandingRow {
     pub tipped_over: Option<bool>,
     /// When the landing settled (s); empty when it did not within the run.
     pub settle_s: Option<f64>,
+    /// Why this is not a landing ([`LandingRun::problems`], joined by
+    /// "; "); empty when it is one. Its figures are then left out of the
+    /// summary. (Absent from rows written before the column was added.)
+    #[serde(default)]
+    pub problems: Option<String>,
+}
+
+impl LandingRow {
+    /// Whether the step resolved this landing (no problems).
+    pub fn is_landing(&self) -> bool {
+        self.problems.is_none()
+    }
 }
 
 /// Land the samples in `samples` (a shard's share, or all of them) with
@@ -152,6 +164,7 @@ fn row(
             None,
         ),
     };
+    let problems = Some(run.problems().join("; ")).filter(|p| !p.is_empty());
     LandingRow {
         campaign: campaign.name.clone(),
         seed: campaign.seed,
@@ -177,5 +190,6 @@ fn row(
             .vehicle
             .as_ref()
             .map_or_else(|| run.settle_s(), |v| v.settle_s),
+        problems,
     }
 }

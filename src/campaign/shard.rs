@@ -54,6 +54,14 @@ impl FromStr for Shard {
 /// Read the rows a `batch --rows` run wrote.
 pub fn read_rows(path: &Path) -> Result<Vec<LandingRow>, Error> {
     let origin = Origin::File(path.display().to_string());
+    if path.is_dir() {
+        return Err(Error::Read {
+            path: path.to_path_buf(),
+            source: std::io::Error::other(
+                "it is a folder; give the files that `batch --rows` wrote",
+            ),
+        });
+    }
     let file = std::fs::File::open(path).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         source,
@@ -167,6 +175,14 @@ pub fn merge(parts: Vec<(String, Vec<LandingRow>)>) -> Result<Vec<LandingRow>, E
     let mut expected = 0;
     for group in rows.chunk_by(|a, b| a.sample == b.sample) {
         let sample = group[0].sample;
+        if sample >= first.samples {
+            return Err(Error::Usage(format!(
+                "sample {sample} is past the end of a campaign of {} samples (0..={}): \
+                 the file was edited, or is not from this run",
+                first.samples,
+                first.samples.saturating_sub(1)
+            )));
+        }
         if sample != expected {
             return Err(Error::Usage(format!(
                 "sample {expected} of {} is missing (the next present is {sample}): \
@@ -174,13 +190,21 @@ pub fn merge(parts: Vec<(String, Vec<LandingRow>)>) -> Result<Vec<LandingRow>, E
                 first.samples
             )));
         }
-        let mut laws: Vec<_> = group.iter().map(|r| r.damper).collect();
-        laws.dedup();
-        if laws.len() != group.len() || group.len() != per_sample {
+        let laws: Vec<_> = group.iter().map(|r| r.damper).collect();
+        let repeated = (1..laws.len()).any(|i| laws[..i].contains(&laws[i]));
+        if repeated || group.len() > per_sample {
             return Err(Error::Usage(format!(
-                "sample {sample} comes {} times: a shard was given twice, or shards of \
-                 different runs were mixed",
-                group.len() / per_sample.max(1)
+                "sample {sample} comes more than once ({} rows for {per_sample} laws): a shard \
+                 was given twice, or shards of different runs were mixed",
+                group.len()
+            )));
+        }
+        if group.len() < per_sample {
+            return Err(Error::Usage(format!(
+                "sample {sample} has {} of its {per_sample} landings: a rows file was cut \
+                 short (its run did not finish, or the disk filled) or edited; rerun that \
+                 shard and merge again",
+                group.len()
             )));
         }
         // Every sample lands under the campaign's laws, sample 0's.

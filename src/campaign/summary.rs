@@ -45,7 +45,11 @@ impl Spread {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DamperSummary {
     pub damper: DamperKind,
+    /// Landings summarised: the law's rows that are landings.
     pub landings: usize,
+    /// The samples whose landing under this law is not one (its rows say
+    /// why): left out of the figures, unless every landing is one of them.
+    pub not_landings: Vec<usize>,
     pub peak_spring_n: Spread,
     pub peak_total_n: Spread,
     pub max_stroke_m: Spread,
@@ -111,11 +115,23 @@ pub fn summarise(rows: &[LandingRow]) -> Option<CampaignSummary> {
     let dampers = kinds
         .iter()
         .map(|&kind| {
-            let of: Vec<&LandingRow> = rows.iter().filter(|r| r.damper == kind).collect();
+            let all: Vec<&LandingRow> = rows.iter().filter(|r| r.damper == kind).collect();
+            let not_landings: Vec<usize> = all
+                .iter()
+                .filter(|r| !r.is_landing())
+                .map(|r| r.sample)
+                .collect();
+            // A spread needs values: with no landing left, the figures are
+            // of the failed ones, which `not_landings` then lists in full.
+            let of: Vec<&LandingRow> = match not_landings.len() < all.len() {
+                true => all.iter().copied().filter(|r| r.is_landing()).collect(),
+                false => all,
+            };
             let spread = |f: fn(&LandingRow) -> f64| Spread::of(of.iter().map(|r| f(r)).collect());
             DamperSummary {
                 damper: kind,
-                landings: of.len(),
+                landings: of.iter().filter(|r| r.is_landing()).count(),
+                not_landings,
                 peak_spring_n: spread(|r| r.peak_spring_n),
                 peak_total_n: spread(|r| r.peak_total_n),
                 max_stroke_m: spread(|r| r.max_stroke_m),
@@ -136,6 +152,13 @@ pub fn summarise(rows: &[LandingRow]) -> Option<CampaignSummary> {
         landed_samples: landed.len(),
         dampers,
     })
+}
+
+impl CampaignSummary {
+    /// Whether every landing of the campaign is one (none has problems).
+    pub fn all_landed(&self) -> bool {
+        self.dampers.iter().all(|d| d.not_landings.is_empty())
+    }
 }
 
 #[cfg(test)]

@@ -189,6 +189,7 @@ impl DamperLaw for ForceLimit {
         Some(ForceLimitOutcome {
             target_n: self.target,
             infeasible_steps: self.saturated_steps,
+            stroke_limit_m: None,
         })
     }
 }

@@ -79,6 +79,8 @@ pub struct ForceLimitOutcome {
     pub target_n: f64,
     /// Steps in which even c_min passed the target (summed over struts).
     pub infeasible_steps: usize,
+    /// Peak-minimising law only: the stroke it must stop within (m).
+    pub stroke_limit_m: Option<f64>,
 }
 
 impl ForceLimitOutcome {
@@ -90,6 +92,7 @@ impl ForceLimitOutcome {
             .reduce(|a, b| ForceLimitOutcome {
                 target_n: a.target_n,
                 infeasible_steps: a.infeasible_steps + b.infeasible_steps,
+                ..a
             })
     }
 }

@@ -143,6 +143,11 @@ impl DamperLaw for PeakMin {
         self.mr
     }
     fn force_limit(&self) -> Option<ForceLimitOutcome> {
-        self.limit.and_then(|l| l.force_limit())
+        self.limit
+            .and_then(|l| l.force_limit())
+            .map(|o| ForceLimitOutcome {
+                stroke_limit_m: Some(self.settings.stroke_limit_m),
+                ..o
+            })
     }
 }

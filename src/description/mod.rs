@@ -27,8 +27,75 @@ pub(crate) struct Shipped {
 pub(crate) fn parse_toml<T: DeserializeOwned>(text: &str, origin: &Origin) -> Result<T, Error> {
     toml::from_str(text).map_err(|e| Error::Parse {
         origin: origin.clone(),
-        message: e.to_string().trim_end().replace('\n', "\n  "),
+        message: parse_message(text, &e),
     })
+}
+
+/// The longest line of a parse message quoted back whole; a longer one (a
+/// 50 MB one-line file) is shown as an excerpt around the error.
+const QUOTE_LIMIT: usize = 160;
+
+/// The parser's message, indented under the origin, with long source lines
+/// cut to an excerpt around the place the parser points at.
+fn parse_message(text: &str, e: &toml::de::Error) -> String {
+    let full = e.to_string();
+    if full.lines().all(|l| l.chars().count() <= QUOTE_LIMIT) {
+        return full.trim_end().replace('\n', "\n  ");
+    }
+    let what = shorten(e.message().trim_end(), QUOTE_LIMIT);
+    let Some(span) = e.span().filter(|s| s.start <= text.len()) else {
+        return what;
+    };
+    let start = span.start;
+    let before = &text[..floor_boundary(text, start)];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = before[line_start..].chars().count() + 1;
+    // Up to 40 characters either side of the error, on its line.
+    let rest = &text[before.len()..];
+    let line_rest = &rest[..rest.find('\n').unwrap_or(rest.len())];
+    let lead: String = {
+        let mut v: Vec<char> = before[line_start..].chars().rev().take(40).collect();
+        v.reverse();
+        v.into_iter().collect()
+    };
+    let trail: String = line_rest.chars().take(40).collect();
+    let cut_front = lead.chars().count() < column - 1;
+    let cut_back = trail.chars().count() < line_rest.chars().count();
+    let excerpt = format!(
+        "{}{lead}{trail}{}",
+        if cut_front { "..." } else { "" },
+        if cut_back { "..." } else { "" }
+    );
+    let caret = " ".repeat(lead.chars().count() + if cut_front { 3 } else { 0 });
+    format!(
+        "TOML parse error at line {line}, column {column} (the line is {} characters; an excerpt):\n    {excerpt}\n    {caret}^\n  {what}",
+        before[line_start..].chars().count() + line_rest.chars().count()
+    )
+}
+
+/// `s` whole if it is at most `limit` characters, else its start and a count
+/// of what was left out.
+fn shorten(s: &str, limit: usize) -> String {
+    let n = s.chars().count();
+    if n <= limit {
+        return s.replace('\n', "\n  ");
+    }
+    let head: String = s.chars().take(limit).collect();
+    format!(
+        "{}... ({} more characters)",
+        head.replace('\n', "\n  "),
+        n - limit
+    )
+}
+
+/// The largest char boundary of `s` at or below `i`.
+fn floor_boundary(s: &str, mut i: usize) -> usize {
+    i = i.min(s.len());
+    while !s.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
 }
 
 /// Find `spec` among the shipped files (by name, case-insensitively), or

@@ -547,6 +547,16 @@ impl OneDofLanding {
     }
 
     /// Land and keep the trace.
+    /// Refuse `landings` traced runs of this landing if their samples
+    /// would not fit in the memory free now.
+    pub fn check_memory(&self, landings: usize) -> Result<(), Error> {
+        super::memory::check_fits(
+            self.model.steps + 1,
+            landings * std::mem::size_of::<LegSample>(),
+            super::memory::OVERHEAD_1DOF,
+        )
+    }
+
     pub fn run_traced(&self, dampers: &DamperSettings, kind: DamperKind) -> (LandingRun, Trace) {
         let mut trace = Trace::with_capacity(self.model.steps + 1);
         let run = self.run_observed(dampers, kind, &mut trace);

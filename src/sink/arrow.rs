@@ -62,6 +62,14 @@ pub fn campaign_rows(rows: &[LandingRow]) -> Result<Vec<u8>, Error> {
             "settle_s",
             Arc::new(rows.iter().map(|r| r.settle_s).collect::<Float64Array>()),
         ),
+        (
+            "problems",
+            Arc::new(
+                rows.iter()
+                    .map(|r| r.problems.as_deref())
+                    .collect::<StringArray>(),
+            ),
+        ),
     ];
     let schema = Arc::new(Schema::new(
         columns
@@ -83,5 +91,8 @@ pub fn campaign_rows(rows: &[LandingRow]) -> Result<Vec<u8>, Error> {
 /// The optional figures are nullable whether or not this batch has nulls,
 /// so every shard's file has the same schema.
 fn nullable(name: &str) -> bool {
-    matches!(name, "bottomed_out" | "tipped_over" | "settle_s")
+    matches!(
+        name,
+        "bottomed_out" | "tipped_over" | "settle_s" | "problems"
+    )
 }

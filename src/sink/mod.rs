@@ -5,12 +5,14 @@ pub mod arrow;
 pub mod csv;
 pub mod plot;
 pub mod rerun;
+pub mod temporary;
 pub mod terminal;
 
 use crate::error::Error;
 use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+pub use temporary::Temporary;
 
 /// A report as pretty JSON, with a trailing newline.
 pub fn json<T: Serialize>(report: &T) -> String {
@@ -22,38 +24,17 @@ pub fn json<T: Serialize>(report: &T) -> String {
 /// Write `contents` to `path` atomically: into a temporary file beside it,
 /// then renamed over it, so that a failure leaves no partial file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
-    let write_err = |source| Error::Write {
-        path: path.to_path_buf(),
-        source,
-    };
-    check_writable(path)?;
-    let dir = folder(path);
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".touchdown-")
-        .suffix(".tmp")
-        .tempfile_in(&dir)
-        .map_err(|e| write_err(std::io::Error::new(e.kind(), e.kind().to_string())))?;
-    tmp.write_all(contents).map_err(write_err)?;
-    // A temporary file is private (0600); an output is an ordinary file.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        tmp.as_file()
-            .set_permissions(std::fs::Permissions::from_mode(0o644))
-            .map_err(write_err)?;
-    }
-    tmp.as_file().sync_all().map_err(write_err)?;
-    // The temporary's own path says nothing useful to the user: drop it.
-    tmp.persist(path).map_err(|e| {
-        write_err(std::io::Error::new(
-            e.error.kind(),
-            e.error.kind().to_string(),
-        ))
-    })?;
-    Ok(())
+    let (tmp, mut file) = Temporary::beside(path)?;
+    file.write_all(contents)
+        .and_then(|_| file.sync_all())
+        .map_err(|source| Error::Write {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    drop(file);
+    tmp.persist()
 }
 
-/// The folder `path` is in (`.` for a bare file name).
 /// The folder `path` goes into (`.` for a bare file name).
 pub(crate) fn folder(path: &Path) -> PathBuf {
     match path.parent() {

@@ -43,8 +43,8 @@ pub enum RecordingTarget {
 /// unfinished (an error on the way), it leaves nothing behind.
 pub struct Recording {
     stream: Option<RecordingStream>,
-    /// The temporary file and the final path, for a file target.
-    file: Option<(PathBuf, PathBuf)>,
+    /// The file being written, for a file target.
+    file: Option<super::Temporary>,
 }
 
 fn write_error(path: &Path, message: impl Into<String>) -> Error {
@@ -70,24 +70,15 @@ impl Recording {
                 })
             }
             RecordingTarget::File(path) => {
-                super::check_writable(path)?;
-                let dir = super::folder(path);
-                let file_name = path
-                    .file_name()
-                    .map(|n| n.to_string_lossy().into_owned())
-                    .unwrap_or_default();
-                let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
-                // Fail now, with the path, if the folder cannot take a file.
-                std::fs::write(&tmp, b"").map_err(|source| Error::Write {
-                    path: path.clone(),
-                    source,
-                })?;
+                // Fails now, with the path, if the folder cannot take a file.
+                let (tmp, file) = super::Temporary::beside(path)?;
+                drop(file);
                 let stream = builder
-                    .save(&tmp)
+                    .save(tmp.path())
                     .map_err(|e| write_error(path, e.to_string()))?;
                 Ok(Recording {
                     stream: Some(stream),
-                    file: Some((tmp, path.clone())),
+                    file: Some(tmp),
                 })
             }
         }
@@ -102,26 +93,48 @@ impl Recording {
         let stream = self.stream.take().expect("an open recording");
         let flushed = stream.flush_blocking();
         drop(stream);
-        if let Some((tmp, path)) = self.file.take() {
+        if let Some(tmp) = self.file.take() {
             if let Err(e) = flushed {
-                let _ = std::fs::remove_file(&tmp);
-                return Err(write_error(&path, e.to_string()));
+                // Probed while the partial file still fills the disk.
+                let path = tmp.target().to_path_buf();
+                let why = why_unwritten(&path, e);
+                drop(tmp);
+                return Err(write_error(&path, why));
             }
-            std::fs::rename(&tmp, &path).map_err(|source| {
-                let _ = std::fs::remove_file(&tmp);
-                Error::Write { path, source }
-            })?;
+            tmp.persist()?;
         }
         Ok(())
     }
 }
 
+/// Rerun's writer thread stops on the first failed write and says only
+/// "File-writer thread shut down prematurely": find the cause by writing a
+/// probe beside the output (a full disk says "No space left on device").
+fn why_unwritten(path: &Path, rerun_says: impl std::fmt::Display) -> String {
+    let probe = super::Temporary::beside(path).and_then(|(tmp, mut file)| {
+        use std::io::Write;
+        let written = file
+            .write_all(&[0u8; 64 * 1024])
+            .and_then(|_| file.sync_all());
+        drop(tmp);
+        written.map_err(|source| Error::Write {
+            path: path.to_path_buf(),
+            source,
+        })
+    });
+    match probe {
+        Err(Error::Write { source, .. }) => {
+            format!("the recording could not be written whole: {source}")
+        }
+        _ => format!("the recording could not be written whole ({rerun_says})"),
+    }
+}
+
 impl Drop for Recording {
     fn drop(&mut self) {
+        // The stream closes its file before the temporary is removed.
         drop(self.stream.take());
-        if let Some((tmp, _)) = self.file.take() {
-            let _ = std::fs::remove_file(tmp);
-        }
+        drop(self.file.take());
     }
 }
 

@@ -213,7 +213,18 @@ fn force_limit_notes(runs: &[RunReport]) -> String {
         .filter_map(|run| {
             let (target, steps) = (run.force_target_kn?, run.infeasible_steps?);
             let peak = run.peak_total_kn;
-            Some(if steps > 0 {
+            let overrun = run
+                .stroke_limit_cm
+                .filter(|&limit| run.max_disp_cm > limit * (1.0 + 1e-9));
+            Some(if let Some(limit) = overrun {
+                format!(
+                    "{}: the stroke ran to {:.1} cm, past its {limit:.1} cm limit: no force the \
+                     device can make stops the leg within it at this speed, and the target \
+                     rose to {target:.1} kN chasing it; give the law more stroke \
+                     (--stroke-limit) or land slower\n",
+                    run.damper, run.max_disp_cm
+                )
+            } else if steps > 0 {
                 format!(
                     "{}: the {target:.1} kN target is infeasible here: even c_min passes it in \
                      {steps} steps (the spring force alone is over it); raise --force-target\n",
@@ -654,12 +665,48 @@ pub fn campaign_summary(s: &CampaignSummary) -> String {
         _ => String::new(),
     };
     format!(
-        "{} of {} samples, {landings} landings per law\n\n{}\n{}{versus}",
+        "{} of {} samples, {landings} landings per law\n\n{}\n{}{versus}{}",
         s.landed_samples,
         s.samples,
         t.render(),
-        p.render()
+        p.render(),
+        not_landings(s)
     )
+}
+
+/// The samples a law did not land (the step did not resolve them), said
+/// under the tables: their figures are not in them.
+fn not_landings(s: &CampaignSummary) -> String {
+    s.dampers
+        .iter()
+        .filter(|d| !d.not_landings.is_empty())
+        .map(|d| {
+            let shown: Vec<String> = d
+                .not_landings
+                .iter()
+                .take(10)
+                .map(usize::to_string)
+                .collect();
+            let more = d.not_landings.len().saturating_sub(shown.len());
+            format!(
+                "NOT A LANDING: {}: {} of its samples (sample {}{}): the step did not resolve \
+                 them (the rows' `problems` say why; lower --dt); {}\n",
+                d.damper.name(),
+                d.not_landings.len(),
+                shown.join(", "),
+                if more > 0 {
+                    format!(" and {more} more")
+                } else {
+                    String::new()
+                },
+                if d.landings > 0 {
+                    "left out of the figures above"
+                } else {
+                    "the figures above are theirs and mean nothing"
+                }
+            )
+        })
+        .collect()
 }
 
 /// `touchdown pareto`: the passive front, the force limit's front, and each

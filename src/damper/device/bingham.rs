@@ -5,8 +5,9 @@
 use super::{Command, DeviceModel};
 use crate::description::field::{Bound, Field};
 
-pub const V_EPS: Field =
-    Field::new("damper.device.bingham_v_eps_mps", "", "m/s").min(Bound::Open(0.0));
+pub const V_EPS: Field = Field::new("damper.device.bingham_v_eps_mps", "", "m/s")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(10.0));
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bingham {

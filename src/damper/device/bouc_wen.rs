@@ -8,8 +8,9 @@
 use super::{Command, DeviceModel};
 use crate::description::field::{Bound, Field};
 
-pub const Z_YIELD: Field =
-    Field::new("damper.device.bouc_wen_yield_stroke_m", "", "m").min(Bound::Open(0.0));
+pub const Z_YIELD: Field = Field::new("damper.device.bouc_wen_yield_stroke_m", "", "m")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(1.0));
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoucWen {

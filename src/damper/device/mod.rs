@@ -28,7 +28,9 @@ use crate::description::field::{Bound, Field};
 use crate::error::{InputError, Origin};
 use serde::{Deserialize, Serialize};
 
-pub const V_REF: Field = Field::new("damper.device.v_ref_mps", "", "m/s").min(Bound::Open(0.0));
+pub const V_REF: Field = Field::new("damper.device.v_ref_mps", "", "m/s")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(100.0));
 /// Which device model the MR laws drive.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]

@@ -43,26 +43,29 @@ pub mod spencer_1997 {
 }
 
 macro_rules! fields {
-    ($($name:ident: $key:literal, $unit:literal, $min:expr;)*) => {
-        $(pub const $name: Field =
-            Field::new(concat!("damper.device.spencer.", $key), "", $unit).min($min);)*
+    ($($name:ident: $key:literal, $unit:literal, $min:expr, $max:expr;)*) => {
+        $(pub const $name: Field = Field::new(concat!("damper.device.spencer.", $key), "", $unit)
+            .min($min)
+            .max(Bound::Closed($max));)*
     };
 }
 
+// The upper bounds are far past any identified damper (Spencer's are 1e2
+// to 1e6) and keep every derived rate finite.
 fields! {
-    C0A: "c0a_ns_per_m", "N s/m", Bound::Closed(0.0);
-    C0B: "c0b_ns_per_m_per_v", "N s/(m V)", Bound::Closed(0.0);
-    K0: "k0_n_per_m", "N/m", Bound::Closed(0.0);
-    C1A: "c1a_ns_per_m", "N s/m", Bound::Open(0.0);
-    C1B: "c1b_ns_per_m_per_v", "N s/(m V)", Bound::Closed(0.0);
-    ALPHA_A: "alpha_a_n_per_m", "N/m", Bound::Closed(0.0);
-    ALPHA_B: "alpha_b_n_per_m_per_v", "N/(m V)", Bound::Closed(0.0);
-    GAMMA: "gamma_per_m2", "1/m^2", Bound::Closed(0.0);
-    BETA: "beta_per_m2", "1/m^2", Bound::Closed(0.0);
-    A: "a", "", Bound::Open(0.0);
-    ETA: "eta_per_s", "1/s", Bound::Open(0.0);
-    V_MAX: "v_max", "V", Bound::Open(0.0);
-    TEST_RATE: "test_rate_mps", "m/s", Bound::Open(0.0);
+    C0A: "c0a_ns_per_m", "N s/m", Bound::Closed(0.0), 1e9;
+    C0B: "c0b_ns_per_m_per_v", "N s/(m V)", Bound::Closed(0.0), 1e9;
+    K0: "k0_n_per_m", "N/m", Bound::Closed(0.0), 1e10;
+    C1A: "c1a_ns_per_m", "N s/m", Bound::Open(0.0), 1e9;
+    C1B: "c1b_ns_per_m_per_v", "N s/(m V)", Bound::Closed(0.0), 1e9;
+    ALPHA_A: "alpha_a_n_per_m", "N/m", Bound::Closed(0.0), 1e10;
+    ALPHA_B: "alpha_b_n_per_m_per_v", "N/(m V)", Bound::Closed(0.0), 1e10;
+    GAMMA: "gamma_per_m2", "1/m^2", Bound::Closed(0.0), 1e12;
+    BETA: "beta_per_m2", "1/m^2", Bound::Closed(0.0), 1e12;
+    A: "a", "", Bound::Open(0.0), 1e6;
+    ETA: "eta_per_s", "1/s", Bound::Open(0.0), 1e6;
+    V_MAX: "v_max", "V", Bound::Open(0.0), 1e4;
+    TEST_RATE: "test_rate_mps", "m/s", Bound::Open(0.0), 100.0;
 }
 
 /// `[damper.device.spencer]`: a damper's identified parameters (SI, V in

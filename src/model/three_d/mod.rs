@@ -303,6 +303,16 @@ impl Frame {
 }
 
 /// Land `model` with the `kind` law of `dampers` on every strut.
+impl ThreeDModel {
+    /// Refuse `landings` landings of this model if their frames would not
+    /// fit in the memory free now.
+    pub fn check_memory(&self, landings: usize) -> Result<(), Error> {
+        let frame = std::mem::size_of::<Frame>() + self.legs() * std::mem::size_of::<LegFrame>();
+        use crate::model::memory::{OVERHEAD_3D, check_fits};
+        check_fits(self.steps + 1, landings * frame, OVERHEAD_3D)
+    }
+}
+
 pub fn land(
     model: &ThreeDModel,
     dampers: &DamperSettings,

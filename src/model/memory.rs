@@ -1,0 +1,50 @@
+//! The memory a landing's samples take, checked before it runs.
+//!
+//! A landing keeps every sample: its figures, its recording and its tables
+//! are made from them at the end. One that would not fit in the memory the
+//! machine has free is refused before it starts, saying how much it needs,
+//! rather than left to the kernel's out-of-memory killer an hour in.
+
+use crate::error::Error;
+
+/// What a `land` holds at its peak over its samples' own bytes, with a
+/// recording and a `--csv` table built from them (measured as peak resident
+/// memory: 3D at `--duration 120`, 2.5 kB a landing's sample for 736 B of
+/// frame; 1-DOF at `--duration 1200`, 300 B for 48 B of sample, most of it
+/// the recording's columns).
+pub const OVERHEAD_3D: f64 = 3.5;
+pub const OVERHEAD_1DOF: f64 = 6.5;
+
+/// Refuse a run of `samples` samples of `bytes_per_sample` each (times
+/// `overhead`) when it would not fit in the memory available now (where the
+/// machine says: Linux's `MemAvailable`; elsewhere nothing is refused).
+pub fn check_fits(samples: usize, bytes_per_sample: usize, overhead: f64) -> Result<(), Error> {
+    let needed = samples as f64 * bytes_per_sample as f64 * overhead;
+    match available_bytes() {
+        Some(free) if needed > free as f64 => Err(Error::Usage(format!(
+            "--duration / sim.duration_s over --dt / sim.dt_s is {samples} samples, which \
+             would need about {} of memory, and this machine has {} free: shorten the \
+             duration (a landing settles in seconds) or coarsen the step",
+            bytes(needed),
+            bytes(free as f64)
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// A size in GB or MB, as `free` prints it.
+fn bytes(b: f64) -> String {
+    if b >= 1e9 {
+        format!("{:.1} GB", b / 1e9)
+    } else {
+        format!("{:.0} MB", b / 1e6)
+    }
+}
+
+/// `MemAvailable` from /proc/meminfo (bytes), where there is one.
+fn available_bytes() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}

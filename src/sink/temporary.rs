@@ -1,0 +1,228 @@
+//! The temporary file an output is written into before it is renamed into
+//! place, and what becomes of it when a run stops early.
+//!
+//! An output `NAME` is written as `.NAME.PID.N.tmp` in its own folder (PID
+//! the process, N a count within it), then renamed over `NAME` once whole.
+//! A temporary that does not become its output is removed:
+//!
+//! - on an error on the way (a full disk, a failed landing): when dropped;
+//! - on SIGINT, SIGTERM or SIGHUP: by the handler that
+//!   [`remove_on_interrupt`] installs, which then exits 130, 143 or 129 as
+//!   a shell does;
+//! - after SIGKILL or a power cut, which no process can clean up after: by
+//!   the next run that writes the same output, which removes the
+//!   temporaries of processes no longer running and says so on stderr.
+
+use crate::error::Error;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Every temporary of this process not yet renamed or removed. The signal
+/// handler empties it; a rename holds the lock, so a file is either whole
+/// in place or gone, never half-written under its name.
+static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// Tells apart two temporaries of one output in one process.
+static COUNT: AtomicU64 = AtomicU64::new(0);
+
+/// A file being written beside its output. Dropped without
+/// [`Temporary::persist`], it is removed.
+#[derive(Debug)]
+pub struct Temporary {
+    path: PathBuf,
+    target: PathBuf,
+    persisted: bool,
+}
+
+fn write_error(path: &Path, source: std::io::Error) -> Error {
+    Error::Write {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+impl Temporary {
+    /// Create an empty temporary beside `target`, after removing any that
+    /// dead processes left for the same output.
+    pub fn beside(target: &Path) -> Result<(Self, File), Error> {
+        super::check_writable(target)?;
+        remove_stale(target);
+        let n = COUNT.fetch_add(1, Ordering::Relaxed);
+        let path = super::folder(target).join(format!(
+            ".{}.{}.{n}.tmp",
+            file_name(target),
+            std::process::id()
+        ));
+        let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
+        let file = File::options()
+            .write(true)
+            .create_new(true)
+            .open(&path)
+            .map_err(|e| write_error(target, e))?;
+        live.push(path.clone());
+        Ok((
+            Temporary {
+                path,
+                target: target.to_path_buf(),
+                persisted: false,
+            },
+            file,
+        ))
+    }
+
+    /// Where the temporary is.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The output it becomes.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// Rename the temporary over its output.
+    pub fn persist(mut self) -> Result<(), Error> {
+        let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
+        live.retain(|p| p != &self.path);
+        self.persisted = true;
+        std::fs::rename(&self.path, &self.target).map_err(|e| {
+            let _ = std::fs::remove_file(&self.path);
+            write_error(&self.target, e)
+        })
+    }
+}
+
+impl Drop for Temporary {
+    fn drop(&mut self) {
+        if self.persisted {
+            return;
+        }
+        let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
+        live.retain(|p| p != &self.path);
+        let _ = std::fs::remove_file(&self.path);
+    }
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// The process that left `name`, if it is a temporary of `output`:
+/// `.OUTPUT.PID.N.tmp` (or `.OUTPUT.PID.tmp`, as earlier versions named a
+/// recording's).
+fn left_by(name: &str, output: &str) -> Option<u32> {
+    let rest = name
+        .strip_prefix('.')?
+        .strip_prefix(output)?
+        .strip_prefix('.')?
+        .strip_suffix(".tmp")?;
+    let pid = match rest.split_once('.') {
+        Some((pid, n)) if n.bytes().all(|b| b.is_ascii_digit()) && !n.is_empty() => pid,
+        Some(_) => return None,
+        None => rest,
+    };
+    if pid.is_empty() || !pid.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    pid.parse().ok()
+}
+
+/// Whether process `pid` is running. Where that cannot be told, it is
+/// taken to be, so nothing of a live run is ever removed.
+fn running(pid: u32) -> bool {
+    if cfg!(target_os = "linux") {
+        Path::new("/proc").join(pid.to_string()).exists()
+    } else {
+        true
+    }
+}
+
+/// Remove the temporaries of `target` that processes no longer running
+/// left behind, saying so on stderr.
+fn remove_stale(target: &Path) {
+    let output = file_name(target);
+    let Ok(entries) = std::fs::read_dir(super::folder(target)) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = left_by(&name.to_string_lossy(), &output) else {
+            continue;
+        };
+        if pid == std::process::id() || running(pid) {
+            continue;
+        }
+        if std::fs::remove_file(entry.path()).is_ok() {
+            eprintln!(
+                "touchdown: removed {}, left by an earlier run (process {pid}) that was stopped before it finished",
+                entry.path().display()
+            );
+        }
+    }
+}
+
+/// Remove this process's temporaries now; for the signal handler.
+fn remove_live() {
+    let live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
+    for path in live.iter() {
+        let _ = std::fs::remove_file(path);
+    }
+    // The lock is held on to: no rename may follow the removal.
+    std::mem::forget(live);
+}
+
+/// On SIGINT, SIGTERM or SIGHUP, remove every live temporary and exit as
+/// the signal would have (128 + its number). For a binary's `main`; once.
+pub fn remove_on_interrupt() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            remove_live();
+            std::process::exit(128 + signal);
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_of_temporaries_are_read_back() {
+        assert_eq!(left_by(".a.rrd.123.0.tmp", "a.rrd"), Some(123));
+        assert_eq!(left_by(".a.rrd.123.tmp", "a.rrd"), Some(123));
+        assert_eq!(left_by(".a.rrd.123.tmp", "b.rrd"), None);
+        assert_eq!(left_by(".a.rrd.x.0.tmp", "a.rrd"), None);
+        assert_eq!(left_by(".a.rrd.1.2.3.tmp", "a.rrd"), None);
+        assert_eq!(left_by("a.rrd.123.tmp", "a.rrd"), None);
+        assert_eq!(left_by(".a.rrd..tmp", "a.rrd"), None);
+    }
+
+    #[test]
+    fn a_dead_processs_temporary_is_removed_a_live_ones_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("x.json");
+        // No process has pid 4,000,000,000 (Linux caps them at 2^22).
+        let dead = dir.path().join(".x.json.4000000000.0.tmp");
+        let live = dir
+            .path()
+            .join(format!(".x.json.{}.7.tmp", std::process::id()));
+        let other = dir.path().join(".y.json.4000000000.0.tmp");
+        for p in [&dead, &live, &other] {
+            std::fs::write(p, b"part").unwrap();
+        }
+        let (tmp, _) = Temporary::beside(&target).unwrap();
+        assert_eq!(dead.exists(), !cfg!(target_os = "linux"));
+        assert!(live.exists() && other.exists());
+        drop(tmp);
+        // The temporary made and dropped is gone too.
+        let left = std::fs::read_dir(dir.path()).unwrap().count();
+        assert_eq!(left, if cfg!(target_os = "linux") { 2 } else { 3 });
+    }
+}
