@@ -14,6 +14,7 @@
 
 use crate::damper::device::{self, DeviceModel, DeviceState, StageState};
 use crate::damper::{DamperKind, DamperLaw, DamperSettings, Device, StrutSizing, StrutState};
+use crate::description::field::number;
 use crate::description::{Scenario, Vehicle};
 use crate::error::Error;
 use crate::metrics::LegMetricsAccumulator;
@@ -538,15 +539,16 @@ impl OneDofLanding {
             _ => "the MR c_max (--c-max, --zeta)",
         };
         Err(Error::Usage(format!(
-            "the 1-DOF RK4 step cannot follow this leg: dt x its fastest rate = {h} s x {rate:.4e} /s \
+            "the 1-DOF RK4 step cannot follow this leg: dt x its fastest rate = {} s x {rate:.4e} /s \
              = {:.3e}, over the {RK4_STEP_LIMIT} RK4 is stable to (the {} law's c = {c:.4e} N s/m on \
-             m = {m} kg, k_eff = {k:.4e} N/m); lower {coefficient} or --dt, or raise leg.mass_kg",
+             m = {} kg, k_eff = {k:.4e} N/m); lower {coefficient} or --dt, or raise leg.mass_kg",
+            number(h),
             h * rate,
-            kind.name()
+            kind.name(),
+            number(m)
         )))
     }
 
-    /// Land and keep the trace.
     /// Refuse `landings` traced runs of this landing if their samples
     /// would not fit in the memory free now.
     pub fn check_memory(&self, landings: usize) -> Result<(), Error> {
@@ -557,6 +559,7 @@ impl OneDofLanding {
         )
     }
 
+    /// Land and keep the trace.
     pub fn run_traced(&self, dampers: &DamperSettings, kind: DamperKind) -> (LandingRun, Trace) {
         let mut trace = Trace::with_capacity(self.model.steps + 1);
         let run = self.run_observed(dampers, kind, &mut trace);

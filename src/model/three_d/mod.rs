@@ -102,11 +102,16 @@ fn physics_steps(
     if steps.is_finite() && steps <= MAX_PHYSICS_STEPS as f64 {
         return Ok(steps as usize);
     }
+    use crate::description::field::number;
     Err(Error::Usage(format!(
         "the foot's mode on its strut spring (w = sqrt(k / m) = {omega:.4e} rad/s, from \
-         the strut's {strut_k:.4e} N/m and the {foot_mass_kg} kg foot) needs {steps:.3e} \
-         physics steps per {dt_s} s sample; at most {MAX_PHYSICS_STEPS} are allowed \
-         (dt w <= {}): lower leg.stiffness_n_per_m, raise gear.foot_mass_kg, or lower --dt",
+         the strut's {strut_k:.4e} N/m between the {} kg foot and the {} kg body) needs \
+         {steps:.3e} physics steps per {} s sample; at most {MAX_PHYSICS_STEPS} are allowed \
+         (dt w <= {}): lower leg.stiffness_n_per_m, raise gear.foot_mass_kg or \
+         leg.mass_kg, or lower --dt",
+        number(foot_mass_kg),
+        number(body_mass_kg),
+        number(dt_s),
         MAX_PHYSICS_STEPS as f64 * FOOT_MODE_STEP
     )))
 }
