@@ -3,9 +3,9 @@
 
 use crate::campaign::{self, shard::Shard, summary};
 use crate::damper::{CmaxBasis, DamperKind};
-use crate::description::field::{Bound, Field};
 use crate::description::{Campaign, GroundModel, Scenario, Surface, Vehicle, VelocityFrame};
 use crate::error::{Error, Origin};
+use crate::field::{Bound, Field};
 use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::{self, Frame, ThreeDModel};
 use crate::model::{LandingRun, ModelKind};

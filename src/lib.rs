@@ -6,12 +6,19 @@
 //! samples ([`trace`]) -> figures ([`metrics`], [`study`]) -> sinks
 //! ([`sink`]: terminal tables, JSON, CSV, Rerun). [`campaign`] lands many
 //! dispersed landings in parallel and summarises them.
+//!
+//! The arrows run one way. On the ground floor, [`error`], [`field`] (the
+//! descriptor of every numeric input: name, unit, range) and [`units`];
+//! above them the [`damper`] laws; then the descriptions, which hold laws'
+//! settings; then the models, which read descriptions; then campaigns,
+//! studies, reports and sinks; the CLI on top.
 
 pub mod campaign;
 pub mod cli;
 pub mod damper;
 pub mod description;
 pub mod error;
+pub mod field;
 pub mod metrics;
 pub mod model;
 pub mod report;

@@ -28,8 +28,20 @@ pub struct LegMetrics {
     pub peak_side_load_n: Option<f64>,
     /// 3D only: peak ground normal force on the foot (N).
     pub peak_ground_normal_n: Option<f64>,
-    /// 3D only: whether the strut reached its end stop.
+    /// Whether the strut reached its end stop ([`reached_end_stop`]); none
+    /// when the leg has no stroke limit (the study's 1-DOF leg).
     pub bottomed_out: Option<bool>,
+}
+
+/// How near its stroke limit a strut must come to have bottomed out: the 3D
+/// end stop is a stiff spring, so a strut that reaches it sits a hair short
+/// of or past the limit, never exactly on it.
+pub const END_STOP_REACH_M: f64 = 1e-3;
+
+/// Whether a strut whose largest stroke was `max_stroke_m` reached the end
+/// stop at `stroke_limit_m`: one definition for both models.
+pub fn reached_end_stop(max_stroke_m: f64, stroke_limit_m: f64) -> bool {
+    max_stroke_m >= stroke_limit_m - END_STOP_REACH_M
 }
 
 /// What the 3D model reports for the vehicle as a whole.
@@ -89,6 +101,7 @@ pub struct LegMetricsAccumulator {
     max_stroke: f64,
     peak_total: f64,
     settle: Option<f64>,
+    stroke_limit: Option<f64>,
 }
 
 impl LegMetricsAccumulator {
@@ -101,7 +114,14 @@ impl LegMetricsAccumulator {
             max_stroke: f64::NEG_INFINITY,
             peak_total: 0.0,
             settle: None,
+            stroke_limit: None,
         }
+    }
+
+    /// With the stroke limit the leg bottoms out at.
+    pub fn with_stroke_limit(mut self, limit: Option<f64>) -> Self {
+        self.stroke_limit = limit;
+        self
     }
 
     pub fn finish(&self) -> LegMetrics {
@@ -113,7 +133,9 @@ impl LegMetricsAccumulator {
             touchdown_s: Some(0.0),
             peak_side_load_n: None,
             peak_ground_normal_n: None,
-            bottomed_out: None,
+            bottomed_out: self
+                .stroke_limit
+                .map(|l| reached_end_stop(self.max_stroke, l)),
         }
     }
 }

@@ -126,7 +126,7 @@ impl From<&LandingRun> for RunReport {
             peak_spring_kn: kn(run.peak_spring_n()),
             peak_total_kn: kn(run.peak_total_n()),
             max_disp_cm: cm(run.max_stroke_m()),
-            settle_s: run.vehicle.as_ref().map_or(run.settle_s(), |v| v.settle_s),
+            settle_s: run.settle_s(),
             force_target_kn: run.force_limit.map(|f| kn(f.target_n)),
             infeasible_steps: run.force_limit.map(|f| f.infeasible_steps),
             stroke_limit_cm: run.force_limit.and_then(|f| f.stroke_limit_m).map(cm),
@@ -136,9 +136,7 @@ impl From<&LandingRun> for RunReport {
             peak_ground_normal_kn: run
                 .vehicle
                 .map(|_| kn(max_of(&run.legs, |l| l.peak_ground_normal_n))),
-            bottomed_out: run
-                .vehicle
-                .map(|_| run.legs.iter().any(|l| l.bottomed_out == Some(true))),
+            bottomed_out: run.bottomed_out(),
             vehicle: run.vehicle.as_ref().map(VehicleReport::from),
             legs: run
                 .legs

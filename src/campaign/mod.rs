@@ -11,12 +11,11 @@ pub mod shard;
 pub mod summary;
 
 use crate::damper::DamperKind;
-use crate::description::{Draw, LoadedCampaign, Vehicle};
+use crate::description::{Draw, LoadedCampaign};
 use crate::error::Error;
 use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::{self, ThreeDModel};
 use crate::model::{LandingRun, ModelKind};
-use crate::units::GRAVITY;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
@@ -135,35 +134,13 @@ pub fn land_sample(c: &LoadedCampaign, index: usize) -> Result<Vec<LandingRow>, 
     };
     Ok(runs
         .into_iter()
-        .map(|run| row(c, index, &draw, &vehicle, run))
+        .map(|run| row(c, index, &draw, run))
         .collect())
 }
 
 /// A landing's row: its inputs and its figures.
-fn row(
-    c: &LoadedCampaign,
-    index: usize,
-    draw: &Draw,
-    vehicle: &Vehicle,
-    run: LandingRun,
-) -> LandingRow {
+fn row(c: &LoadedCampaign, index: usize, draw: &Draw, run: LandingRun) -> LandingRow {
     let campaign = &c.campaign;
-    let stroke_limit = vehicle.gear.as_ref().map(|g| g.stroke_limit_m);
-    let (peak_decel_g, bottomed_out, tipped_over) = match &run.vehicle {
-        Some(v) => (
-            v.peak_decel_g,
-            run.legs
-                .iter()
-                .map(|l| l.bottomed_out)
-                .try_fold(false, |a, b| b.map(|b| a || b)),
-            Some(v.tipped_over),
-        ),
-        None => (
-            run.peak_total_n() / (draw.mass_kg * GRAVITY) - 1.0,
-            stroke_limit.map(|s| run.max_stroke_m() >= s),
-            None,
-        ),
-    };
     let problems = Some(run.problems().join("; ")).filter(|p| !p.is_empty());
     LandingRow {
         campaign: campaign.name.clone(),
@@ -183,13 +160,10 @@ fn row(
         peak_spring_n: run.peak_spring_n(),
         peak_total_n: run.peak_total_n(),
         max_stroke_m: run.max_stroke_m(),
-        peak_decel_g,
-        bottomed_out,
-        tipped_over,
-        settle_s: run
-            .vehicle
-            .as_ref()
-            .map_or_else(|| run.settle_s(), |v| v.settle_s),
+        peak_decel_g: run.peak_decel_g(),
+        bottomed_out: run.bottomed_out(),
+        tipped_over: run.tipped_over(),
+        settle_s: run.settle_s(),
         problems,
     }
 }

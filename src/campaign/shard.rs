@@ -4,9 +4,9 @@
 
 use super::LandingRow;
 use crate::damper::DamperKind;
-use crate::description::field::{Bound, Field};
 use crate::description::{scenario, vehicle};
 use crate::error::{Error, Origin};
+use crate::field::{Bound, Field};
 use std::ops::Range;
 use std::path::Path;
 use std::str::FromStr;

@@ -17,8 +17,8 @@ use super::device::{Bingham, DeviceModel};
 use super::{
     DamperKind, DamperLaw, Device, ForceLimitOutcome, SkyhookSettings, StrutSizing, StrutState,
 };
-use crate::description::field::{Bound, Field};
 use crate::error::{InputError, Origin};
+use crate::field::{Bound, Field};
 use crate::units::GRAVITY;
 use serde::{Deserialize, Serialize};
 

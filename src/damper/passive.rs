@@ -1,8 +1,8 @@
 //! Passive damper: one fixed coefficient, whatever the strut does.
 
 use super::{DamperKind, DamperLaw, StrutState};
-use crate::description::field::{Bound, Field};
 use crate::error::{InputError, Origin};
+use crate::field::{Bound, Field};
 use serde::{Deserialize, Serialize};
 
 pub const C_PASSIVE: Field = Field::new("damper.passive.c_ns_per_m", "--c-passive", "N s/m")

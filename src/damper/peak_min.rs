@@ -19,8 +19,8 @@ use super::{
     DamperKind, DamperLaw, Device, ForceLimit, ForceLimitOutcome, ForceLimitSettings,
     SkyhookSettings, StrutSizing, StrutState,
 };
-use crate::description::field::{Bound, Field};
 use crate::error::{InputError, Origin};
+use crate::field::{Bound, Field};
 use crate::units::GRAVITY;
 use serde::{Deserialize, Serialize};
 

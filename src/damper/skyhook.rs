@@ -5,8 +5,8 @@
 //! sign of the stroke rate, which is the study's rule.
 
 use super::{DamperKind, DamperLaw, StrutSizing, StrutState};
-use crate::description::field::{Bound, Field, conflict};
 use crate::error::{InputError, Origin};
+use crate::field::{Bound, Field, conflict};
 use serde::{Deserialize, Serialize};
 
 pub const C_MIN: Field = Field::new("damper.mr.c_min_ns_per_m", "--c-min", "N s/m")

@@ -11,8 +11,8 @@
 //! the two rates and the law varies c continuously.
 
 use super::{DamperKind, DamperLaw, SkyhookSettings, StrutSizing, StrutState};
-use crate::description::field::{Bound, Field};
 use crate::error::{InputError, Origin};
+use crate::field::{Bound, Field};
 use serde::{Deserialize, Serialize};
 
 pub const ZETA_SKY: Field = Field::new(

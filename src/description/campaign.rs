@@ -6,13 +6,13 @@
 //! sample index, seeded by the campaign's seed), so a sample's inputs do not
 //! depend on which thread, shard or machine lands it.
 
-use super::field::{Field, conflict};
+use super::ModelKind;
 use super::scenario::{DRIFT, DRIFT_AZIMUTH, GROUND_STIFFNESS, MU, TILT, TILT_AZIMUTH, VELOCITY};
 use super::vehicle::MASS;
 use super::{Scenario, Shipped, Vehicle, parse_toml};
 use crate::damper::DamperKind;
 use crate::error::{Error, InputError, Origin};
-use crate::model::ModelKind;
+use crate::field::{Field, conflict};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;

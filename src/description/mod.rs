@@ -2,7 +2,6 @@
 //! user writes them in TOML, checked once on the way in.
 
 pub mod campaign;
-pub mod field;
 pub mod scenario;
 pub mod vehicle;
 
@@ -12,6 +11,7 @@ pub use vehicle::{Body, Footpad, Gear, GroundModel, GroundSettings, Leg, Vehicle
 
 use crate::error::{Error, Origin};
 use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// A shipped TOML file, embedded in the binary so that names work from any
@@ -122,5 +122,30 @@ pub(crate) fn resolve(
             path: path.to_path_buf(),
             source,
         }),
+    }
+}
+
+/// Which model lands the vehicle.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
+)]
+pub enum ModelKind {
+    /// The study's 1-DOF leg, RK4.
+    #[default]
+    #[value(name = "1dof")]
+    #[serde(rename = "1dof")]
+    OneDof,
+    /// A rigid booster on N prismatic legs with contact and friction.
+    #[value(name = "3d")]
+    #[serde(rename = "3d")]
+    ThreeD,
+}
+
+impl ModelKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::OneDof => "1dof",
+            ModelKind::ThreeD => "3d",
+        }
     }
 }

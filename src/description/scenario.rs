@@ -1,8 +1,8 @@
 //! The landing scenario: how fast, how tilted, on what ground.
 
-use super::field::{Bound, Field, conflict};
 use super::{Shipped, parse_toml, resolve};
 use crate::error::{Error, Origin};
+use crate::field::{Bound, Field, conflict};
 use serde::{Deserialize, Serialize};
 
 pub const VELOCITY: Field = Field::new("velocity_mps", "--velocity", "m/s")

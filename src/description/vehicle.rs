@@ -3,10 +3,10 @@
 //! the body, the landing gear's geometry and the ground it expects
 //! (`[body]`, `[gear]`, `[ground]`).
 
-use super::field::{Bound, Field, conflict};
 use super::{Shipped, parse_toml, resolve};
 use crate::damper::DamperSettings;
 use crate::error::{Error, Origin};
+use crate::field::{Bound, Field, conflict};
 use serde::{Deserialize, Serialize};
 
 pub const MASS: Field = Field::new("leg.mass_kg", "--mass", "kg")

@@ -11,32 +11,10 @@ pub mod three_d;
 
 use crate::damper::{DamperKind, ForceLimitOutcome};
 use crate::metrics::{LegMetrics, VehicleMetrics};
-use serde::{Deserialize, Serialize};
 
-/// Which model lands the vehicle.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
-)]
-pub enum ModelKind {
-    /// The study's 1-DOF leg, RK4.
-    #[default]
-    #[value(name = "1dof")]
-    #[serde(rename = "1dof")]
-    OneDof,
-    /// A rigid booster on N prismatic legs with contact and friction.
-    #[value(name = "3d")]
-    #[serde(rename = "3d")]
-    ThreeD,
-}
-
-impl ModelKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            ModelKind::OneDof => "1dof",
-            ModelKind::ThreeD => "3d",
-        }
-    }
-}
+// Which model lands the vehicle is part of a run's description; it lives
+// there, beside the descriptions that name it.
+pub use crate::description::ModelKind;
 
 /// The outcome of one landing with one damper law.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,6 +25,9 @@ pub struct LandingRun {
     pub c_max_ns_per_m: f64,
     /// Per-leg figures, leg 0 first.
     pub legs: Vec<LegMetrics>,
+    /// The mass one leg carries (kg): the 1-DOF leg's; in 3D the body's
+    /// share.
+    pub carried_mass_kg: f64,
     /// 3D only: the vehicle as a whole.
     pub vehicle: Option<VehicleMetrics>,
     /// Force-limiting law only: its target, and the steps (over all legs)
@@ -117,12 +98,45 @@ impl LandingRun {
         self.max_over_legs(|l| l.max_stroke_m)
     }
 
-    /// The vehicle has settled when its last leg has.
+    // The landing's figures below are defined once, here, and every
+    // command (land, batch, pareto) reports them from here.
+
+    /// When the landing settled (s): in 3D when the body and every strut
+    /// came to rest for good; in 1-DOF when the leg did. None: not within
+    /// the run.
     pub fn settle_s(&self) -> Option<f64> {
+        match &self.vehicle {
+            Some(v) => v.settle_s,
+            None => self
+                .legs
+                .iter()
+                .map(|l| l.settle_s)
+                .try_fold(f64::NEG_INFINITY, |acc, s| s.map(|s| acc.max(s))),
+        }
+    }
+
+    /// Whether some strut reached its end stop; None when the legs have
+    /// no stroke limit (the study's leg).
+    pub fn bottomed_out(&self) -> Option<bool> {
         self.legs
             .iter()
-            .map(|l| l.settle_s)
-            .try_fold(f64::NEG_INFINITY, |acc, s| s.map(|s| acc.max(s)))
+            .map(|l| l.bottomed_out)
+            .try_fold(false, |any, b| b.map(|b| any || b))
+    }
+
+    /// Peak upward acceleration of the carried mass (g): in 3D of the
+    /// centre of mass; in 1-DOF the strut's peak force on the leg's mass,
+    /// less its weight.
+    pub fn peak_decel_g(&self) -> f64 {
+        match &self.vehicle {
+            Some(v) => v.peak_decel_g,
+            None => self.peak_total_n() / (self.carried_mass_kg * crate::units::GRAVITY) - 1.0,
+        }
+    }
+
+    /// 3D only: whether the body tipped over.
+    pub fn tipped_over(&self) -> Option<bool> {
+        self.vehicle.as_ref().map(|v| v.tipped_over)
     }
 }
 

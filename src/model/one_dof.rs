@@ -14,9 +14,9 @@
 
 use crate::damper::device::{self, DeviceModel, DeviceState, StageState};
 use crate::damper::{DamperKind, DamperLaw, DamperSettings, Device, StrutSizing, StrutState};
-use crate::description::field::number;
 use crate::description::{Scenario, Vehicle};
 use crate::error::Error;
+use crate::field::number;
 use crate::metrics::LegMetricsAccumulator;
 use crate::model::LandingRun;
 use crate::trace::{LegSample, Observer, Trace};
@@ -425,6 +425,9 @@ pub struct OneDofLanding {
     pub model: OneDof,
     pub initial: State,
     pub sizing: StrutSizing,
+    /// The vehicle's gear's stroke limit, where it has a gear: the leg has
+    /// bottomed out when its stroke reaches it.
+    pub stroke_limit_m: Option<f64>,
 }
 
 impl OneDofLanding {
@@ -454,6 +457,7 @@ impl OneDofLanding {
                 spring_n_per_m: k_eff,
                 dt_s: scenario.sim.dt_s,
             },
+            stroke_limit_m: vehicle.gear.as_ref().map(|g| g.stroke_limit_m),
         }
     }
 
@@ -468,7 +472,8 @@ impl OneDofLanding {
         let mut law = dampers.build(kind, &self.sizing);
         let (c_min, c_max) = law.bounds();
         let mut metrics =
-            LegMetricsAccumulator::new(self.model.stiffness_n_per_m, self.model.static_stroke_m());
+            LegMetricsAccumulator::new(self.model.stiffness_n_per_m, self.model.static_stroke_m())
+                .with_stroke_limit(self.stroke_limit_m);
         self.model
             .run(&mut law, self.initial, &mut (&mut metrics, observer));
         LandingRun {
@@ -476,6 +481,7 @@ impl OneDofLanding {
             c_min_ns_per_m: c_min,
             c_max_ns_per_m: c_max,
             legs: vec![metrics.finish()],
+            carried_mass_kg: self.model.mass_kg,
             vehicle: None,
             force_limit: law.force_limit(),
         }
@@ -490,6 +496,7 @@ impl OneDofLanding {
         let mut laws = jobs.map(|(l, d, k)| d.build(k, &l.sizing));
         let mut metrics = jobs.map(|(l, _, _)| {
             LegMetricsAccumulator::new(l.model.stiffness_n_per_m, l.model.static_stroke_m())
+                .with_stroke_limit(l.stroke_limit_m)
         });
         OneDof::run_lanes(
             &jobs.map(|j| j.0.model),
@@ -504,6 +511,7 @@ impl OneDofLanding {
                 c_min_ns_per_m: c_min,
                 c_max_ns_per_m: c_max,
                 legs: vec![metrics[j].finish()],
+                carried_mass_kg: jobs[j].0.model.mass_kg,
                 vehicle: None,
                 force_limit: laws[j].force_limit(),
             }

@@ -24,6 +24,16 @@ pub fn json<T: Serialize>(report: &T) -> String {
 /// Write `contents` to `path` atomically: into a temporary file beside it,
 /// then renamed over it, so that a failure leaves no partial file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
+    if is_special(path) {
+        return std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .and_then(|mut f| f.write_all(contents))
+            .map_err(|source| Error::Write {
+                path: path.to_path_buf(),
+                source,
+            });
+    }
     let (tmp, mut file) = Temporary::beside(path)?;
     file.write_all(contents)
         .and_then(|_| file.sync_all())
@@ -33,6 +43,12 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
         })?;
     drop(file);
     tmp.persist()
+}
+
+/// Whether `path` is a device or a pipe (`/dev/null`, `/dev/stdout`, a
+/// FIFO): written in place, since a rename over it would replace it.
+pub(crate) fn is_special(path: &Path) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
 /// The folder `path` goes into (`.` for a bare file name).
@@ -106,5 +122,16 @@ mod tests {
         assert!(err.to_string().contains("cannot write"), "{err}");
         // Nothing but the one file: no temporaries left behind.
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    /// `-o /dev/null` writes into the device; a rename would have put a
+    /// regular file in its place.
+    #[cfg(unix)]
+    #[test]
+    fn a_device_is_written_in_place() {
+        use std::os::unix::fs::FileTypeExt;
+        write_atomic(Path::new("/dev/null"), b"gone").unwrap();
+        let kind = std::fs::metadata("/dev/null").unwrap().file_type();
+        assert!(kind.is_char_device(), "/dev/null is no longer a device");
     }
 }

@@ -69,6 +69,15 @@ impl Recording {
                     file: None,
                 })
             }
+            RecordingTarget::File(path) if super::is_special(path) => {
+                let stream = builder
+                    .save(path)
+                    .map_err(|e| write_error(path, e.to_string()))?;
+                Ok(Recording {
+                    stream: Some(stream),
+                    file: None,
+                })
+            }
             RecordingTarget::File(path) => {
                 // Fails now, with the path, if the folder cannot take a file.
                 let (tmp, file) = super::Temporary::beside(path)?;

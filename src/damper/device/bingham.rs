@@ -3,7 +3,7 @@
 //! sees a continuous force.
 
 use super::{Command, DeviceModel};
-use crate::description::field::{Bound, Field};
+use crate::field::{Bound, Field};
 
 pub const V_EPS: Field = Field::new("damper.device.bingham_v_eps_mps", "", "m/s")
     .min(Bound::Open(0.0))

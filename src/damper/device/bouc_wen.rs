@@ -6,7 +6,7 @@
 //! z_y -> 0 the model tends to Bingham.
 
 use super::{Command, DeviceModel};
-use crate::description::field::{Bound, Field};
+use crate::field::{Bound, Field};
 
 pub const Z_YIELD: Field = Field::new("damper.device.bouc_wen_yield_stroke_m", "", "m")
     .min(Bound::Open(0.0))

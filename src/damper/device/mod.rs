@@ -24,8 +24,8 @@ pub use bingham::Bingham;
 pub use bouc_wen::BoucWen;
 pub use spencer::{FieldLinear, Spencer, SpencerSettings, spencer_1997};
 
-use crate::description::field::{Bound, Field};
 use crate::error::{InputError, Origin};
+use crate::field::{Bound, Field};
 use serde::{Deserialize, Serialize};
 
 pub const V_REF: Field = Field::new("damper.device.v_ref_mps", "", "m/s")

@@ -14,8 +14,8 @@
 //! damper; `[damper.device.spencer]` takes another damper's.
 
 use super::{Command, DeviceModel, DeviceState};
-use crate::description::field::{Bound, Field, conflict};
 use crate::error::{InputError, Origin};
+use crate::field::{Bound, Field, conflict};
 use serde::{Deserialize, Serialize};
 
 /// Spencer et al. (1997)'s prototype, in SI units (V in volts).

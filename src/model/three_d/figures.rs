@@ -3,14 +3,14 @@
 
 use super::{Frame, ThreeDModel};
 use crate::damper::DamperKind;
-use crate::metrics::{EnergyAudit, LegMetrics, SETTLE_RATE_MPS, SETTLE_STROKE_M, VehicleMetrics};
+use crate::metrics::{
+    EnergyAudit, LegMetrics, SETTLE_RATE_MPS, SETTLE_STROKE_M, VehicleMetrics, reached_end_stop,
+};
 use crate::model::LandingRun;
 use crate::units::GRAVITY;
 
 /// Past this tilt the booster is falling over (deg).
 pub const TIP_OVER_DEG: f64 = 60.0;
-/// A strut within this of its stroke limit has bottomed out (m).
-const END_STOP_M: f64 = 1e-3;
 
 /// The first sample from which `at_rest` holds to the end.
 fn rest_from(frames: &[Frame], at_rest: impl Fn(&Frame) -> bool) -> Option<f64> {
@@ -48,7 +48,7 @@ pub fn figures(
                 touchdown_s: frames.iter().find(|f| leg(f).in_contact).map(|f| f.t_s),
                 peak_side_load_n: Some(max(frames.iter().map(|f| leg(f).side_load_n))),
                 peak_ground_normal_n: Some(max(frames.iter().map(|f| leg(f).ground_normal_n))),
-                bottomed_out: Some(max_stroke >= model.stroke_limit_m - END_STOP_M),
+                bottomed_out: Some(reached_end_stop(max_stroke, model.stroke_limit_m)),
             }
         })
         .collect();
@@ -81,6 +81,7 @@ pub fn figures(
         c_min_ns_per_m: c_min,
         c_max_ns_per_m: c_max,
         legs,
+        carried_mass_kg: model.body_mass_kg / model.legs() as f64,
         vehicle: Some(vehicle),
         force_limit: None,
     }

@@ -102,7 +102,7 @@ fn physics_steps(
     if steps.is_finite() && steps <= MAX_PHYSICS_STEPS as f64 {
         return Ok(steps as usize);
     }
-    use crate::description::field::number;
+    use crate::field::number;
     Err(Error::Usage(format!(
         "the foot's mode on its strut spring (w = sqrt(k / m) = {omega:.4e} rad/s, from \
          the strut's {strut_k:.4e} N/m between the {} kg foot and the {} kg body) needs \
