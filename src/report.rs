@@ -2,6 +2,7 @@
 //! tables and CSV files show. SI, or the unit in the key's name; full
 //! precision (rounding only happens in terminal tables).
 
+use crate::damper::DamperKind;
 use crate::description::{Scenario, Vehicle};
 use crate::metrics::{EnergyAudit, LegMetrics, VehicleMetrics};
 use crate::model::LandingRun;
@@ -150,6 +151,15 @@ impl From<&LandingRun> for RunReport {
 
 fn max_of(legs: &[LegMetrics], f: impl Fn(&LegMetrics) -> Option<f64>) -> f64 {
     legs.iter().filter_map(f).fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Both laws' reductions, when both ran (MR first).
+pub fn reductions(runs: &[LandingRun]) -> Option<Reductions> {
+    let of = |kind| runs.iter().find(|r| r.damper == kind).cloned();
+    Some(Reductions::from(&Comparison {
+        mr: of(DamperKind::Mr)?,
+        passive: of(DamperKind::Passive)?,
+    }))
 }
 
 /// The MR law's reductions against passive (%), positive when MR is lower.

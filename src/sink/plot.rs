@@ -632,3 +632,92 @@ pub fn measured_record(
         Ok(())
     })
 }
+
+/// Every figure `touchdown plot` draws, by file name: the study's three
+/// (peak spring force over its scenarios, the time histories and the
+/// passive sweep of `scenario`), the MR device models' loops, and, given a
+/// campaign's rows, its histograms of peak leg loads.
+pub fn figures(
+    vehicle: &crate::description::Vehicle,
+    scenario: &crate::description::Scenario,
+    rows: Option<&[LandingRow]>,
+) -> Result<Vec<(&'static str, String)>, Error> {
+    use crate::damper::DamperKind;
+    use crate::description::Scenario;
+    use crate::model::one_dof::OneDofLanding;
+    use crate::study;
+    use crate::trace::Trace;
+    let title = format!(
+        "{} ({} m/s, {} kN/m ground)",
+        scenario.id,
+        scenario.velocity_mps,
+        scenario.ground_stiffness_n_per_m() / 1e3
+    );
+    let landing = OneDofLanding::new(vehicle, scenario);
+    let traces: Vec<(DamperKind, Trace)> = [DamperKind::Mr, DamperKind::Passive]
+        .into_iter()
+        .map(|k| (k, landing.run_traced(&vehicle.damper, k).1))
+        .collect();
+    let traced: Vec<(DamperKind, &Trace)> = traces.iter().map(|(k, t)| (*k, t)).collect();
+    let sweep = study::sweep::sweep(vehicle, scenario, &study::sweep::STUDY_COEFFICIENTS);
+    let mut figures = vec![
+        (
+            "figure-1-peak-spring-force.svg",
+            figure_1(&study::table::table(vehicle, &Scenario::study_scenarios()))?,
+        ),
+        ("figure-2-time-histories.svg", figure_2(&title, &traced)?),
+        ("figure-3-passive-sweep.svg", figure_3(&title, &sweep)?),
+    ];
+    let spencer = LoopAxes {
+        stroke: ("displacement (cm)", 1e2),
+        rate: ("velocity (cm/s)", 1e2),
+        force: ("force (kN)", 1e-3),
+    };
+    figures.push((
+        "spencer-1997-loops.svg",
+        device_loops(
+            "Spencer et al. (1997)'s prototype: 2.5 Hz, 1.5 cm, 0 to 2.25 V",
+            &study::loops::spencer_test(),
+            &spencer,
+        )?,
+    ));
+    let record = study::measured::dyke_1996();
+    figures.push((
+        "spencer-1997-vs-measured.svg",
+        measured_record(
+            "Dyke's measured MR damper (0-50 Hz, 0/2.25 V) against Spencer's published model",
+            &record,
+            &[
+                (
+                    "Spencer (1997), published parameters",
+                    study::measured::spencer_prediction(&record),
+                ),
+                (
+                    "Bingham fitted to this record",
+                    study::measured::bingham_fit(&record),
+                ),
+            ],
+        )?,
+    ));
+    let amplitude_m = 0.25;
+    let leg = LoopAxes {
+        stroke: ("stroke (cm)", 1e2),
+        rate: ("stroke rate (m/s)", 1.0),
+        force: ("damper force (kN)", 1e-3),
+    };
+    figures.push((
+        "leg-device-loops.svg",
+        device_loops(
+            &format!(
+                "The leg's MR device, field on: 25 cm stroke peaking at v_ref = {} m/s",
+                vehicle.damper.device.v_ref_mps
+            ),
+            &study::loops::leg_devices(&vehicle.damper, &landing.sizing, amplitude_m),
+            &leg,
+        )?,
+    ));
+    if let Some(rows) = rows {
+        figures.push(("campaign-peak-leg-loads.svg", campaign_histograms(rows)?));
+    }
+    Ok(figures)
+}

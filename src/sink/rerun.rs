@@ -548,3 +548,42 @@ fn send_with_legends_top_right(rec: &RecordingStream, blueprint: &Blueprint) -> 
     rec.send_blueprint(messages, cmd);
     Ok(())
 }
+
+/// Record 3D landings side by side, one per law (its frames), each with
+/// the 1-DOF reference of the same scenario under the same law on the same
+/// plots (`reference(kind)`: its trace), in the per-law layout.
+pub fn record_3d(
+    target: &RecordingTarget,
+    name: &str,
+    model: &ThreeDModel,
+    landings: &[(crate::damper::DamperKind, &Vec<Frame>)],
+    reference: impl Fn(crate::damper::DamperKind) -> Trace,
+) -> Result<(), Error> {
+    let rec = Recording::create(target, name)?;
+    log_ground(rec.stream(), landings.len())?;
+    for (slot, (kind, frames)) in landings.iter().enumerate() {
+        log_3d(rec.stream(), model, kind.name(), slot, frames)?;
+        log_1dof(rec.stream(), kind.name(), &reference(*kind))?;
+    }
+    let dampers: Vec<&str> = landings.iter().map(|(k, _)| k.name()).collect();
+    send_blueprint(rec.stream(), Layout::Landing3d { dampers: &dampers })?;
+    rec.finish()
+}
+
+/// One 1-DOF run to record: its group under `/plots/<quantity>/`, its name
+/// in the legend, its damper (for the colour) and its samples.
+pub type RecordedRun = (String, String, &'static str, Trace);
+
+/// Record 1-DOF runs, with the plots-only layout.
+pub fn record_1dof(
+    target: &RecordingTarget,
+    name: &str,
+    runs: &[RecordedRun],
+) -> Result<(), Error> {
+    let rec = Recording::create(target, name)?;
+    for (group, label, damper, trace) in runs {
+        log_1dof_series(rec.stream(), group, label, damper, trace)?;
+    }
+    send_blueprint(rec.stream(), Layout::Plots)?;
+    rec.finish()
+}

@@ -1,22 +1,17 @@
-//! The command line: parse, hand to the library, print. Every number a flag
-//! takes is checked against the same range as its TOML key.
+//! The command line's arguments: clap's derive types, grouped under help
+//! headings, and how each turns into a checked vehicle, scenario or
+//! output. Every number a flag takes is checked against the same range as
+//! its TOML key.
 
-use crate::campaign::{self, shard::Shard, summary};
+use crate::campaign::{self, shard::Shard};
 use crate::damper::{CmaxBasis, DamperKind};
-use crate::description::{Campaign, GroundModel, Scenario, Surface, Vehicle, VelocityFrame};
+use crate::description::{GroundModel, Scenario, Surface, Vehicle, VelocityFrame};
 use crate::error::{Error, Origin};
 use crate::field::{Bound, Field};
-use crate::model::one_dof::OneDofLanding;
-use crate::model::three_d::{self, Frame, ThreeDModel};
-use crate::model::{LandingRun, ModelKind};
-use crate::report::{
-    LandReport, ParetoReport, Reductions, RunReport, ScenarioReport, SensitivityReport,
-    SweepReport, TableReport, ThreeDSetupReport, ValidateReport,
-};
-use crate::sink::rerun::{self as rerun_sink, Recording, RecordingTarget};
+use crate::model::ModelKind;
+use crate::report::ScenarioReport;
+use crate::sink::rerun::RecordingTarget;
 use crate::sink::{self, Destination};
-use crate::study::{self, Comparison};
-use crate::trace::Trace;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -82,7 +77,7 @@ pub enum DamperChoice {
 }
 
 impl DamperChoice {
-    fn kinds(self) -> &'static [DamperKind] {
+    pub(crate) fn kinds(self) -> &'static [DamperKind] {
         match self {
             DamperChoice::Mr => &[DamperKind::Mr],
             DamperChoice::Passive => &[DamperKind::Passive],
@@ -95,7 +90,7 @@ impl DamperChoice {
     }
 
     /// The laws a list of choices names, each once, in the order given.
-    fn resolve(choices: &[DamperChoice]) -> Vec<DamperKind> {
+    pub(crate) fn resolve(choices: &[DamperChoice]) -> Vec<DamperKind> {
         let mut kinds = Vec::new();
         for k in choices.iter().flat_map(|c| c.kinds()) {
             if !kinds.contains(k) {
@@ -304,7 +299,7 @@ impl RecordingArgs {
     /// The target, or None with --no-rrd. The default file goes under
     /// `out/` (created), named after the scenario and model, with a short
     /// hash of the inputs when flags changed them.
-    fn target(
+    pub(crate) fn target(
         &self,
         scenario: &ScenarioReport,
         model: &str,
@@ -341,33 +336,6 @@ impl RecordingArgs {
             source,
         })?;
         Ok(Some(RecordingTarget::File(dir.join(format!("{name}.rrd")))))
-    }
-}
-
-/// One 1-DOF run to record: its group under `/plots/<quantity>/`, its name
-/// in the legend, its damper (for the colour) and its samples.
-type RecordedRun = (String, String, &'static str, Trace);
-
-/// Record 1-DOF runs, with the plots-only layout.
-fn record_1dof(target: &RecordingTarget, name: &str, runs: &[RecordedRun]) -> Result<(), Error> {
-    let rec = Recording::create(target, name)?;
-    for (group, label, damper, trace) in runs {
-        rerun_sink::log_1dof_series(rec.stream(), group, label, damper, trace)?;
-    }
-    rerun_sink::send_blueprint(rec.stream(), rerun_sink::Layout::Plots)?;
-    rec.finish()
-}
-
-/// Tell the user where the recording is and how to open it (on stderr, so
-/// that --json and --csv stay clean).
-fn announce(target: &RecordingTarget) {
-    match target {
-        RecordingTarget::File(path) => eprintln!(
-            "recording: {}  (open it with: rerun {})",
-            path.display(),
-            path.display()
-        ),
-        RecordingTarget::Spawn => eprintln!("recording: streamed to the Rerun viewer"),
     }
 }
 
@@ -483,14 +451,14 @@ pub struct RowFiles {
 impl RowFiles {
     /// Fail before the work, not after it, when an output (these, or the
     /// summary's `-o`) cannot be written.
-    fn check(&self, summary: &OutputArgs) -> Result<(), Error> {
+    pub(crate) fn check(&self, summary: &OutputArgs) -> Result<(), Error> {
         for path in self.rows.iter().chain(&self.arrow).chain(&summary.output) {
             sink::check_writable(path)?;
         }
         Ok(())
     }
 
-    fn write(&self, rows: &[campaign::LandingRow]) -> Result<(), Error> {
+    pub(crate) fn write(&self, rows: &[campaign::LandingRow]) -> Result<(), Error> {
         if let Some(path) = &self.rows {
             sink::write_atomic(path, sink::csv::campaign_rows(rows).as_bytes())?;
         }
@@ -549,14 +517,14 @@ pub struct ParetoArgs {
     pub output: OutputArgs,
 }
 
-const STROKE_LIMIT: Field = Field::new("", "--stroke-limit", "m")
+pub(crate) const STROKE_LIMIT: Field = Field::new("", "--stroke-limit", "m")
     .min(Bound::Open(0.0))
     .max(Bound::Closed(100.0));
 
-const CLI: Origin = Origin::CommandLine;
+pub(crate) const CLI: Origin = Origin::CommandLine;
 
 impl SimArgs {
-    fn apply(&self, scenario: &mut Scenario, changed: &mut Vec<String>) {
+    pub(crate) fn apply(&self, scenario: &mut Scenario, changed: &mut Vec<String>) {
         set(&mut scenario.sim.dt_s, self.dt, "dt", changed);
         set(
             &mut scenario.sim.duration_s,
@@ -569,7 +537,7 @@ impl SimArgs {
 
 /// A count or a seed: a whole number >= 0, said so when it is not (clap
 /// would otherwise take `-1` for a flag and name neither).
-fn whole_number_u64(s: &str) -> Result<u64, String> {
+pub(crate) fn whole_number_u64(s: &str) -> Result<u64, String> {
     s.trim().parse::<u64>().map_err(|_| {
         let what = if s.trim().parse::<i128>().is_ok() {
             "is negative"
@@ -580,14 +548,19 @@ fn whole_number_u64(s: &str) -> Result<u64, String> {
     })
 }
 
-fn whole_number(s: &str) -> Result<usize, String> {
+pub(crate) fn whole_number(s: &str) -> Result<usize, String> {
     whole_number_u64(s).and_then(|n| usize::try_from(n).map_err(|_| format!("`{s}` is too large")))
 }
 
 /// Apply a flag's value. It counts as a change (named in the report, and
 /// hashed into the recording's name) only if it changes something:
 /// `--legs 4` on a four-legged vehicle is the vehicle as it is.
-fn set<T: PartialEq>(slot: &mut T, value: Option<T>, name: &str, changed: &mut Vec<String>) {
+pub(crate) fn set<T: PartialEq>(
+    slot: &mut T,
+    value: Option<T>,
+    name: &str,
+    changed: &mut Vec<String>,
+) {
     if let Some(v) = value
         && *slot != v
     {
@@ -736,18 +709,18 @@ impl VehicleArgs {
 impl OutputArgs {
     /// Fail before any landing (and before a recording is written) when
     /// `-o` cannot be written.
-    fn check(&self) -> Result<(), Error> {
+    pub(crate) fn check(&self) -> Result<(), Error> {
         self.output.as_deref().map_or(Ok(()), sink::check_writable)
     }
 
-    fn destination(&self) -> Destination {
+    pub(crate) fn destination(&self) -> Destination {
         self.output
             .clone()
             .map_or(Destination::Stdout, Destination::File)
     }
 
     /// Emit the JSON, CSV or table form of a report, as asked.
-    fn emit<T: serde::Serialize>(
+    pub(crate) fn emit<T: serde::Serialize>(
         &self,
         report: &T,
         table: impl FnOnce(&T) -> String,
@@ -765,7 +738,7 @@ impl OutputArgs {
 }
 
 /// Check every value of a list flag against `field`.
-fn check_list(values: &[f64], field: &Field) -> Result<(), Error> {
+pub(crate) fn check_list(values: &[f64], field: &Field) -> Result<(), Error> {
     if values.is_empty() {
         return Err(Error::Usage(format!(
             "{} needs at least one value",
@@ -778,513 +751,12 @@ fn check_list(values: &[f64], field: &Field) -> Result<(), Error> {
     Ok(())
 }
 
-const COEFFICIENTS: Field = Field::new("", "--coefficients", "N s/m")
+pub(crate) const COEFFICIENTS: Field = Field::new("", "--coefficients", "N s/m")
     .min(Bound::Closed(0.0))
     .max(Bound::Closed(1e9));
-const MASSES: Field = Field::new("", "--masses", "kg")
+pub(crate) const MASSES: Field = Field::new("", "--masses", "kg")
     .min(Bound::Open(0.0))
     .max(Bound::Closed(1e6));
-const STIFFNESSES: Field = Field::new("", "--stiffnesses", "N/m")
+pub(crate) const STIFFNESSES: Field = Field::new("", "--stiffnesses", "N/m")
     .min(Bound::Open(0.0))
     .max(Bound::Closed(1e10));
-
-/// Both laws' reductions, when both ran (MR first).
-fn reductions(runs: &[LandingRun]) -> Option<Reductions> {
-    let of = |kind| runs.iter().find(|r| r.damper == kind).cloned();
-    Some(Reductions::from(&Comparison {
-        mr: of(DamperKind::Mr)?,
-        passive: of(DamperKind::Passive)?,
-    }))
-}
-
-/// Land; `Ok(false)` when some run's figures are not a landing.
-fn land(args: &LandArgs) -> Result<bool, Error> {
-    let (scenario, mut changed) = args.scenario.resolve()?;
-    // The study's leg for the study's model, the booster in 3D.
-    let default_vehicle = match args.model {
-        ModelKind::OneDof => "study-leg",
-        ModelKind::ThreeD => "booster",
-    };
-    let vehicle = args.vehicle.resolve(default_vehicle, &mut changed)?;
-    let kinds = &DamperChoice::resolve(&args.damper)[..];
-    match args.model {
-        ModelKind::OneDof => {
-            let landing = OneDofLanding::new(&vehicle, &scenario);
-            for &kind in kinds {
-                landing.check_stable(&vehicle.damper, kind)?;
-            }
-            landing.check_memory(kinds.len())?;
-            let (runs, traces): (Vec<LandingRun>, Vec<Trace>) = kinds
-                .iter()
-                .map(|&kind| landing.run_traced(&vehicle.damper, kind))
-                .unzip();
-            let report = LandReport {
-                model: "1dof",
-                scenario: ScenarioReport::new(&vehicle, &scenario, changed),
-                runs: runs.iter().map(RunReport::from).collect(),
-                reductions: reductions(&runs),
-            };
-            let target = args.recording.target(&report.scenario, "1dof")?;
-            if let Some(target) = &target {
-                let runs: Vec<_> = kinds
-                    .iter()
-                    .zip(traces.iter().cloned())
-                    .map(|(k, trace)| {
-                        (
-                            format!("1dof/{}", k.name()),
-                            k.name().to_string(),
-                            k.name(),
-                            trace,
-                        )
-                    })
-                    .collect();
-                record_1dof(target, &format!("{} 1-DOF", scenario.id), &runs)?;
-            }
-            args.output.emit(&report, sink::terminal::land, |_| {
-                sink::csv::traces(kinds.iter().map(|k| k.name()).zip(&traces))
-            })?;
-            target.iter().for_each(announce);
-            Ok(report.runs.iter().all(|r| r.problems.is_empty()))
-        }
-        ModelKind::ThreeD => {
-            let model = ThreeDModel::resolved(&vehicle, &scenario)?;
-            model.check_memory(kinds.len())?;
-            let (runs, frames): (Vec<LandingRun>, Vec<Vec<Frame>>) = kinds
-                .iter()
-                .map(|&kind| three_d::land(&model, &vehicle.damper, kind))
-                .unzip();
-            let mut scenario_report = ScenarioReport::new(&vehicle, &scenario, changed);
-            scenario_report.three_d = Some(ThreeDSetupReport::new(&model, &scenario));
-            let report = LandReport {
-                model: "3d",
-                scenario: scenario_report,
-                runs: runs.iter().map(RunReport::from).collect(),
-                reductions: reductions(&runs),
-            };
-            let target = args.recording.target(&report.scenario, "3d")?;
-            if let Some(target) = &target {
-                let rec = Recording::create(target, &format!("{} 3D", scenario.id))?;
-                rerun_sink::log_ground(rec.stream(), kinds.len())?;
-                // The 1-DOF reference of the same scenario on the same plots.
-                let reference = OneDofLanding::new(&vehicle, &scenario);
-                for (slot, (kind, frames)) in kinds.iter().zip(&frames).enumerate() {
-                    rerun_sink::log_3d(rec.stream(), &model, kind.name(), slot, frames)?;
-                    let (_, trace) = reference.run_traced(&vehicle.damper, *kind);
-                    rerun_sink::log_1dof(rec.stream(), kind.name(), &trace)?;
-                }
-                let dampers: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
-                rerun_sink::send_blueprint(
-                    rec.stream(),
-                    rerun_sink::Layout::Landing3d { dampers: &dampers },
-                )?;
-                rec.finish()?;
-            }
-            args.output.emit(&report, sink::terminal::land, |_| {
-                sink::csv::frames(kinds.iter().map(|k| k.name()).zip(&frames))
-            })?;
-            target.iter().for_each(announce);
-            Ok(report.runs.iter().all(|r| r.problems.is_empty()))
-        }
-    }
-}
-
-fn table(args: &TableArgs) -> Result<(), Error> {
-    let mut changed = Vec::new();
-    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
-    let mut scenarios = Scenario::study_scenarios();
-    for s in &mut scenarios {
-        args.sim.apply(s, &mut Vec::new());
-        s.sim.validate(&CLI)?;
-    }
-    for s in &scenarios {
-        let landing = OneDofLanding::new(&vehicle, s);
-        for kind in [DamperKind::Mr, DamperKind::Passive] {
-            landing.check_stable(&vehicle.damper, kind)?;
-        }
-    }
-    let rows = study::table::table(&vehicle, &scenarios);
-    let report = TableReport::new(&vehicle, &rows);
-    let target = args.rrd.clone().map(RecordingTarget::File);
-    if let Some(target) = &target {
-        let mut runs = Vec::new();
-        for s in &scenarios {
-            let landing = OneDofLanding::new(&vehicle, s);
-            for kind in [DamperKind::Mr, DamperKind::Passive] {
-                let (_, trace) = landing.run_traced(&vehicle.damper, kind);
-                let (id, damper) = (&s.id, kind.name());
-                runs.push((
-                    format!("{id}/{damper}"),
-                    format!("{id} {damper}"),
-                    damper,
-                    trace,
-                ));
-            }
-        }
-        record_1dof(target, "Table 2", &runs)?;
-    }
-    args.output
-        .emit(&report, sink::terminal::table, sink::csv::table)?;
-    target.iter().for_each(announce);
-    Ok(())
-}
-
-fn sweep(args: &SweepArgs) -> Result<(), Error> {
-    let coefficients = args
-        .coefficients
-        .clone()
-        .unwrap_or_else(|| study::sweep::STUDY_COEFFICIENTS.to_vec());
-    check_list(&coefficients, &COEFFICIENTS)?;
-    let (scenario, mut changed) = args.scenario.resolve()?;
-    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
-    let landing = OneDofLanding::new(&vehicle, &scenario);
-    landing.check_stable(&vehicle.damper, DamperKind::Mr)?;
-    for &c in &coefficients {
-        let mut dampers = vehicle.damper.clone();
-        dampers.passive.c_ns_per_m = c;
-        landing.check_stable(&dampers, DamperKind::Passive)?;
-    }
-    let sweep = study::sweep::sweep(&vehicle, &scenario, &coefficients);
-    let report = SweepReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &sweep);
-    let target = args.rrd.clone().map(RecordingTarget::File);
-    if let Some(target) = &target {
-        let landing = OneDofLanding::new(&vehicle, &scenario);
-        let mut runs: Vec<_> = coefficients
-            .iter()
-            .map(|&c| {
-                let mut dampers = vehicle.damper.clone();
-                dampers.passive.c_ns_per_m = c;
-                let (_, trace) = landing.run_traced(&dampers, DamperKind::Passive);
-                (
-                    format!("passive/c{c:.0}"),
-                    format!("passive c = {c:.0} N s/m"),
-                    "passive",
-                    trace,
-                )
-            })
-            .collect();
-        let (_, trace) = landing.run_traced(&vehicle.damper, DamperKind::Mr);
-        runs.push(("mr".into(), "MR".into(), "mr", trace));
-        record_1dof(target, &format!("{} sweep", scenario.id), &runs)?;
-    }
-    args.output
-        .emit(&report, sink::terminal::sweep, sink::csv::sweep)?;
-    target.iter().for_each(announce);
-    Ok(())
-}
-
-fn sensitivity(args: &SensitivityArgs) -> Result<(), Error> {
-    let masses = args
-        .masses
-        .clone()
-        .unwrap_or_else(|| study::sensitivity::DEFAULT_MASSES.to_vec());
-    let stiffnesses = args
-        .stiffnesses
-        .clone()
-        .unwrap_or_else(|| study::sensitivity::DEFAULT_STIFFNESSES.to_vec());
-    check_list(&masses, &MASSES)?;
-    check_list(&stiffnesses, &STIFFNESSES)?;
-    let (scenario, mut changed) = args.scenario.resolve()?;
-    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
-    let s = study::sensitivity::sensitivity(&vehicle, &scenario, &masses, &stiffnesses);
-    let report = SensitivityReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &s);
-    args.output
-        .emit(&report, sink::terminal::sensitivity, sink::csv::sensitivity)
-}
-
-fn validate(args: &ValidateArgs) -> Result<bool, Error> {
-    let vehicle = args.vehicle.resolve("study-leg", &mut Vec::new())?;
-    if args.output.csv {
-        return Err(Error::Usage(
-            "validate prints a table or --json; --csv is not offered".into(),
-        ));
-    }
-    let report = ValidateReport::new(study::validation::validate(&vehicle, &Scenario::nominal()));
-    args.output
-        .emit(&report, sink::terminal::validate, |_| unreachable!())?;
-    Ok(report.pass)
-}
-
-fn batch(args: &BatchArgs) -> Result<bool, Error> {
-    let mut c = Campaign::load(&args.campaign)?;
-    if let Some(n) = args.samples {
-        c.campaign.samples = n;
-    }
-    if let Some(seed) = args.seed {
-        c.campaign.seed = seed;
-    }
-    if let Some(model) = args.model {
-        c.campaign.model = model;
-        if model == ModelKind::ThreeD {
-            c.vehicle.three_d()?;
-        }
-    }
-    c.campaign
-        .validate(&CLI)
-        .map_err(|e| match e.field.as_str() {
-            "samples" => Error::Input(crate::error::InputError {
-                field: "--samples".into(),
-                ..e
-            }),
-            _ => e.into(),
-        })?;
-    let shard = args.shard.unwrap_or(Shard::ALL);
-    let samples = shard.samples(c.campaign.samples);
-    if samples.is_empty() {
-        return Err(Error::Usage(format!(
-            "shard {}/{} of {} samples has no samples; use fewer shards",
-            shard.index, shard.count, c.campaign.samples
-        )));
-    }
-    args.outputs.check(&args.output)?;
-    let landings = samples.len() * c.campaign.dampers.len();
-    let bar = progress_bar(samples.len() as u64, args.quiet);
-    let started = std::time::Instant::now();
-    let tick = |n: usize| bar.inc(n as u64);
-    let rows = match args.threads {
-        None => campaign::run(&c, samples.clone(), &tick)?,
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| Error::Usage(format!("--threads {n}: {e}")))?
-            .install(|| campaign::run(&c, samples.clone(), &tick))?,
-    };
-    bar.finish_and_clear();
-    if !args.quiet {
-        let s = started.elapsed().as_secs_f64();
-        eprintln!(
-            "landed {} samples x {} laws in {s:.2} s ({:.0} landings/s)",
-            samples.len(),
-            c.campaign.dampers.len(),
-            landings as f64 / s
-        );
-    }
-    args.outputs.write(&rows)?;
-    let summary = summary::summarise(&rows).expect("a shard with samples has rows");
-    let heading = sink::terminal::campaign_heading(&c, shard);
-    args.output.emit(
-        &summary,
-        |s| format!("{heading}\n{}", sink::terminal::campaign_summary(s)),
-        sink::csv::campaign_summary,
-    )?;
-    Ok(summary.all_landed())
-}
-
-fn merge(args: &MergeArgs) -> Result<bool, Error> {
-    args.merged.check(&args.output)?;
-    let parts = args
-        .files
-        .iter()
-        .map(|p| Ok((p.display().to_string(), campaign::shard::read_rows(p)?)))
-        .collect::<Result<Vec<_>, Error>>()?;
-    let rows = campaign::shard::merge(parts)?;
-    args.merged.write(&rows)?;
-    let summary = summary::summarise(&rows).expect("a merge has rows");
-    args.output.emit(
-        &summary,
-        |s| {
-            format!(
-                "merged {} files\n{}",
-                args.files.len(),
-                sink::terminal::campaign_summary(s)
-            )
-        },
-        sink::csv::campaign_summary,
-    )?;
-    Ok(summary.all_landed())
-}
-
-fn pareto(args: &ParetoArgs) -> Result<(), Error> {
-    let (scenario, mut changed) = args.scenario.resolve()?;
-    let default_vehicle = match args.model {
-        ModelKind::OneDof => "study-leg",
-        ModelKind::ThreeD => "booster",
-    };
-    let vehicle = args.vehicle.resolve(default_vehicle, &mut changed)?;
-    let stroke_limit = match args.stroke_limit {
-        Some(s) => STROKE_LIMIT.check(s, &CLI)?,
-        None => vehicle.gear.as_ref().map_or(1.5, |g| g.stroke_limit_m),
-    };
-    let svg_path = args
-        .svg
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("plots").join(format!("pareto-{}.svg", scenario.id)));
-    if args.svg.is_none() {
-        std::fs::create_dir_all("plots").map_err(|source| Error::Write {
-            path: "plots".into(),
-            source,
-        })?;
-    }
-    sink::check_writable(&svg_path)?;
-    let mut scenario_report = ScenarioReport::new(&vehicle, &scenario, changed);
-    let result = match args.model {
-        ModelKind::OneDof => study::pareto::pareto(
-            &OneDofLanding::new(&vehicle, &scenario),
-            &vehicle.damper,
-            stroke_limit,
-        ),
-        ModelKind::ThreeD => {
-            let model = ThreeDModel::resolved(&vehicle, &scenario)?;
-            scenario_report.three_d = Some(ThreeDSetupReport::new(&model, &scenario));
-            study::pareto::pareto(&model, &vehicle.damper, stroke_limit)
-        }
-    };
-    let report = ParetoReport::new(scenario_report, &result);
-    let title = format!(
-        "{} ({} m/s, {} kN/m ground)",
-        scenario.id,
-        scenario.velocity_mps,
-        scenario.ground_stiffness_n_per_m() / 1e3
-    );
-    sink::write_atomic(&svg_path, sink::plot::pareto(&title, &report)?.as_bytes())?;
-    args.output
-        .emit(&report, sink::terminal::pareto, sink::csv::pareto)?;
-    eprintln!("plot: {}", svg_path.display());
-    Ok(())
-}
-
-fn plot(args: &PlotArgs) -> Result<(), Error> {
-    let (scenario, mut changed) = args.scenario.resolve()?;
-    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
-    let rows = args
-        .rows
-        .as_ref()
-        .map(|p| campaign::shard::read_rows(p))
-        .transpose()?;
-    std::fs::create_dir_all(&args.out).map_err(|source| Error::Write {
-        path: args.out.clone(),
-        source,
-    })?;
-    let title = format!(
-        "{} ({} m/s, {} kN/m ground)",
-        scenario.id,
-        scenario.velocity_mps,
-        scenario.ground_stiffness_n_per_m() / 1e3
-    );
-    let landing = OneDofLanding::new(&vehicle, &scenario);
-    let traces: Vec<(DamperKind, Trace)> = [DamperKind::Mr, DamperKind::Passive]
-        .into_iter()
-        .map(|k| (k, landing.run_traced(&vehicle.damper, k).1))
-        .collect();
-    let traced: Vec<(DamperKind, &Trace)> = traces.iter().map(|(k, t)| (*k, t)).collect();
-    let sweep = study::sweep::sweep(&vehicle, &scenario, &study::sweep::STUDY_COEFFICIENTS);
-    let mut figures = vec![
-        (
-            "figure-1-peak-spring-force.svg",
-            sink::plot::figure_1(&study::table::table(&vehicle, &Scenario::study_scenarios()))?,
-        ),
-        (
-            "figure-2-time-histories.svg",
-            sink::plot::figure_2(&title, &traced)?,
-        ),
-        (
-            "figure-3-passive-sweep.svg",
-            sink::plot::figure_3(&title, &sweep)?,
-        ),
-    ];
-    let spencer = sink::plot::LoopAxes {
-        stroke: ("displacement (cm)", 1e2),
-        rate: ("velocity (cm/s)", 1e2),
-        force: ("force (kN)", 1e-3),
-    };
-    figures.push((
-        "spencer-1997-loops.svg",
-        sink::plot::device_loops(
-            "Spencer et al. (1997)'s prototype: 2.5 Hz, 1.5 cm, 0 to 2.25 V",
-            &study::loops::spencer_test(),
-            &spencer,
-        )?,
-    ));
-    let record = study::measured::dyke_1996();
-    figures.push((
-        "spencer-1997-vs-measured.svg",
-        sink::plot::measured_record(
-            "Dyke's measured MR damper (0-50 Hz, 0/2.25 V) against Spencer's published model",
-            &record,
-            &[
-                (
-                    "Spencer (1997), published parameters",
-                    study::measured::spencer_prediction(&record),
-                ),
-                (
-                    "Bingham fitted to this record",
-                    study::measured::bingham_fit(&record),
-                ),
-            ],
-        )?,
-    ));
-    let amplitude_m = 0.25;
-    let leg = sink::plot::LoopAxes {
-        stroke: ("stroke (cm)", 1e2),
-        rate: ("stroke rate (m/s)", 1.0),
-        force: ("damper force (kN)", 1e-3),
-    };
-    figures.push((
-        "leg-device-loops.svg",
-        sink::plot::device_loops(
-            &format!(
-                "The leg's MR device, field on: 25 cm stroke peaking at v_ref = {} m/s",
-                vehicle.damper.device.v_ref_mps
-            ),
-            &study::loops::leg_devices(&vehicle.damper, &landing.sizing, amplitude_m),
-            &leg,
-        )?,
-    ));
-    if let Some(rows) = &rows {
-        figures.push((
-            "campaign-peak-leg-loads.svg",
-            sink::plot::campaign_histograms(rows)?,
-        ));
-    }
-    for (name, svg) in &figures {
-        let path = args.out.join(name);
-        sink::write_atomic(&path, svg.as_bytes())?;
-        println!("{}", path.display());
-    }
-    Ok(())
-}
-
-/// A progress bar with an ETA on stderr: drawn only on a terminal, and
-/// never with --quiet.
-fn progress_bar(samples: u64, quiet: bool) -> indicatif::ProgressBar {
-    if quiet {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(samples);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} samples  {elapsed} elapsed  ETA {eta}",
-        )
-        .expect("the template is valid"),
-    );
-    bar
-}
-
-/// Run a parsed command. `Ok(code)` is the exit code of a run that went
-/// through: 0, or 1 when a validation check failed.
-pub fn run(cli: &Cli) -> Result<i32, Error> {
-    let output = match &cli.command {
-        Command::Plot(_) => None,
-        Command::Land(a) => Some(&a.output),
-        Command::Table(a) => Some(&a.output),
-        Command::Sweep(a) => Some(&a.output),
-        Command::Sensitivity(a) => Some(&a.output),
-        Command::Validate(a) => Some(&a.output),
-        Command::Batch(a) => Some(&a.output),
-        Command::Merge(a) => Some(&a.output),
-        Command::Pareto(a) => Some(&a.output),
-    };
-    output.map_or(Ok(()), OutputArgs::check)?;
-    match &cli.command {
-        // A run whose figures are not a landing (LandingRun::problems) is
-        // reported, and fails like a failed validation.
-        Command::Land(a) => land(a).map(|clean| if clean { 0 } else { 1 }),
-        Command::Table(a) => table(a).map(|_| 0),
-        Command::Sweep(a) => sweep(a).map(|_| 0),
-        Command::Sensitivity(a) => sensitivity(a).map(|_| 0),
-        Command::Validate(a) => validate(a).map(|pass| if pass { 0 } else { 1 }),
-        Command::Batch(a) => batch(a).map(|landed| if landed { 0 } else { 1 }),
-        Command::Merge(a) => merge(a).map(|landed| if landed { 0 } else { 1 }),
-        Command::Plot(a) => plot(a).map(|_| 0),
-        Command::Pareto(a) => pareto(a).map(|_| 0),
-    }
-}

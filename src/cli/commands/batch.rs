@@ -1,0 +1,74 @@
+//! `touchdown batch`: a Monte Carlo campaign, or one shard of it.
+
+use crate::campaign::{self, shard::Shard, summary};
+use crate::description::Campaign;
+use crate::error::Error;
+use crate::model::ModelKind;
+use crate::sink;
+
+use crate::cli::*;
+
+pub fn run(args: &BatchArgs) -> Result<bool, Error> {
+    let mut c = Campaign::load(&args.campaign)?;
+    if let Some(n) = args.samples {
+        c.campaign.samples = n;
+    }
+    if let Some(seed) = args.seed {
+        c.campaign.seed = seed;
+    }
+    if let Some(model) = args.model {
+        c.campaign.model = model;
+        if model == ModelKind::ThreeD {
+            c.vehicle.three_d()?;
+        }
+    }
+    c.campaign
+        .validate(&CLI)
+        .map_err(|e| match e.field.as_str() {
+            "samples" => Error::Input(crate::error::InputError {
+                field: "--samples".into(),
+                ..e
+            }),
+            _ => e.into(),
+        })?;
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    let samples = shard.samples(c.campaign.samples);
+    if samples.is_empty() {
+        return Err(Error::Usage(format!(
+            "shard {}/{} of {} samples has no samples; use fewer shards",
+            shard.index, shard.count, c.campaign.samples
+        )));
+    }
+    args.outputs.check(&args.output)?;
+    let landings = samples.len() * c.campaign.dampers.len();
+    let bar = progress_bar(samples.len() as u64, args.quiet);
+    let started = std::time::Instant::now();
+    let tick = |n: usize| bar.inc(n as u64);
+    let rows = match args.threads {
+        None => campaign::run(&c, samples.clone(), &tick)?,
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| Error::Usage(format!("--threads {n}: {e}")))?
+            .install(|| campaign::run(&c, samples.clone(), &tick))?,
+    };
+    bar.finish_and_clear();
+    if !args.quiet {
+        let s = started.elapsed().as_secs_f64();
+        eprintln!(
+            "landed {} samples x {} laws in {s:.2} s ({:.0} landings/s)",
+            samples.len(),
+            c.campaign.dampers.len(),
+            landings as f64 / s
+        );
+    }
+    args.outputs.write(&rows)?;
+    let summary = summary::summarise(&rows).expect("a shard with samples has rows");
+    let heading = sink::terminal::campaign_heading(&c, shard);
+    args.output.emit(
+        &summary,
+        |s| format!("{heading}\n{}", sink::terminal::campaign_summary(s)),
+        sink::csv::campaign_summary,
+    )?;
+    Ok(summary.all_landed())
+}

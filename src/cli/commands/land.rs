@@ -1,0 +1,97 @@
+//! `touchdown land`: one scenario, one or more laws, 1-DOF or 3D.
+
+use crate::error::Error;
+use crate::model::one_dof::OneDofLanding;
+use crate::model::three_d::{self, Frame, ThreeDModel};
+use crate::model::{LandingRun, ModelKind};
+use crate::report::{LandReport, RunReport, ScenarioReport, ThreeDSetupReport};
+use crate::sink;
+use crate::sink::rerun::{self as rerun_sink};
+use crate::trace::Trace;
+
+use crate::cli::*;
+
+/// Land; `Ok(false)` when some run's figures are not a landing.
+pub fn run(args: &LandArgs) -> Result<bool, Error> {
+    let (scenario, mut changed) = args.scenario.resolve()?;
+    // The study's leg for the study's model, the booster in 3D.
+    let default_vehicle = match args.model {
+        ModelKind::OneDof => "study-leg",
+        ModelKind::ThreeD => "booster",
+    };
+    let vehicle = args.vehicle.resolve(default_vehicle, &mut changed)?;
+    let kinds = &DamperChoice::resolve(&args.damper)[..];
+    match args.model {
+        ModelKind::OneDof => {
+            let landing = OneDofLanding::new(&vehicle, &scenario);
+            for &kind in kinds {
+                landing.check_stable(&vehicle.damper, kind)?;
+            }
+            landing.check_memory(kinds.len())?;
+            let (runs, traces): (Vec<LandingRun>, Vec<Trace>) = kinds
+                .iter()
+                .map(|&kind| landing.run_traced(&vehicle.damper, kind))
+                .unzip();
+            let report = LandReport {
+                model: "1dof",
+                scenario: ScenarioReport::new(&vehicle, &scenario, changed),
+                runs: runs.iter().map(RunReport::from).collect(),
+                reductions: crate::report::reductions(&runs),
+            };
+            let target = args.recording.target(&report.scenario, "1dof")?;
+            if let Some(target) = &target {
+                let runs: Vec<_> = kinds
+                    .iter()
+                    .zip(traces.iter().cloned())
+                    .map(|(k, trace)| {
+                        (
+                            format!("1dof/{}", k.name()),
+                            k.name().to_string(),
+                            k.name(),
+                            trace,
+                        )
+                    })
+                    .collect();
+                rerun_sink::record_1dof(target, &format!("{} 1-DOF", scenario.id), &runs)?;
+            }
+            args.output.emit(&report, sink::terminal::land, |_| {
+                sink::csv::traces(kinds.iter().map(|k| k.name()).zip(&traces))
+            })?;
+            target.iter().for_each(announce);
+            Ok(report.runs.iter().all(|r| r.problems.is_empty()))
+        }
+        ModelKind::ThreeD => {
+            let model = ThreeDModel::resolved(&vehicle, &scenario)?;
+            model.check_memory(kinds.len())?;
+            let (runs, frames): (Vec<LandingRun>, Vec<Vec<Frame>>) = kinds
+                .iter()
+                .map(|&kind| three_d::land(&model, &vehicle.damper, kind))
+                .unzip();
+            let mut scenario_report = ScenarioReport::new(&vehicle, &scenario, changed);
+            scenario_report.three_d = Some(ThreeDSetupReport::new(&model, &scenario));
+            let report = LandReport {
+                model: "3d",
+                scenario: scenario_report,
+                runs: runs.iter().map(RunReport::from).collect(),
+                reductions: crate::report::reductions(&runs),
+            };
+            let target = args.recording.target(&report.scenario, "3d")?;
+            if let Some(target) = &target {
+                let reference = OneDofLanding::new(&vehicle, &scenario);
+                let landings: Vec<_> = kinds.iter().copied().zip(&frames[..]).collect();
+                rerun_sink::record_3d(
+                    target,
+                    &format!("{} 3D", scenario.id),
+                    &model,
+                    &landings,
+                    |kind| reference.run_traced(&vehicle.damper, kind).1,
+                )?;
+            }
+            args.output.emit(&report, sink::terminal::land, |_| {
+                sink::csv::frames(kinds.iter().map(|k| k.name()).zip(&frames))
+            })?;
+            target.iter().for_each(announce);
+            Ok(report.runs.iter().all(|r| r.problems.is_empty()))
+        }
+    }
+}

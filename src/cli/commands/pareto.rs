@@ -1,0 +1,61 @@
+//! `touchdown pareto`: the passive front and every law against it.
+
+use crate::error::Error;
+use crate::model::ModelKind;
+use crate::model::one_dof::OneDofLanding;
+use crate::model::three_d::ThreeDModel;
+use crate::report::{ParetoReport, ScenarioReport, ThreeDSetupReport};
+use crate::sink;
+use crate::study::{self};
+
+use crate::cli::*;
+use std::path::PathBuf;
+
+pub fn run(args: &ParetoArgs) -> Result<(), Error> {
+    let (scenario, mut changed) = args.scenario.resolve()?;
+    let default_vehicle = match args.model {
+        ModelKind::OneDof => "study-leg",
+        ModelKind::ThreeD => "booster",
+    };
+    let vehicle = args.vehicle.resolve(default_vehicle, &mut changed)?;
+    let stroke_limit = match args.stroke_limit {
+        Some(s) => STROKE_LIMIT.check(s, &CLI)?,
+        None => vehicle.gear.as_ref().map_or(1.5, |g| g.stroke_limit_m),
+    };
+    let svg_path = args
+        .svg
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("plots").join(format!("pareto-{}.svg", scenario.id)));
+    if args.svg.is_none() {
+        std::fs::create_dir_all("plots").map_err(|source| Error::Write {
+            path: "plots".into(),
+            source,
+        })?;
+    }
+    sink::check_writable(&svg_path)?;
+    let mut scenario_report = ScenarioReport::new(&vehicle, &scenario, changed);
+    let result = match args.model {
+        ModelKind::OneDof => study::pareto::pareto(
+            &OneDofLanding::new(&vehicle, &scenario),
+            &vehicle.damper,
+            stroke_limit,
+        ),
+        ModelKind::ThreeD => {
+            let model = ThreeDModel::resolved(&vehicle, &scenario)?;
+            scenario_report.three_d = Some(ThreeDSetupReport::new(&model, &scenario));
+            study::pareto::pareto(&model, &vehicle.damper, stroke_limit)
+        }
+    };
+    let report = ParetoReport::new(scenario_report, &result);
+    let title = format!(
+        "{} ({} m/s, {} kN/m ground)",
+        scenario.id,
+        scenario.velocity_mps,
+        scenario.ground_stiffness_n_per_m() / 1e3
+    );
+    sink::write_atomic(&svg_path, sink::plot::pareto(&title, &report)?.as_bytes())?;
+    args.output
+        .emit(&report, sink::terminal::pareto, sink::csv::pareto)?;
+    eprintln!("plot: {}", svg_path.display());
+    Ok(())
+}

@@ -1,0 +1,28 @@
+//! `touchdown plot`: the study's figures as SVG files.
+
+use crate::campaign;
+use crate::error::Error;
+use crate::sink;
+
+use crate::cli::*;
+
+pub fn run(args: &PlotArgs) -> Result<(), Error> {
+    let (scenario, mut changed) = args.scenario.resolve()?;
+    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
+    let rows = args
+        .rows
+        .as_ref()
+        .map(|p| campaign::shard::read_rows(p))
+        .transpose()?;
+    std::fs::create_dir_all(&args.out).map_err(|source| Error::Write {
+        path: args.out.clone(),
+        source,
+    })?;
+    let figures = sink::plot::figures(&vehicle, &scenario, rows.as_deref())?;
+    for (name, svg) in &figures {
+        let path = args.out.join(name);
+        sink::write_atomic(&path, svg.as_bytes())?;
+        println!("{}", path.display());
+    }
+    Ok(())
+}

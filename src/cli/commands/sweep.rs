@@ -1,0 +1,56 @@
+//! `touchdown sweep`: the passive coefficient sweep, with the MR point.
+
+use crate::damper::DamperKind;
+use crate::error::Error;
+use crate::model::one_dof::OneDofLanding;
+use crate::report::{ScenarioReport, SweepReport};
+use crate::sink;
+use crate::sink::rerun::RecordingTarget;
+use crate::study::{self};
+
+use crate::cli::*;
+use crate::sink::rerun as rerun_sink;
+
+pub fn run(args: &SweepArgs) -> Result<(), Error> {
+    let coefficients = args
+        .coefficients
+        .clone()
+        .unwrap_or_else(|| study::sweep::STUDY_COEFFICIENTS.to_vec());
+    check_list(&coefficients, &COEFFICIENTS)?;
+    let (scenario, mut changed) = args.scenario.resolve()?;
+    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
+    let landing = OneDofLanding::new(&vehicle, &scenario);
+    landing.check_stable(&vehicle.damper, DamperKind::Mr)?;
+    for &c in &coefficients {
+        let mut dampers = vehicle.damper.clone();
+        dampers.passive.c_ns_per_m = c;
+        landing.check_stable(&dampers, DamperKind::Passive)?;
+    }
+    let sweep = study::sweep::sweep(&vehicle, &scenario, &coefficients);
+    let report = SweepReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &sweep);
+    let target = args.rrd.clone().map(RecordingTarget::File);
+    if let Some(target) = &target {
+        let landing = OneDofLanding::new(&vehicle, &scenario);
+        let mut runs: Vec<_> = coefficients
+            .iter()
+            .map(|&c| {
+                let mut dampers = vehicle.damper.clone();
+                dampers.passive.c_ns_per_m = c;
+                let (_, trace) = landing.run_traced(&dampers, DamperKind::Passive);
+                (
+                    format!("passive/c{c:.0}"),
+                    format!("passive c = {c:.0} N s/m"),
+                    "passive",
+                    trace,
+                )
+            })
+            .collect();
+        let (_, trace) = landing.run_traced(&vehicle.damper, DamperKind::Mr);
+        runs.push(("mr".into(), "MR".into(), "mr", trace));
+        rerun_sink::record_1dof(target, &format!("{} sweep", scenario.id), &runs)?;
+    }
+    args.output
+        .emit(&report, sink::terminal::sweep, sink::csv::sweep)?;
+    target.iter().for_each(announce);
+    Ok(())
+}

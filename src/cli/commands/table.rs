@@ -1,0 +1,53 @@
+//! `touchdown table`: the study's Table 2.
+
+use crate::damper::DamperKind;
+use crate::description::Scenario;
+use crate::error::Error;
+use crate::model::one_dof::OneDofLanding;
+use crate::report::TableReport;
+use crate::sink;
+use crate::sink::rerun::RecordingTarget;
+use crate::study::{self};
+
+use crate::cli::*;
+use crate::sink::rerun as rerun_sink;
+
+pub fn run(args: &TableArgs) -> Result<(), Error> {
+    let mut changed = Vec::new();
+    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
+    let mut scenarios = Scenario::study_scenarios();
+    for s in &mut scenarios {
+        args.sim.apply(s, &mut Vec::new());
+        s.sim.validate(&CLI)?;
+    }
+    for s in &scenarios {
+        let landing = OneDofLanding::new(&vehicle, s);
+        for kind in [DamperKind::Mr, DamperKind::Passive] {
+            landing.check_stable(&vehicle.damper, kind)?;
+        }
+    }
+    let rows = study::table::table(&vehicle, &scenarios);
+    let report = TableReport::new(&vehicle, &rows);
+    let target = args.rrd.clone().map(RecordingTarget::File);
+    if let Some(target) = &target {
+        let mut runs = Vec::new();
+        for s in &scenarios {
+            let landing = OneDofLanding::new(&vehicle, s);
+            for kind in [DamperKind::Mr, DamperKind::Passive] {
+                let (_, trace) = landing.run_traced(&vehicle.damper, kind);
+                let (id, damper) = (&s.id, kind.name());
+                runs.push((
+                    format!("{id}/{damper}"),
+                    format!("{id} {damper}"),
+                    damper,
+                    trace,
+                ));
+            }
+        }
+        rerun_sink::record_1dof(target, "Table 2", &runs)?;
+    }
+    args.output
+        .emit(&report, sink::terminal::table, sink::csv::table)?;
+    target.iter().for_each(announce);
+    Ok(())
+}

@@ -1,0 +1,22 @@
+//! `touchdown validate`: the integrator's checks against closed forms.
+
+use crate::description::Scenario;
+use crate::error::Error;
+use crate::report::ValidateReport;
+use crate::sink;
+use crate::study::{self};
+
+use crate::cli::*;
+
+pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
+    let vehicle = args.vehicle.resolve("study-leg", &mut Vec::new())?;
+    if args.output.csv {
+        return Err(Error::Usage(
+            "validate prints a table or --json; --csv is not offered".into(),
+        ));
+    }
+    let report = ValidateReport::new(study::validation::validate(&vehicle, &Scenario::nominal()));
+    args.output
+        .emit(&report, sink::terminal::validate, |_| unreachable!())?;
+    Ok(report.pass)
+}

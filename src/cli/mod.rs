@@ -1,0 +1,70 @@
+//! The command line: parse ([`args`]), hand to the library, print. One
+//! file per command under [`commands`], each short: it resolves its
+//! arguments, calls the library, and hands the report to a sink.
+
+pub mod args;
+pub mod commands;
+
+pub use args::*;
+
+use crate::error::Error;
+use crate::sink::rerun::RecordingTarget;
+
+/// Tell the user where the recording is and how to open it (on stderr, so
+/// that --json and --csv stay clean).
+pub(crate) fn announce(target: &RecordingTarget) {
+    match target {
+        RecordingTarget::File(path) => eprintln!(
+            "recording: {}  (open it with: rerun {})",
+            path.display(),
+            path.display()
+        ),
+        RecordingTarget::Spawn => eprintln!("recording: streamed to the Rerun viewer"),
+    }
+}
+
+/// A progress bar with an ETA on stderr: drawn only on a terminal, and
+/// never with --quiet.
+pub(crate) fn progress_bar(samples: u64, quiet: bool) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(samples);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} samples  {elapsed} elapsed  ETA {eta}",
+        )
+        .expect("the template is valid"),
+    );
+    bar
+}
+
+/// Run a parsed command. `Ok(code)` is the exit code of a run that went
+/// through: 0, or 1 when a validation check failed.
+pub fn run(cli: &Cli) -> Result<i32, Error> {
+    let output = match &cli.command {
+        Command::Plot(_) => None,
+        Command::Land(a) => Some(&a.output),
+        Command::Table(a) => Some(&a.output),
+        Command::Sweep(a) => Some(&a.output),
+        Command::Sensitivity(a) => Some(&a.output),
+        Command::Validate(a) => Some(&a.output),
+        Command::Batch(a) => Some(&a.output),
+        Command::Merge(a) => Some(&a.output),
+        Command::Pareto(a) => Some(&a.output),
+    };
+    output.map_or(Ok(()), OutputArgs::check)?;
+    match &cli.command {
+        // A run whose figures are not a landing (LandingRun::problems) is
+        // reported, and fails like a failed validation.
+        Command::Land(a) => commands::land::run(a).map(|clean| if clean { 0 } else { 1 }),
+        Command::Table(a) => commands::table::run(a).map(|_| 0),
+        Command::Sweep(a) => commands::sweep::run(a).map(|_| 0),
+        Command::Sensitivity(a) => commands::sensitivity::run(a).map(|_| 0),
+        Command::Validate(a) => commands::validate::run(a).map(|pass| if pass { 0 } else { 1 }),
+        Command::Batch(a) => commands::batch::run(a).map(|landed| if landed { 0 } else { 1 }),
+        Command::Merge(a) => commands::merge::run(a).map(|landed| if landed { 0 } else { 1 }),
+        Command::Plot(a) => commands::plot::run(a).map(|_| 0),
+        Command::Pareto(a) => commands::pareto::run(a).map(|_| 0),
+    }
+}
