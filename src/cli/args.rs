@@ -4,8 +4,10 @@
 //! its TOML key.
 
 use crate::campaign::{self, shard::Shard};
+use crate::damper::fields;
 use crate::damper::{CmaxBasis, DamperKind};
 use crate::description::{GroundModel, Scenario, Surface, Vehicle, VelocityFrame};
+use crate::description::{scenario, vehicle};
 use crate::error::{Error, Origin};
 use crate::field::{Bound, Field};
 use crate::model::ModelKind;
@@ -525,11 +527,16 @@ pub(crate) const CLI: Origin = Origin::CommandLine;
 
 impl SimArgs {
     pub(crate) fn apply(&self, scenario: &mut Scenario, changed: &mut Vec<String>) {
-        set(&mut scenario.sim.dt_s, self.dt, "dt", changed);
+        set(
+            &mut scenario.sim.dt_s,
+            self.dt,
+            named(&scenario::DT),
+            changed,
+        );
         set(
             &mut scenario.sim.duration_s,
             self.duration,
-            "duration",
+            named(&scenario::DURATION),
             changed,
         );
     }
@@ -555,6 +562,12 @@ pub(crate) fn whole_number(s: &str) -> Result<usize, String> {
 /// Apply a flag's value. It counts as a change (named in the report, and
 /// hashed into the recording's name) only if it changes something:
 /// `--legs 4` on a four-legged vehicle is the vehicle as it is.
+/// The name an override is recorded under (the flag without its dashes),
+/// from the input's one descriptor.
+fn named(field: &Field) -> &'static str {
+    field.flag.trim_start_matches("--")
+}
+
 pub(crate) fn set<T: PartialEq>(
     slot: &mut T,
     value: Option<T>,
@@ -575,12 +588,22 @@ impl ScenarioArgs {
     pub fn resolve(&self) -> Result<(Scenario, Vec<String>), Error> {
         let mut s = Scenario::load(self.scenario.as_deref().unwrap_or("S2"))?;
         let mut changed = Vec::new();
-        set(&mut s.velocity_mps, self.velocity, "velocity", &mut changed);
-        set(&mut s.tilt_deg, self.tilt, "tilt", &mut changed);
+        set(
+            &mut s.velocity_mps,
+            self.velocity,
+            named(&scenario::VELOCITY),
+            &mut changed,
+        );
+        set(
+            &mut s.tilt_deg,
+            self.tilt,
+            named(&scenario::TILT),
+            &mut changed,
+        );
         set(
             &mut s.tilt_azimuth_deg,
             self.tilt_azimuth,
-            "tilt-azimuth",
+            named(&scenario::TILT_AZIMUTH),
             &mut changed,
         );
         set(
@@ -589,11 +612,16 @@ impl ScenarioArgs {
             "velocity-frame",
             &mut changed,
         );
-        set(&mut s.drift_mps, self.drift, "drift", &mut changed);
+        set(
+            &mut s.drift_mps,
+            self.drift,
+            named(&scenario::DRIFT),
+            &mut changed,
+        );
         set(
             &mut s.drift_azimuth_deg,
             self.drift_azimuth,
-            "drift-azimuth",
+            named(&scenario::DRIFT_AZIMUTH),
             &mut changed,
         );
         set(
@@ -602,7 +630,12 @@ impl ScenarioArgs {
             "ground-model",
             &mut changed,
         );
-        set(&mut s.mu, self.mu.map(Some), "mu", &mut changed);
+        set(
+            &mut s.mu,
+            self.mu.map(Some),
+            named(&scenario::MU),
+            &mut changed,
+        );
         // A preset and a stiffness are one setting: either replaces both.
         let mut ground = (s.surface, s.ground_stiffness_n_per_m);
         set(
@@ -614,7 +647,7 @@ impl ScenarioArgs {
         set(
             &mut ground,
             self.ground_stiffness.map(|kg| (None, Some(kg))),
-            "ground-stiffness",
+            named(&scenario::GROUND_STIFFNESS),
             &mut changed,
         );
         (s.surface, s.ground_stiffness_n_per_m) = ground;
@@ -634,7 +667,7 @@ impl VehicleArgs {
         let before = changed.len();
         if let Some(n) = self.legs {
             match v.gear.as_mut() {
-                Some(g) => set(&mut g.legs, Some(n), "legs", changed),
+                Some(g) => set(&mut g.legs, Some(n), named(&vehicle::LEG_COUNT), changed),
                 None => {
                     return Err(Error::Usage(format!(
                         "--legs needs a 3D vehicle; `{}` is a 1-DOF leg (try --vehicle booster)",
@@ -643,26 +676,36 @@ impl VehicleArgs {
                 }
             }
         }
-        set(&mut v.leg.mass_kg, self.mass, "mass", changed);
+        set(
+            &mut v.leg.mass_kg,
+            self.mass,
+            named(&vehicle::MASS),
+            changed,
+        );
         set(
             &mut v.leg.stiffness_n_per_m,
             self.leg_stiffness,
-            "leg-stiffness",
+            named(&vehicle::LEG_STIFFNESS),
             changed,
         );
         set(
             &mut v.damper.passive.c_ns_per_m,
             self.c_passive,
-            "c-passive",
+            named(&fields::C_PASSIVE),
             changed,
         );
         set(
             &mut v.damper.mr.c_min_ns_per_m,
             self.c_min,
-            "c-min",
+            named(&fields::C_MIN),
             changed,
         );
-        set(&mut v.damper.mr.zeta, self.zeta, "zeta", changed);
+        set(
+            &mut v.damper.mr.zeta,
+            self.zeta,
+            named(&fields::ZETA),
+            changed,
+        );
         set(
             &mut v.damper.mr.cmax_basis,
             self.cmax_basis,
@@ -672,13 +715,13 @@ impl VehicleArgs {
         set(
             &mut v.damper.mr.c_max_ns_per_m,
             self.c_max.map(Some),
-            "c-max",
+            named(&fields::C_MAX),
             changed,
         );
         set(
             &mut v.damper.mr.lag_ms,
             self.mr_lag_ms,
-            "mr-lag-ms",
+            named(&fields::LAG),
             changed,
         );
         set(
@@ -690,13 +733,13 @@ impl VehicleArgs {
         set(
             &mut v.damper.skyhook_continuous.zeta_sky,
             self.zeta_sky,
-            "zeta-sky",
+            named(&fields::ZETA_SKY),
             changed,
         );
         set(
             &mut v.damper.force_limit.target_n,
             self.force_target,
-            "force-target",
+            named(&fields::FORCE_TARGET),
             changed,
         );
         if changed.len() > before {
@@ -760,3 +803,44 @@ pub(crate) const MASSES: Field = Field::new("", "--masses", "kg")
 pub(crate) const STIFFNESSES: Field = Field::new("", "--stiffnesses", "N/m")
     .min(Bound::Open(0.0))
     .max(Bound::Closed(1e10));
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    /// An override is recorded under its descriptor's flag, and that flag
+    /// is one `land` takes: the name lives in one place, the descriptor.
+    #[test]
+    fn every_override_is_named_by_a_flag_clap_knows() {
+        let cli = Cli::command();
+        let land = cli.find_subcommand("land").expect("land");
+        let longs: Vec<String> = land
+            .get_arguments()
+            .filter_map(|a| a.get_long().map(|l| format!("--{l}")))
+            .collect();
+        for field in [
+            vehicle::MASS,
+            vehicle::LEG_STIFFNESS,
+            vehicle::LEG_COUNT,
+            fields::C_PASSIVE,
+            fields::C_MIN,
+            fields::ZETA,
+            fields::C_MAX,
+            fields::LAG,
+            fields::ZETA_SKY,
+            fields::FORCE_TARGET,
+            scenario::VELOCITY,
+            scenario::TILT,
+            scenario::TILT_AZIMUTH,
+            scenario::DRIFT,
+            scenario::DRIFT_AZIMUTH,
+            scenario::MU,
+            scenario::GROUND_STIFFNESS,
+            scenario::DT,
+            scenario::DURATION,
+        ] {
+            assert!(longs.contains(&field.flag.to_string()), "{}", field.key);
+        }
+    }
+}

@@ -14,6 +14,16 @@ mod peak_min;
 mod skyhook;
 mod skyhook_continuous;
 
+/// The laws' numeric inputs, by their descriptors (TOML key, flag, unit,
+/// range): what the command line's overrides are named from.
+pub mod fields {
+    pub use super::force_limit::TARGET as FORCE_TARGET;
+    pub use super::passive::C_PASSIVE;
+    pub use super::peak_min::STROKE_LIMIT;
+    pub use super::skyhook::{C_MAX, C_MIN, LAG, ZETA};
+    pub use super::skyhook_continuous::ZETA_SKY;
+}
+
 pub use device::{Device, DeviceKind, DeviceSettings};
 pub use force_limit::{ForceLimit, ForceLimitSettings};
 pub use lag::ActuationLag;
