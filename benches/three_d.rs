@@ -180,7 +180,7 @@ fn landing_3d(c: &mut Criterion) {
             let (run, frames) = land(black_box(&contact), &booster.damper, DamperKind::Mr);
             let rec = Recording::create(&RecordingTarget::File(path.clone()), "bench").unwrap();
             rerun_sink::log_ground(rec.stream(), 1).unwrap();
-            rerun_sink::log_3d(rec.stream(), &contact, "mr", 0, &frames).unwrap();
+            rerun_sink::log_3d(rec.stream(), &contact, DamperKind::Mr, 0, &frames).unwrap();
             rerun_sink::send_blueprint(
                 rec.stream(),
                 rerun_sink::Layout::Landing3d { dampers: &["mr"] },

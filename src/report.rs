@@ -86,7 +86,7 @@ impl From<&VehicleMetrics> for VehicleReport {
 /// One landing with one law; the figures are the maxima over legs.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunReport {
-    pub damper: &'static str,
+    pub damper: DamperKind,
     pub c_min_ns_per_m: f64,
     pub c_max_ns_per_m: f64,
     pub peak_spring_kn: f64,
@@ -121,7 +121,7 @@ impl From<&LandingRun> for RunReport {
     fn from(run: &LandingRun) -> Self {
         RunReport {
             problems: run.problems(),
-            damper: run.damper.name(),
+            damper: run.damper,
             c_min_ns_per_m: run.c_min_ns_per_m,
             c_max_ns_per_m: run.c_max_ns_per_m,
             peak_spring_kn: kn(run.peak_spring_n()),
@@ -275,7 +275,7 @@ impl ScenarioReport {
 /// `touchdown land`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LandReport {
-    pub model: &'static str,
+    pub model: crate::description::ModelKind,
     pub scenario: ScenarioReport,
     pub runs: Vec<RunReport>,
     /// Present when both laws ran.
@@ -435,7 +435,7 @@ impl ValidateReport {
 /// One point of `touchdown pareto`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ParetoPointReport {
-    pub damper: &'static str,
+    pub damper: DamperKind,
     /// c (N s/m) for the passive damper, the target (N) for the force limit,
     /// c_max (N s/m) for the skyhook laws.
     pub parameter: f64,
@@ -447,7 +447,7 @@ pub struct ParetoPointReport {
 impl From<&Point> for ParetoPointReport {
     fn from(p: &Point) -> Self {
         ParetoPointReport {
-            damper: p.kind.name(),
+            damper: p.kind,
             parameter: p.parameter,
             peak_spring_kn: kn(p.peak_spring_n),
             peak_total_kn: kn(p.peak_total_n),

@@ -60,32 +60,55 @@ pub enum Command {
     Pareto(ParetoArgs),
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+/// What `--damper` takes: any law by its name (`DamperKind`'s, so a new
+/// law is a choice without an edit here), or a set of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DamperChoice {
-    /// The study's two-state skyhook MR damper.
-    Mr,
-    /// The study's passive damper.
-    Passive,
-    /// Continuous skyhook on the MR damper.
-    SkyhookContinuous,
-    /// MR damper holding the strut force under --force-target.
-    ForceLimit,
-    /// The force limit at the lowest target the leg allows (flat-topped force).
-    PeakMin,
+    Law(DamperKind),
     /// mr and passive, the study's pair.
     Both,
     /// Every law.
     All,
 }
 
+const LAWS: usize = DamperKind::ALL.len();
+/// Every law, then the sets.
+const DAMPER_CHOICES: [DamperChoice; LAWS + 2] = {
+    let mut choices = [DamperChoice::Both; LAWS + 2];
+    let mut i = 0;
+    while i < LAWS {
+        choices[i] = DamperChoice::Law(DamperKind::ALL[i]);
+        i += 1;
+    }
+    choices[LAWS + 1] = DamperChoice::All;
+    choices
+};
+
+impl ValueEnum for DamperChoice {
+    fn value_variants<'a>() -> &'a [Self] {
+        &DAMPER_CHOICES
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        use clap::builder::PossibleValue;
+        match self {
+            DamperChoice::Law(kind) => kind.to_possible_value(),
+            DamperChoice::Both => {
+                Some(PossibleValue::new("both").help("mr and passive, the study's pair"))
+            }
+            DamperChoice::All => Some(PossibleValue::new("all").help("Every law")),
+        }
+    }
+}
+
 impl DamperChoice {
     pub(crate) fn kinds(self) -> &'static [DamperKind] {
         match self {
-            DamperChoice::Mr => &[DamperKind::Mr],
-            DamperChoice::Passive => &[DamperKind::Passive],
-            DamperChoice::SkyhookContinuous => &[DamperKind::SkyhookContinuous],
-            DamperChoice::ForceLimit => &[DamperKind::ForceLimit],
-            DamperChoice::PeakMin => &[DamperKind::PeakMin],
+            DamperChoice::Law(kind) => {
+                let i = DamperKind::ALL.iter().position(|&k| k == kind);
+                let i = i.expect("every law is in DamperKind::ALL");
+                &DamperKind::ALL[i..=i]
+            }
             DamperChoice::Both => &[DamperKind::Mr, DamperKind::Passive],
             DamperChoice::All => &DamperKind::ALL,
         }

@@ -3,8 +3,13 @@
 //! One small trait, one file per law, shared by every model. A model asks
 //! its law for a coefficient at the start of each step, from the strut's
 //! state at that moment, and holds it through the step (the study's rule).
-//! A new law is one new file here plus its entry in [`DamperKind`],
-//! [`DamperSettings`] and [`Damper`].
+//! A new law is one new file here plus one line in each registry the
+//! compiler then points to (every match on a law is exhaustive): its
+//! variant in [`DamperKind`] (and [`DamperKind::ALL`], which the command
+//! line's `--damper` choices and the terminal, JSON and CSV names come
+//! from), its settings in [`DamperSettings`], its arm in [`Damper`], and its
+//! look in `sink::style::law` (legend, column name, colour, shared by the
+//! viewer, the SVG plots and the terminal).
 
 pub mod device;
 mod force_limit;
@@ -121,6 +126,13 @@ pub enum DamperKind {
     ForceLimit,
     /// The force limit at the lowest target the leg allows: a flat-topped force.
     PeakMin,
+}
+
+/// Its name, as on the command line and in JSON.
+impl std::fmt::Display for DamperKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 impl DamperKind {

@@ -141,6 +141,13 @@ pub enum ModelKind {
     ThreeD,
 }
 
+/// Its name, as on the command line and in JSON.
+impl std::fmt::Display for ModelKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl ModelKind {
     pub fn name(self) -> &'static str {
         match self {

@@ -242,7 +242,7 @@ pub fn pareto(r: &ParetoReport) -> String {
         .chain(r.laws.iter().map(|v| (v.law.as_str(), &v.point)))
         .map(|(set, p)| ParetoCsvRow {
             set,
-            damper: p.damper,
+            damper: p.damper.name(),
             parameter: p.parameter,
             peak_spring_kn: p.peak_spring_kn,
             peak_total_kn: p.peak_total_kn,

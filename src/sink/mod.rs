@@ -5,6 +5,7 @@ pub mod arrow;
 pub mod csv;
 pub mod plot;
 pub mod rerun;
+pub mod style;
 pub mod temporary;
 pub mod terminal;
 

@@ -13,28 +13,21 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 const SIZE: (u32, u32) = (1000, 720);
-const MR: RGBColor = RGBColor(214, 39, 40);
-const PASSIVE: RGBColor = RGBColor(31, 119, 180);
-const GREY: RGBColor = RGBColor(110, 110, 110);
+const fn rgb(series: super::style::Series) -> RGBColor {
+    let [r, g, b] = series.style().rgb;
+    RGBColor(r, g, b)
+}
+const MR: RGBColor = rgb(super::style::Series::Law(DamperKind::Mr));
+const PASSIVE: RGBColor = rgb(super::style::Series::Law(DamperKind::Passive));
+/// Axes, borders and the reduction bars: the reference's grey.
+const GREY: RGBColor = rgb(super::style::Series::Reference);
 
 fn legend_name(kind: DamperKind) -> &'static str {
-    match kind {
-        DamperKind::Mr => "skyhook MR",
-        DamperKind::Passive => "passive",
-        DamperKind::SkyhookContinuous => "continuous skyhook",
-        DamperKind::ForceLimit => "force limit",
-        DamperKind::PeakMin => "peak-minimising",
-    }
+    super::style::law(kind).legend
 }
 
 fn colour(kind: DamperKind) -> RGBColor {
-    match kind {
-        DamperKind::Mr => MR,
-        DamperKind::Passive => PASSIVE,
-        DamperKind::SkyhookContinuous => RGBColor(44, 160, 44),
-        DamperKind::ForceLimit => RGBColor(148, 103, 189),
-        DamperKind::PeakMin => BLACK,
-    }
+    rgb(super::style::Series::Law(kind))
 }
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
@@ -244,7 +237,7 @@ pub fn figure_2(title: &str, runs: &[(DamperKind, &Trace)]) -> Result<String, Er
                     &mut chart,
                     trace.samples.iter().map(|s| (s.t_s, f(s))),
                     c.stroke_width(2),
-                    format!("{} (line: p99)", legend_name(*kind)),
+                    legend_name(*kind).to_string(),
                 )?;
             }
             if first {
@@ -478,7 +471,7 @@ pub fn pareto(title: &str, r: &crate::report::ParetoReport) -> Result<String, Er
         for (v, (name, x, y)) in r.laws.iter().zip(&law_points) {
             let kind = DamperKind::ALL
                 .into_iter()
-                .find(|k| k.name() == v.point.damper)
+                .find(|&k| k == v.point.damper)
                 .unwrap_or(DamperKind::Mr);
             let c = colour(kind);
             chart

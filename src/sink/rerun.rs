@@ -11,6 +11,8 @@
 //!   `/plots/{quantity}/1dof/{damper}` for the 1-DOF reference run.
 //! - `/plots/vehicle/{quantity}/{damper}` for the body.
 
+use super::style::Series;
+use crate::damper::DamperKind;
 use crate::error::Error;
 use crate::model::three_d::{Frame, LegFrame, ThreeDModel};
 use crate::trace::{LegSample, Trace};
@@ -196,30 +198,23 @@ fn v3(v: parry3d_f64::math::Vector) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
 }
 
-fn rgb(damper: &str) -> [u8; 3] {
-    match damper {
-        "mr" => [230, 120, 30],
-        "passive" => [40, 120, 220],
-        "skyhook-continuous" => [44, 160, 44],
-        "force-limit" => [148, 103, 189],
-        "peak-min" => [40, 40, 40],
-        _ => [110, 110, 110],
-    }
+fn rgb(series: Series) -> [u8; 3] {
+    series.style().rgb
 }
 
-fn color(damper: &str) -> rerun::Color {
-    let [r, g, b] = rgb(damper);
+fn color(series: Series) -> rerun::Color {
+    let [r, g, b] = rgb(series);
     rerun::Color::from_rgb(r, g, b)
 }
 
 /// The name of the series a 1-DOF or 3D run contributes to a plot.
-fn label(rec: &RecordingStream, path: &str, name: &str, damper: &str) -> Result<(), Error> {
+fn label(rec: &RecordingStream, path: &str, name: &str, series: Series) -> Result<(), Error> {
     send_static(
         rec,
         path,
         &rerun::SeriesLines::new()
             .with_names([name])
-            .with_colors([color(damper)]),
+            .with_colors([color(series)]),
     )
 }
 
@@ -255,10 +250,12 @@ const ONE_DOF_QUANTITIES: [Quantity<LegSample>; 5] = [
 pub fn log_3d(
     rec: &RecordingStream,
     model: &ThreeDModel,
-    damper: &str,
+    kind: DamperKind,
     slot: usize,
     frames: &[Frame],
 ) -> Result<(), Error> {
+    let damper = kind.name();
+    let look = Series::Law(kind);
     let times: Vec<f64> = frames.iter().map(|f| f.t_s).collect();
     let root = format!("/world/{damper}");
     let slot_offset = [0.0, SIDE_BY_SIDE_M as f32 * slot as f32, 0.0];
@@ -278,7 +275,7 @@ pub fn log_3d(
         }))
         .columns_of_unit_batches();
     send_over_time(rec, &booster, &times, pose)?;
-    let [r, g, b] = rgb(damper);
+    let [r, g, b] = rgb(look);
     send_static(
         rec,
         &format!("{booster}/body"),
@@ -343,13 +340,13 @@ pub fn log_3d(
         for (quantity, value) in LEG_QUANTITIES {
             let path = format!("/plots/{quantity}/{damper}/leg{i}");
             series(rec, &path, &times, frames.iter().map(|f| value(&f.legs[i])))?;
-            label(rec, &path, &name, damper)?;
+            label(rec, &path, &name, look)?;
         }
     }
     for (quantity, value) in VEHICLE_QUANTITIES {
         let path = format!("/plots/vehicle/{quantity}/{damper}");
         series(rec, &path, &times, frames.iter().map(value))?;
-        label(rec, &path, damper, damper)?;
+        label(rec, &path, damper, look)?;
     }
     Ok(())
 }
@@ -370,30 +367,31 @@ pub fn log_ground(rec: &RecordingStream, slots: usize) -> Result<(), Error> {
 
 /// Log a 1-DOF run's displacement and forces under `/plots/{quantity}/1dof/{damper}`.
 /// In a 3D recording the reference is drawn in grey beside the 3D legs.
-pub fn log_1dof(rec: &RecordingStream, damper: &str, trace: &Trace) -> Result<(), Error> {
+pub fn log_1dof(rec: &RecordingStream, kind: DamperKind, trace: &Trace) -> Result<(), Error> {
+    let damper = kind.name();
     log_1dof_series(
         rec,
         &format!("1dof/{damper}"),
         &format!("1-DOF {damper}"),
-        "1dof",
+        Series::Reference,
         trace,
     )
 }
 
 /// Log a 1-DOF run's series under `/plots/{quantity}/{group}`, named `name`
-/// in the legend and coloured as `damper`'s runs are.
+/// in the legend and coloured as `look` says.
 pub fn log_1dof_series(
     rec: &RecordingStream,
     group: &str,
     name: &str,
-    damper: &str,
+    look: Series,
     trace: &Trace,
 ) -> Result<(), Error> {
     let times: Vec<f64> = trace.samples.iter().map(|s| s.t_s).collect();
     for (quantity, value) in ONE_DOF_QUANTITIES {
         let path = format!("/plots/{quantity}/{group}");
         series(rec, &path, &times, trace.samples.iter().map(value))?;
-        label(rec, &path, name, damper)?;
+        label(rec, &path, name, look)?;
     }
     Ok(())
 }
@@ -562,8 +560,8 @@ pub fn record_3d(
     let rec = Recording::create(target, name)?;
     log_ground(rec.stream(), landings.len())?;
     for (slot, (kind, frames)) in landings.iter().enumerate() {
-        log_3d(rec.stream(), model, kind.name(), slot, frames)?;
-        log_1dof(rec.stream(), kind.name(), &reference(*kind))?;
+        log_3d(rec.stream(), model, *kind, slot, frames)?;
+        log_1dof(rec.stream(), *kind, &reference(*kind))?;
     }
     let dampers: Vec<&str> = landings.iter().map(|(k, _)| k.name()).collect();
     send_blueprint(rec.stream(), Layout::Landing3d { dampers: &dampers })?;
@@ -572,7 +570,7 @@ pub fn record_3d(
 
 /// One 1-DOF run to record: its group under `/plots/<quantity>/`, its name
 /// in the legend, its damper (for the colour) and its samples.
-pub type RecordedRun = (String, String, &'static str, Trace);
+pub type RecordedRun = (String, String, Series, Trace);
 
 /// Record 1-DOF runs, with the plots-only layout.
 pub fn record_1dof(
@@ -581,8 +579,8 @@ pub fn record_1dof(
     runs: &[RecordedRun],
 ) -> Result<(), Error> {
     let rec = Recording::create(target, name)?;
-    for (group, label, damper, trace) in runs {
-        log_1dof_series(rec.stream(), group, label, damper, trace)?;
+    for (group, label, series, trace) in runs {
+        log_1dof_series(rec.stream(), group, label, *series, trace)?;
     }
     send_blueprint(rec.stream(), Layout::Plots)?;
     rec.finish()

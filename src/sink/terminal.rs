@@ -4,6 +4,7 @@ use crate::campaign::shard::Shard;
 use crate::campaign::summary::CampaignSummary;
 use crate::damper::DamperKind;
 use crate::description::LoadedCampaign;
+use crate::description::ModelKind;
 use crate::report::{
     LandReport, LegReport, ParetoReport, RunReport, ScenarioReport, SensitivityReport, SweepReport,
     TableReport, ValidateReport,
@@ -140,10 +141,10 @@ fn mr_device(device: &str, lag_ms: f64) -> String {
     }
 }
 
-fn model_name(model: &str) -> &str {
+fn model_name(model: ModelKind) -> &'static str {
     match model {
-        "1dof" => "1-DOF",
-        other => other,
+        ModelKind::OneDof => "1-DOF",
+        ModelKind::ThreeD => "3d",
     }
 }
 
@@ -160,7 +161,7 @@ fn run_row(run: &RunReport) -> Vec<String> {
 }
 
 pub fn land(r: &LandReport) -> String {
-    if r.model == "3d" {
+    if r.model == ModelKind::ThreeD {
         return land_3d(r);
     }
     let mut t = TextTable::new(&[
@@ -261,15 +262,8 @@ type LegFigure = (&'static str, &'static str, fn(&LegReport) -> String);
 /// A vehicle row: name, how to print it for one run.
 type VehicleFigure = (&'static str, fn(&RunReport) -> String);
 
-fn short_name(damper: &str) -> &str {
-    match damper {
-        "mr" => "MR",
-        "passive" => "pas",
-        "skyhook-continuous" => "skyC",
-        "force-limit" => "flim",
-        "peak-min" => "pmin",
-        other => other,
-    }
+fn short_name(damper: DamperKind) -> &'static str {
+    super::style::law(damper).short
 }
 
 /// Per-leg figures with the runs side by side (one column per run for each
@@ -317,7 +311,7 @@ fn land_3d(r: &LandReport) -> String {
         t.row(row);
     }
     let mut columns = vec![("vehicle", "")];
-    columns.extend(r.runs.iter().map(|run| (run.damper, "")));
+    columns.extend(r.runs.iter().map(|run| (run.damper.name(), "")));
     let mut v = TextTable::new(&columns);
     let vehicle_rows: [VehicleFigure; 8] = [
         ("c_min / c_max (N s/m)", |run| {

@@ -10,6 +10,7 @@ use crate::sink::rerun::{self as rerun_sink};
 use crate::trace::Trace;
 
 use crate::cli::*;
+use crate::sink::style::Series;
 
 /// Land; `Ok(false)` when some run's figures are not a landing.
 pub fn run(args: &LandArgs) -> Result<bool, Error> {
@@ -33,7 +34,7 @@ pub fn run(args: &LandArgs) -> Result<bool, Error> {
                 .map(|&kind| landing.run_traced(&vehicle.damper, kind))
                 .unzip();
             let report = LandReport {
-                model: "1dof",
+                model: ModelKind::OneDof,
                 scenario: ScenarioReport::new(&vehicle, &scenario, changed),
                 runs: runs.iter().map(RunReport::from).collect(),
                 reductions: crate::report::reductions(&runs),
@@ -47,7 +48,7 @@ pub fn run(args: &LandArgs) -> Result<bool, Error> {
                         (
                             format!("1dof/{}", k.name()),
                             k.name().to_string(),
-                            k.name(),
+                            Series::Law(*k),
                             trace,
                         )
                     })
@@ -70,7 +71,7 @@ pub fn run(args: &LandArgs) -> Result<bool, Error> {
             let mut scenario_report = ScenarioReport::new(&vehicle, &scenario, changed);
             scenario_report.three_d = Some(ThreeDSetupReport::new(&model, &scenario));
             let report = LandReport {
-                model: "3d",
+                model: ModelKind::ThreeD,
                 scenario: scenario_report,
                 runs: runs.iter().map(RunReport::from).collect(),
                 reductions: crate::report::reductions(&runs),

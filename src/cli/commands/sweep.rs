@@ -10,6 +10,7 @@ use crate::study::{self};
 
 use crate::cli::*;
 use crate::sink::rerun as rerun_sink;
+use crate::sink::style::Series;
 
 pub fn run(args: &SweepArgs) -> Result<(), Error> {
     let coefficients = args
@@ -40,13 +41,13 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
                 (
                     format!("passive/c{c:.0}"),
                     format!("passive c = {c:.0} N s/m"),
-                    "passive",
+                    Series::Law(DamperKind::Passive),
                     trace,
                 )
             })
             .collect();
         let (_, trace) = landing.run_traced(&vehicle.damper, DamperKind::Mr);
-        runs.push(("mr".into(), "MR".into(), "mr", trace));
+        runs.push(("mr".into(), "MR".into(), Series::Law(DamperKind::Mr), trace));
         rerun_sink::record_1dof(target, &format!("{} sweep", scenario.id), &runs)?;
     }
     args.output

@@ -11,6 +11,7 @@ use crate::study::{self};
 
 use crate::cli::*;
 use crate::sink::rerun as rerun_sink;
+use crate::sink::style::Series;
 
 pub fn run(args: &TableArgs) -> Result<(), Error> {
     let mut changed = Vec::new();
@@ -39,7 +40,7 @@ pub fn run(args: &TableArgs) -> Result<(), Error> {
                 runs.push((
                     format!("{id}/{damper}"),
                     format!("{id} {damper}"),
-                    damper,
+                    Series::Law(kind),
                     trace,
                 ));
             }

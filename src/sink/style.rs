@@ -1,0 +1,84 @@
+//! How each law and model looks in every sink, in one exhaustive table: the
+//! viewer, the SVG plots and the terminal agree, and a new law is one arm
+//! here that the compiler asks for.
+
+use crate::damper::DamperKind;
+
+/// What a plotted series is: a law's landing, or the 1-DOF reference drawn
+/// beside a 3D landing (grey, whatever its law).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Series {
+    Law(DamperKind),
+    Reference,
+}
+
+/// A series' look: its name in a legend, its short name in a terminal
+/// column, its colour (sRGB).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Style {
+    pub legend: &'static str,
+    pub short: &'static str,
+    pub rgb: [u8; 3],
+}
+
+impl Series {
+    pub const fn style(self) -> Style {
+        match self {
+            Series::Law(kind) => law(kind),
+            Series::Reference => Style {
+                legend: "1-DOF",
+                short: "1-DOF",
+                rgb: [110, 110, 110],
+            },
+        }
+    }
+}
+
+/// The look of a law's runs.
+pub const fn law(kind: DamperKind) -> Style {
+    match kind {
+        DamperKind::Mr => Style {
+            legend: "skyhook MR",
+            short: "MR",
+            rgb: [230, 120, 30],
+        },
+        DamperKind::Passive => Style {
+            legend: "passive",
+            short: "pas",
+            rgb: [40, 120, 220],
+        },
+        DamperKind::SkyhookContinuous => Style {
+            legend: "continuous skyhook",
+            short: "skyC",
+            rgb: [44, 160, 44],
+        },
+        DamperKind::ForceLimit => Style {
+            legend: "force limit",
+            short: "flim",
+            rgb: [148, 103, 189],
+        },
+        DamperKind::PeakMin => Style {
+            legend: "peak-minimising",
+            short: "pmin",
+            rgb: [40, 40, 40],
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every law can be told apart from every other, and from the
+    /// reference, in a legend, a column and a colour.
+    #[test]
+    fn every_law_has_its_own_look() {
+        let mut looks: Vec<Style> = DamperKind::ALL.iter().map(|&k| law(k)).collect();
+        looks.push(Series::Reference.style());
+        for (i, a) in looks.iter().enumerate() {
+            for b in &looks[..i] {
+                assert!(a.legend != b.legend && a.short != b.short && a.rgb != b.rgb);
+            }
+        }
+    }
+}
