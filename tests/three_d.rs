@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::rel;
+use common::{assert_peaks_close, rel};
 use touchdown::damper::DamperKind;
 use touchdown::description::{GroundModel, Scenario, Vehicle};
 use touchdown::model::LandingRun;
@@ -51,19 +51,8 @@ fn paper_leg_reduces_to_the_1dof_reference() {
                 let (r3, _) = run(&v, &s, GroundModel::Series, kind);
                 assert_eq!(r3.legs.len(), legs);
                 for (i, l) in r3.legs.iter().enumerate() {
-                    for (what, got, want) in [
-                        ("spring", l.peak_spring_n, r1.peak_spring_n),
-                        ("total", l.peak_total_n, r1.peak_total_n),
-                        ("stroke", l.max_stroke_m, r1.max_stroke_m),
-                    ] {
-                        let e = rel(got, want);
-                        worst = worst.max(e);
-                        assert!(
-                            e < 0.01,
-                            "{legs} legs {id} {kind:?} leg {i} {what}: 3D {got} vs 1-DOF {want} ({:.3}%)",
-                            e * 100.0
-                        );
-                    }
+                    let context = format!("{legs} legs {id} {kind:?} leg {i}, 3D vs 1-DOF");
+                    worst = worst.max(assert_peaks_close(l, r1, 0.01, |_| false, context));
                 }
             }
         }
@@ -89,16 +78,8 @@ fn stiff_contact_ground_matches_series() {
             let (series, _) = run(&v, &s, GroundModel::Series, kind);
             let (contact, _) = run(&v, &s, GroundModel::Contact, kind);
             for (i, (a, b)) in contact.legs.iter().zip(&series.legs).enumerate() {
-                for (what, got, want) in [
-                    ("spring", a.peak_spring_n, b.peak_spring_n),
-                    ("total", a.peak_total_n, b.peak_total_n),
-                    ("stroke", a.max_stroke_m, b.max_stroke_m),
-                ] {
-                    assert!(
-                        rel(got, want) < 0.01,
-                        "{name} {kind:?} leg {i} {what}: contact {got} vs series {want}"
-                    );
-                }
+                let context = format!("{name} {kind:?} leg {i}, contact vs series");
+                assert_peaks_close(a, b, 0.01, |_| false, context);
             }
         }
     }
@@ -334,19 +315,9 @@ fn yielding_devices_reduce_to_the_1dof_leg() {
                 let r1 = OneDofLanding::new(&v, &s).run(&v.damper, kind);
                 let (r3, _) = run(&v, &s, GroundModel::Series, kind);
                 for l in &r3.legs {
-                    for (what, got, want) in [
-                        ("spring", l.peak_spring_n, r1.legs[0].peak_spring_n),
-                        ("total", l.peak_total_n, r1.legs[0].peak_total_n),
-                        ("stroke", l.max_stroke_m, r1.legs[0].max_stroke_m),
-                    ] {
-                        if spikes(device, kind, what) {
-                            continue;
-                        }
-                        assert!(
-                            rel(got, want) < 0.01,
-                            "{device:?} {id} {kind:?} {what}: 3D {got} vs 1-DOF {want}"
-                        );
-                    }
+                    let context = format!("{device:?} {id} {kind:?}, 3D vs 1-DOF");
+                    let skip = |what: &str| spikes(device, kind, what);
+                    assert_peaks_close(l, &r1.legs[0], 0.01, skip, context);
                 }
                 let e = r3.vehicle.unwrap().energy.relative_residual();
                 assert!(
@@ -377,12 +348,8 @@ fn bingham_s1_gap_is_the_foot() {
     let r1 = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::Mr);
     let (r3, _) = run(&v, &s, GroundModel::Series, DamperKind::Mr);
     for l in &r3.legs {
-        for (what, got, want) in [
-            ("spring", l.peak_spring_n, r1.legs[0].peak_spring_n),
-            ("stroke", l.max_stroke_m, r1.legs[0].max_stroke_m),
-        ] {
-            assert!(rel(got, want) < 0.01, "{what}: 3D {got} vs 1-DOF {want}");
-        }
+        // The total is the touchdown spike, set by the foot: left out.
+        assert_peaks_close(l, &r1.legs[0], 0.01, |w| w == "total", "3D vs 1-DOF");
     }
 }
 
@@ -433,20 +400,6 @@ fn yielding_devices_converge_in_dt_in_3d() {
     }
 }
 
-/// Every leg's peaks, for comparing landings leg by leg.
-fn peaks(r: &LandingRun) -> Vec<[(&'static str, f64); 3]> {
-    r.legs
-        .iter()
-        .map(|l| {
-            [
-                ("spring", l.peak_spring_n),
-                ("total", l.peak_total_n),
-                ("stroke", l.max_stroke_m),
-            ]
-        })
-        .collect()
-}
-
 /// Assert that leg `i` of `got` is within `tolerance` of leg `j` of `want`
 /// on every peak.
 fn assert_legs_close(
@@ -457,13 +410,8 @@ fn assert_legs_close(
     tolerance: f64,
     what: &str,
 ) {
-    for ((name, a), (_, b)) in peaks(got)[i].iter().zip(peaks(want)[j].iter()) {
-        let e = rel(*a, *b);
-        assert!(
-            e <= tolerance,
-            "{what}: leg {i} {name} {a} vs leg {j} {b}: {e:e} > {tolerance:e}"
-        );
-    }
+    let context = format!("{what}: leg {i} vs leg {j}");
+    assert_peaks_close(&got.legs[i], &want.legs[j], tolerance, |_| false, context);
 }
 
 fn booster_at(tilt: f64, azimuth: f64, dt: f64) -> (Vehicle, Scenario) {

@@ -75,3 +75,40 @@ pub fn read_with_python(script: &str, file: &Path) -> serde_json::Value {
     );
     serde_json::from_slice(&out.stdout).expect("the reader prints JSON")
 }
+
+/// The peaks a comparison of two legs looks at, by name.
+pub fn leg_peaks(l: &touchdown::metrics::LegMetrics) -> [(&'static str, f64); 3] {
+    [
+        ("spring", l.peak_spring_n),
+        ("total", l.peak_total_n),
+        ("stroke", l.max_stroke_m),
+    ]
+}
+
+/// Assert that leg `got` is within `tolerance` (relative) of leg `want` on
+/// each peak spring force, peak total force and stroke, except those
+/// `skip` names; return the largest relative difference. `context` says
+/// which landing, in a failure's message.
+pub fn assert_peaks_close(
+    got: &touchdown::metrics::LegMetrics,
+    want: &touchdown::metrics::LegMetrics,
+    tolerance: f64,
+    skip: impl Fn(&str) -> bool,
+    context: impl std::fmt::Display,
+) -> f64 {
+    let mut worst: f64 = 0.0;
+    for ((name, a), (_, b)) in leg_peaks(got).into_iter().zip(leg_peaks(want)) {
+        if skip(name) {
+            continue;
+        }
+        let e = rel(a, b);
+        worst = worst.max(e);
+        assert!(
+            e <= tolerance,
+            "{context}: {name} {a} vs {b}: {:.4}% > {:.4}%",
+            e * 100.0,
+            tolerance * 100.0
+        );
+    }
+    worst
+}

@@ -776,3 +776,40 @@ impl<'m> ThreeDLanding<'m> {
 
 /// Past this tilt the booster lies on its side and the run stops (deg).
 const LYING_DEG: f64 = 90.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::description::{GroundModel, Scenario, Vehicle};
+
+    /// Stage 1 on one body and its first strut, against the closed form: a
+    /// body coming straight down at 3 m/s reads along the 30-degree splayed
+    /// strut a body rate of 3 cos 30 m/s, and its foot sits where the
+    /// extended strut less its stroke puts it; a spin about the body axis
+    /// moves the hip across the strut's plane, not along the strut.
+    #[test]
+    fn the_strut_reading_of_a_falling_and_a_spinning_body() {
+        let booster = Vehicle::load("booster").unwrap();
+        let model =
+            ThreeDModel::new(&booster, &Scenario::nominal(), GroundModel::Contact, 0.6).unwrap();
+        let mut landing = ThreeDLanding::new(&model);
+        landing.rotation = Rotation::IDENTITY;
+        landing.angvel = Vector::ZERO;
+        landing.linvel = Vector::new(0.0, 0.0, -3.0);
+        landing.stroke[0] = 0.2;
+        landing.stroke_rate[0] = 1.0;
+        landing.kinematics();
+        let (strut, leg) = (&model.struts[0], &landing.kin[0]);
+        let splay = 30f64.to_radians();
+        assert!((leg.strut.body_rate - 3.0 * splay.cos()).abs() < 1e-12);
+        assert_eq!((leg.strut.stroke, leg.strut.stroke_rate), (0.2, 1.0));
+        let foot = landing.com + (strut.extended_foot - model.body_com) - strut.axis * 0.2;
+        assert!((leg.foot - foot).length() < 1e-12, "{:?}", leg.foot);
+        assert!((leg.touch.depth - (model.foot_radius_m - foot.z)).abs() < 1e-12);
+
+        landing.linvel = Vector::ZERO;
+        landing.angvel = Vector::new(0.0, 0.0, 2.0);
+        landing.kinematics();
+        assert!(landing.kin[0].strut.body_rate.abs() < 1e-12);
+    }
+}

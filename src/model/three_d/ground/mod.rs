@@ -113,6 +113,25 @@ mod tests {
         assert!((law.force(0.01, 0.1) - (8e3 + 1e3)).abs() < 1e-9);
     }
 
+    /// One foot on each ground: the contact ground's damping is its ratio
+    /// of critical for that foot, 2 zeta sqrt(kg m); at rest under a load W
+    /// it sinks W / kg and stores W^2 / (2 kg); the rigid ground sinks a
+    /// micrometre under 100 kN.
+    #[test]
+    fn a_foot_on_each_ground() {
+        let (kg, zeta, foot, load) = (8e5, 1.5, 50.0, 2e4);
+        let g = Ground::Contact(SpringGround::new(kg, zeta, foot, 0.6));
+        let law = g.law();
+        assert!((law.damping_ns_per_m - 2.0 * zeta * (kg * foot).sqrt()).abs() < 1e-9);
+        let sink = load / kg;
+        assert!((law.force(sink, 0.0) - load).abs() < 1e-9);
+        assert!((g.stored_j(sink) - load * load / (2.0 * kg)).abs() < 1e-9);
+        assert_eq!((g.mu(), g.stored_j(-0.1)), (0.6, 0.0));
+        let rigid = Ground::Series(RigidGround::new(0.6));
+        let sink = 1e5 / rigid.law().stiffness_n_per_m;
+        assert!((sink - 1e-6).abs() < 1e-18, "{sink}");
+    }
+
     #[test]
     fn flat_touch_is_the_lowest_point() {
         let g = Ground::Contact(SpringGround::new(8e5, 1.5, 50.0, 0.6));
