@@ -550,16 +550,15 @@ pub(crate) const CLI: Origin = Origin::CommandLine;
 
 impl SimArgs {
     pub(crate) fn apply(&self, scenario: &mut Scenario, changed: &mut Vec<String>) {
-        set(
-            &mut scenario.sim.dt_s,
-            self.dt,
-            named(&scenario::DT),
-            changed,
-        );
-        set(
-            &mut scenario.sim.duration_s,
-            self.duration,
-            named(&scenario::DURATION),
+        set_numbers(
+            [
+                (&mut scenario.sim.dt_s, self.dt, scenario::DT),
+                (
+                    &mut scenario.sim.duration_s,
+                    self.duration,
+                    scenario::DURATION,
+                ),
+            ],
             changed,
         );
     }
@@ -582,15 +581,25 @@ pub(crate) fn whole_number(s: &str) -> Result<usize, String> {
     whole_number_u64(s).and_then(|n| usize::try_from(n).map_err(|_| format!("`{s}` is too large")))
 }
 
-/// Apply a flag's value. It counts as a change (named in the report, and
-/// hashed into the recording's name) only if it changes something:
-/// `--legs 4` on a four-legged vehicle is the vehicle as it is.
 /// The name an override is recorded under (the flag without its dashes),
 /// from the input's one descriptor.
 fn named(field: &Field) -> &'static str {
     field.flag.trim_start_matches("--")
 }
 
+/// Apply numeric flags, in order, each named by its descriptor.
+fn set_numbers<const N: usize>(
+    overrides: [(&mut f64, Option<f64>, Field); N],
+    changed: &mut Vec<String>,
+) {
+    for (slot, value, field) in overrides {
+        set(slot, value, named(&field), changed);
+    }
+}
+
+/// Apply a flag's value. It counts as a change (named in the report, and
+/// hashed into the recording's name) only if it changes something:
+/// `--legs 4` on a four-legged vehicle is the vehicle as it is.
 pub(crate) fn set<T: PartialEq>(
     slot: &mut T,
     value: Option<T>,
@@ -611,22 +620,16 @@ impl ScenarioArgs {
     pub fn resolve(&self) -> Result<(Scenario, Vec<String>), Error> {
         let mut s = Scenario::load(self.scenario.as_deref().unwrap_or("S2"))?;
         let mut changed = Vec::new();
-        set(
-            &mut s.velocity_mps,
-            self.velocity,
-            named(&scenario::VELOCITY),
-            &mut changed,
-        );
-        set(
-            &mut s.tilt_deg,
-            self.tilt,
-            named(&scenario::TILT),
-            &mut changed,
-        );
-        set(
-            &mut s.tilt_azimuth_deg,
-            self.tilt_azimuth,
-            named(&scenario::TILT_AZIMUTH),
+        set_numbers(
+            [
+                (&mut s.velocity_mps, self.velocity, scenario::VELOCITY),
+                (&mut s.tilt_deg, self.tilt, scenario::TILT),
+                (
+                    &mut s.tilt_azimuth_deg,
+                    self.tilt_azimuth,
+                    scenario::TILT_AZIMUTH,
+                ),
+            ],
             &mut changed,
         );
         set(
@@ -635,16 +638,15 @@ impl ScenarioArgs {
             "velocity-frame",
             &mut changed,
         );
-        set(
-            &mut s.drift_mps,
-            self.drift,
-            named(&scenario::DRIFT),
-            &mut changed,
-        );
-        set(
-            &mut s.drift_azimuth_deg,
-            self.drift_azimuth,
-            named(&scenario::DRIFT_AZIMUTH),
+        set_numbers(
+            [
+                (&mut s.drift_mps, self.drift, scenario::DRIFT),
+                (
+                    &mut s.drift_azimuth_deg,
+                    self.drift_azimuth,
+                    scenario::DRIFT_AZIMUTH,
+                ),
+            ],
             &mut changed,
         );
         set(
@@ -699,34 +701,22 @@ impl VehicleArgs {
                 }
             }
         }
-        set(
-            &mut v.leg.mass_kg,
-            self.mass,
-            named(&vehicle::MASS),
-            changed,
-        );
-        set(
-            &mut v.leg.stiffness_n_per_m,
-            self.leg_stiffness,
-            named(&vehicle::LEG_STIFFNESS),
-            changed,
-        );
-        set(
-            &mut v.damper.passive.c_ns_per_m,
-            self.c_passive,
-            named(&fields::C_PASSIVE),
-            changed,
-        );
-        set(
-            &mut v.damper.mr.c_min_ns_per_m,
-            self.c_min,
-            named(&fields::C_MIN),
-            changed,
-        );
-        set(
-            &mut v.damper.mr.zeta,
-            self.zeta,
-            named(&fields::ZETA),
+        set_numbers(
+            [
+                (&mut v.leg.mass_kg, self.mass, vehicle::MASS),
+                (
+                    &mut v.leg.stiffness_n_per_m,
+                    self.leg_stiffness,
+                    vehicle::LEG_STIFFNESS,
+                ),
+                (
+                    &mut v.damper.passive.c_ns_per_m,
+                    self.c_passive,
+                    fields::C_PASSIVE,
+                ),
+                (&mut v.damper.mr.c_min_ns_per_m, self.c_min, fields::C_MIN),
+                (&mut v.damper.mr.zeta, self.zeta, fields::ZETA),
+            ],
             changed,
         );
         set(
@@ -753,16 +743,19 @@ impl VehicleArgs {
             "mr-device",
             changed,
         );
-        set(
-            &mut v.damper.skyhook_continuous.zeta_sky,
-            self.zeta_sky,
-            named(&fields::ZETA_SKY),
-            changed,
-        );
-        set(
-            &mut v.damper.force_limit.target_n,
-            self.force_target,
-            named(&fields::FORCE_TARGET),
+        set_numbers(
+            [
+                (
+                    &mut v.damper.skyhook_continuous.zeta_sky,
+                    self.zeta_sky,
+                    fields::ZETA_SKY,
+                ),
+                (
+                    &mut v.damper.force_limit.target_n,
+                    self.force_target,
+                    fields::FORCE_TARGET,
+                ),
+            ],
             changed,
         );
         if changed.len() > before {
