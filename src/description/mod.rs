@@ -149,6 +149,15 @@ impl std::fmt::Display for ModelKind {
 }
 
 impl ModelKind {
+    /// The vehicle a command lands when none is named: the study's leg for
+    /// the study's model, the booster in 3D.
+    pub fn default_vehicle(self) -> &'static str {
+        match self {
+            ModelKind::OneDof => "study-leg",
+            ModelKind::ThreeD => "booster",
+        }
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             ModelKind::OneDof => "1dof",

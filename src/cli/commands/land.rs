@@ -15,12 +15,9 @@ use crate::sink::style::Series;
 /// Land; `Ok(false)` when some run's figures are not a landing.
 pub fn run(args: &LandArgs) -> Result<bool, Error> {
     let (scenario, mut changed) = args.scenario.resolve()?;
-    // The study's leg for the study's model, the booster in 3D.
-    let default_vehicle = match args.model {
-        ModelKind::OneDof => "study-leg",
-        ModelKind::ThreeD => "booster",
-    };
-    let vehicle = args.vehicle.resolve(default_vehicle, &mut changed)?;
+    let vehicle = args
+        .vehicle
+        .resolve(args.model.default_vehicle(), &mut changed)?;
     let kinds = &DamperChoice::resolve(&args.damper)[..];
     match args.model {
         ModelKind::OneDof => {

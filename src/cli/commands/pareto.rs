@@ -13,11 +13,9 @@ use std::path::PathBuf;
 
 pub fn run(args: &ParetoArgs) -> Result<(), Error> {
     let (scenario, mut changed) = args.scenario.resolve()?;
-    let default_vehicle = match args.model {
-        ModelKind::OneDof => "study-leg",
-        ModelKind::ThreeD => "booster",
-    };
-    let vehicle = args.vehicle.resolve(default_vehicle, &mut changed)?;
+    let vehicle = args
+        .vehicle
+        .resolve(args.model.default_vehicle(), &mut changed)?;
     let stroke_limit = match args.stroke_limit {
         Some(s) => STROKE_LIMIT.check(s, &CLI)?,
         None => vehicle.gear.as_ref().map_or(1.5, |g| g.stroke_limit_m),
