@@ -6,7 +6,8 @@ use crate::error::Error;
 use crate::model::ModelKind;
 use crate::sink;
 
-use crate::cli::*;
+use crate::cli::args::{BatchArgs, CLI};
+use crate::cli::progress_bar;
 
 pub fn run(args: &BatchArgs) -> Result<bool, Error> {
     let mut c = Campaign::load(&args.campaign)?;

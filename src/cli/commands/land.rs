@@ -9,7 +9,8 @@ use crate::sink;
 use crate::sink::rerun::{self as rerun_sink};
 use crate::trace::Trace;
 
-use crate::cli::*;
+use crate::cli::announce;
+use crate::cli::args::{DamperChoice, LandArgs};
 use crate::sink::style::Series;
 
 /// Land; `Ok(false)` when some run's figures are not a landing.

@@ -4,7 +4,7 @@ use crate::campaign::{self, summary};
 use crate::error::Error;
 use crate::sink;
 
-use crate::cli::*;
+use crate::cli::args::MergeArgs;
 
 pub fn run(args: &MergeArgs) -> Result<bool, Error> {
     args.merged.check(&args.output)?;

@@ -8,7 +8,7 @@ use crate::report::{ParetoReport, ScenarioReport, ThreeDSetupReport};
 use crate::sink;
 use crate::study::{self};
 
-use crate::cli::*;
+use crate::cli::args::{CLI, ParetoArgs, STROKE_LIMIT};
 use std::path::PathBuf;
 
 pub fn run(args: &ParetoArgs) -> Result<(), Error> {

@@ -4,7 +4,7 @@ use crate::campaign;
 use crate::error::Error;
 use crate::sink;
 
-use crate::cli::*;
+use crate::cli::args::PlotArgs;
 
 pub fn run(args: &PlotArgs) -> Result<(), Error> {
     let (scenario, mut changed) = args.scenario.resolve()?;

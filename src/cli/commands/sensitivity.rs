@@ -5,7 +5,7 @@ use crate::report::{ScenarioReport, SensitivityReport};
 use crate::sink;
 use crate::study::{self};
 
-use crate::cli::*;
+use crate::cli::args::{MASSES, STIFFNESSES, SensitivityArgs, check_list};
 
 pub fn run(args: &SensitivityArgs) -> Result<(), Error> {
     let masses = args

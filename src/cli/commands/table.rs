@@ -9,7 +9,8 @@ use crate::sink;
 use crate::sink::rerun::RecordingTarget;
 use crate::study::{self};
 
-use crate::cli::*;
+use crate::cli::announce;
+use crate::cli::args::{CLI, TableArgs};
 use crate::sink::rerun as rerun_sink;
 use crate::sink::style::Series;
 

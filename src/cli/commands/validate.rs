@@ -6,7 +6,7 @@ use crate::report::ValidateReport;
 use crate::sink;
 use crate::study::{self};
 
-use crate::cli::*;
+use crate::cli::args::ValidateArgs;
 
 pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
     let vehicle = args.vehicle.resolve("study-leg", &mut Vec::new())?;
