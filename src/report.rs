@@ -219,6 +219,12 @@ pub struct ThreeDSetupReport {
     pub velocity_frame: &'static str,
     pub drift_mps: f64,
     pub drift_azimuth_deg: f64,
+    /// The ground's slope and which way it goes down (deg); left out on
+    /// flat ground.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub slope_deg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub slope_azimuth_deg: Option<f64>,
     pub body_mass_kg: f64,
     pub foot_mass_kg: f64,
     /// The strut's spring in the model: k, or k_eff on the series ground.
@@ -238,6 +244,8 @@ impl ThreeDSetupReport {
             velocity_frame: scenario.velocity_frame.name(),
             drift_mps: scenario.drift_mps,
             drift_azimuth_deg: scenario.drift_azimuth_deg,
+            slope_deg: (scenario.slope_deg != 0.0).then_some(scenario.slope_deg),
+            slope_azimuth_deg: (scenario.slope_deg != 0.0).then_some(scenario.slope_azimuth_deg),
             body_mass_kg: model.body_mass_kg,
             foot_mass_kg: model.foot_mass_kg,
             strut_stiffness_n_per_m: model.strut_stiffness_n_per_m,

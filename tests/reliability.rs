@@ -73,6 +73,15 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         &["--threads", "whole number >= 0"],
     ),
     (&["batch", "--shard", "-1/4"], &["--shard", "0 <= I < N"]),
+    // Slopes: up to 45 degrees, and only where there are feet to stand on.
+    (
+        &["land", "--slope", "50", "--no-rrd"],
+        &["--slope", "<= 45"],
+    ),
+    (
+        &["land", "--model", "1dof", "--slope", "5", "--no-rrd"],
+        &["--slope", "--model 3d"],
+    ),
     // A duration shorter than one step: was run as one 0.1 s step.
     (
         &["land", "--dt", "0.1", "--duration", "0.06", "--no-rrd"],

@@ -663,3 +663,55 @@ fn a_push_below_mu_n_holds_above_it_slides() {
         }
     }
 }
+
+/// A stiff, short vehicle (the push test's) set down gently on a slope:
+/// with tan(slope) < mu it stays, its feet carrying M g cos(slope) between
+/// them along the slope's normal; with tan(slope) > mu it slides down at
+/// g (sin - mu cos) (closed forms).
+#[test]
+fn on_a_slope_it_stays_or_slides_at_g_sin_minus_mu_cos() {
+    let mut v = vehicle("paper-leg", 4);
+    v.leg.stiffness_n_per_m *= 100.0;
+    // The same damping ratio on the stiffer strut: the stance stops
+    // rocking within a second.
+    v.damper.passive.c_ns_per_m *= 10.0;
+    let body = v.body.as_mut().unwrap();
+    body.height_m = 2.0;
+    body.com_height_m = 1.0;
+    let mu = 0.3;
+    for (slope, slides) in [(10.0f64, false), (25.0, true)] {
+        let mut s = with_ground(Scenario::nominal(), 8e7);
+        s.velocity_mps = 0.05;
+        s.sim.duration_s = 4.0;
+        s.slope_deg = slope;
+        s.slope_azimuth_deg = 45.0;
+        let model = ThreeDModel::new(&v, &s, GroundModel::Contact, mu).unwrap();
+        let (run, frames) = touchdown::model::three_d::land(&model, &v.damper, DamperKind::Passive);
+        let books = run.vehicle.unwrap().energy.relative_residual();
+        assert!(books.abs() < 0.01, "{slope} deg: books {books:e}");
+        let total_mass = model.body_mass_kg + 4.0 * model.foot_mass_kg;
+        let down = model.surface.tangents[0];
+        let (a, b) = (&frames[3000], frames.last().unwrap());
+        let accel = (b.com_velocity - a.com_velocity).dot(down) / (b.t_s - a.t_s);
+        let (sin, cos) = slope.to_radians().sin_cos();
+        if slides {
+            let want = GRAVITY * (sin - mu * cos);
+            assert!(
+                rel(accel, want) < 0.01,
+                "{slope} deg: {accel} vs {want} m/s^2"
+            );
+        } else {
+            assert!(
+                b.com_velocity.length() < 1e-3,
+                "{slope} deg: {:?}",
+                b.com_velocity
+            );
+            let normal: f64 = b.legs.iter().map(|l| l.ground_normal_n).sum();
+            let want = total_mass * GRAVITY * cos;
+            assert!(
+                rel(normal, want) < 0.01,
+                "{slope} deg: {normal} vs {want} N"
+            );
+        }
+    }
+}

@@ -172,6 +172,17 @@ pub struct ScenarioArgs {
         help_heading = "3D"
     )]
     pub drift_azimuth: Option<f64>,
+    /// Slope of the ground, 0 to 45 deg [default: 0, flat].
+    #[arg(long, value_name = "DEG", help_heading = "3D")]
+    pub slope: Option<f64>,
+    /// Which way the ground slopes down, from leg 0 (deg) [default: 0].
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        help_heading = "3D"
+    )]
+    pub slope_azimuth: Option<f64>,
     /// Ground model [default: the vehicle's].
     #[arg(long, value_enum, help_heading = "3D")]
     pub ground_model: Option<GroundModel>,
@@ -581,6 +592,18 @@ pub(crate) fn whole_number(s: &str) -> Result<usize, String> {
     whole_number_u64(s).and_then(|n| usize::try_from(n).map_err(|_| format!("`{s}` is too large")))
 }
 
+/// The 1-DOF leg stands on flat ground: a slope is refused, not ignored.
+pub(crate) fn flat_for_1dof(s: &Scenario) -> Result<(), Error> {
+    if s.slope_deg == 0.0 {
+        return Ok(());
+    }
+    Err(Error::Usage(format!(
+        "slope_deg = {} (--slope): the 1-DOF leg stands on flat ground; land on a slope with \
+         --model 3d, or leave the slope out",
+        s.slope_deg
+    )))
+}
+
 /// The name an override is recorded under (the flag without its dashes),
 /// from the input's one descriptor.
 fn named(field: &Field) -> &'static str {
@@ -645,6 +668,12 @@ impl ScenarioArgs {
                     &mut s.drift_azimuth_deg,
                     self.drift_azimuth,
                     scenario::DRIFT_AZIMUTH,
+                ),
+                (&mut s.slope_deg, self.slope, scenario::SLOPE),
+                (
+                    &mut s.slope_azimuth_deg,
+                    self.slope_azimuth,
+                    scenario::SLOPE_AZIMUTH,
                 ),
             ],
             &mut changed,
@@ -851,6 +880,8 @@ mod tests {
             scenario::TILT_AZIMUTH,
             scenario::DRIFT,
             scenario::DRIFT_AZIMUTH,
+            scenario::SLOPE,
+            scenario::SLOPE_AZIMUTH,
             scenario::MU,
             scenario::GROUND_STIFFNESS,
             scenario::DT,

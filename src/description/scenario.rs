@@ -11,6 +11,12 @@ pub const VELOCITY: Field = Field::new("velocity_mps", "--velocity", "m/s")
 pub const TILT: Field = Field::new("tilt_deg", "--tilt", "deg")
     .min(Bound::Closed(0.0))
     .max(Bound::Open(90.0));
+pub const SLOPE: Field = Field::new("slope_deg", "--slope", "deg")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Closed(45.0));
+pub const SLOPE_AZIMUTH: Field = Field::new("slope_azimuth_deg", "--slope-azimuth", "deg")
+    .min(Bound::Closed(-360.0))
+    .max(Bound::Closed(360.0));
 pub const TILT_AZIMUTH: Field = Field::new("tilt_azimuth_deg", "--tilt-azimuth", "deg")
     .min(Bound::Closed(-360.0))
     .max(Bound::Closed(360.0));
@@ -196,6 +202,13 @@ pub struct Scenario {
     /// Direction of the drift about the vertical, from leg 0 (deg).
     #[serde(default)]
     pub drift_azimuth_deg: f64,
+    /// Slope of the ground (deg, 0 flat); 3D model.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub slope_deg: f64,
+    /// Which way the ground slopes down, from leg 0 as a tilt's azimuth
+    /// (deg).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub slope_azimuth_deg: f64,
     /// Ground model; the vehicle's `[ground]` when absent (3D model).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ground_model: Option<crate::description::GroundModel>,
@@ -236,6 +249,8 @@ impl Scenario {
         VELOCITY.check(self.velocity_mps, origin)?;
         TILT.check(self.tilt_deg, origin)?;
         TILT_AZIMUTH.check(self.tilt_azimuth_deg, origin)?;
+        SLOPE.check(self.slope_deg, origin)?;
+        SLOPE_AZIMUTH.check(self.slope_azimuth_deg, origin)?;
         DRIFT.check(self.drift_mps, origin)?;
         DRIFT_AZIMUTH.check(self.drift_azimuth_deg, origin)?;
         MU.check_opt(self.mu, origin)?;
@@ -288,4 +303,9 @@ impl Scenario {
     pub fn shipped_ids() -> impl Iterator<Item = &'static str> {
         SHIPPED.iter().map(|s| s.name)
     }
+}
+
+/// Serde's test for a key left out when it is zero (flat ground).
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }

@@ -381,6 +381,11 @@ fn land_3d(r: &LandReport) -> String {
             )
         } else {
             String::new()
+        } + &match (d.slope_deg, d.slope_azimuth_deg) {
+            (Some(slope), Some(azimuth)) => {
+                format!(", on a {slope} deg slope down toward {azimuth} deg")
+            }
+            _ => String::new(),
         },
         s.dt_s * 1e3,
         d.physics_steps_per_sample,

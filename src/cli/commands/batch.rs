@@ -32,6 +32,9 @@ pub fn run(args: &BatchArgs) -> Result<bool, Error> {
             }),
             _ => e.into(),
         })?;
+    if c.campaign.model == ModelKind::OneDof {
+        crate::cli::args::flat_for_1dof(&c.scenario)?;
+    }
     let shard = args.shard.unwrap_or(Shard::ALL);
     let samples = shard.samples(c.campaign.samples);
     if samples.is_empty() {

@@ -13,6 +13,9 @@ use std::path::PathBuf;
 
 pub fn run(args: &ParetoArgs) -> Result<(), Error> {
     let (scenario, mut changed) = args.scenario.resolve()?;
+    if args.model == ModelKind::OneDof {
+        crate::cli::args::flat_for_1dof(&scenario)?;
+    }
     let vehicle = args
         .vehicle
         .resolve(args.model.default_vehicle(), &mut changed)?;

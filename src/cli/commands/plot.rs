@@ -8,6 +8,7 @@ use crate::cli::args::PlotArgs;
 
 pub fn run(args: &PlotArgs) -> Result<(), Error> {
     let (scenario, mut changed) = args.scenario.resolve()?;
+    crate::cli::args::flat_for_1dof(&scenario)?;
     let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
     let rows = args
         .rows

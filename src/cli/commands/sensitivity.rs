@@ -19,6 +19,7 @@ pub fn run(args: &SensitivityArgs) -> Result<(), Error> {
     check_list(&masses, &MASSES)?;
     check_list(&stiffnesses, &STIFFNESSES)?;
     let (scenario, mut changed) = args.scenario.resolve()?;
+    crate::cli::args::flat_for_1dof(&scenario)?;
     let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
     let s = study::sensitivity::sensitivity(&vehicle, &scenario, &masses, &stiffnesses);
     let report = SensitivityReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &s);

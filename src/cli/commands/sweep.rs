@@ -20,6 +20,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
         .unwrap_or_else(|| study::sweep::STUDY_COEFFICIENTS.to_vec());
     check_list(&coefficients, &COEFFICIENTS)?;
     let (scenario, mut changed) = args.scenario.resolve()?;
+    crate::cli::args::flat_for_1dof(&scenario)?;
     let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
     let landing = OneDofLanding::new(&vehicle, &scenario);
     landing.check_stable(&vehicle.damper, DamperKind::Mr)?;

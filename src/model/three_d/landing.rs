@@ -375,7 +375,7 @@ impl<'m> ThreeDLanding<'m> {
                 axis,
                 hip: self.com + hip_lever,
                 foot,
-                touch: m.ground.touch(foot, m.foot_radius_m),
+                touch: m.surface.touch(foot, m.foot_radius_m),
                 bias: w.cross(w.cross(lever)) - 2.0 * rate * w.cross(axis),
                 strut: StrutState {
                     stroke,

@@ -31,7 +31,7 @@ use crate::error::Error;
 pub use crate::metrics::EnergyAudit;
 use crate::model::LandingRun;
 use crate::units::series_stiffness;
-use ground::{Ground, RigidGround, SpringGround};
+use ground::{Ground, Plane, RigidGround, SpringGround};
 pub use landing::ThreeDLanding;
 pub use parry3d_f64::math::{Pose, Rotation, Vector};
 use strut::{StrutForce, StrutGeometry};
@@ -57,6 +57,8 @@ pub struct ThreeDModel {
     pub ground_model: GroundModel,
     /// The ground the feet stand on, built.
     pub ground: Ground,
+    /// The ground's surface: flat, or the scenario's slope.
+    pub surface: Plane,
     pub ground_stiffness_n_per_m: f64,
     /// `contact` model: ground damping (N s/m).
     pub ground_damping_ns_per_m: f64,
@@ -159,12 +161,14 @@ impl ThreeDModel {
         let down = Vector::new(psi.cos(), psi.sin(), 0.0);
         let rotation =
             Rotation::from_axis_angle(Vector::Z.cross(down), scenario.tilt_deg.to_radians());
-        // Lowest foot just touching: its bottom at z = 0.
+        // Lowest foot just touching: the one nearest the surface, its
+        // bottom on it (on flat ground, at z = 0).
+        let surface = Plane::sloped(scenario.slope_deg, scenario.slope_azimuth_deg);
         let lowest = struts
             .iter()
-            .map(|s| (rotation * s.extended_foot).z)
+            .map(|s| (rotation * s.extended_foot).dot(surface.normal))
             .fold(f64::INFINITY, f64::min);
-        let origin = Vector::new(0.0, 0.0, gear.foot_radius_m - lowest);
+        let origin = Vector::new(0.0, 0.0, (gear.foot_radius_m - lowest) / surface.normal.z);
         let axis_world = rotation * Vector::Z;
         let drift = scenario.drift_azimuth_deg.to_radians();
         let initial_velocity = match scenario.velocity_frame {
@@ -199,6 +203,7 @@ impl ThreeDModel {
             strut_stiffness_n_per_m: strut_k,
             ground_model,
             ground,
+            surface,
             ground_stiffness_n_per_m: kg,
             ground_damping_ns_per_m: vehicle.ground.damping_ratio
                 * 2.0

@@ -6,16 +6,19 @@
 //! - [`RigidGround`] (`series`): a rigid support; the ground's compliance is
 //!   in the strut (k_eff), as the study's series spring has it.
 //!
-//! The step asks a ground where a foot touches it ([`Touch`]: point,
-//! normal, tangent plane, depth) and which normal law holds there
-//! ([`NormalLaw`]); it solves the normal force implicitly from that law and
-//! friction in the tangent plane. A sloped or uneven ground is a new
-//! geometry behind [`Ground::touch`]; a soil that keeps energy, a new law.
+//! The step asks the surface ([`Plane`]: flat or sloped) where a foot
+//! touches it ([`Touch`]: point, normal, tangent plane, depth) and the
+//! ground which normal law holds there ([`NormalLaw`]); it solves the
+//! normal force implicitly from that law and friction in the tangent plane.
+//! An uneven ground is a new surface beside [`Plane`]; a soil that keeps
+//! energy, a new law.
 
 mod contact;
+mod plane;
 mod series;
 
 pub use contact::SpringGround;
+pub use plane::Plane;
 pub use series::RigidGround;
 
 use parry3d_f64::math::Vector;
@@ -59,18 +62,6 @@ pub enum Ground {
 }
 
 impl Ground {
-    /// Where a spherical foot of `radius` centred at `centre` meets the
-    /// ground: flat, z = 0, for both models.
-    #[inline]
-    pub fn touch(&self, centre: Vector, radius: f64) -> Touch {
-        Touch {
-            point: centre - Vector::Z * radius,
-            normal: Vector::Z,
-            tangents: [Vector::X, Vector::Y],
-            depth: radius - centre.z,
-        }
-    }
-
     /// The normal law under a foot.
     #[inline]
     pub fn law(&self) -> NormalLaw {
@@ -134,8 +125,7 @@ mod tests {
 
     #[test]
     fn flat_touch_is_the_lowest_point() {
-        let g = Ground::Contact(SpringGround::new(8e5, 1.5, 50.0, 0.6));
-        let t = g.touch(Vector::new(1.0, 2.0, 0.25), 0.3);
+        let t = Plane::FLAT.touch(Vector::new(1.0, 2.0, 0.25), 0.3);
         assert!((t.depth - 0.05).abs() < 1e-15);
         assert!((t.point - Vector::new(1.0, 2.0, -0.05)).length() < 1e-15);
         assert_eq!(t.normal, Vector::Z);
