@@ -592,6 +592,22 @@ pub(crate) fn whole_number(s: &str) -> Result<usize, String> {
     whole_number_u64(s).and_then(|n| usize::try_from(n).map_err(|_| format!("`{s}` is too large")))
 }
 
+/// The scenario and vehicle a landing under `model` flies, with the flags
+/// applied (the model's default vehicle unless one is named), and what the
+/// flags changed.
+pub(crate) fn landing(
+    scenario: &ScenarioArgs,
+    vehicle: &VehicleArgs,
+    model: ModelKind,
+) -> Result<(Scenario, Vehicle, Vec<String>), Error> {
+    let (scenario, mut changed) = scenario.resolve()?;
+    if model == ModelKind::OneDof {
+        flat_for_1dof(&scenario)?;
+    }
+    let vehicle = vehicle.resolve(model.default_vehicle(), &mut changed)?;
+    Ok((scenario, vehicle, changed))
+}
+
 /// The 1-DOF leg stands on flat ground: a slope is refused, not ignored.
 pub(crate) fn flat_for_1dof(s: &Scenario) -> Result<(), Error> {
     if s.slope_deg == 0.0 {

@@ -15,13 +15,8 @@ use crate::sink::style::Series;
 
 /// Land; `Ok(false)` when some run's figures are not a landing.
 pub fn run(args: &LandArgs) -> Result<bool, Error> {
-    let (scenario, mut changed) = args.scenario.resolve()?;
-    if args.model == ModelKind::OneDof {
-        crate::cli::args::flat_for_1dof(&scenario)?;
-    }
-    let vehicle = args
-        .vehicle
-        .resolve(args.model.default_vehicle(), &mut changed)?;
+    let (scenario, vehicle, changed) =
+        crate::cli::args::landing(&args.scenario, &args.vehicle, args.model)?;
     let kinds = &DamperChoice::resolve(&args.damper)[..];
     match args.model {
         ModelKind::OneDof => {

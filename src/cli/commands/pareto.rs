@@ -12,13 +12,8 @@ use crate::cli::args::{CLI, ParetoArgs, STROKE_LIMIT};
 use std::path::PathBuf;
 
 pub fn run(args: &ParetoArgs) -> Result<(), Error> {
-    let (scenario, mut changed) = args.scenario.resolve()?;
-    if args.model == ModelKind::OneDof {
-        crate::cli::args::flat_for_1dof(&scenario)?;
-    }
-    let vehicle = args
-        .vehicle
-        .resolve(args.model.default_vehicle(), &mut changed)?;
+    let (scenario, vehicle, changed) =
+        crate::cli::args::landing(&args.scenario, &args.vehicle, args.model)?;
     let stroke_limit = match args.stroke_limit {
         Some(s) => STROKE_LIMIT.check(s, &CLI)?,
         None => vehicle.gear.as_ref().map_or(1.5, |g| g.stroke_limit_m),
