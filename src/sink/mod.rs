@@ -25,31 +25,14 @@ pub fn json<T: Serialize>(report: &T) -> String {
 /// Write `contents` to `path` atomically: into a temporary file beside it,
 /// then renamed over it, so that a failure leaves no partial file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
-    if is_special(path) {
-        return std::fs::OpenOptions::new()
-            .write(true)
-            .open(path)
-            .and_then(|mut f| f.write_all(contents))
-            .map_err(|source| Error::Write {
-                path: path.to_path_buf(),
-                source,
-            });
-    }
     let (tmp, mut file) = Temporary::beside(path)?;
-    file.write_all(contents)
-        .and_then(|_| file.sync_all())
-        .map_err(|source| Error::Write {
-            path: path.to_path_buf(),
-            source,
-        })?;
+    file.write_all(contents).map_err(|source| Error::Write {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    tmp.sync(&file)?;
     drop(file);
     tmp.persist()
-}
-
-/// Whether `path` is a device or a pipe (`/dev/null`, `/dev/stdout`, a
-/// FIFO): written in place, since a rename over it would replace it.
-pub(crate) fn is_special(path: &Path) -> bool {
-    std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
 /// The folder `path` goes into (`.` for a bare file name).

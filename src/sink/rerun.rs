@@ -71,15 +71,6 @@ impl Recording {
                     file: None,
                 })
             }
-            RecordingTarget::File(path) if super::is_special(path) => {
-                let stream = builder
-                    .save(path)
-                    .map_err(|e| write_error(path, e.to_string()))?;
-                Ok(Recording {
-                    stream: Some(stream),
-                    file: None,
-                })
-            }
             RecordingTarget::File(path) => {
                 // Fails now, with the path, if the folder cannot take a file.
                 let (tmp, file) = super::Temporary::beside(path)?;
@@ -554,8 +545,8 @@ pub fn record_3d(
     target: &RecordingTarget,
     name: &str,
     model: &ThreeDModel,
-    landings: &[(crate::damper::DamperKind, &Vec<Frame>)],
-    reference: impl Fn(crate::damper::DamperKind) -> Trace,
+    landings: &[(DamperKind, &Vec<Frame>)],
+    reference: impl Fn(DamperKind) -> Trace,
 ) -> Result<(), Error> {
     let rec = Recording::create(target, name)?;
     log_ground(rec.stream(), landings.len())?;

@@ -12,6 +12,10 @@
 //! - after SIGKILL or a power cut, which no process can clean up after: by
 //!   the next run that writes the same output, which removes the
 //!   temporaries of processes no longer running and says so on stderr.
+//!
+//! An output that is a device or a pipe (`-o /dev/null`, a FIFO) has no
+//! temporary: it is written in place, since a rename over it would put a
+//! regular file where the device was.
 
 use crate::error::Error;
 use std::fs::File;
@@ -32,6 +36,8 @@ static COUNT: AtomicU64 = AtomicU64::new(0);
 pub struct Temporary {
     path: PathBuf,
     target: PathBuf,
+    /// Renamed into place, or written in place (a device): nothing to
+    /// remove.
     persisted: bool,
 }
 
@@ -47,6 +53,18 @@ impl Temporary {
     /// dead processes left for the same output.
     pub fn beside(target: &Path) -> Result<(Self, File), Error> {
         super::check_writable(target)?;
+        if is_device(target) {
+            let file = File::options()
+                .write(true)
+                .open(target)
+                .map_err(|e| write_error(target, e))?;
+            let in_place = Temporary {
+                path: target.to_path_buf(),
+                target: target.to_path_buf(),
+                persisted: true,
+            };
+            return Ok((in_place, file));
+        }
         remove_stale(target);
         let n = COUNT.fetch_add(1, Ordering::Relaxed);
         let path = super::folder(target).join(format!(
@@ -81,8 +99,21 @@ impl Temporary {
         &self.target
     }
 
+    /// Put what was written to `file` on disk before the rename, so that a
+    /// power cut leaves the old output or the new, whole. A device written
+    /// in place has no disk to sync (and fsync refuses it).
+    pub fn sync(&self, file: &File) -> Result<(), Error> {
+        if self.persisted {
+            return Ok(());
+        }
+        file.sync_all().map_err(|e| write_error(&self.target, e))
+    }
+
     /// Rename the temporary over its output.
     pub fn persist(mut self) -> Result<(), Error> {
+        if self.persisted {
+            return Ok(()); // written in place
+        }
         let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
         live.retain(|p| p != &self.path);
         self.persisted = true;
@@ -102,6 +133,12 @@ impl Drop for Temporary {
         live.retain(|p| p != &self.path);
         let _ = std::fs::remove_file(&self.path);
     }
+}
+
+/// Whether `path` is a device or a pipe (`/dev/null`, `/dev/stdout`, a
+/// FIFO).
+fn is_device(path: &Path) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
 fn file_name(path: &Path) -> String {
