@@ -121,24 +121,22 @@ pub fn summarise(rows: &[LandingRow]) -> Option<CampaignSummary> {
                 .filter(|r| !r.is_landing())
                 .map(|r| r.sample)
                 .collect();
+            let landed: Vec<&LandingRow> = all.iter().copied().filter(|r| r.is_landing()).collect();
             // A spread needs values: with no landing left, the figures are
             // of the failed ones, which `not_landings` then lists in full.
-            let of: Vec<&LandingRow> = match not_landings.len() < all.len() {
-                true => all.iter().copied().filter(|r| r.is_landing()).collect(),
-                false => all,
-            };
+            let of = if landed.is_empty() { &all } else { &landed };
             let spread = |f: fn(&LandingRow) -> f64| Spread::of(of.iter().map(|r| f(r)).collect());
             DamperSummary {
                 damper: kind,
-                landings: of.iter().filter(|r| r.is_landing()).count(),
+                landings: landed.len(),
                 not_landings,
                 peak_spring_n: spread(|r| r.peak_spring_n),
                 peak_total_n: spread(|r| r.peak_total_n),
                 max_stroke_m: spread(|r| r.max_stroke_m),
                 peak_decel_g: spread(|r| r.peak_decel_g),
-                p_bottomed_out: share(&of, |r| r.bottomed_out),
-                p_tipped_over: share(&of, |r| r.tipped_over),
-                p_settled: share(&of, |r| Some(r.settle_s.is_some())).unwrap_or(0.0),
+                p_bottomed_out: share(of, |r| r.bottomed_out),
+                p_tipped_over: share(of, |r| r.tipped_over),
+                p_settled: share(of, |r| Some(r.settle_s.is_some())).unwrap_or(0.0),
             }
         })
         .collect();

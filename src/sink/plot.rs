@@ -469,11 +469,7 @@ pub fn pareto(title: &str, r: &crate::report::ParetoReport) -> Result<String, Er
             "force-limit front (target swept)",
         )?;
         for (v, (name, x, y)) in r.laws.iter().zip(&law_points) {
-            let kind = DamperKind::ALL
-                .into_iter()
-                .find(|&k| k == v.point.damper)
-                .unwrap_or(DamperKind::Mr);
-            let c = colour(kind);
+            let c = colour(v.point.damper);
             chart
                 .draw_series(std::iter::once(
                     EmptyElement::at((*x, *y))
@@ -635,7 +631,6 @@ pub fn figures(
     scenario: &crate::description::Scenario,
     rows: Option<&[LandingRow]>,
 ) -> Result<Vec<(&'static str, String)>, Error> {
-    use crate::damper::DamperKind;
     use crate::description::Scenario;
     use crate::model::one_dof::OneDofLanding;
     use crate::study;

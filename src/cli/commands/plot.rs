@@ -2,14 +2,14 @@
 
 use crate::campaign;
 use crate::error::Error;
+use crate::model::ModelKind;
 use crate::sink;
 
 use crate::cli::args::PlotArgs;
 
 pub fn run(args: &PlotArgs) -> Result<(), Error> {
-    let (scenario, mut changed) = args.scenario.resolve()?;
-    crate::cli::args::flat_for_1dof(&scenario)?;
-    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
+    let (scenario, vehicle, _) =
+        crate::cli::args::landing(&args.scenario, &args.vehicle, ModelKind::OneDof)?;
     let rows = args
         .rows
         .as_ref()

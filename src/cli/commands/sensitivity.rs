@@ -1,6 +1,7 @@
 //! `touchdown sensitivity`: the reductions over carried mass and leg stiffness.
 
 use crate::error::Error;
+use crate::model::ModelKind;
 use crate::report::{ScenarioReport, SensitivityReport};
 use crate::sink;
 use crate::study::{self};
@@ -18,9 +19,8 @@ pub fn run(args: &SensitivityArgs) -> Result<(), Error> {
         .unwrap_or_else(|| study::sensitivity::DEFAULT_STIFFNESSES.to_vec());
     check_list(&masses, &MASSES)?;
     check_list(&stiffnesses, &STIFFNESSES)?;
-    let (scenario, mut changed) = args.scenario.resolve()?;
-    crate::cli::args::flat_for_1dof(&scenario)?;
-    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
+    let (scenario, vehicle, changed) =
+        crate::cli::args::landing(&args.scenario, &args.vehicle, ModelKind::OneDof)?;
     let s = study::sensitivity::sensitivity(&vehicle, &scenario, &masses, &stiffnesses);
     let report = SensitivityReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &s);
     args.output

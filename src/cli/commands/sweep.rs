@@ -2,6 +2,7 @@
 
 use crate::damper::DamperKind;
 use crate::error::Error;
+use crate::model::ModelKind;
 use crate::model::one_dof::OneDofLanding;
 use crate::report::{ScenarioReport, SweepReport};
 use crate::sink;
@@ -19,9 +20,8 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
         .clone()
         .unwrap_or_else(|| study::sweep::STUDY_COEFFICIENTS.to_vec());
     check_list(&coefficients, &COEFFICIENTS)?;
-    let (scenario, mut changed) = args.scenario.resolve()?;
-    crate::cli::args::flat_for_1dof(&scenario)?;
-    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
+    let (scenario, vehicle, changed) =
+        crate::cli::args::landing(&args.scenario, &args.vehicle, ModelKind::OneDof)?;
     let landing = OneDofLanding::new(&vehicle, &scenario);
     landing.check_stable(&vehicle.damper, DamperKind::Mr)?;
     for &c in &coefficients {
