@@ -62,8 +62,11 @@ pub struct VehicleMetrics {
     /// Horizontal travel of the hip-plane centre from touchdown to the end (m).
     pub slide_m: f64,
     /// Simulated time (s): shorter than asked when the run stopped after a
-    /// tip-over.
+    /// tip-over, or when a foot left the terrain's heightfield.
     pub end_s: f64,
+    /// The leg whose foot left the heightfield's grid, stopping the run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub left_terrain_leg: Option<usize>,
     pub energy: EnergyAudit,
 }
 

@@ -690,7 +690,11 @@ fn on_a_slope_it_stays_or_slides_at_g_sin_minus_mu_cos() {
         let books = run.vehicle.unwrap().energy.relative_residual();
         assert!(books.abs() < 0.01, "{slope} deg: books {books:e}");
         let total_mass = model.body_mass_kg + 4.0 * model.foot_mass_kg;
-        let down = model.surface.tangents[0];
+        let down = model
+            .terrain
+            .as_plane()
+            .expect("a slope is a plane")
+            .tangents[0];
         let (a, b) = (&frames[3000], frames.last().unwrap());
         let accel = (b.com_velocity - a.com_velocity).dot(down) / (b.t_s - a.t_s);
         let (sin, cos) = slope.to_radians().sin_cos();

@@ -183,6 +183,10 @@ pub struct ScenarioArgs {
         help_heading = "3D"
     )]
     pub slope_azimuth: Option<f64>,
+    /// Land on a heightfield file (a `*.heights.toml`, format in
+    /// docs/guide/three-d.md) [default: the scenario's terrain, or none].
+    #[arg(long, value_name = "FILE", help_heading = "3D")]
+    pub heightfield: Option<String>,
     /// Ground model [default: the vehicle's].
     #[arg(long, value_enum, help_heading = "3D")]
     pub ground_model: Option<GroundModel>,
@@ -610,6 +614,13 @@ pub(crate) fn landing(
 
 /// The 1-DOF leg stands on flat ground: a slope is refused, not ignored.
 pub(crate) fn flat_for_1dof(s: &Scenario) -> Result<(), Error> {
+    if !s.terrain.is_empty() {
+        return Err(Error::Usage(
+            "[terrain] (a heightfield or rocks): the 1-DOF leg stands on flat ground; land on \
+             terrain with --model 3d, or leave [terrain] out"
+                .into(),
+        ));
+    }
     if s.slope_deg == 0.0 {
         return Ok(());
     }
@@ -692,6 +703,12 @@ impl ScenarioArgs {
                     scenario::SLOPE_AZIMUTH,
                 ),
             ],
+            &mut changed,
+        );
+        set(
+            &mut s.terrain.heightfield,
+            self.heightfield.clone().map(Some),
+            "heightfield",
             &mut changed,
         );
         set(

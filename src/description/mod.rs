@@ -3,6 +3,7 @@
 
 pub mod campaign;
 pub mod scenario;
+pub mod terrain;
 pub mod vehicle;
 
 pub use campaign::{Campaign, Distribution, Draw, LoadedCampaign};

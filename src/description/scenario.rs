@@ -1,5 +1,6 @@
 //! The landing scenario: how fast, how tilted, on what ground.
 
+use super::terrain::Terrain;
 use super::{Shipped, parse_toml, resolve};
 use crate::error::{Error, Origin};
 use crate::field::{Bound, Field, conflict};
@@ -209,6 +210,9 @@ pub struct Scenario {
     /// (deg).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub slope_azimuth_deg: f64,
+    /// Uneven ground: a heightfield and rocks (3D model).
+    #[serde(default, skip_serializing_if = "Terrain::is_empty")]
+    pub terrain: Terrain,
     /// Ground model; the vehicle's `[ground]` when absent (3D model).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ground_model: Option<crate::description::GroundModel>,
@@ -240,7 +244,8 @@ impl Scenario {
     }
 
     pub fn from_toml(text: &str, origin: &Origin) -> Result<Scenario, Error> {
-        let scenario: Scenario = parse_toml(text, origin)?;
+        let mut scenario: Scenario = parse_toml(text, origin)?;
+        scenario.terrain.anchor(origin);
         scenario.validate(origin)?;
         Ok(scenario)
     }
@@ -255,6 +260,16 @@ impl Scenario {
         DRIFT_AZIMUTH.check(self.drift_azimuth_deg, origin)?;
         MU.check_opt(self.mu, origin)?;
         GROUND_STIFFNESS.check_opt(self.ground_stiffness_n_per_m, origin)?;
+        self.terrain.validate(origin)?;
+        if self.terrain.heightfield.is_some() && self.slope_deg != 0.0 {
+            return Err(conflict(
+                origin,
+                SLOPE.name(origin),
+                "is given together with terrain.heightfield",
+                "a slope or a heightfield (tilt the heightfield's heights for both)",
+            )
+            .into());
+        }
         let (surface_name, stiffness_name) = match origin {
             Origin::File(_) => ("surface", GROUND_STIFFNESS.key),
             Origin::CommandLine => ("--ground", GROUND_STIFFNESS.flag),

@@ -69,6 +69,13 @@ impl LandingRun {
                     v.peak_decel_g
                 ));
             }
+            if let Some(leg) = v.left_terrain_leg {
+                problems.push(format!(
+                    "leg {leg}'s foot left the terrain's heightfield at t = {} s, and the run \
+                     stopped there: widen the grid (more heights, or a larger spacing_m)",
+                    v.end_s
+                ));
+            }
             let books = v.energy.relative_residual();
             if !books.is_finite() || books.abs() > ENERGY_BOOKS_BOUND {
                 problems.push(format!(

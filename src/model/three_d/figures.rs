@@ -74,6 +74,7 @@ pub fn figures(
         }),
         slide_m: (end.x - start.x).hypot(end.y - start.y),
         end_s: last.t_s,
+        left_terrain_leg: model.leg_off_terrain(last),
         energy: audit,
     };
     LandingRun {

@@ -285,6 +285,13 @@ impl<'m> ThreeDLanding<'m> {
             if frames.last().is_some_and(|f| f.tilt_deg() > LYING_DEG) {
                 break;
             }
+            // Off a heightfield there is no ground: stopped, and reported.
+            if frames
+                .last()
+                .is_some_and(|f| m.leg_off_terrain(f).is_some())
+            {
+                break;
+            }
         }
         let mut audit = self.audit;
         audit.final_j = self.energy();
@@ -370,12 +377,15 @@ impl<'m> ThreeDLanding<'m> {
             let hip_lever = r * (s.hip - m.body_com);
             let foot = self.com + lever;
             let hip_velocity = self.linvel + w.cross(hip_lever);
+            let foot_speed = (self.linvel + w.cross(lever) - axis * rate).length();
             self.kin.push(LegKinematics {
                 lever,
                 axis,
                 hip: self.com + hip_lever,
                 foot,
-                touch: m.surface.touch(foot, m.foot_radius_m),
+                touch: m
+                    .terrain
+                    .touch(foot, m.foot_radius_m, m.reach_m(foot_speed)),
                 bias: w.cross(w.cross(lever)) - 2.0 * rate * w.cross(axis),
                 strut: StrutState {
                     stroke,

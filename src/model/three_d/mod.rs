@@ -31,7 +31,7 @@ use crate::error::Error;
 pub use crate::metrics::EnergyAudit;
 use crate::model::LandingRun;
 use crate::units::series_stiffness;
-use ground::{Ground, Plane, RigidGround, SpringGround};
+use ground::{Ground, Plane, RigidGround, SpringGround, Terrain};
 pub use landing::ThreeDLanding;
 pub use parry3d_f64::math::{Pose, Rotation, Vector};
 use strut::{StrutForce, StrutGeometry};
@@ -57,8 +57,8 @@ pub struct ThreeDModel {
     pub ground_model: GroundModel,
     /// The ground the feet stand on, built.
     pub ground: Ground,
-    /// The ground's surface: flat, or the scenario's slope.
-    pub surface: Plane,
+    /// The ground's shape: flat, the scenario's slope, or its terrain.
+    pub terrain: Terrain,
     pub ground_stiffness_n_per_m: f64,
     /// `contact` model: ground damping (N s/m).
     pub ground_damping_ns_per_m: f64,
@@ -118,6 +118,45 @@ fn physics_steps(
     )))
 }
 
+/// Where the body's origin goes for the lowest foot (`feet`, from the
+/// origin) to just touch the ground: on a plane with nothing on it, in
+/// closed form (the foot nearest the plane, its bottom on it); on a
+/// terrain, by Newton's method on the deepest foot's depth along the
+/// vertical, from every foot's bottom on the ground under its centre.
+fn touching_origin(terrain: &Terrain, feet: &[Vector], radius: f64) -> Result<Vector, Error> {
+    if let Some(plane) = terrain.as_plane() {
+        let lowest = feet
+            .iter()
+            .map(|f| f.dot(plane.normal))
+            .fold(f64::INFINITY, f64::min);
+        return Ok(Vector::new(0.0, 0.0, (radius - lowest) / plane.normal.z));
+    }
+    let mut z = f64::NEG_INFINITY;
+    for (i, f) in feet.iter().enumerate() {
+        let Some(ground) = terrain.height_at(f.x, f.y) else {
+            return Err(terrain.off_grid(&format!("leg {i}'s foot at touchdown"), f.x, f.y));
+        };
+        z = z.max(ground + radius - f.z);
+    }
+    // The nearest ground is within the feet's height range of the terrain.
+    let reach = 1e3;
+    for _ in 0..100 {
+        let (depth, slope) = feet
+            .iter()
+            .map(|f| terrain.touch(*f + Vector::Z * z, radius, reach))
+            .map(|t| (t.depth, t.normal.z))
+            .fold(
+                (f64::NEG_INFINITY, 1.0),
+                |a, b| if b.0 > a.0 { b } else { a },
+            );
+        z += depth / slope;
+        if depth.abs() < 1e-12 {
+            break;
+        }
+    }
+    Ok(Vector::new(0.0, 0.0, z))
+}
+
 impl ThreeDModel {
     /// The model of `vehicle` landing in `scenario` on the ground model and
     /// friction the scenario names, or else the vehicle's.
@@ -161,14 +200,10 @@ impl ThreeDModel {
         let down = Vector::new(psi.cos(), psi.sin(), 0.0);
         let rotation =
             Rotation::from_axis_angle(Vector::Z.cross(down), scenario.tilt_deg.to_radians());
-        // Lowest foot just touching: the one nearest the surface, its
-        // bottom on it (on flat ground, at z = 0).
-        let surface = Plane::sloped(scenario.slope_deg, scenario.slope_azimuth_deg);
-        let lowest = struts
-            .iter()
-            .map(|s| (rotation * s.extended_foot).dot(surface.normal))
-            .fold(f64::INFINITY, f64::min);
-        let origin = Vector::new(0.0, 0.0, (gear.foot_radius_m - lowest) / surface.normal.z);
+        let plane = Plane::sloped(scenario.slope_deg, scenario.slope_azimuth_deg);
+        let terrain = Terrain::new(plane, &scenario.terrain)?;
+        let feet: Vec<Vector> = struts.iter().map(|s| rotation * s.extended_foot).collect();
+        let origin = touching_origin(&terrain, &feet, gear.foot_radius_m)?;
         let axis_world = rotation * Vector::Z;
         let drift = scenario.drift_azimuth_deg.to_radians();
         let initial_velocity = match scenario.velocity_frame {
@@ -203,7 +238,7 @@ impl ThreeDModel {
             strut_stiffness_n_per_m: strut_k,
             ground_model,
             ground,
-            surface,
+            terrain,
             ground_stiffness_n_per_m: kg,
             ground_damping_ns_per_m: vehicle.ground.damping_ratio
                 * 2.0
@@ -227,6 +262,18 @@ impl ThreeDModel {
 
     pub fn legs(&self) -> usize {
         self.struts.len()
+    }
+
+    /// How far clear of a foot moving at `speed` the ground is looked for
+    /// (m): more than twice what it moves in a sample, and 5 cm.
+    #[inline]
+    pub fn reach_m(&self, speed: f64) -> f64 {
+        0.05 + 2.0 * speed * self.dt_s
+    }
+
+    /// The first leg whose foot has left the terrain's grid, if one has.
+    pub fn leg_off_terrain(&self, frame: &Frame) -> Option<usize> {
+        frame.legs.iter().position(|l| !self.terrain.covers(l.foot))
     }
 
     /// Physics steps per sample for struts on `devices`: the most any of

@@ -6,20 +6,27 @@
 //! - [`RigidGround`] (`series`): a rigid support; the ground's compliance is
 //!   in the strut (k_eff), as the study's series spring has it.
 //!
-//! The step asks the surface ([`Plane`]: flat or sloped) where a foot
-//! touches it ([`Touch`]: point, normal, tangent plane, depth) and the
-//! ground which normal law holds there ([`NormalLaw`]); it solves the
-//! normal force implicitly from that law and friction in the tangent plane.
-//! An uneven ground is a new surface beside [`Plane`]; a soil that keeps
-//! energy, a new law.
+//! The step asks the terrain ([`Terrain`]: a [`Plane`], flat or sloped, or
+//! a [`HeightMap`], with [`Rock`]s on it) where a foot touches it
+//! ([`Touch`]: point, normal, tangent plane, depth) and the ground which
+//! normal law holds there ([`NormalLaw`]); it solves the normal force
+//! implicitly from that law and friction in the tangent plane. A new shape
+//! of ground is a new file beside the plane's; a new law, one beside the
+//! contact ground's.
 
 mod contact;
+mod heightfield;
 mod plane;
+mod rock;
 mod series;
+mod terrain;
 
 pub use contact::SpringGround;
+pub use heightfield::HeightMap;
 pub use plane::Plane;
+pub use rock::Rock;
 pub use series::RigidGround;
+pub use terrain::{Base, Terrain};
 
 use parry3d_f64::math::Vector;
 

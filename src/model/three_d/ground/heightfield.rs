@@ -1,0 +1,221 @@
+//! Uneven ground from a grid of heights: parry3d's `HeightField` (two flat
+//! triangles per cell), queried for the point of the ground nearest each
+//! foot's centre. That nearest point gives the foot's contact point, its
+//! depth and its normal in one query, and the normal turns smoothly as a
+//! foot rolls over a ridge or an edge between cells (the set of points at
+//! a foot's radius from the ground is smooth where the ground is not).
+
+use super::Touch;
+use crate::description::terrain;
+use parry3d_f64::math::Vector;
+use parry3d_f64::query::PointQuery;
+use parry3d_f64::shape::HeightField;
+use parry3d_f64::utils::Array2;
+
+/// A heightfield in the world frame (z up).
+#[derive(Debug, Clone)]
+pub struct HeightMap {
+    /// parry's heightfield is y-up and centred on its origin: its local
+    /// frame is (world y - cy, world z, world x - cx), a rotation.
+    field: HeightField,
+    centre: [f64; 2],
+    /// x from, x to, y from, y to (m).
+    pub extent: [f64; 4],
+    /// The file it was built from.
+    pub source: terrain::Heightfield,
+}
+
+impl PartialEq for HeightMap {
+    fn eq(&self, other: &Self) -> bool {
+        self.source == other.source
+    }
+}
+
+impl HeightMap {
+    pub fn new(source: &terrain::Heightfield) -> HeightMap {
+        let (nx, ny) = source.size();
+        let extent = source.extent();
+        let centre = [0.5 * (extent[0] + extent[1]), 0.5 * (extent[2] + extent[3])];
+        // parry's rows run along its z (world x), its columns along its x
+        // (world y), column-major: exactly the file's rows laid end to end.
+        let heights = Array2::new(nx, ny, source.heights_m.concat());
+        let scale = Vector::new(extent[3] - extent[2], 1.0, extent[1] - extent[0]);
+        HeightMap {
+            field: HeightField::new(heights, scale),
+            centre,
+            extent,
+            source: source.clone(),
+        }
+    }
+
+    fn local(&self, p: Vector) -> Vector {
+        Vector::new(p.y - self.centre[1], p.z, p.x - self.centre[0])
+    }
+
+    /// A direction of parry's frame in the world's.
+    fn world_direction(l: Vector) -> Vector {
+        Vector::new(l.z, l.x, l.y)
+    }
+
+    /// Whether the grid covers (x, y).
+    pub fn covers(&self, p: Vector) -> bool {
+        let [x0, x1, y0, y1] = self.extent;
+        (x0..=x1).contains(&p.x) && (y0..=y1).contains(&p.y)
+    }
+
+    /// The ground's height at (x, y) (m); None off the grid. On parry's
+    /// two triangles of the cell, split along the diagonal from its
+    /// (x1, y0) corner to its (x0, y1) corner.
+    pub fn height_at(&self, x: f64, y: f64) -> Option<f64> {
+        if !self.covers(Vector::new(x, y, 0.0)) {
+            return None;
+        }
+        let (nx, ny) = self.source.size();
+        let s = self.source.spacing_m;
+        let (u, v) = ((x - self.extent[0]) / s, (y - self.extent[2]) / s);
+        let i = (u.floor() as usize).min(nx - 2);
+        let j = (v.floor() as usize).min(ny - 2);
+        let (fu, fv) = (u - i as f64, v - j as f64);
+        let h = |di: usize, dj: usize| self.source.heights_m[j + dj][i + di];
+        Some(if fu + fv <= 1.0 {
+            h(0, 0) + fu * (h(1, 0) - h(0, 0)) + fv * (h(0, 1) - h(0, 0))
+        } else {
+            h(1, 1) + (1.0 - fu) * (h(0, 1) - h(1, 1)) + (1.0 - fv) * (h(1, 0) - h(1, 1))
+        })
+    }
+
+    /// Where a spherical foot of `radius` centred at `centre` meets the
+    /// ground, if the ground comes within `reach` of the foot's surface;
+    /// `depth = -reach` when it does not (clear, by at least that much).
+    /// The foot's centre must be over the grid ([`covers`](Self::covers)).
+    pub fn touch(&self, centre: Vector, radius: f64, reach: f64) -> Touch {
+        let c = self.local(centre);
+        let nearest = self
+            .field
+            .project_local_point_with_max_dist(c, false, radius + reach);
+        let Some(p) = nearest else {
+            return clear(centre, radius, reach);
+        };
+        let offset = c - p.point;
+        let dist = offset.length();
+        // The ground is a graph over (x, y): every normal of it points up,
+        // so a centre above the ground has its nearest point below it.
+        let above = offset.y >= 0.0;
+        let normal_local = if dist > 1e-12 {
+            if above { offset / dist } else { -offset / dist }
+        } else {
+            Vector::Y
+        };
+        let normal = Self::world_direction(normal_local);
+        let depth = if above { radius - dist } else { radius + dist };
+        Touch {
+            point: centre - normal * radius,
+            normal,
+            tangents: tangents(normal),
+            depth,
+        }
+    }
+}
+
+/// No ground within `reach`: a touch that says so.
+pub(super) fn clear(centre: Vector, radius: f64, reach: f64) -> Touch {
+    Touch {
+        point: centre - Vector::Z * radius,
+        normal: Vector::Z,
+        tangents: [Vector::X, Vector::Y],
+        depth: -reach,
+    }
+}
+
+/// Two unit tangents of the plane normal to `n` (n up): the first in the
+/// plane of n and x, so that flat ground gets (x, y) exactly.
+pub(super) fn tangents(n: Vector) -> [Vector; 2] {
+    // A ground near vertical across x takes y instead.
+    let along = if n.x.abs() < 0.9 {
+        Vector::X
+    } else {
+        Vector::Y
+    };
+    let first = (along - n * n.dot(along)).normalize();
+    [first, n.cross(first)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid(nx: usize, ny: usize, spacing: f64, f: impl Fn(f64, f64) -> f64) -> HeightMap {
+        let origin = [-0.5 * (nx - 1) as f64 * spacing, -2.0];
+        let heights_m = (0..ny)
+            .map(|j| {
+                (0..nx)
+                    .map(|i| {
+                        f(
+                            origin[0] + i as f64 * spacing,
+                            origin[1] + j as f64 * spacing,
+                        )
+                    })
+                    .collect()
+            })
+            .collect();
+        HeightMap::new(&terrain::Heightfield {
+            spacing_m: spacing,
+            origin_m: Some(origin),
+            heights_m,
+        })
+    }
+
+    /// The grid's axes are the world's: a ramp rising along +x (not y, not
+    /// backwards) at 12 degrees tilts the foot's normal back toward -x by
+    /// 12 degrees, and the height under a point is the ramp's.
+    #[test]
+    fn a_ramp_along_x_has_its_slope_along_x() {
+        let rise = 12f64.to_radians().tan();
+        let ramp = grid(9, 7, 0.5, |x, _| rise * x);
+        assert_eq!(ramp.extent, [-2.0, 2.0, -2.0, 1.0]);
+        let h = ramp.height_at(1.3, -0.4).unwrap();
+        assert!((h - rise * 1.3).abs() < 1e-12, "{h}");
+        let t = ramp.touch(Vector::new(0.6, 0.2, rise * 0.6 + 0.5), 0.3, 1.0);
+        let n = Vector::new(-rise, 0.0, 1.0).normalize();
+        assert!((t.normal - n).length() < 1e-12, "{:?}", t.normal);
+        // Vertically 0.5 m above the ground is 0.5 cos(12) from it.
+        let gap = 0.5 * 12f64.to_radians().cos();
+        assert!((t.depth - (0.3 - gap)).abs() < 1e-12, "{}", t.depth);
+        for (a, b) in [(t.normal, t.tangents[0]), (t.tangents[0], t.tangents[1])] {
+            assert!(a.dot(b).abs() < 1e-15);
+        }
+        assert_eq!(ramp.height_at(2.5, 0.0), None);
+    }
+
+    /// The height under a point is on parry's own triangles: a foot of a
+    /// nanometre resting there touches, on a bumpy grid whose two
+    /// diagonals would differ by centimetres.
+    #[test]
+    fn the_height_is_on_parrys_triangles() {
+        let bumpy = grid(7, 6, 0.5, |x, y| 0.3 * (2.0 * x).sin() * (3.0 * y).cos());
+        for (x, y) in [
+            (0.1, -1.3),
+            (0.37, -0.2),
+            (-1.2, 0.33),
+            (1.49, 0.49),
+            (0.0, -1.0),
+        ] {
+            let h = bumpy.height_at(x, y).unwrap();
+            let r = 1e-9;
+            let t = bumpy.touch(Vector::new(x, y, h + r), r, 0.1);
+            assert!(t.depth.abs() < 1e-9, "({x}, {y}): depth {}", t.depth);
+        }
+    }
+
+    /// A foot sunk below its centre's height is deeper than its radius,
+    /// with the normal still up; one far above is clear by the reach.
+    #[test]
+    fn sunk_and_clear_feet() {
+        let flat = grid(5, 5, 1.0, |_, _| 0.5);
+        let t = flat.touch(Vector::new(0.2, 0.1, 0.4), 0.3, 0.1);
+        assert!((t.depth - 0.4).abs() < 1e-12, "{t:?}");
+        assert!((t.normal - Vector::Z).length() < 1e-12, "{t:?}");
+        let t = flat.touch(Vector::new(0.2, 0.1, 2.0), 0.3, 0.1);
+        assert_eq!(t.depth, -0.1);
+    }
+}

@@ -1,0 +1,149 @@
+//! The ground's shape under the feet: a plane (flat or sloped) or a
+//! heightfield, with rocks on it. Each foot meets the terrain where it is
+//! deepest in: one contact per foot, on the plane, the heightfield or a
+//! rock, whichever the foot is furthest into.
+
+use super::heightfield::{HeightMap, clear};
+use super::{Plane, Rock, Touch};
+use crate::description::terrain;
+use crate::error::Error;
+use parry3d_f64::math::Vector;
+
+/// What the feet stand on.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Base {
+    Plane(Plane),
+    Heightfield(Box<HeightMap>),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Terrain {
+    pub base: Base,
+    pub rocks: Vec<Rock>,
+}
+
+impl Terrain {
+    /// Flat or sloped ground and nothing on it.
+    pub fn plane(plane: Plane) -> Terrain {
+        Terrain {
+            base: Base::Plane(plane),
+            rocks: Vec::new(),
+        }
+    }
+
+    /// The scenario's `[terrain]` over `plane`: its heightfield (read from
+    /// its file) instead of the plane, and its rocks on whichever it is.
+    pub fn new(plane: Plane, spec: &terrain::Terrain) -> Result<Terrain, Error> {
+        let base = match &spec.heightfield {
+            None => Base::Plane(plane),
+            Some(path) => {
+                Base::Heightfield(Box::new(HeightMap::new(&terrain::Heightfield::load(path)?)))
+            }
+        };
+        let mut t = Terrain {
+            base,
+            rocks: Vec::new(),
+        };
+        for (i, r) in spec.rocks.iter().enumerate() {
+            let Some(z) = t.height_at(r.x_m, r.y_m) else {
+                return Err(t.off_grid(&format!("terrain.rock[{i}]"), r.x_m, r.y_m));
+            };
+            t.rocks.push(Rock::new(r, z));
+        }
+        Ok(t)
+    }
+
+    /// The plane under the feet, if the ground is one with nothing on it.
+    pub fn as_plane(&self) -> Option<&Plane> {
+        match (&self.base, self.rocks.is_empty()) {
+            (Base::Plane(p), true) => Some(p),
+            _ => None,
+        }
+    }
+
+    /// The height of the ground (not of a rock) at (x, y); None off the
+    /// heightfield.
+    pub fn height_at(&self, x: f64, y: f64) -> Option<f64> {
+        match &self.base {
+            Base::Plane(p) => Some(-(p.normal.x * x + p.normal.y * y) / p.normal.z),
+            Base::Heightfield(h) => h.height_at(x, y),
+        }
+    }
+
+    /// Whether the ground goes on under (x, y): a plane does everywhere, a
+    /// heightfield over its grid.
+    pub fn covers(&self, p: Vector) -> bool {
+        match &self.base {
+            Base::Plane(_) => true,
+            Base::Heightfield(h) => h.covers(p),
+        }
+    }
+
+    /// The error for `what` at (x, y), off the heightfield's grid.
+    pub fn off_grid(&self, what: &str, x: f64, y: f64) -> Error {
+        let extent = match &self.base {
+            Base::Heightfield(h) => h.extent,
+            Base::Plane(_) => unreachable!("a plane covers every point"),
+        };
+        Error::Usage(format!(
+            "{what} at (x, y) = ({x:.3}, {y:.3}) m is off the heightfield, which covers x from \
+             {} to {} m and y from {} to {} m: widen the grid (more heights, or a larger \
+             spacing_m) or move its origin_m",
+            extent[0], extent[1], extent[2], extent[3]
+        ))
+    }
+
+    /// Where a spherical foot of `radius` centred at `centre` meets the
+    /// ground. Off a heightfield's grid there is no ground: the foot is
+    /// clear (the landing stops there and says so). `reach` is how far
+    /// clear of the foot a heightfield is looked for: more than the foot
+    /// moves in a step.
+    #[inline]
+    pub fn touch(&self, centre: Vector, radius: f64, reach: f64) -> Touch {
+        let mut touch = match &self.base {
+            Base::Plane(p) => p.touch(centre, radius),
+            Base::Heightfield(h) if h.covers(centre) => h.touch(centre, radius, reach),
+            Base::Heightfield(_) => clear(centre, radius, reach),
+        };
+        for rock in &self.rocks {
+            let on_rock = rock.touch(centre, radius);
+            if on_rock.depth > touch.depth {
+                touch = on_rock;
+            }
+        }
+        touch
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A flat heightfield is the flat plane, to rounding: the same touch
+    /// for feet above, on and into it, anywhere on the grid.
+    #[test]
+    fn a_flat_heightfield_is_flat_ground() {
+        let grid = terrain::Heightfield {
+            spacing_m: 0.5,
+            origin_m: None,
+            heights_m: vec![vec![0.0; 21]; 17],
+        };
+        let flat = Terrain {
+            base: Base::Heightfield(Box::new(HeightMap::new(&grid))),
+            rocks: Vec::new(),
+        };
+        for (x, y, z) in [(0.0, 0.0, 0.3), (1.23, -3.1, 0.25), (-4.9, 3.9, 0.5)] {
+            let c = Vector::new(x, y, z);
+            let (a, b) = (flat.touch(c, 0.3, 0.3), Plane::FLAT.touch(c, 0.3));
+            assert!((a.depth - b.depth).abs() < 1e-12, "{a:?} {b:?}");
+            assert!((a.point - b.point).length() < 1e-12, "{a:?} {b:?}");
+            assert!((a.normal - b.normal).length() < 1e-12, "{a:?} {b:?}");
+            for (ta, tb) in a.tangents.iter().zip(b.tangents) {
+                assert!((*ta - tb).length() < 1e-12, "{a:?} {b:?}");
+            }
+        }
+        assert!(!flat.covers(Vector::new(5.1, 0.0, 0.0)));
+        let off = flat.touch(Vector::new(5.1, 0.0, 0.2), 0.3, 0.1);
+        assert_eq!(off.depth, -0.1);
+    }
+}

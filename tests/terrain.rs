@@ -1,0 +1,241 @@
+//! Uneven ground against independent truth: a flat heightfield and a ramp
+//! against the flat and the sloped plane (closed forms the slope tests
+//! hold), a rock under one leg against the same landing on flat ground,
+//! and a foot that leaves the grid.
+
+mod common;
+
+use common::touchdown;
+use touchdown::damper::DamperKind;
+use touchdown::description::terrain::{Heightfield, Rock};
+use touchdown::description::{GroundModel, Scenario, Vehicle};
+use touchdown::model::three_d::{Frame, ThreeDModel, land};
+
+/// A heightfield file of `f(x, y)` over a square of side `2 half` at
+/// `spacing`, centred on 0, in `dir`.
+fn heightfield(
+    dir: &std::path::Path,
+    name: &str,
+    half: f64,
+    spacing: f64,
+    f: impl Fn(f64, f64) -> f64,
+) -> String {
+    let n = (2.0 * half / spacing).round() as usize + 1;
+    let at = |i: usize| -half + i as f64 * spacing;
+    let grid = Heightfield {
+        spacing_m: spacing,
+        origin_m: Some([-half, -half]),
+        heights_m: (0..n)
+            .map(|j| (0..n).map(|i| f(at(i), at(j))).collect())
+            .collect(),
+    };
+    let path = dir.join(name);
+    std::fs::write(&path, toml::to_string(&grid).unwrap()).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+fn booster_landing(s: &Scenario, kind: DamperKind) -> (touchdown::model::LandingRun, Vec<Frame>) {
+    let v = Vehicle::load("booster").unwrap();
+    let model = ThreeDModel::resolved(&v, s).unwrap();
+    land(&model, &v.damper, kind)
+}
+
+/// The largest differences between two landings' frames: of the state
+/// (the body's position and velocity, every leg's stroke and foot; m, m/s)
+/// and of the forces (every leg's strut, ground normal and friction; kN).
+fn largest_differences(a: &[Frame], b: &[Frame]) -> (f64, f64) {
+    assert_eq!(a.len(), b.len());
+    let (mut state, mut force): (f64, f64) = (0.0, 0.0);
+    for (fa, fb) in a.iter().zip(b) {
+        state = state
+            .max((fa.com - fb.com).length())
+            .max((fa.com_velocity - fb.com_velocity).length())
+            .max((fa.angvel - fb.angvel).length());
+        for (la, lb) in fa.legs.iter().zip(&fb.legs) {
+            state = state
+                .max((la.state.stroke - lb.state.stroke).abs())
+                .max((la.foot - lb.foot).length());
+            force = force
+                .max((la.force.total_n() - lb.force.total_n()).abs() / 1e3)
+                .max((la.ground_normal_n - lb.ground_normal_n).abs() / 1e3)
+                .max((la.friction_n - lb.friction_n).length() / 1e3);
+        }
+    }
+    (state, force)
+}
+
+/// A flat heightfield is the flat ground: the booster lands on one, tilted
+/// so that one leg touches first and drifting so that the feet slide, the
+/// same to 1e-9 (m, m/s, kN) at every sample, with both laws.
+#[test]
+fn a_flat_heightfield_lands_as_flat_ground() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut flat = Scenario::nominal();
+    flat.tilt_deg = 6.0;
+    flat.tilt_azimuth_deg = 30.0;
+    flat.drift_mps = 1.0;
+    let mut field = flat.clone();
+    field.terrain.heightfield = Some(heightfield(dir.path(), "flat.toml", 8.0, 0.5, |_, _| 0.0));
+    for kind in [DamperKind::Mr, DamperKind::Passive] {
+        let (ra, a) = booster_landing(&flat, kind);
+        let (rb, b) = booster_landing(&field, kind);
+        let (state, force) = largest_differences(&a, &b);
+        assert!(
+            state < 1e-9 && force < 1e-9,
+            "{kind:?}: {state:e} m, {force:e} kN"
+        );
+        assert!(rb.problems().is_empty(), "{:?}", rb.problems());
+        assert!((ra.peak_total_n() - rb.peak_total_n()).abs() < 1e-6);
+    }
+}
+
+/// A ramp on a heightfield is the sloped plane: 8 degrees falling toward +x
+/// is a slope down toward azimuth 0; the booster set down on each lands
+/// the same to 1e-9 m over its first second (the heights are the plane's to
+/// rounding, and the touchdown height is found by Newton's method on one
+/// and in closed form on the other).
+#[test]
+fn a_ramp_lands_as_the_sloped_plane() {
+    let dir = tempfile::tempdir().unwrap();
+    let rise = 8f64.to_radians().tan();
+    let mut plane = Scenario::nominal();
+    plane.slope_deg = 8.0;
+    plane.slope_azimuth_deg = 0.0;
+    plane.velocity_mps = 1.0;
+    plane.sim.duration_s = 1.0;
+    let mut ramp = plane.clone();
+    ramp.slope_deg = 0.0;
+    ramp.slope_azimuth_deg = 0.0;
+    ramp.terrain.heightfield = Some(heightfield(dir.path(), "ramp.toml", 8.0, 0.5, |x, _| {
+        -rise * x
+    }));
+    let (_, a) = booster_landing(&plane, DamperKind::Passive);
+    let (_, b) = booster_landing(&ramp, DamperKind::Passive);
+    // The uphill leg touches first on both, and the landing goes somewhere.
+    assert!(a[0].legs[2].in_contact && !a[0].legs[0].in_contact);
+    assert!(a.last().unwrap().tilt_deg() > 1.0);
+    // Forces to a newton's thousandth: at the sample a foot goes from
+    // slipping to sticking, the friction solve settles within its
+    // tolerance, in another order of rounding.
+    let (state, force) = largest_differences(&a, &b);
+    assert!(state < 1e-9 && force < 1e-6, "{state:e} m, {force:e} kN");
+}
+
+/// A rock under leg 2: leg 2 touches first, alone, and carries more than
+/// it does on flat ground (its peak ground force and strut force); the
+/// other legs touch later.
+#[test]
+fn a_rock_under_leg_2_loads_leg_2_first_and_most() {
+    let flat = Scenario::nominal();
+    let mut rocky = flat.clone();
+    let foot_circle = Vehicle::load("booster")
+        .unwrap()
+        .gear
+        .unwrap()
+        .foot_circle_radius_m();
+    rocky.terrain.rocks.push(Rock {
+        x_m: -foot_circle,
+        y_m: 0.0,
+        radius_m: 0.6,
+        height_m: 0.3,
+    });
+    for kind in [DamperKind::Mr, DamperKind::Passive] {
+        let (on_flat, _) = booster_landing(&flat, kind);
+        let (on_rock, frames) = booster_landing(&rocky, kind);
+        assert!(on_rock.problems().is_empty(), "{:?}", on_rock.problems());
+        let touchdown: Vec<f64> = on_rock
+            .legs
+            .iter()
+            .map(|l| l.touchdown_s.unwrap())
+            .collect();
+        assert_eq!(touchdown[2], 0.0, "{kind:?}: {touchdown:?}");
+        assert!(
+            touchdown
+                .iter()
+                .enumerate()
+                .all(|(i, &t)| i == 2 || t > 0.05),
+            "{kind:?}: {touchdown:?}"
+        );
+        assert!(frames[0].legs[2].in_contact && !frames[0].legs[0].in_contact);
+        let (rock, level) = (&on_rock.legs[2], &on_flat.legs[2]);
+        assert!(
+            rock.peak_ground_normal_n.unwrap() > 1.1 * level.peak_ground_normal_n.unwrap(),
+            "{kind:?}: {:?} vs {:?} N",
+            rock.peak_ground_normal_n,
+            level.peak_ground_normal_n
+        );
+        assert!(rock.peak_total_n > level.peak_total_n, "{kind:?}");
+    }
+}
+
+/// A foot that leaves the grid stops the landing there, named, with no
+/// figure that is not a number; a foot that starts off it is refused.
+#[test]
+fn a_foot_off_the_grid_is_named_never_nan() {
+    let dir = tempfile::tempdir().unwrap();
+    // A 9 m square: the feet stand 3.83 m out, so a drift of 2 m/s on
+    // ice takes one off in well under a second (4.4 m: the grid's cells split
+    // x = 0 unevenly, as a user's grid would).
+    let small = heightfield(dir.path(), "small.toml", 4.4, 0.4, |_, _| 0.0);
+    let mut s = Scenario::nominal();
+    s.drift_mps = 2.0;
+    s.mu = Some(0.0);
+    s.terrain.heightfield = Some(small.clone());
+    let (run, frames) = booster_landing(&s, DamperKind::Passive);
+    let v = run.vehicle.as_ref().unwrap();
+    assert_eq!(v.left_terrain_leg, Some(0));
+    assert!(v.end_s < 1.0 && frames.last().unwrap().legs[0].foot.x > 4.4);
+    assert!(frames.iter().all(|f| f.com.is_finite()));
+    let p = run.problems();
+    assert!(
+        p.len() == 1 && p[0].contains("leg 0") && p[0].contains("heightfield"),
+        "{p:?}"
+    );
+    // Through the CLI: exit 1, the problem in the report.
+    let out = touchdown(&[
+        "land",
+        "--model",
+        "3d",
+        "--no-rrd",
+        "--drift",
+        "2",
+        "--mu",
+        "0",
+        "--heightfield",
+        &small,
+    ]);
+    let report = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{report}");
+    assert!(
+        report.contains("NOT A LANDING: mr: leg 0's foot left the terrain"),
+        "{report}"
+    );
+
+    let tiny = heightfield(dir.path(), "tiny.toml", 2.0, 0.5, |_, _| 0.0);
+    let out = touchdown(&["land", "--model", "3d", "--no-rrd", "--heightfield", &tiny]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("leg 0's foot at touchdown") && err.contains("x from -2 to 2 m"),
+        "{err}"
+    );
+}
+
+/// The shipped terrain scenarios load from any folder and land in 3D;
+/// the 1-DOF model refuses them.
+#[test]
+fn shipped_terrain_scenarios_land() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    for name in ["ramp-12deg", "crater-rim", "rock-field", "rock-under-leg-2"] {
+        let path = format!("{root}/scenarios/terrain/{name}.toml");
+        let s = Scenario::load(&path).unwrap();
+        assert!(!s.terrain.is_empty(), "{name}");
+        let v = Vehicle::load("booster").unwrap();
+        let model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.6).unwrap();
+        assert_eq!(model.legs(), 4);
+        let out = touchdown(&["land", "--model", "1dof", "--scenario", &path, "--no-rrd"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains("1-DOF leg stands on flat ground"), "{err}");
+    }
+}
