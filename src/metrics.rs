@@ -82,11 +82,21 @@ pub struct EnergyAudit {
     /// a foot snapping to full extension): all of their force's work, so
     /// what they still hold at the end is in it, not in `final_j`.
     pub damper_j: f64,
+    /// The work on the ground (its damping, and what it still holds), less
+    /// what soil kept for good (`soil_j`).
     pub ground_j: f64,
+    /// `soil` ground: what the soil kept of the feet's work, its permanent
+    /// set's (k_l d_max^2 (1 - 1/r) / 2 a foot); zero on any other ground.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub soil_j: f64,
     pub friction_j: f64,
     pub end_stop_j: f64,
     /// What the books do not explain: solver and integration error.
     pub residual_j: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl EnergyAudit {

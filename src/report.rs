@@ -225,12 +225,25 @@ pub struct ThreeDSetupReport {
     pub slope_deg: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub slope_azimuth_deg: Option<f64>,
+    /// `soil` ground: unloading over loading stiffness.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub soil_unloading_ratio: Option<f64>,
+    /// The heightfield file the feet stand on, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub heightfield: Option<String>,
+    /// Rocks on the ground.
+    #[serde(skip_serializing_if = "is_zero_count")]
+    pub rocks: usize,
     pub body_mass_kg: f64,
     pub foot_mass_kg: f64,
     /// The strut's spring in the model: k, or k_eff on the series ground.
     pub strut_stiffness_n_per_m: f64,
     /// With the viscous device; Bouc-Wen and Bingham take twice as many.
     pub physics_steps_per_sample: usize,
+}
+
+fn is_zero_count(n: &usize) -> bool {
+    *n == 0
 }
 
 impl ThreeDSetupReport {
@@ -246,6 +259,14 @@ impl ThreeDSetupReport {
             drift_azimuth_deg: scenario.drift_azimuth_deg,
             slope_deg: (scenario.slope_deg != 0.0).then_some(scenario.slope_deg),
             slope_azimuth_deg: (scenario.slope_deg != 0.0).then_some(scenario.slope_azimuth_deg),
+            soil_unloading_ratio: match model.ground {
+                crate::model::three_d::ground::Ground::Soil(g) => {
+                    Some(g.unloading_n_per_m / g.loading.stiffness_n_per_m)
+                }
+                _ => None,
+            },
+            heightfield: scenario.terrain.heightfield.clone(),
+            rocks: scenario.terrain.rocks.len(),
             body_mass_kg: model.body_mass_kg,
             foot_mass_kg: model.foot_mass_kg,
             strut_stiffness_n_per_m: model.strut_stiffness_n_per_m,

@@ -120,7 +120,7 @@ fn symmetric_landing_gives_identical_legs() {
 
 /// Settled, each leg of a symmetric landing carries its share M g / N of
 /// the body's weight: the strut of a vertical leg axially, a splayed leg's
-/// ground force less its foot's own weight.
+/// ground force less its foot's own weight (on spring ground and on soil).
 #[test]
 fn settled_legs_carry_the_weight() {
     let mut s = Scenario::nominal();
@@ -128,6 +128,7 @@ fn settled_legs_carry_the_weight() {
     for (name, ground) in [
         ("paper-leg", GroundModel::Series),
         ("booster", GroundModel::Contact),
+        ("booster", GroundModel::Soil),
     ] {
         for legs in [3, 4] {
             let v = vehicle(name, legs);
@@ -138,7 +139,9 @@ fn settled_legs_carry_the_weight() {
             for (i, l) in last.legs.iter().enumerate() {
                 let carried = match ground {
                     GroundModel::Series => l.force.total_n(),
-                    GroundModel::Contact => l.ground_normal_n - model.foot_mass_kg * GRAVITY,
+                    GroundModel::Contact | GroundModel::Soil => {
+                        l.ground_normal_n - model.foot_mass_kg * GRAVITY
+                    }
                 };
                 assert!(
                     rel(carried, share) < 5e-3,

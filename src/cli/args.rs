@@ -226,6 +226,15 @@ pub struct VehicleArgs {
     /// Leg (strut) spring stiffness (N/m).
     #[arg(long, value_name = "N_PER_M", allow_negative_numbers = true)]
     pub leg_stiffness: Option<f64>,
+    /// `soil` ground: unloading over loading stiffness, 1 to 100 [default:
+    /// the vehicle's, 4].
+    #[arg(
+        long,
+        value_name = "RATIO",
+        allow_negative_numbers = true,
+        help_heading = "3D"
+    )]
+    pub soil_unloading_ratio: Option<f64>,
     /// Passive damping coefficient (N s/m).
     #[arg(
         long,
@@ -605,15 +614,23 @@ pub(crate) fn landing(
     model: ModelKind,
 ) -> Result<(Scenario, Vehicle, Vec<String>), Error> {
     let (scenario, mut changed) = scenario.resolve()?;
-    if model == ModelKind::OneDof {
-        flat_for_1dof(&scenario)?;
-    }
     let vehicle = vehicle.resolve(model.default_vehicle(), &mut changed)?;
+    if model == ModelKind::OneDof {
+        flat_for_1dof(&scenario, &vehicle)?;
+    }
     Ok((scenario, vehicle, changed))
 }
 
-/// The 1-DOF leg stands on flat ground: a slope is refused, not ignored.
-pub(crate) fn flat_for_1dof(s: &Scenario) -> Result<(), Error> {
+/// The 1-DOF leg stands on the study's flat spring ground: a slope,
+/// terrain or soil is refused, not ignored.
+pub(crate) fn flat_for_1dof(s: &Scenario, v: &Vehicle) -> Result<(), Error> {
+    if s.ground_model.unwrap_or(v.ground.model) == GroundModel::Soil {
+        return Err(Error::Usage(
+            "the soil ground model: the 1-DOF leg stands on the study's spring ground; land on \
+             soil with --model 3d, or choose --ground-model contact or series"
+                .into(),
+        ));
+    }
     if !s.terrain.is_empty() {
         return Err(Error::Usage(
             "[terrain] (a heightfield or rocks): the 1-DOF leg stands on flat ground; land on \
@@ -778,6 +795,11 @@ impl VehicleArgs {
                 ),
                 (&mut v.damper.mr.c_min_ns_per_m, self.c_min, fields::C_MIN),
                 (&mut v.damper.mr.zeta, self.zeta, fields::ZETA),
+                (
+                    &mut v.ground.soil_unloading_ratio,
+                    self.soil_unloading_ratio,
+                    vehicle::SOIL_UNLOADING_RATIO,
+                ),
             ],
             changed,
         );

@@ -52,6 +52,13 @@ pub const MU: Field = Field::new("ground.mu", "--mu", "")
 pub const GROUND_DAMPING: Field = Field::new("ground.damping_ratio", "", "fraction of critical")
     .min(Bound::Closed(0.0))
     .max(Bound::Closed(100.0));
+pub const SOIL_UNLOADING_RATIO: Field = Field::new(
+    "ground.soil_unloading_ratio",
+    "--soil-unloading-ratio",
+    "unloading over loading stiffness",
+)
+.min(Bound::Closed(1.0))
+.max(Bound::Closed(100.0));
 
 const SHIPPED: &[Shipped] = &[
     Shipped {
@@ -157,6 +164,10 @@ pub enum GroundModel {
     /// in series with the strut through the foot, with Coulomb friction.
     #[default]
     Contact,
+    /// Each foot on soil that keeps energy: elastic-plastic, loading at
+    /// kg, unloading `ground.soil_unloading_ratio` times stiffer, leaving a
+    /// permanent set; damping and friction as `contact`.
+    Soil,
 }
 
 impl GroundModel {
@@ -164,6 +175,7 @@ impl GroundModel {
         match self {
             GroundModel::Series => "series",
             GroundModel::Contact => "contact",
+            GroundModel::Soil => "soil",
         }
     }
 }
@@ -183,6 +195,11 @@ pub struct GroundSettings {
     /// a stiff one doubles the strut's touchdown rate.
     #[serde(default = "GroundSettings::default_damping_ratio")]
     pub damping_ratio: f64,
+    /// `soil` model: unloading stiffness over loading stiffness (the
+    /// reload modulus over the first-load modulus of a plate-load test,
+    /// Ev2/Ev1: about 2 to 3 for compacted ground, 3 to 10 for loose soil).
+    #[serde(default = "GroundSettings::default_soil_unloading_ratio")]
+    pub soil_unloading_ratio: f64,
 }
 
 impl Default for GroundSettings {
@@ -191,6 +208,7 @@ impl Default for GroundSettings {
             model: GroundModel::default(),
             mu: Self::default_mu(),
             damping_ratio: Self::default_damping_ratio(),
+            soil_unloading_ratio: Self::default_soil_unloading_ratio(),
         }
     }
 }
@@ -201,6 +219,9 @@ impl GroundSettings {
     }
     fn default_damping_ratio() -> f64 {
         1.5
+    }
+    fn default_soil_unloading_ratio() -> f64 {
+        4.0
     }
 }
 
@@ -309,6 +330,7 @@ impl Vehicle {
         }
         MU.check(self.ground.mu, origin)?;
         GROUND_DAMPING.check(self.ground.damping_ratio, origin)?;
+        SOIL_UNLOADING_RATIO.check(self.ground.soil_unloading_ratio, origin)?;
         if self.body.is_some() != self.gear.is_some() {
             return Err(conflict(
                 origin,

@@ -313,7 +313,7 @@ fn land_3d(r: &LandReport) -> String {
     let mut columns = vec![("vehicle", "")];
     columns.extend(r.runs.iter().map(|run| (run.damper.name(), "")));
     let mut v = TextTable::new(&columns);
-    let vehicle_rows: [VehicleFigure; 8] = [
+    let mut vehicle_rows: Vec<VehicleFigure> = vec![
         ("c_min / c_max (N s/m)", |run| {
             format!("{:.0} / {:.0}", run.c_min_ns_per_m, run.c_max_ns_per_m)
         }),
@@ -348,21 +348,36 @@ fn land_3d(r: &LandReport) -> String {
                 .map_or("-".into(), |v| format!("{:.3}", v.energy_residual_pct))
         }),
     ];
+    let d = r
+        .scenario
+        .three_d
+        .as_ref()
+        .expect("a 3D report has its setup");
+    if d.soil_unloading_ratio.is_some() {
+        vehicle_rows.push(("kept by the soil (kJ)", |run| {
+            run.vehicle
+                .as_ref()
+                .map_or("-".into(), |v| format!("{:.1}", v.energy.soil_j / 1e3))
+        }));
+    }
     for (name, f) in vehicle_rows {
         let mut row = vec![name.to_string()];
         row.extend(r.runs.iter().map(f));
         v.row(row);
     }
     let s = &r.scenario;
-    let d = s.three_d.as_ref().expect("a 3D report has its setup");
     format!(
-        "3D landing: vehicle {}, {} legs ({} feet), {} ground {:.0} kN/m, mu {}\n\
+        "3D landing: vehicle {}, {} legs ({} feet), {} ground {:.0} kN/m{}, mu {}\n\
          scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0{}; dt {} ms ({} physics step{} per sample), {} s\n\n{}\n{}{}",
         s.vehicle,
         d.legs,
         d.footpad,
         d.ground_model,
         s.ground_stiffness_n_per_m / 1e3,
+        match d.soil_unloading_ratio {
+            Some(r) => format!(" (unloading x{r})"),
+            None => String::new(),
+        },
         d.mu,
         s.id,
         if s.overrides.is_empty() {
@@ -386,7 +401,7 @@ fn land_3d(r: &LandReport) -> String {
                 format!(", on a {slope} deg slope down toward {azimuth} deg")
             }
             _ => String::new(),
-        },
+        } + &terrain_note(d),
         s.dt_s * 1e3,
         d.physics_steps_per_sample,
         if d.physics_steps_per_sample == 1 {
@@ -399,6 +414,21 @@ fn land_3d(r: &LandReport) -> String {
         v.render(),
         law_notes(&r.runs)
     )
+}
+
+/// ", on the heightfield F with N rocks" as the scenario has them.
+fn terrain_note(d: &crate::report::ThreeDSetupReport) -> String {
+    let rocks = match d.rocks {
+        0 => String::new(),
+        1 => "1 rock".into(),
+        n => format!("{n} rocks"),
+    };
+    match (&d.heightfield, rocks.is_empty()) {
+        (Some(f), true) => format!(", on the heightfield {f}"),
+        (Some(f), false) => format!(", on the heightfield {f} with {rocks}"),
+        (None, false) => format!(", with {rocks} on the ground"),
+        (None, true) => String::new(),
+    }
 }
 
 pub fn table(r: &TableReport) -> String {

@@ -33,7 +33,7 @@ pub fn run(args: &BatchArgs) -> Result<bool, Error> {
             _ => e.into(),
         })?;
     if c.campaign.model == ModelKind::OneDof {
-        crate::cli::args::flat_for_1dof(&c.scenario)?;
+        crate::cli::args::flat_for_1dof(&c.scenario, &c.vehicle)?;
     }
     let shard = args.shard.unwrap_or(Shard::ALL);
     let samples = shard.samples(c.campaign.samples);

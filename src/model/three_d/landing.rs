@@ -150,6 +150,8 @@ pub struct ThreeDLanding<'m> {
     next_device_states: Vec<DeviceState>,
     /// The stroke rates the step is expected to end with.
     guess: Vec<f64>,
+    /// How deep each foot has been into the ground (m): soil remembers.
+    deepest: Vec<f64>,
     // Per-step outputs.
     legs: Vec<LegStep>,
     audit: EnergyAudit,
@@ -196,14 +198,17 @@ impl<'m> ThreeDLanding<'m> {
         let stop = end_stop_law();
         let springs = (0..n)
             .flat_map(|i| {
-                [(0.0, model.ground.law()), (1.0, stop), (-1.0, stop)].map(|(sign, law)| {
-                    Unilateral {
-                        row: stroke_row(i, sign),
-                        depth: 0.0,
-                        law,
-                        active: false,
-                        released: false,
-                    }
+                [
+                    (0.0, model.ground.law_at(0.0, 0.0).0),
+                    (1.0, stop),
+                    (-1.0, stop),
+                ]
+                .map(|(sign, law)| Unilateral {
+                    row: stroke_row(i, sign),
+                    depth: 0.0,
+                    law,
+                    active: false,
+                    released: false,
                 })
             })
             .collect();
@@ -221,6 +226,7 @@ impl<'m> ThreeDLanding<'m> {
             device_states: vec![DeviceState::default(); n],
             next_device_states: vec![DeviceState::default(); n],
             guess: vec![0.0; n],
+            deepest: vec![0.0; n],
             legs: vec![LegStep::default(); n],
             audit: EnergyAudit::default(),
             kin: Vec::with_capacity(n),
@@ -295,10 +301,16 @@ impl<'m> ThreeDLanding<'m> {
         }
         let mut audit = self.audit;
         audit.final_j = self.energy();
+        // What soil kept is its permanent sets' work, in closed form from
+        // each foot's deepest: the rest of the ground's work stays booked
+        // to the ground, so the residual checks the step's soil too.
+        audit.soil_j = self.deepest.iter().map(|&d| m.ground.kept_j(d)).sum();
+        audit.ground_j -= audit.soil_j;
         audit.residual_j = audit.initial_j
             - audit.final_j
             - audit.damper_j
             - audit.ground_j
+            - audit.soil_j
             - audit.friction_j
             - audit.end_stop_j;
         (frames, audit)
@@ -507,7 +519,10 @@ impl<'m> ThreeDLanding<'m> {
                 unreachable!("three springs per leg")
             };
             ground.row = point_row(kin.touch.normal, kin.lever, kin.axis, i);
-            ground.depth = kin.touch.depth;
+            // The ground's law at the foot's depth, on soil the branch its
+            // deepest so far puts it on.
+            self.deepest[i] = self.deepest[i].max(kin.touch.depth);
+            (ground.law, ground.depth) = m.ground.law_at(kin.touch.depth, self.deepest[i]);
             extension.depth = -kin.strut.stroke;
             compression.depth = kin.strut.stroke - m.stroke_limit_m;
         }

@@ -31,7 +31,7 @@ use crate::error::Error;
 pub use crate::metrics::EnergyAudit;
 use crate::model::LandingRun;
 use crate::units::series_stiffness;
-use ground::{Ground, Plane, RigidGround, SpringGround, Terrain};
+use ground::{Ground, Plane, RigidGround, SoilGround, SpringGround, Terrain};
 pub use landing::ThreeDLanding;
 pub use parry3d_f64::math::{Pose, Rotation, Vector};
 use strut::{StrutForce, StrutGeometry};
@@ -217,6 +217,16 @@ impl ThreeDModel {
                 k,
                 Ground::Contact(SpringGround::new(
                     kg,
+                    vehicle.ground.damping_ratio,
+                    gear.foot_mass_kg,
+                    mu,
+                )),
+            ),
+            GroundModel::Soil => (
+                k,
+                Ground::Soil(SoilGround::new(
+                    kg,
+                    vehicle.ground.soil_unloading_ratio,
                     vehicle.ground.damping_ratio,
                     gear.foot_mass_kg,
                     mu,

@@ -5,6 +5,8 @@
 //!   normal force kg d + cg d' (never pulling), with Coulomb friction.
 //! - [`RigidGround`] (`series`): a rigid support; the ground's compliance is
 //!   in the strut (k_eff), as the study's series spring has it.
+//! - [`SoilGround`] (`soil`): elastic-plastic soil, loading at kg and
+//!   unloading stiffer, keeping the energy between the two.
 //!
 //! The step asks the terrain ([`Terrain`]: a [`Plane`], flat or sloped, or
 //! a [`HeightMap`], with [`Rock`]s on it) where a foot touches it
@@ -19,6 +21,7 @@ mod heightfield;
 mod plane;
 mod rock;
 mod series;
+mod soil;
 mod terrain;
 
 pub use contact::SpringGround;
@@ -26,6 +29,7 @@ pub use heightfield::HeightMap;
 pub use plane::Plane;
 pub use rock::Rock;
 pub use series::RigidGround;
+pub use soil::SoilGround;
 pub use terrain::{Base, Terrain};
 
 use parry3d_f64::math::Vector;
@@ -66,15 +70,19 @@ impl NormalLaw {
 pub enum Ground {
     Contact(SpringGround),
     Series(RigidGround),
+    Soil(SoilGround),
 }
 
 impl Ground {
-    /// The normal law under a foot.
+    /// The normal law under a foot at depth `d` that has been `deepest`
+    /// deep, and the depth to give it: one law for a spring, a branch of
+    /// two for soil.
     #[inline]
-    pub fn law(&self) -> NormalLaw {
+    pub fn law_at(&self, d: f64, deepest: f64) -> (NormalLaw, f64) {
         match self {
-            Ground::Contact(g) => g.law,
-            Ground::Series(g) => g.law,
+            Ground::Contact(g) => (g.law, d),
+            Ground::Series(g) => (g.law, d),
+            Ground::Soil(g) => g.branch(d, deepest),
         }
     }
 
@@ -84,14 +92,26 @@ impl Ground {
         match self {
             Ground::Contact(g) => g.mu,
             Ground::Series(g) => g.mu,
+            Ground::Soil(g) => g.mu,
         }
     }
 
-    /// The energy a foot at depth `d` stores in the ground (J).
-    pub fn stored_j(&self, d: f64) -> f64 {
+    /// The energy a foot at depth `d`, that has been `deepest` deep, stores
+    /// in the ground (J).
+    pub fn stored_j(&self, d: f64, deepest: f64) -> f64 {
         match self {
             Ground::Contact(g) => g.stored_j(d),
             Ground::Series(g) => g.stored_j(d),
+            Ground::Soil(g) => g.stored_j(d, deepest),
+        }
+    }
+
+    /// What the ground kept for good of a foot pressed `deepest` deep (J):
+    /// nothing for a spring; for soil, its permanent set's work.
+    pub fn kept_j(&self, deepest: f64) -> f64 {
+        match self {
+            Ground::Soil(g) => g.kept_j(deepest),
+            _ => 0.0,
         }
     }
 }
@@ -119,14 +139,14 @@ mod tests {
     fn a_foot_on_each_ground() {
         let (kg, zeta, foot, load) = (8e5, 1.5, 50.0, 2e4);
         let g = Ground::Contact(SpringGround::new(kg, zeta, foot, 0.6));
-        let law = g.law();
+        let (law, _) = g.law_at(0.0, 0.0);
         assert!((law.damping_ns_per_m - 2.0 * zeta * (kg * foot).sqrt()).abs() < 1e-9);
         let sink = load / kg;
         assert!((law.force(sink, 0.0) - load).abs() < 1e-9);
-        assert!((g.stored_j(sink) - load * load / (2.0 * kg)).abs() < 1e-9);
-        assert_eq!((g.mu(), g.stored_j(-0.1)), (0.6, 0.0));
+        assert!((g.stored_j(sink, sink) - load * load / (2.0 * kg)).abs() < 1e-9);
+        assert_eq!((g.mu(), g.stored_j(-0.1, 0.0)), (0.6, 0.0));
         let rigid = Ground::Series(RigidGround::new(0.6));
-        let sink = 1e5 / rigid.law().stiffness_n_per_m;
+        let sink = 1e5 / rigid.law_at(0.0, 0.0).0.stiffness_n_per_m;
         assert!((sink - 1e-6).abs() < 1e-18, "{sink}");
     }
 
