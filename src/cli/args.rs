@@ -58,6 +58,8 @@ pub enum Command {
     Plot(PlotArgs),
     /// Pareto study: the passive front and every law's point, peak spring vs peak total force.
     Pareto(ParetoArgs),
+    /// Landing-stability envelope: a grid over two inputs in 3D, each law, the upright region's edge.
+    Envelope(EnvelopeArgs),
 }
 
 /// What `--damper` takes: any law by its name (`DamperKind`'s, so a new
@@ -482,6 +484,42 @@ pub struct BatchArgs {
     #[arg(long, short = 'q')]
     pub quiet: bool,
     /// The summary as a table, --json or --csv.
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct EnvelopeArgs {
+    /// A shipped envelope (slope-drift) or an envelope TOML file.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub envelope: String,
+    /// Land only shard I of N (0 <= I < N) of the grid's lines; put the
+    /// shards' --rows back together with --merge.
+    #[arg(
+        long,
+        value_name = "I/N",
+        allow_hyphen_values = true,
+        conflicts_with = "merge"
+    )]
+    pub shard: Option<Shard>,
+    /// Land nothing: read the shards' row files (`--shard I/N --rows FILE`),
+    /// in any order, and report them as one run.
+    #[arg(long, value_name = "ROWS.csv", num_args = 1..)]
+    pub merge: Vec<PathBuf>,
+    /// Write one CSV row per landing (grid cells and bisection probes).
+    #[arg(long, value_name = "FILE")]
+    pub rows: Option<PathBuf>,
+    /// Write the envelope's heat maps (SVG, MR and passive side by side)
+    /// into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Worker threads [default: one per core]; results do not depend on it.
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole_number)]
+    pub threads: Option<usize>,
+    /// No progress bar and no timing line on stderr.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+    /// The report as a table, --json (grid, cells and edge) or --csv (the edge).
     #[command(flatten)]
     pub output: OutputArgs,
 }

@@ -26,17 +26,38 @@ pub(crate) fn announce(target: &RecordingTarget) {
 /// A progress bar with an ETA on stderr: drawn only on a terminal, and
 /// never with --quiet.
 pub(crate) fn progress_bar(samples: u64, quiet: bool) -> indicatif::ProgressBar {
+    progress_bar_of(samples, "samples", quiet)
+}
+
+/// [`progress_bar`] counting `unit`s.
+pub(crate) fn progress_bar_of(n: u64, unit: &str, quiet: bool) -> indicatif::ProgressBar {
     if quiet {
         return indicatif::ProgressBar::hidden();
     }
-    let bar = indicatif::ProgressBar::new(samples);
+    let bar = indicatif::ProgressBar::new(n);
     bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} samples  {elapsed} elapsed  ETA {eta}",
-        )
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} {unit}  {{elapsed}} elapsed  ETA {{eta}}"
+        ))
         .expect("the template is valid"),
     );
     bar
+}
+
+/// Run `work` on `threads` worker threads (rayon's pool of one per core
+/// when None).
+pub(crate) fn in_pool<T: Send>(
+    threads: Option<usize>,
+    work: impl FnOnce() -> T + Send,
+) -> Result<T, Error> {
+    match threads {
+        None => Ok(work()),
+        Some(n) => Ok(rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| Error::Usage(format!("--threads {n}: {e}")))?
+            .install(work)),
+    }
 }
 
 /// Run a parsed command. `Ok(code)` is the exit code of a run that went
@@ -52,6 +73,7 @@ pub fn run(cli: &Cli) -> Result<i32, Error> {
         Command::Batch(a) => Some(&a.output),
         Command::Merge(a) => Some(&a.output),
         Command::Pareto(a) => Some(&a.output),
+        Command::Envelope(a) => Some(&a.output),
     };
     output.map_or(Ok(()), OutputArgs::check)?;
     match &cli.command {
@@ -66,5 +88,6 @@ pub fn run(cli: &Cli) -> Result<i32, Error> {
         Command::Merge(a) => commands::merge::run(a).map(|landed| if landed { 0 } else { 1 }),
         Command::Plot(a) => commands::plot::run(a).map(|_| 0),
         Command::Pareto(a) => commands::pareto::run(a).map(|_| 0),
+        Command::Envelope(a) => commands::envelope::run(a).map(|landed| if landed { 0 } else { 1 }),
     }
 }

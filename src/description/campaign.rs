@@ -17,7 +17,6 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
 
 /// Most landings one campaign may ask for.
 pub const MAX_SAMPLES: usize = 100_000_000;
@@ -297,29 +296,9 @@ impl Campaign {
         let (text, origin) = super::resolve(spec, SHIPPED, "campaign")?;
         let campaign: Campaign = parse_toml(&text, &origin)?;
         campaign.validate(&origin)?;
-        // Files named in a campaign file are found beside it.
-        let base = match SHIPPED.iter().any(|s| s.name.eq_ignore_ascii_case(spec)) {
-            true => PathBuf::from("."),
-            false => Path::new(spec)
-                .parent()
-                .map(Path::to_path_buf)
-                .unwrap_or_default(),
-        };
-        let beside = |name: &str, shipped: Vec<&'static str>| {
-            if shipped.iter().any(|s| s.eq_ignore_ascii_case(name)) {
-                name.to_string()
-            } else {
-                base.join(name).to_string_lossy().into_owned()
-            }
-        };
-        let vehicle = Vehicle::load(&beside(
-            &campaign.vehicle,
-            Vehicle::shipped_names().collect(),
-        ))?;
-        let scenario = Scenario::load(&beside(
-            &campaign.scenario,
-            Scenario::shipped_ids().collect(),
-        ))?;
+        let shipped = SHIPPED.iter().any(|s| s.name.eq_ignore_ascii_case(spec));
+        let (vehicle, scenario) =
+            super::load_beside(spec, shipped, &campaign.vehicle, &campaign.scenario)?;
         if campaign.model == ModelKind::ThreeD {
             vehicle.three_d()?;
         }

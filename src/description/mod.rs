@@ -2,6 +2,7 @@
 //! user writes them in TOML, checked once on the way in.
 
 pub mod campaign;
+pub mod envelope;
 pub mod scenario;
 pub mod terrain;
 pub mod vehicle;
@@ -124,6 +125,35 @@ pub(crate) fn resolve(
             source,
         }),
     }
+}
+
+/// The vehicle and scenario a study file (campaign, envelope) at `spec`
+/// names: shipped ones by name, files beside the study file (beside the
+/// working folder for a shipped study).
+pub(crate) fn load_beside(
+    spec: &str,
+    shipped_study: bool,
+    vehicle: &str,
+    scenario: &str,
+) -> Result<(Vehicle, Scenario), Error> {
+    let base = match shipped_study {
+        true => std::path::PathBuf::from("."),
+        false => Path::new(spec)
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default(),
+    };
+    let beside = |name: &str, mut shipped: Box<dyn Iterator<Item = &'static str>>| {
+        if shipped.any(|s| s.eq_ignore_ascii_case(name)) {
+            name.to_string()
+        } else {
+            base.join(name).to_string_lossy().into_owned()
+        }
+    };
+    Ok((
+        Vehicle::load(&beside(vehicle, Box::new(Vehicle::shipped_names())))?,
+        Scenario::load(&beside(scenario, Box::new(Scenario::shipped_ids())))?,
+    ))
 }
 
 /// Which model lands the vehicle.

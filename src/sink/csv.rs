@@ -250,3 +250,13 @@ pub fn pareto(r: &ParetoReport) -> String {
         });
     to_csv(rows)
 }
+
+/// An envelope's landings, one row each (cells and probes), SI.
+pub fn envelope_rows(rows: &[crate::study::envelope::EnvelopeRow]) -> String {
+    to_csv(rows)
+}
+
+/// An envelope's edge, one row per bracket.
+pub fn envelope_edge(r: &crate::study::envelope::EnvelopeReport) -> String {
+    to_csv(&r.edge)
+}

@@ -709,3 +709,134 @@ pub fn figures(
     }
     Ok(figures)
 }
+
+/// A colour of a sequential scale (viridis' ends and middle), t in [0, 1].
+fn heat(t: f64) -> RGBColor {
+    const STOPS: [(f64, [f64; 3]); 5] = [
+        (0.0, [68.0, 1.0, 84.0]),
+        (0.25, [59.0, 82.0, 139.0]),
+        (0.5, [33.0, 145.0, 140.0]),
+        (0.75, [94.0, 201.0, 98.0]),
+        (1.0, [253.0, 231.0, 37.0]),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let k = STOPS.iter().position(|s| s.0 >= t).unwrap_or(4).max(1);
+    let ((t0, a), (t1, b)) = (STOPS[k - 1], STOPS[k]);
+    let f = (t - t0) / (t1 - t0);
+    let c = |i: usize| (a[i] + f * (b[i] - a[i])).round() as u8;
+    RGBColor(c(0), c(1), c(2))
+}
+
+/// The envelope's heat maps, by file name: for each figure (largest tilt,
+/// peak leg spring and total force, peak deceleration) one SVG with a
+/// panel per law on one colour scale, tipped cells crossed, and the edge
+/// of the upright region drawn through its bisection points.
+pub fn envelope_maps(
+    r: &crate::study::envelope::EnvelopeReport,
+) -> Result<Vec<(String, String)>, Error> {
+    use crate::description::envelope::Along;
+    use crate::study::envelope::EnvelopeRow;
+    let quantities: [(&str, Quantity<EnvelopeRow>); 4] = [
+        ("tilt", ("largest tilt (deg)", |c| c.max_tilt_deg)),
+        (
+            "spring",
+            ("peak leg spring force (kN)", |c| c.peak_spring_n / 1e3),
+        ),
+        (
+            "total",
+            ("peak leg total force (kN)", |c| c.peak_total_n / 1e3),
+        ),
+        ("decel", ("peak deceleration (g)", |c| c.peak_decel_g)),
+    ];
+    // Half a cell beyond the outer cells, so that each cell is a square
+    // around its grid point.
+    let span = |a: &crate::description::envelope::Axis| {
+        let half = if a.steps > 1 {
+            0.5 * (a.to - a.from) / (a.steps - 1) as f64
+        } else {
+            0.5
+        };
+        (a.from - half, a.to + half, half)
+    };
+    let ((x0, x1, hx), (y0, y1, hy)) = (span(&r.x), span(&r.y));
+    let mut maps = Vec::new();
+    for (tag, (title, f)) in quantities {
+        let values: Vec<f64> = r.cells.iter().map(f).filter(|v| v.is_finite()).collect();
+        let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let scale = move |v: f64| if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
+        let svg = svg(|root| {
+            let (head, body) = root.split_vertically(56);
+            head.draw(&Text::new(
+                format!(
+                    "Envelope {}: {title}, {:.3} (dark) to {:.3} (light); x: tipped over; line: edge of the upright region",
+                    r.envelope, lo, hi
+                ),
+                (14, 18),
+                ("sans-serif", 17),
+            ))
+            .map_err(plot_err)?;
+            let panels = body.split_evenly((1, r.dampers.len().max(1)));
+            for (panel, &kind) in panels.iter().zip(&r.dampers) {
+                let mut chart = ChartBuilder::on(panel)
+                    .caption(legend_name(kind), ("sans-serif", 20))
+                    .margin(12)
+                    .x_label_area_size(44)
+                    .y_label_area_size(60)
+                    .build_cartesian_2d(x0..x1, y0..y1)
+                    .map_err(plot_err)?;
+                chart
+                    .configure_mesh()
+                    .disable_mesh()
+                    .x_desc(r.x.input.title())
+                    .y_desc(r.y.input.title())
+                    .draw()
+                    .map_err(plot_err)?;
+                let mine: Vec<&EnvelopeRow> = r.cells.iter().filter(|c| c.damper == kind).collect();
+                chart
+                    .draw_series(mine.iter().map(|c| {
+                        Rectangle::new(
+                            [(c.x - hx, c.y - hy), (c.x + hx, c.y + hy)],
+                            heat(scale(f(c))).filled(),
+                        )
+                    }))
+                    .map_err(plot_err)?;
+                chart
+                    .draw_series(
+                        mine.iter()
+                            .filter(|c| !c.upright)
+                            .map(|c| Cross::new((c.x, c.y), 6, WHITE.stroke_width(2))),
+                    )
+                    .map_err(plot_err)?;
+                let edge: Vec<(f64, f64)> = r
+                    .edge
+                    .iter()
+                    .filter(|p| p.damper == kind)
+                    .map(|p| match r.along {
+                        Along::X => (p.at, p.across),
+                        Along::Y => (p.across, p.at),
+                    })
+                    .collect();
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        edge.clone(),
+                        colour(kind).stroke_width(3),
+                    )))
+                    .map_err(plot_err)?;
+                chart
+                    .draw_series(
+                        edge.iter()
+                            .map(|&p| Circle::new(p, 4, colour(kind).filled())),
+                    )
+                    .map_err(plot_err)?;
+            }
+            Ok(())
+        })?;
+        maps.push((format!("envelope-{}-{tag}.svg", r.envelope), svg));
+    }
+    Ok(maps)
+}

@@ -816,3 +816,93 @@ pub fn pareto(r: &ParetoReport) -> String {
         laws.render(),
     )
 }
+
+/// One cell of an envelope's map: `o` upright, `b` upright but a strut
+/// bottomed out, `T` tipped over, `?` not a landing, blank not landed here
+/// (another shard's line).
+fn envelope_mark(r: Option<&crate::study::envelope::EnvelopeRow>) -> &'static str {
+    match r {
+        None => " ",
+        Some(r) if r.problems.is_some() => "?",
+        Some(r) if r.tipped_over => "T",
+        Some(r) if r.bottomed_out => "b",
+        Some(_) => "o",
+    }
+}
+
+/// A number on an envelope's axis, as short as it reads.
+fn axis_value(v: f64) -> String {
+    crate::field::number((v * 1e6).round() / 1e6)
+}
+
+/// An envelope: each law's map (y up, x across), the edge of the upright
+/// region line by line, and how much of the grid each law kept upright.
+pub fn envelope(r: &crate::study::envelope::EnvelopeReport) -> String {
+    use crate::description::envelope::Along;
+    let mut out = format!(
+        "envelope {}: vehicle {}, base scenario {}; {} x {} grid, {} laws, {} bisection landings\n\
+         x: {}, y: {}; o upright, b upright but bottomed out, T tipped over, ? not a landing\n",
+        r.envelope,
+        r.vehicle,
+        r.scenario,
+        r.x.steps,
+        r.y.steps,
+        r.dampers.len(),
+        r.probes,
+        r.x.input.title(),
+        r.y.input.title(),
+    );
+    let xs: Vec<String> = r.x.values().into_iter().map(axis_value).collect();
+    let width = xs.iter().map(String::len).max().unwrap_or(1).max(1);
+    let ys: Vec<String> = r.y.values().into_iter().map(axis_value).collect();
+    let margin = ys.iter().map(String::len).max().unwrap_or(1);
+    for &kind in &r.dampers {
+        out += &format!("\n{}\n", super::style::law(kind).legend);
+        for j in (0..r.y.steps).rev() {
+            out += &format!("{:>margin$} |", ys[j]);
+            for i in 0..r.x.steps {
+                out += &format!(" {:>width$}", envelope_mark(r.cell(kind, i, j)));
+            }
+            out += "\n";
+        }
+        out += &format!("{:>margin$} +{}\n", "", "-".repeat((width + 1) * r.x.steps));
+        out += &format!("{:>margin$}  ", "");
+        for x in &xs {
+            out += &format!(" {x:>width$}");
+        }
+        out += "\n";
+    }
+    let (along, across) = match r.along {
+        Along::X => (&r.x, &r.y),
+        Along::Y => (&r.y, &r.x),
+    };
+    out += &format!(
+        "\nedge of the upright region along {} (to 1/{} of a cell):\n",
+        along.input.key(),
+        1u64 << r.iterations.min(63)
+    );
+    let mut t = TextTable::new(&[
+        (across.input.key(), ""),
+        ("law", ""),
+        ("edge", ""),
+        ("upright", ""),
+    ]);
+    for p in &r.edge {
+        t.row(vec![
+            axis_value(p.across),
+            p.damper.name().to_string(),
+            format!("{:.4}", p.at),
+            if p.upright_below { "below" } else { "above" }.to_string(),
+        ]);
+    }
+    out += &if r.edge.is_empty() {
+        "  none: every line is upright, or tipped, all along\n".to_string()
+    } else {
+        t.render()
+    };
+    out += "\nupright cells:";
+    for u in &r.upright {
+        out += &format!(" {} {}/{}", u.damper.name(), u.upright, u.cells);
+    }
+    out + "\n"
+}

@@ -2,6 +2,7 @@
 //! Table 2, the passive-coefficient sweep, mass and stiffness sensitivity,
 //! and the integrator's validation against closed forms.
 
+pub mod envelope;
 pub mod loops;
 pub mod measured;
 pub mod pareto;

@@ -48,14 +48,7 @@ pub fn run(args: &BatchArgs) -> Result<bool, Error> {
     let bar = progress_bar(samples.len() as u64, args.quiet);
     let started = std::time::Instant::now();
     let tick = |n: usize| bar.inc(n as u64);
-    let rows = match args.threads {
-        None => campaign::run(&c, samples.clone(), &tick)?,
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| Error::Usage(format!("--threads {n}: {e}")))?
-            .install(|| campaign::run(&c, samples.clone(), &tick))?,
-    };
+    let rows = crate::cli::in_pool(args.threads, || campaign::run(&c, samples.clone(), &tick))??;
     bar.finish_and_clear();
     if !args.quiet {
         let s = started.elapsed().as_secs_f64();

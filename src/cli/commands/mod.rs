@@ -2,6 +2,7 @@
 //! and hands the report to a sink.
 
 pub mod batch;
+pub mod envelope;
 pub mod land;
 pub mod merge;
 pub mod pareto;

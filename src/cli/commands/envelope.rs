@@ -1,0 +1,73 @@
+//! `touchdown envelope`: the landing-stability envelope over a grid of two
+//! inputs, or one shard of it, or its shards merged.
+
+use crate::campaign::shard::Shard;
+use crate::description::envelope::Envelope;
+use crate::error::Error;
+use crate::sink;
+use crate::study::envelope::{self, EnvelopeReport};
+
+use crate::cli::args::EnvelopeArgs;
+use crate::cli::{in_pool, progress_bar_of};
+
+/// Returns whether every landing was one (exit 1 otherwise, as `land`).
+pub fn run(args: &EnvelopeArgs) -> Result<bool, Error> {
+    let e = Envelope::load(&args.envelope)?;
+    for path in args.rows.iter().chain(&args.output.output) {
+        sink::check_writable(path)?;
+    }
+    if let Some(dir) = &args.plot {
+        std::fs::create_dir_all(dir).map_err(|source| Error::Write {
+            path: dir.clone(),
+            source,
+        })?;
+    }
+    let rows = if args.merge.is_empty() {
+        let lines = e.envelope.axes().1.steps;
+        let shard = args.shard.unwrap_or(Shard::ALL);
+        let mine = shard.samples(lines);
+        if mine.is_empty() {
+            return Err(Error::Usage(format!(
+                "shard {}/{} of {lines} lines has no lines; use fewer shards",
+                shard.index, shard.count
+            )));
+        }
+        let tasks = envelope::task_count(&e, mine.clone());
+        let bar = progress_bar_of(tasks as u64, "lines x laws", args.quiet);
+        let started = std::time::Instant::now();
+        let tick = |n: usize| bar.inc(n as u64);
+        let rows = in_pool(args.threads, || envelope::run(&e, mine.clone(), &tick))??;
+        bar.finish_and_clear();
+        if !args.quiet {
+            eprintln!(
+                "landed {} lines x {} laws ({} landings) in {:.2} s",
+                mine.len(),
+                e.envelope.dampers.len(),
+                rows.len(),
+                started.elapsed().as_secs_f64()
+            );
+        }
+        rows
+    } else {
+        let parts = args
+            .merge
+            .iter()
+            .map(|p| Ok((p.display().to_string(), envelope::read_rows(p)?)))
+            .collect::<Result<Vec<_>, Error>>()?;
+        envelope::merge(&e, parts)?
+    };
+    if let Some(path) = &args.rows {
+        sink::write_atomic(path, sink::csv::envelope_rows(&rows).as_bytes())?;
+    }
+    let report = EnvelopeReport::new(&e, &rows);
+    if let Some(dir) = &args.plot {
+        for (name, svg) in sink::plot::envelope_maps(&report)? {
+            let path = dir.join(name);
+            sink::write_atomic(&path, svg.as_bytes())?;
+            eprintln!("{}", path.display());
+        }
+    }
+    args.output
+        .emit(&report, sink::terminal::envelope, sink::csv::envelope_edge)?;
+    Ok(rows.iter().all(|r| r.problems.is_none()))
+}

@@ -1,0 +1,324 @@
+//! A landing-stability envelope (`envelopes/*.toml`): one vehicle and base
+//! scenario, a grid over two of its inputs, the laws to compare, and the
+//! axis along which the edge of the upright region is refined by
+//! bisection. Always the 3D model: tipping over is a 3D question.
+
+use super::scenario::{
+    DRIFT, DRIFT_AZIMUTH, GROUND_STIFFNESS, MU, SLOPE, SLOPE_AZIMUTH, TILT, TILT_AZIMUTH, VELOCITY,
+};
+use super::vehicle::{MASS, SOIL_UNLOADING_RATIO};
+use super::{Scenario, Shipped, Vehicle, parse_toml};
+use crate::damper::DamperKind;
+use crate::error::{Error, Origin};
+use crate::field::{Bound, Field, conflict};
+use serde::{Deserialize, Serialize};
+
+/// The most grid points along one axis, and bisection steps per edge.
+pub const MAX_STEPS: usize = 1000;
+pub const MAX_ITERATIONS: usize = 30;
+
+const SHIPPED: &[Shipped] = &[Shipped {
+    name: "slope-drift",
+    file: "envelopes/slope-drift.toml",
+    text: include_str!("../../envelopes/slope-drift.toml"),
+}];
+
+pub const DURATION: Field = super::scenario::DURATION.keyed("duration_s");
+
+/// An input an envelope can vary: a scenario's key or the vehicle's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Input {
+    VelocityMps,
+    TiltDeg,
+    TiltAzimuthDeg,
+    DriftMps,
+    DriftAzimuthDeg,
+    SlopeDeg,
+    SlopeAzimuthDeg,
+    GroundStiffnessNPerM,
+    Mu,
+    /// The mass one leg carries (the vehicle's `leg.mass_kg`).
+    MassKg,
+    /// The `soil` ground's unloading ratio (the vehicle's).
+    SoilUnloadingRatio,
+}
+
+impl Input {
+    /// The input's descriptor: its key and its allowed range.
+    pub fn field(self) -> Field {
+        match self {
+            Input::VelocityMps => VELOCITY,
+            Input::TiltDeg => TILT,
+            Input::TiltAzimuthDeg => TILT_AZIMUTH,
+            Input::DriftMps => DRIFT,
+            Input::DriftAzimuthDeg => DRIFT_AZIMUTH,
+            Input::SlopeDeg => SLOPE,
+            Input::SlopeAzimuthDeg => SLOPE_AZIMUTH,
+            Input::GroundStiffnessNPerM => GROUND_STIFFNESS,
+            Input::Mu => MU,
+            Input::MassKg => MASS.keyed("mass_kg"),
+            Input::SoilUnloadingRatio => SOIL_UNLOADING_RATIO.keyed("soil_unloading_ratio"),
+        }
+    }
+
+    /// The key, as in the envelope file and the rows.
+    pub fn key(self) -> &'static str {
+        self.field().key.rsplit('.').next().unwrap_or_default()
+    }
+
+    /// Its axis title on a plot.
+    pub fn title(self) -> String {
+        let f = self.field();
+        if f.unit.is_empty() || f.unit.contains(' ') {
+            self.key().to_string()
+        } else {
+            format!("{} ({})", self.key(), f.unit)
+        }
+    }
+
+    /// Set this input to `value` in a landing's vehicle and scenario.
+    pub fn apply(self, vehicle: &mut Vehicle, s: &mut Scenario, value: f64) {
+        match self {
+            Input::VelocityMps => s.velocity_mps = value,
+            Input::TiltDeg => s.tilt_deg = value,
+            Input::TiltAzimuthDeg => s.tilt_azimuth_deg = value,
+            Input::DriftMps => s.drift_mps = value,
+            Input::DriftAzimuthDeg => s.drift_azimuth_deg = value,
+            Input::SlopeDeg => s.slope_deg = value,
+            Input::SlopeAzimuthDeg => s.slope_azimuth_deg = value,
+            Input::GroundStiffnessNPerM => {
+                s.surface = None;
+                s.ground_stiffness_n_per_m = Some(value);
+            }
+            Input::Mu => s.mu = Some(value),
+            Input::MassKg => vehicle.leg.mass_kg = value,
+            Input::SoilUnloadingRatio => vehicle.ground.soil_unloading_ratio = value,
+        }
+    }
+}
+
+/// One axis of the grid: `steps` values from `from` to `to`, both ends in.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Axis {
+    pub input: Input,
+    pub from: f64,
+    pub to: f64,
+    pub steps: usize,
+}
+
+impl Axis {
+    /// The axis' `i`th value.
+    pub fn at(&self, i: usize) -> f64 {
+        if self.steps == 1 {
+            return self.from;
+        }
+        let t = i as f64 / (self.steps - 1) as f64;
+        // Exact at both ends.
+        if i + 1 == self.steps {
+            self.to
+        } else {
+            self.from + t * (self.to - self.from)
+        }
+    }
+
+    pub fn values(&self) -> Vec<f64> {
+        (0..self.steps).map(|i| self.at(i)).collect()
+    }
+}
+
+/// Which axis the edge is refined along.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Along {
+    X,
+    Y,
+}
+
+/// `[boundary]`: bisection of the upright region's edge.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Boundary {
+    #[serde(default = "Boundary::default_along")]
+    pub along: Along,
+    /// Halvings of each bracket between neighbouring cells that differ:
+    /// the edge is then known to a cell's width / 2^iterations.
+    #[serde(default = "Boundary::default_iterations")]
+    pub iterations: usize,
+}
+
+impl Default for Boundary {
+    fn default() -> Self {
+        Boundary {
+            along: Self::default_along(),
+            iterations: Self::default_iterations(),
+        }
+    }
+}
+
+impl Boundary {
+    fn default_along() -> Along {
+        Along::X
+    }
+    fn default_iterations() -> usize {
+        6
+    }
+}
+
+/// An envelope file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Envelope {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// A shipped vehicle name, or a vehicle file beside the envelope file.
+    pub vehicle: String,
+    /// A shipped scenario id, or a scenario file beside the envelope file.
+    #[serde(default = "Envelope::default_scenario")]
+    pub scenario: String,
+    #[serde(default = "Envelope::default_dampers")]
+    pub dampers: Vec<DamperKind>,
+    /// Simulated time per landing (s) [default: the scenario's]: long
+    /// enough for a slow tip-over to show.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration_s: Option<f64>,
+    pub x: Axis,
+    pub y: Axis,
+    #[serde(default)]
+    pub boundary: Boundary,
+}
+
+/// An envelope with its vehicle and base scenario loaded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedEnvelope {
+    pub envelope: Envelope,
+    pub vehicle: Vehicle,
+    pub scenario: Scenario,
+}
+
+impl Envelope {
+    fn default_scenario() -> String {
+        "S2".into()
+    }
+    fn default_dampers() -> Vec<DamperKind> {
+        vec![DamperKind::Mr, DamperKind::Passive]
+    }
+
+    /// Load a shipped envelope by name or an envelope file by path, with
+    /// its vehicle and scenario.
+    pub fn load(spec: &str) -> Result<LoadedEnvelope, Error> {
+        let (text, origin) = super::resolve(spec, SHIPPED, "envelope")?;
+        let envelope: Envelope = parse_toml(&text, &origin)?;
+        envelope.validate(&origin)?;
+        let shipped = SHIPPED.iter().any(|s| s.name.eq_ignore_ascii_case(spec));
+        let (vehicle, mut scenario) =
+            super::load_beside(spec, shipped, &envelope.vehicle, &envelope.scenario)?;
+        vehicle.three_d()?;
+        let slopes = [envelope.x.input, envelope.y.input].contains(&Input::SlopeDeg);
+        if slopes && scenario.terrain.heightfield.is_some() {
+            return Err(conflict(
+                &origin,
+                "x.input or y.input",
+                &format!(
+                    "is slope_deg, over scenario {}'s heightfield",
+                    envelope.scenario
+                ),
+                "a slope or a heightfield (tilt the heightfield's heights for both)",
+            )
+            .into());
+        }
+        if let Some(d) = envelope.duration_s {
+            scenario.sim.duration_s = d;
+            scenario.sim.validate(&origin)?;
+        }
+        Ok(LoadedEnvelope {
+            envelope,
+            vehicle,
+            scenario,
+        })
+    }
+
+    pub fn validate(&self, origin: &Origin) -> Result<(), Error> {
+        DURATION.check_opt(self.duration_s, origin)?;
+        for (name, axis) in [("x", &self.x), ("y", &self.y)] {
+            let field = axis.input.field();
+            for (end, v) in [("from", axis.from), ("to", axis.to)] {
+                field.check(v, origin).map_err(|mut e| {
+                    e.field = format!("{name}.{end} (of {})", axis.input.key());
+                    e
+                })?;
+            }
+            if !(1..=MAX_STEPS).contains(&axis.steps) {
+                return Err(conflict(
+                    origin,
+                    &format!("{name}.steps"),
+                    &format!("= {} is out of range", axis.steps),
+                    &format!("1 <= {name}.steps <= {MAX_STEPS}"),
+                )
+                .into());
+            }
+        }
+        if self.x.input == self.y.input {
+            return Err(conflict(
+                origin,
+                "y.input",
+                &format!("is x.input again ({})", self.x.input.key()),
+                "two different inputs",
+            )
+            .into());
+        }
+        let iterations = Field::new("boundary.iterations", "", "halvings")
+            .min(Bound::Closed(0.0))
+            .max(Bound::Closed(MAX_ITERATIONS as f64));
+        iterations.check(self.boundary.iterations as f64, origin)?;
+        if self.dampers.is_empty() {
+            return Err(conflict(
+                origin,
+                "dampers",
+                "is empty",
+                "one or more laws, e.g. [\"mr\", \"passive\"]",
+            )
+            .into());
+        }
+        if let Some(d) = self
+            .dampers
+            .iter()
+            .enumerate()
+            .find_map(|(i, d)| self.dampers[..i].contains(d).then_some(d))
+        {
+            return Err(conflict(
+                origin,
+                "dampers",
+                &format!("names \"{}\" twice", d.name()),
+                "each law once",
+            )
+            .into());
+        }
+        Ok(())
+    }
+
+    /// The axis the edge is refined along, and the other (one line of
+    /// cells per value of it).
+    pub fn axes(&self) -> (&Axis, &Axis) {
+        match self.boundary.along {
+            Along::X => (&self.x, &self.y),
+            Along::Y => (&self.y, &self.x),
+        }
+    }
+
+    pub fn shipped_names() -> impl Iterator<Item = &'static str> {
+        SHIPPED.iter().map(|s| s.name)
+    }
+}
+
+impl LoadedEnvelope {
+    /// The vehicle and scenario of the landing at (x, y).
+    pub fn at(&self, x: f64, y: f64) -> (Vehicle, Scenario) {
+        let (mut v, mut s) = (self.vehicle.clone(), self.scenario.clone());
+        self.envelope.x.input.apply(&mut v, &mut s, x);
+        self.envelope.y.input.apply(&mut v, &mut s, y);
+        (v, s)
+    }
+}

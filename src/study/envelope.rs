@@ -1,0 +1,391 @@
+//! The landing-stability envelope: a grid over two inputs, each cell landed
+//! in 3D with each law, and the edge of the region where the vehicle stays
+//! upright refined by bisection along one axis.
+//!
+//! The grid is walked in lines: one line per value of the other axis, each
+//! line's cells along the bisection axis. A line and a law are one task
+//! (its cells, then the bisection of every bracket between neighbouring
+//! cells that differ), tasks run over the cores with rayon, and the rows
+//! come back in (line, law, position) order: the bytes depend only on the
+//! inputs, not on the thread count. Shards take whole lines, so merging
+//! their rows gives exactly one run's rows.
+//!
+//! The edge is read from the rows alone (grid cells and bisection probes
+//! alike): between two neighbouring landings of a line that differ, upright
+//! and not. A landing that is not one (its `problems`) counts as not upright.
+
+use crate::damper::DamperKind;
+use crate::description::envelope::{Along, Axis, LoadedEnvelope};
+use crate::error::Error;
+use crate::model::three_d::{self, ThreeDModel};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::ops::Range;
+
+/// One landing of an envelope: where on the grid, with which law, and its
+/// figures.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EnvelopeRow {
+    pub envelope: String,
+    pub damper: DamperKind,
+    /// False: a grid cell; true: a landing of the bisection, between cells.
+    pub probe: bool,
+    /// The line: the index along the axis the edge is not refined along.
+    pub line: usize,
+    pub x: f64,
+    pub y: f64,
+    /// Landed, and did not tip over.
+    pub upright: bool,
+    pub tipped_over: bool,
+    pub bottomed_out: bool,
+    /// Largest tilt of the body axis from the vertical (deg).
+    pub max_tilt_deg: f64,
+    /// Peak strut spring force, the largest over the legs (N).
+    pub peak_spring_n: f64,
+    /// Peak total strut force, the largest over the legs (N).
+    pub peak_total_n: f64,
+    /// Peak upward acceleration of the centre of mass (g).
+    pub peak_decel_g: f64,
+    /// Why this is not a landing, joined by "; "; empty when it is one.
+    #[serde(default)]
+    pub problems: Option<String>,
+}
+
+impl EnvelopeRow {
+    /// Its position along the bisection axis.
+    pub fn along(&self, along: Along) -> f64 {
+        match along {
+            Along::X => self.x,
+            Along::Y => self.y,
+        }
+    }
+
+    /// Its position across it.
+    pub fn across(&self, along: Along) -> f64 {
+        match along {
+            Along::X => self.y,
+            Along::Y => self.x,
+        }
+    }
+}
+
+/// A stretch of the upright region's edge: between two neighbouring
+/// landings of one line, one upright and one not.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EdgePoint {
+    pub damper: DamperKind,
+    pub line: usize,
+    /// The line's value of the other axis.
+    pub across: f64,
+    /// The two landings' positions along the bisection axis, lower first.
+    pub from: f64,
+    pub to: f64,
+    /// The edge's estimate: the bracket's middle.
+    pub at: f64,
+    /// Whether the lower end is the upright one.
+    pub upright_below: bool,
+}
+
+/// The grid as a task list: lines (shard's share) x laws.
+fn tasks(e: &LoadedEnvelope, lines: Range<usize>) -> Vec<(usize, DamperKind)> {
+    lines
+        .flat_map(|line| e.envelope.dampers.iter().map(move |&k| (line, k)))
+        .collect()
+}
+
+/// How many (line, law) tasks the lines in `lines` are.
+pub fn task_count(e: &LoadedEnvelope, lines: Range<usize>) -> usize {
+    lines.len() * e.envelope.dampers.len()
+}
+
+/// Land the lines in `lines` (a shard's share, or all), calling
+/// `progress(1)` as each (line, law) finishes.
+pub fn run(
+    e: &LoadedEnvelope,
+    lines: Range<usize>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<EnvelopeRow>, Error> {
+    let rows: Vec<Vec<EnvelopeRow>> = tasks(e, lines)
+        .into_par_iter()
+        .map(|(line, kind)| {
+            let rows = land_line(e, line, kind);
+            progress(1);
+            rows
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(rows.into_iter().flatten().collect())
+}
+
+/// One line with one law: its cells, then each bracket between cells that
+/// differ halved `iterations` times; its rows in order along the line.
+pub fn land_line(
+    e: &LoadedEnvelope,
+    line: usize,
+    kind: DamperKind,
+) -> Result<Vec<EnvelopeRow>, Error> {
+    let env = &e.envelope;
+    let (along_axis, across_axis) = env.axes();
+    let across = across_axis.at(line);
+    let land = |a: f64, probe: bool| land_at(e, line, kind, a, across, probe);
+    let cells = (0..along_axis.steps)
+        .map(|i| land(along_axis.at(i), false))
+        .collect::<Result<Vec<_>, _>>()?;
+    let along = env.boundary.along;
+    let mut rows = cells.clone();
+    for pair in cells.windows(2) {
+        let (mut lo, mut hi) = (pair[0].clone(), pair[1].clone());
+        if lo.upright == hi.upright {
+            continue;
+        }
+        for _ in 0..env.boundary.iterations {
+            let mid = 0.5 * (lo.along(along) + hi.along(along));
+            let probe = land(mid, true)?;
+            rows.push(probe.clone());
+            if probe.upright == lo.upright {
+                lo = probe;
+            } else {
+                hi = probe;
+            }
+        }
+    }
+    rows.sort_by(|a, b| a.along(along).total_cmp(&b.along(along)));
+    Ok(rows)
+}
+
+/// The landing at `a` along the bisection axis and `across` it.
+fn land_at(
+    e: &LoadedEnvelope,
+    line: usize,
+    kind: DamperKind,
+    a: f64,
+    across: f64,
+    probe: bool,
+) -> Result<EnvelopeRow, Error> {
+    let (x, y) = match e.envelope.boundary.along {
+        Along::X => (a, across),
+        Along::Y => (across, a),
+    };
+    let (vehicle, scenario) = e.at(x, y);
+    let model = ThreeDModel::resolved(&vehicle, &scenario)?;
+    let (run, _) = three_d::land(&model, &vehicle.damper, kind);
+    let v = run
+        .vehicle
+        .as_ref()
+        .expect("a 3D landing has vehicle figures");
+    let problems = Some(run.problems().join("; ")).filter(|p| !p.is_empty());
+    Ok(EnvelopeRow {
+        envelope: e.envelope.name.clone(),
+        damper: kind,
+        probe,
+        line,
+        x,
+        y,
+        upright: problems.is_none() && !v.tipped_over,
+        tipped_over: v.tipped_over,
+        bottomed_out: run.bottomed_out().unwrap_or(false),
+        max_tilt_deg: v.max_tilt_deg,
+        peak_spring_n: run.peak_spring_n(),
+        peak_total_n: run.peak_total_n(),
+        peak_decel_g: v.peak_decel_g,
+        problems,
+    })
+}
+
+/// The edge, from the rows: in each line and law, between neighbouring
+/// landings (in order along the line) of which one is upright.
+pub fn edge(rows: &[EnvelopeRow], along: Along, across_axis: &Axis) -> Vec<EdgePoint> {
+    let mut points = Vec::new();
+    for pair in rows.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        if a.line != b.line || a.damper != b.damper || a.upright == b.upright {
+            continue;
+        }
+        let (from, to) = (a.along(along), b.along(along));
+        points.push(EdgePoint {
+            damper: a.damper,
+            line: a.line,
+            across: across_axis.at(a.line),
+            from,
+            to,
+            at: 0.5 * (from + to),
+            upright_below: a.upright,
+        });
+    }
+    points
+}
+
+/// Per law, how many of the grid's cells it kept upright.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct UprightCount {
+    pub damper: DamperKind,
+    pub upright: usize,
+    pub cells: usize,
+}
+
+/// The envelope's report: its grid, its cells, its edge, and per law how
+/// much of the grid stayed upright.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnvelopeReport {
+    pub envelope: String,
+    pub description: String,
+    pub vehicle: String,
+    pub scenario: String,
+    pub x: Axis,
+    pub y: Axis,
+    pub along: Along,
+    pub iterations: usize,
+    pub dampers: Vec<DamperKind>,
+    pub upright: Vec<UprightCount>,
+    pub edge: Vec<EdgePoint>,
+    /// Bisection landings, beside the grid's.
+    pub probes: usize,
+    pub cells: Vec<EnvelopeRow>,
+}
+
+impl EnvelopeReport {
+    /// The report of `rows`: every line's, from one run or merged shards.
+    pub fn new(e: &LoadedEnvelope, rows: &[EnvelopeRow]) -> EnvelopeReport {
+        let env = &e.envelope;
+        let (_, across_axis) = env.axes();
+        let cells: Vec<EnvelopeRow> = rows.iter().filter(|r| !r.probe).cloned().collect();
+        let upright = env
+            .dampers
+            .iter()
+            .map(|&damper| {
+                let mine = cells.iter().filter(|r| r.damper == damper);
+                UprightCount {
+                    damper,
+                    upright: mine.clone().filter(|r| r.upright).count(),
+                    cells: mine.count(),
+                }
+            })
+            .collect();
+        EnvelopeReport {
+            envelope: env.name.clone(),
+            description: env.description.clone(),
+            vehicle: e.vehicle.name.clone(),
+            scenario: e.scenario.id.clone(),
+            x: env.x,
+            y: env.y,
+            along: env.boundary.along,
+            iterations: env.boundary.iterations,
+            dampers: env.dampers.clone(),
+            upright,
+            edge: edge(rows, env.boundary.along, across_axis),
+            probes: rows.len() - cells.len(),
+            cells,
+        }
+    }
+
+    /// The cell of `damper` at grid (i, j) (x index, y index).
+    pub fn cell(&self, damper: DamperKind, i: usize, j: usize) -> Option<&EnvelopeRow> {
+        let (x, y) = (self.x.at(i), self.y.at(j));
+        self.cells
+            .iter()
+            .find(|r| r.damper == damper && r.x == x && r.y == y)
+    }
+}
+
+/// Read the rows an `envelope --rows` run wrote.
+pub fn read_rows(path: &std::path::Path) -> Result<Vec<EnvelopeRow>, Error> {
+    let file = std::fs::File::open(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    csv::Reader::from_reader(file)
+        .deserialize()
+        .enumerate()
+        .map(|(i, row)| {
+            let row: EnvelopeRow = row.map_err(|e| Error::Parse {
+                origin: crate::error::Origin::File(path.display().to_string()),
+                message: format!(
+                    "row {}: {e} (expected the rows of `touchdown envelope --rows`)",
+                    i + 1
+                ),
+            })?;
+            let finite = [row.x, row.y, row.max_tilt_deg, row.peak_spring_n]
+                .into_iter()
+                .chain([row.peak_total_n, row.peak_decel_g])
+                .all(f64::is_finite);
+            if !finite && row.problems.is_none() {
+                return Err(Error::Usage(format!(
+                    "{} row {}: a figure is not a finite number, and the row names no problem: \
+                     an edited or corrupt file",
+                    path.display(),
+                    i + 1
+                )));
+            }
+            Ok(row)
+        })
+        .collect()
+}
+
+/// The rows of shards (each a file's, in any order) as one run writes
+/// them: every line of `e` once, with each of its laws.
+pub fn merge(
+    e: &LoadedEnvelope,
+    parts: Vec<(String, Vec<EnvelopeRow>)>,
+) -> Result<Vec<EnvelopeRow>, Error> {
+    let env = &e.envelope;
+    let (along_axis, across_axis) = env.axes();
+    let mut seen: Vec<Option<&str>> = vec![None; across_axis.steps];
+    for (file, rows) in &parts {
+        if let Some(r) = rows.iter().find(|r| r.envelope != env.name) {
+            return Err(Error::Usage(format!(
+                "{file} holds rows of envelope `{}`, not `{}`",
+                r.envelope, env.name
+            )));
+        }
+        if let Some(r) = rows.iter().find(|r| !env.dampers.contains(&r.damper)) {
+            return Err(Error::Usage(format!(
+                "{file} has rows of the {} law, which `{}` does not land",
+                r.damper.name(),
+                env.name
+            )));
+        }
+        let mut lines: Vec<usize> = rows.iter().map(|r| r.line).collect();
+        lines.dedup();
+        for line in lines {
+            let slot = seen.get_mut(line).ok_or_else(|| {
+                Error::Usage(format!(
+                    "{file} has line {line}; `{}` has lines 0 to {}",
+                    env.name,
+                    across_axis.steps - 1
+                ))
+            })?;
+            if let Some(other) = slot {
+                return Err(Error::Usage(format!(
+                    "line {line} is in both {other} and {file}: give each shard's rows once"
+                )));
+            }
+            *slot = Some(file);
+            for &kind in &env.dampers {
+                let cells = rows
+                    .iter()
+                    .filter(|r| r.line == line && r.damper == kind && !r.probe)
+                    .count();
+                if cells != along_axis.steps {
+                    return Err(Error::Usage(format!(
+                        "{file}: line {line} has {cells} of its {} cells with {}: a cut-short \
+                         file",
+                        along_axis.steps,
+                        kind.name()
+                    )));
+                }
+            }
+        }
+    }
+    if let Some(line) = seen.iter().position(Option::is_none) {
+        return Err(Error::Usage(format!(
+            "no file has line {line} of `{}`: merge every shard's rows (lines 0 to {})",
+            env.name,
+            across_axis.steps - 1
+        )));
+    }
+    let mut rows: Vec<EnvelopeRow> = parts.into_iter().flat_map(|(_, r)| r).collect();
+    // One run's order: by line, then law (as the envelope lists them);
+    // within those the files already keep order along the line.
+    let law = |k: DamperKind| env.dampers.iter().position(|&d| d == k);
+    rows.sort_by_key(|r| (r.line, law(r.damper)));
+    Ok(rows)
+}

@@ -1,0 +1,218 @@
+//! The landing-stability envelope against independent truth: a symmetric
+//! vehicle's envelope over tilt azimuth repeats every 360/N degrees; the
+//! edge found by bisection lies between an upright and a tipped landing,
+//! inside the grid's bracket; the bytes do not depend on the thread count
+//! or on sharding.
+
+mod common;
+
+use common::{ok, rel, touchdown};
+use std::path::Path;
+use touchdown::description::envelope::Envelope;
+use touchdown::study::envelope::{self, EnvelopeReport};
+
+/// An envelope file over tilt azimuth (0 to 360 at 15) x tilt (6 and 14
+/// deg) for the booster on `legs` legs, in `dir`.
+fn azimuth_envelope(dir: &Path, legs: usize) -> String {
+    let booster = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/vehicles/booster.toml"
+    ))
+    .unwrap()
+    .replace("legs = 4 ", &format!("legs = {legs} "));
+    std::fs::write(dir.join("vehicle.toml"), booster).unwrap();
+    let path = dir.join(format!("azimuth-{legs}.toml"));
+    std::fs::write(
+        &path,
+        r#"name = "azimuth"
+vehicle = "vehicle.toml"
+dampers = ["mr"]
+[x]
+input = "tilt_azimuth_deg"
+from = 0.0
+to = 360.0
+steps = 25
+[y]
+input = "tilt_deg"
+from = 6.0
+to = 14.0
+steps = 2
+[boundary]
+along = "y"
+iterations = 0
+"#,
+    )
+    .unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+/// Every 360/N degrees of tilt azimuth the booster on N legs lands the
+/// same: its legs are where they were, renumbered, so every figure (the
+/// largest over the legs, or the body's) repeats, to 1e-7: the legs' places
+/// come from cos and sin of other angles, and the friction solve settles
+/// within its tolerance from another rounding.
+#[test]
+fn a_symmetric_envelope_repeats_every_360_over_n_degrees() {
+    let dir = tempfile::tempdir().unwrap();
+    for legs in [3usize, 4] {
+        let e = Envelope::load(&azimuth_envelope(dir.path(), legs)).unwrap();
+        assert_eq!(e.vehicle.gear.as_ref().unwrap().legs, legs);
+        let lines = e.envelope.axes().1.steps;
+        let rows = envelope::run(&e, 0..lines, &|_| {}).unwrap();
+        let r = EnvelopeReport::new(&e, &rows);
+        let period = 24 / legs; // grid steps of 15 degrees in 360 / N
+        let mut compared = 0;
+        let mut worst: f64 = 0.0;
+        for j in 0..2 {
+            for i in 0..25 - period {
+                let kind = e.envelope.dampers[0];
+                let (a, b) = (
+                    r.cell(kind, i, j).unwrap(),
+                    r.cell(kind, i + period, j).unwrap(),
+                );
+                let context = format!("{legs} legs, tilt {} at {} and {} deg", a.y, a.x, b.x);
+                assert_eq!(a.upright, b.upright, "{context}");
+                for (what, p, q) in [
+                    ("tilt", a.max_tilt_deg, b.max_tilt_deg),
+                    ("spring", a.peak_spring_n, b.peak_spring_n),
+                    ("total", a.peak_total_n, b.peak_total_n),
+                    ("decel", a.peak_decel_g, b.peak_decel_g),
+                ] {
+                    worst = worst.max(rel(p, q));
+                    assert!(rel(p, q) < 1e-7, "{context}: {what} {p} vs {q}");
+                }
+                compared += 1;
+            }
+        }
+        assert_eq!(compared, 2 * (25 - period));
+        eprintln!("{legs} legs: figures repeat to {worst:.1e}");
+        // Not the same everywhere: a leg down first loads it more than a
+        // pair down together, so the figures do vary with azimuth.
+        let kind = e.envelope.dampers[0];
+        let (on_leg, between) = (
+            r.cell(kind, 0, 1).unwrap(),
+            r.cell(kind, period / 2, 1).unwrap(),
+        );
+        assert!(rel(on_leg.peak_spring_n, between.peak_spring_n) > 1e-3);
+    }
+}
+
+/// The shipped slope-drift envelope: each edge point's bracket is an
+/// upright and a tipped landing of the same line and law, 1/2^iterations of
+/// a cell wide, inside the two neighbouring grid cells that differ.
+#[test]
+fn the_bisected_edge_lies_between_an_upright_and_a_tipped_landing() {
+    let e = Envelope::load("slope-drift").unwrap();
+    let lines = e.envelope.axes().1.steps;
+    let rows = envelope::run(&e, 0..lines, &|_| {}).unwrap();
+    let r = EnvelopeReport::new(&e, &rows);
+    let (x, iterations) = (&e.envelope.x, e.envelope.boundary.iterations);
+    let cell = (x.to - x.from) / (x.steps - 1) as f64;
+    assert!(!r.edge.is_empty());
+    for p in &r.edge {
+        let at = |v: f64| {
+            rows.iter()
+                .find(|row| row.damper == p.damper && row.line == p.line && row.x == v)
+                .unwrap()
+        };
+        let (below, above) = (at(p.from), at(p.to));
+        assert_ne!(below.upright, above.upright, "{p:?}");
+        assert_eq!(below.upright, p.upright_below);
+        assert!(
+            ((p.to - p.from) - cell / (1u64 << iterations) as f64).abs() < 1e-9,
+            "{p:?}"
+        );
+        let i = ((p.from - x.from) / cell).floor() as usize;
+        let (lo, hi) = (
+            r.cell(p.damper, i, p.line).unwrap(),
+            r.cell(p.damper, i + 1, p.line).unwrap(),
+        );
+        assert!(lo.x <= p.from && p.to <= hi.x, "{p:?}");
+        assert_ne!(lo.upright, hi.upright, "{p:?}");
+        // The tipped side tipped: not a problem, a tip-over.
+        let tipped = if below.upright { above } else { below };
+        assert!(
+            tipped.tipped_over && tipped.problems.is_none(),
+            "{tipped:?}"
+        );
+    }
+    // Flat ground and no drift stand, with both laws.
+    for &kind in &e.envelope.dampers {
+        assert!(r.cell(kind, 0, 0).unwrap().upright);
+    }
+}
+
+/// The same bytes with 1 and 2 threads, and from two shards merged.
+#[test]
+fn same_bytes_for_one_and_two_threads_and_for_merged_shards() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = |name: &str| dir.path().join(name).to_string_lossy().into_owned();
+    let run = |extra: &[&str], rows: &str| {
+        let mut args = vec!["envelope", "--envelope", "slope-drift", "-q", "--json"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--rows", rows]);
+        ok(&args).stdout
+    };
+    let one = run(&["--threads", "1"], &out("one.csv"));
+    let two = run(&["--threads", "2"], &out("two.csv"));
+    assert_eq!(one, two);
+    let read = |name: &str| std::fs::read(out(name)).unwrap();
+    assert_eq!(read("one.csv"), read("two.csv"));
+    run(&["--shard", "1/2"], &out("b.csv"));
+    run(&["--shard", "0/2"], &out("a.csv"));
+    let merged = run(
+        &["--merge", &out("b.csv"), &out("a.csv")],
+        &out("merged.csv"),
+    );
+    assert_eq!(merged, one);
+    assert_eq!(read("merged.csv"), read("one.csv"));
+    // A shard missing is named.
+    let part = touchdown(&[
+        "envelope",
+        "--envelope",
+        "slope-drift",
+        "--merge",
+        &out("a.csv"),
+    ]);
+    let err = String::from_utf8_lossy(&part.stderr);
+    assert_eq!(part.status.code(), Some(2), "{err}");
+    assert!(err.contains("no file has line 2"), "{err}");
+}
+
+/// Bad envelope files say what is wrong, exit 2.
+#[test]
+fn bad_envelope_files_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let shipped = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/envelopes/slope-drift.toml"
+    ))
+    .unwrap();
+    for (edit, want) in [
+        (("steps = 13 ", "steps = 0 "), "x.steps = 0 is out of range"),
+        (
+            ("to = 12.0", "to = 50.0"),
+            "x.to (of slope_deg) = 50 is out of range",
+        ),
+        (
+            ("input = \"drift_mps\"", "input = \"slope_deg\""),
+            "y.input is x.input again",
+        ),
+        (
+            ("iterations = 6 ", "iterations = 6\nbisect = 3 "),
+            "unknown field `bisect`",
+        ),
+        (
+            ("input = \"slope_deg\"", "input = \"colour\""),
+            "unknown variant `colour`",
+        ),
+    ] {
+        let path = dir.path().join("bad.toml");
+        assert!(shipped.contains(edit.0), "{edit:?}");
+        std::fs::write(&path, shipped.replacen(edit.0, edit.1, 1)).unwrap();
+        let out = touchdown(&["envelope", "--envelope", path.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains(want), "{want}: {err}");
+    }
+}
