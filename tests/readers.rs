@@ -16,6 +16,16 @@ fn rerun_sdk_reads_what_the_rust_decoder_reads() {
     for (name, args) in [
         ("3d", &["land", "--legs", "4", "--tilt", "10"][..]),
         ("1dof", &["land", "--model", "1dof", "--damper", "all"][..]),
+        (
+            "terrain",
+            &[
+                "land",
+                "--scenario",
+                "scenarios/terrain/crater-rim.toml",
+                "--duration",
+                "0.5",
+            ][..],
+        ),
     ] {
         let rrd = dir.path().join(format!("{name}.rrd"));
         ok(&[args, &["--rrd", rrd.to_str().unwrap()]].concat());

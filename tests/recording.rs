@@ -66,6 +66,36 @@ fn a_3d_recording_reads_back() {
     }
 }
 
+/// A landing on terrain records the ground it stood on, under each law's
+/// landing: the heightfield as a mesh of its grid points, the rocks as
+/// caps, a slope as its plane; flat ground stays the one shared plane.
+#[test]
+fn terrain_is_recorded_under_each_landing() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let crater = format!("{root}/scenarios/terrain/crater-rim.toml");
+    let rock = format!("{root}/scenarios/terrain/rock-under-leg-2.toml");
+    let (_, back) = land_recorded(&["--scenario", &crater, "--duration", "0.2"]);
+    for damper in ["mr", "passive"] {
+        let mesh = &back.statics[&format!("/world/{damper}/terrain/ground")];
+        assert_eq!(mesh["Mesh3D:vertex_positions"], 65 * 65, "{mesh:?}");
+        assert_eq!(mesh["Mesh3D:triangle_indices"], 2 * 64 * 64, "{mesh:?}");
+    }
+    assert!(!back.entities.contains("/world/ground"));
+    let (_, back) = land_recorded(&["--scenario", &rock, "--duration", "0.2"]);
+    let rocks = &back.statics["/world/mr/terrain/rocks"];
+    assert_eq!(rocks["Ellipsoids3D:centers"], 1, "{rocks:?}");
+    let plane = &back.statics["/world/passive/terrain/ground"];
+    assert_eq!(plane["Mesh3D:vertex_positions"], 4, "{plane:?}");
+    let (_, back) = land_recorded(&["--slope", "8", "--duration", "0.2"]);
+    assert_eq!(
+        back.statics["/world/mr/terrain/ground"]["Mesh3D:triangle_indices"],
+        2
+    );
+    let (_, back) = land_recorded(&["--duration", "0.2"]);
+    assert!(back.entities.contains("/world/ground"));
+    assert!(!back.entities.iter().any(|e| e.contains("terrain")));
+}
+
 #[test]
 fn a_1dof_recording_reads_back() {
     let dir = tempfile::tempdir().unwrap();

@@ -4,9 +4,11 @@
 //! Everything is logged in columns (one `send_columns` call per entity and
 //! quantity), on a `sim_time` timeline in seconds. Layout:
 //!
-//! - `/world/ground`; `/world/{damper}/booster` (pose over time) with its
-//!   body; `/world/{damper}/leg{i}/strut`, `.../foot`, `.../ground_force`.
-//!   The MR and passive landings stand side by side, offset along y.
+//! - `/world/ground` (flat ground); `/world/{damper}/booster` (pose over
+//!   time) with its body; `/world/{damper}/leg{i}/strut`, `.../foot`,
+//!   `.../ground_force`. The MR and passive landings stand side by side,
+//!   offset along y; on a slope or a terrain each stands on its own copy,
+//!   `/world/{damper}/terrain/ground` (a mesh) and `.../terrain/rocks`.
 //! - `/plots/{quantity_with_unit}/{damper}/leg{i}` per leg, and
 //!   `/plots/{quantity}/1dof/{damper}` for the 1-DOF reference run.
 //! - `/plots/vehicle/{quantity}/{damper}` for the body.
@@ -14,6 +16,7 @@
 use super::style::Series;
 use crate::damper::DamperKind;
 use crate::error::Error;
+use crate::model::three_d::ground::Plane;
 use crate::model::three_d::{Frame, LegFrame, ThreeDModel};
 use crate::trace::{LegSample, Trace};
 use rerun::blueprint::components::PanelState;
@@ -308,16 +311,16 @@ pub fn log_3d(
         )?;
 
         let force = format!("{leg}/ground_force");
+        // Along the ground's normal where the foot meets it, from there.
         let arrows = rerun::Arrows3D::update_fields()
             .with_origins(frames.iter().map(|f| {
-                let p = f.legs[i].foot;
-                [p.x as f32, p.y as f32, (p.z - foot_radius) as f32]
+                let l = &f.legs[i];
+                v3(l.foot - l.ground_normal * foot_radius)
             }))
-            .with_vectors(
-                frames
-                    .iter()
-                    .map(|f| [0.0, 0.0, (f.legs[i].ground_normal_n * ARROW_M_PER_N) as f32]),
-            );
+            .with_vectors(frames.iter().map(|f| {
+                let l = &f.legs[i];
+                v3(l.ground_normal * (l.ground_normal_n * ARROW_M_PER_N))
+            }));
         send_over_time(rec, &force, &times, arrows.columns_of_unit_batches())?;
         send_static(
             rec,
@@ -342,7 +345,8 @@ pub fn log_3d(
     Ok(())
 }
 
-/// The ground plane, once per recording.
+/// The ground plane, once per recording (flat ground: one for every
+/// landing side by side).
 pub fn log_ground(rec: &RecordingStream, slots: usize) -> Result<(), Error> {
     let span = SIDE_BY_SIDE_M as f32 * slots.max(1) as f32;
     send_static(
@@ -354,6 +358,99 @@ pub fn log_ground(rec: &RecordingStream, slots: usize) -> Result<(), Error> {
         )
         .with_colors([rerun::Color::from_rgb(150, 140, 120)]),
     )
+}
+
+/// The most grid points a drawn heightfield keeps along a side: a larger
+/// grid is drawn at every n-th point (the landing uses all of them).
+const DRAWN_SIDE: usize = 257;
+
+/// The ground's colour at height `z` on a terrain spanning `lo` to `hi`:
+/// darker low, lighter high.
+fn earth(z: f64, lo: f64, hi: f64) -> rerun::Color {
+    let t = if hi > lo {
+        ((z - lo) / (hi - lo)) as f32
+    } else {
+        0.5
+    };
+    let mix = |a: f32, b: f32| (a + t * (b - a)).round() as u8;
+    rerun::Color::from_rgb(mix(95.0, 200.0), mix(85.0, 185.0), mix(70.0, 150.0))
+}
+
+/// The terrain under one landing (`root`: its slot), when the ground is not
+/// flat: the slope's plane or the heightfield as a mesh, its rocks as caps.
+pub fn log_terrain(rec: &RecordingStream, root: &str, model: &ThreeDModel) -> Result<(), Error> {
+    use crate::model::three_d::ground::Base;
+    let terrain = &model.terrain;
+    let (positions, triangles) = match &terrain.base {
+        Base::Plane(plane) => {
+            let (x, y) = (12.0, SIDE_BY_SIDE_M / 2.0);
+            let z = |x: f64, y: f64| -(plane.normal.x * x + plane.normal.y * y) / plane.normal.z;
+            let corners = [(-x, -y), (x, -y), (-x, y), (x, y)];
+            (
+                corners.map(|(x, y)| [x, y, z(x, y)]).to_vec(),
+                vec![[0u32, 1, 2], [1, 3, 2]],
+            )
+        }
+        Base::Heightfield(h) => {
+            let (nx, ny) = h.source.size();
+            let stride = nx.max(ny).div_ceil(DRAWN_SIDE).max(1);
+            // Every stride-th point, and always the last, so the mesh spans
+            // the grid.
+            let pick = |n: usize| {
+                let mut v: Vec<usize> = (0..n).step_by(stride).collect();
+                if v.last() != Some(&(n - 1)) {
+                    v.push(n - 1);
+                }
+                v
+            };
+            let (is, js) = (pick(nx), pick(ny));
+            let [x0, _, y0, _] = h.extent;
+            let s = h.source.spacing_m;
+            let mut positions = Vec::with_capacity(is.len() * js.len());
+            for &j in &js {
+                for &i in &is {
+                    let z = h.source.heights_m[j][i];
+                    positions.push([x0 + i as f64 * s, y0 + j as f64 * s, z]);
+                }
+            }
+            let at = |i: usize, j: usize| (j * is.len() + i) as u32;
+            let mut triangles = Vec::new();
+            for j in 0..js.len() - 1 {
+                for i in 0..is.len() - 1 {
+                    // parry's split: (x0, y0) (x1, y0) (x0, y1), and
+                    // (x1, y0) (x1, y1) (x0, y1).
+                    triangles.push([at(i, j), at(i + 1, j), at(i, j + 1)]);
+                    triangles.push([at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]);
+                }
+            }
+            (positions, triangles)
+        }
+    };
+    let lo = positions.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
+    let hi = positions
+        .iter()
+        .map(|p| p[2])
+        .fold(f64::NEG_INFINITY, f64::max);
+    send_static(
+        rec,
+        &format!("{root}/terrain/ground"),
+        &rerun::Mesh3D::new(positions.iter().map(|p| p.map(|c| c as f32)))
+            .with_triangle_indices(triangles)
+            .with_vertex_colors(positions.iter().map(|p| earth(p[2], lo, hi))),
+    )?;
+    if !terrain.rocks.is_empty() {
+        send_static(
+            rec,
+            &format!("{root}/terrain/rocks"),
+            &rerun::Ellipsoids3D::from_centers_and_radii(
+                terrain.rocks.iter().map(|r| v3(r.centre)),
+                terrain.rocks.iter().map(|r| r.sphere_radius_m as f32),
+            )
+            .with_fill_mode(rerun::components::FillMode::Solid)
+            .with_colors([rerun::Color::from_rgb(120, 115, 110)]),
+        )?;
+    }
+    Ok(())
 }
 
 /// Log a 1-DOF run's displacement and forces under `/plots/{quantity}/1dof/{damper}`.
@@ -549,9 +646,15 @@ pub fn record_3d(
     reference: impl Fn(DamperKind) -> Trace,
 ) -> Result<(), Error> {
     let rec = Recording::create(target, name)?;
-    log_ground(rec.stream(), landings.len())?;
+    let flat = model.terrain.as_plane() == Some(&Plane::FLAT);
+    if flat {
+        log_ground(rec.stream(), landings.len())?;
+    }
     for (slot, (kind, frames)) in landings.iter().enumerate() {
         log_3d(rec.stream(), model, *kind, slot, frames)?;
+        if !flat {
+            log_terrain(rec.stream(), &format!("/world/{}", kind.name()), model)?;
+        }
         log_1dof(rec.stream(), *kind, &reference(*kind))?;
     }
     let dampers: Vec<&str> = landings.iter().map(|(k, _)| k.name()).collect();

@@ -19,6 +19,9 @@ pub struct Recorded {
     /// The blueprint store: per entity, each string-valued component's
     /// values (a view's name, class and origin, its contents' queries).
     pub blueprint: BTreeMap<String, BTreeMap<String, Vec<String>>>,
+    /// Static data: per entity, each component's number of values (a
+    /// mesh's vertices, a set of ellipsoids' centres).
+    pub statics: BTreeMap<String, BTreeMap<String, usize>>,
 }
 
 /// A view of the recording's blueprint.
@@ -143,7 +146,20 @@ pub fn read_rrd(path: &Path) -> Recorded {
             continue;
         }
         back.entities.insert(entity.clone());
-        if chunk.is_static() || !chunk.timelines().keys().any(|t| t.as_str() == "sim_time") {
+        if chunk.is_static() {
+            let batch = chunk.to_record_batch().expect("a chunk is a record batch");
+            let parts = back.statics.entry(entity.clone()).or_default();
+            for (field, column) in batch.schema().fields().iter().zip(batch.columns()) {
+                if let Some(lists) = column.as_list_opt::<i32>()
+                    && !lists.is_empty()
+                    && lists.is_valid(0)
+                {
+                    parts.insert(field.name().clone(), lists.value(0).len());
+                }
+            }
+            continue;
+        }
+        if !chunk.timelines().keys().any(|t| t.as_str() == "sim_time") {
             continue;
         }
         *back.rows.entry(entity.clone()).or_default() += chunk.num_rows();

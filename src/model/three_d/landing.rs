@@ -788,6 +788,7 @@ impl<'m> ThreeDLanding<'m> {
                     hip: kin.hip,
                     foot: kin.foot,
                     ground_normal_n: leg.normal_n,
+                    ground_normal: kin.touch.normal,
                     friction_n: leg.friction,
                     side_load_n: leg.side_load_n,
                     // Touching, to within a micrometre: the lowest foot

@@ -339,6 +339,8 @@ pub struct LegFrame {
     pub foot: Vector,
     /// Ground normal force on the foot (N).
     pub ground_normal_n: f64,
+    /// The ground's unit normal where the foot meets it (up on flat ground).
+    pub ground_normal: Vector,
     /// Friction force of the ground on the foot (N), in the ground plane.
     pub friction_n: Vector,
     /// Constraint force of the joint across the strut axis (N).
