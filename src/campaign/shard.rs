@@ -53,37 +53,12 @@ impl FromStr for Shard {
 
 /// Read the rows a `batch --rows` run wrote.
 pub fn read_rows(path: &Path) -> Result<Vec<LandingRow>, Error> {
-    let origin = Origin::File(path.display().to_string());
-    if path.is_dir() {
-        return Err(Error::Read {
-            path: path.to_path_buf(),
-            source: std::io::Error::other(
-                "it is a folder; give the files that `batch --rows` wrote",
-            ),
-        });
-    }
-    let file = std::fs::File::open(path).map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    csv::Reader::from_reader(file)
-        .deserialize()
-        .enumerate()
-        .map(|(i, row)| {
-            let row: LandingRow = row.map_err(|e| Error::Parse {
-                origin: origin.clone(),
-                message: format!(
-                    "row {}: {e} (expected the rows of `touchdown batch --rows`)",
-                    i + 1
-                ),
-            })?;
-            check_row(
-                &row,
-                &Origin::File(format!("{} row {}", path.display(), i + 1)),
-            )?;
-            Ok(row)
-        })
-        .collect()
+    crate::sink::csv::read_rows(path, "touchdown batch --rows", |i, row| {
+        check_row(
+            row,
+            &Origin::File(format!("{} row {}", path.display(), i + 1)),
+        )
+    })
 }
 
 /// A figure a landing can report: finite and not negative.

@@ -477,12 +477,8 @@ pub struct BatchArgs {
     pub shard: Option<Shard>,
     #[command(flatten)]
     pub outputs: RowFiles,
-    /// Worker threads [default: one per core]; results do not depend on it.
-    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole_number)]
-    pub threads: Option<usize>,
-    /// No progress bar and no timing line on stderr.
-    #[arg(long, short = 'q')]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub workers: Workers,
     /// The summary as a table, --json or --csv.
     #[command(flatten)]
     pub output: OutputArgs,
@@ -513,15 +509,23 @@ pub struct EnvelopeArgs {
     /// into this folder.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub workers: Workers,
+    /// The report as a table, --json (grid, cells and edge) or --csv (the edge).
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// How a parallel batch of landings runs: on how many threads, and
+/// whether it shows its progress.
+#[derive(Debug, Clone, Default, Args)]
+pub struct Workers {
     /// Worker threads [default: one per core]; results do not depend on it.
     #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole_number)]
     pub threads: Option<usize>,
     /// No progress bar and no timing line on stderr.
     #[arg(long, short = 'q')]
     pub quiet: bool,
-    /// The report as a table, --json (grid, cells and edge) or --csv (the edge).
-    #[command(flatten)]
-    pub output: OutputArgs,
 }
 
 /// Where a campaign's rows go.

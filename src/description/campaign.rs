@@ -249,7 +249,7 @@ pub struct Campaign {
     /// A shipped scenario id, or a scenario file relative to the campaign file.
     #[serde(default = "Campaign::default_scenario")]
     pub scenario: String,
-    #[serde(default = "Campaign::default_dampers")]
+    #[serde(default = "super::default_dampers")]
     pub dampers: Vec<DamperKind>,
     #[serde(default)]
     pub model: ModelKind,
@@ -286,9 +286,6 @@ impl Campaign {
     fn default_scenario() -> String {
         "S2".into()
     }
-    fn default_dampers() -> Vec<DamperKind> {
-        vec![DamperKind::Mr, DamperKind::Passive]
-    }
 
     /// Load a shipped campaign by name or a campaign file by path, with
     /// its vehicle and scenario.
@@ -319,27 +316,7 @@ impl Campaign {
                 &format!("1 <= samples <= {MAX_SAMPLES}"),
             ));
         }
-        if self.dampers.is_empty() {
-            return Err(conflict(
-                origin,
-                "dampers",
-                "is empty",
-                "one or more of \"mr\", \"passive\", \"skyhook-continuous\", \"force-limit\", \"peak-min\"",
-            ));
-        }
-        if let Some(d) = self
-            .dampers
-            .iter()
-            .enumerate()
-            .find_map(|(i, d)| self.dampers[..i].contains(d).then_some(d))
-        {
-            return Err(conflict(
-                origin,
-                "dampers",
-                &format!("names \"{}\" twice", d.name()),
-                "each law once",
-            ));
-        }
+        super::check_dampers(&self.dampers, origin)?;
         for (dist, field) in self.dispersions.fields() {
             if let Some(d) = dist {
                 d.validate(&field, origin)?;

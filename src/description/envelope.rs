@@ -178,7 +178,7 @@ pub struct Envelope {
     /// A shipped scenario id, or a scenario file beside the envelope file.
     #[serde(default = "Envelope::default_scenario")]
     pub scenario: String,
-    #[serde(default = "Envelope::default_dampers")]
+    #[serde(default = "super::default_dampers")]
     pub dampers: Vec<DamperKind>,
     /// Simulated time per landing (s) [default: the scenario's]: long
     /// enough for a slow tip-over to show.
@@ -201,9 +201,6 @@ pub struct LoadedEnvelope {
 impl Envelope {
     fn default_scenario() -> String {
         "S2".into()
-    }
-    fn default_dampers() -> Vec<DamperKind> {
-        vec![DamperKind::Mr, DamperKind::Passive]
     }
 
     /// Load a shipped envelope by name or an envelope file by path, with
@@ -273,29 +270,7 @@ impl Envelope {
             .min(Bound::Closed(0.0))
             .max(Bound::Closed(MAX_ITERATIONS as f64));
         iterations.check(self.boundary.iterations as f64, origin)?;
-        if self.dampers.is_empty() {
-            return Err(conflict(
-                origin,
-                "dampers",
-                "is empty",
-                "one or more laws, e.g. [\"mr\", \"passive\"]",
-            )
-            .into());
-        }
-        if let Some(d) = self
-            .dampers
-            .iter()
-            .enumerate()
-            .find_map(|(i, d)| self.dampers[..i].contains(d).then_some(d))
-        {
-            return Err(conflict(
-                origin,
-                "dampers",
-                &format!("names \"{}\" twice", d.name()),
-                "each law once",
-            )
-            .into());
-        }
+        super::check_dampers(&self.dampers, origin)?;
         Ok(())
     }
 

@@ -156,6 +156,48 @@ pub(crate) fn load_beside(
     ))
 }
 
+/// A study's laws (campaign, envelope): the study's pair unless it names
+/// its own.
+pub(crate) fn default_dampers() -> Vec<crate::damper::DamperKind> {
+    vec![
+        crate::damper::DamperKind::Mr,
+        crate::damper::DamperKind::Passive,
+    ]
+}
+
+/// A study's `dampers`: one or more laws, each once.
+pub(crate) fn check_dampers(
+    dampers: &[crate::damper::DamperKind],
+    origin: &Origin,
+) -> Result<(), crate::error::InputError> {
+    use crate::field::conflict;
+    if dampers.is_empty() {
+        let names: Vec<String> = crate::damper::DamperKind::ALL
+            .iter()
+            .map(|k| format!("\"{}\"", k.name()))
+            .collect();
+        return Err(conflict(
+            origin,
+            "dampers",
+            "is empty",
+            &format!("one or more of {}", names.join(", ")),
+        ));
+    }
+    if let Some(d) = dampers
+        .iter()
+        .enumerate()
+        .find_map(|(i, d)| dampers[..i].contains(d).then_some(d))
+    {
+        return Err(conflict(
+            origin,
+            "dampers",
+            &format!("names \"{}\" twice", d.name()),
+            "each law once",
+        ));
+    }
+    Ok(())
+}
+
 /// Which model lands the vehicle.
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,

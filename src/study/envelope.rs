@@ -288,36 +288,21 @@ impl EnvelopeReport {
 
 /// Read the rows an `envelope --rows` run wrote.
 pub fn read_rows(path: &std::path::Path) -> Result<Vec<EnvelopeRow>, Error> {
-    let file = std::fs::File::open(path).map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    csv::Reader::from_reader(file)
-        .deserialize()
-        .enumerate()
-        .map(|(i, row)| {
-            let row: EnvelopeRow = row.map_err(|e| Error::Parse {
-                origin: crate::error::Origin::File(path.display().to_string()),
-                message: format!(
-                    "row {}: {e} (expected the rows of `touchdown envelope --rows`)",
-                    i + 1
-                ),
-            })?;
-            let finite = [row.x, row.y, row.max_tilt_deg, row.peak_spring_n]
-                .into_iter()
-                .chain([row.peak_total_n, row.peak_decel_g])
-                .all(f64::is_finite);
-            if !finite && row.problems.is_none() {
-                return Err(Error::Usage(format!(
-                    "{} row {}: a figure is not a finite number, and the row names no problem: \
-                     an edited or corrupt file",
-                    path.display(),
-                    i + 1
-                )));
-            }
-            Ok(row)
-        })
-        .collect()
+    crate::sink::csv::read_rows(path, "touchdown envelope --rows", |i, row: &EnvelopeRow| {
+        let finite = [row.x, row.y, row.max_tilt_deg, row.peak_spring_n]
+            .into_iter()
+            .chain([row.peak_total_n, row.peak_decel_g])
+            .all(f64::is_finite);
+        if finite || row.problems.is_some() {
+            return Ok(());
+        }
+        Err(Error::Usage(format!(
+            "{} row {}: a figure is not a finite number, and the row names no problem: an \
+             edited or corrupt file",
+            path.display(),
+            i + 1
+        )))
+    })
 }
 
 /// The rows of shards (each a file's, in any order) as one run writes

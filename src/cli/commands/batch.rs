@@ -45,12 +45,14 @@ pub fn run(args: &BatchArgs) -> Result<bool, Error> {
     }
     args.outputs.check(&args.output)?;
     let landings = samples.len() * c.campaign.dampers.len();
-    let bar = progress_bar(samples.len() as u64, args.quiet);
+    let bar = progress_bar(samples.len() as u64, args.workers.quiet);
     let started = std::time::Instant::now();
     let tick = |n: usize| bar.inc(n as u64);
-    let rows = crate::cli::in_pool(args.threads, || campaign::run(&c, samples.clone(), &tick))??;
+    let rows = crate::cli::in_pool(args.workers.threads, || {
+        campaign::run(&c, samples.clone(), &tick)
+    })??;
     bar.finish_and_clear();
-    if !args.quiet {
+    if !args.workers.quiet {
         let s = started.elapsed().as_secs_f64();
         eprintln!(
             "landed {} samples x {} laws in {s:.2} s ({:.0} landings/s)",

@@ -33,12 +33,14 @@ pub fn run(args: &EnvelopeArgs) -> Result<bool, Error> {
             )));
         }
         let tasks = envelope::task_count(&e, mine.clone());
-        let bar = progress_bar_of(tasks as u64, "lines x laws", args.quiet);
+        let bar = progress_bar_of(tasks as u64, "lines x laws", args.workers.quiet);
         let started = std::time::Instant::now();
         let tick = |n: usize| bar.inc(n as u64);
-        let rows = in_pool(args.threads, || envelope::run(&e, mine.clone(), &tick))??;
+        let rows = in_pool(args.workers.threads, || {
+            envelope::run(&e, mine.clone(), &tick)
+        })??;
         bar.finish_and_clear();
-        if !args.quiet {
+        if !args.workers.quiet {
             eprintln!(
                 "landed {} lines x {} laws ({} landings) in {:.2} s",
                 mine.len(),
