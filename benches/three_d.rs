@@ -214,7 +214,47 @@ fn devices_3d(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, landing_3d, devices_3d);
+/// The grounds in 3D, against flat spring ground in the same run: soil
+/// (its branch per foot), a rock primitive, and the rock-field heightfield
+/// (parry3d's nearest-point query per foot and step).
+fn grounds_3d(c: &mut Criterion) {
+    let mut group = c.benchmark_group("landing_3s_grounds");
+    group.sample_size(10);
+    let booster = Vehicle::load("booster").unwrap();
+    let terrain = |name: &str| {
+        Scenario::load(&format!(
+            "{}/scenarios/terrain/{name}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
+    };
+    for (name, scenario, ground) in [
+        (
+            "flat_contact_baseline",
+            Scenario::nominal(),
+            GroundModel::Contact,
+        ),
+        ("flat_soil", Scenario::nominal(), GroundModel::Soil),
+        (
+            "rock_under_leg_2",
+            terrain("rock-under-leg-2"),
+            GroundModel::Contact,
+        ),
+        (
+            "rock_field_heightfield",
+            terrain("rock-field"),
+            GroundModel::Contact,
+        ),
+    ] {
+        let model = ThreeDModel::new(&booster, &scenario, ground, 0.6).unwrap();
+        group.bench_function(name, |b| {
+            b.iter(|| land(black_box(&model), &booster.damper, DamperKind::Mr))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, landing_3d, devices_3d, grounds_3d);
 
 fn main() {
     versus_mujoco();
