@@ -764,6 +764,9 @@ impl ScenarioArgs {
             ],
             &mut changed,
         );
+        if self.heightfield.is_some() && self.heightfield != s.terrain.heightfield {
+            s.terrain.grid = None;
+        }
         set(
             &mut s.terrain.heightfield,
             self.heightfield.clone().map(Some),
@@ -801,6 +804,7 @@ impl ScenarioArgs {
         if !changed.is_empty() {
             s.validate(&CLI)?;
         }
+        s.terrain.read()?;
         Ok((s, changed))
     }
 }

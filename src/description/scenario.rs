@@ -247,6 +247,7 @@ impl Scenario {
         let mut scenario: Scenario = parse_toml(text, origin)?;
         scenario.terrain.anchor(origin);
         scenario.validate(origin)?;
+        scenario.terrain.read()?;
         Ok(scenario)
     }
 

@@ -22,6 +22,7 @@ use crate::error::{Error, Origin};
 use crate::field::{Bound, Field, conflict};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+use std::sync::Arc;
 
 pub const ROCK_X: Field = Field::new("terrain.rock.x_m", "", "m")
     .min(Bound::Closed(-1e4))
@@ -58,6 +59,10 @@ pub struct Terrain {
     /// Rocks on the ground (`[[terrain.rock]]`).
     #[serde(default, rename = "rock", skip_serializing_if = "Vec::is_empty")]
     pub rocks: Vec<Rock>,
+    /// The heightfield file, read once ([`Terrain::read`]): every landing
+    /// of an envelope or a campaign shares it.
+    #[serde(skip)]
+    pub grid: Option<Arc<Heightfield>>,
 }
 
 /// A rock: a spherical cap standing on the ground, its base a circle of
@@ -92,6 +97,23 @@ impl Terrain {
             }
         }
         Ok(())
+    }
+
+    /// Read the heightfield file, unless it has been.
+    pub fn read(&mut self) -> Result<(), Error> {
+        if let (Some(path), None) = (&self.heightfield, &self.grid) {
+            self.grid = Some(Arc::new(Heightfield::load(path)?));
+        }
+        Ok(())
+    }
+
+    /// The heightfield, read now if it has not been.
+    pub fn heightfield(&self) -> Result<Option<Arc<Heightfield>>, Error> {
+        match (&self.heightfield, &self.grid) {
+            (_, Some(grid)) => Ok(Some(grid.clone())),
+            (Some(path), None) => Ok(Some(Arc::new(Heightfield::load(path)?))),
+            (None, None) => Ok(None),
+        }
     }
 
     /// Take a relative heightfield path from `scenario`'s folder, so that

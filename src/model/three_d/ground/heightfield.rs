@@ -11,6 +11,7 @@ use parry3d_f64::math::Vector;
 use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::HeightField;
 use parry3d_f64::utils::Array2;
+use std::sync::Arc;
 
 /// A heightfield in the world frame (z up).
 #[derive(Debug, Clone)]
@@ -22,7 +23,7 @@ pub struct HeightMap {
     /// x from, x to, y from, y to (m).
     pub extent: [f64; 4],
     /// The file it was built from.
-    pub source: terrain::Heightfield,
+    pub source: Arc<terrain::Heightfield>,
 }
 
 impl PartialEq for HeightMap {
@@ -32,7 +33,7 @@ impl PartialEq for HeightMap {
 }
 
 impl HeightMap {
-    pub fn new(source: &terrain::Heightfield) -> HeightMap {
+    pub fn new(source: Arc<terrain::Heightfield>) -> HeightMap {
         let (nx, ny) = source.size();
         let extent = source.extent();
         let centre = [0.5 * (extent[0] + extent[1]), 0.5 * (extent[2] + extent[3])];
@@ -44,7 +45,7 @@ impl HeightMap {
             field: HeightField::new(heights, scale),
             centre,
             extent,
-            source: source.clone(),
+            source,
         }
     }
 
@@ -158,11 +159,11 @@ mod tests {
                     .collect()
             })
             .collect();
-        HeightMap::new(&terrain::Heightfield {
+        HeightMap::new(Arc::new(terrain::Heightfield {
             spacing_m: spacing,
             origin_m: Some(origin),
             heights_m,
-        })
+        }))
     }
 
     /// The grid's axes are the world's: a ramp rising along +x (not y, not

@@ -34,11 +34,9 @@ impl Terrain {
     /// The scenario's `[terrain]` over `plane`: its heightfield (read from
     /// its file) instead of the plane, and its rocks on whichever it is.
     pub fn new(plane: Plane, spec: &terrain::Terrain) -> Result<Terrain, Error> {
-        let base = match &spec.heightfield {
+        let base = match spec.heightfield()? {
             None => Base::Plane(plane),
-            Some(path) => {
-                Base::Heightfield(Box::new(HeightMap::new(&terrain::Heightfield::load(path)?)))
-            }
+            Some(grid) => Base::Heightfield(Box::new(HeightMap::new(grid))),
         };
         let mut t = Terrain {
             base,
@@ -129,7 +127,7 @@ mod tests {
             heights_m: vec![vec![0.0; 21]; 17],
         };
         let flat = Terrain {
-            base: Base::Heightfield(Box::new(HeightMap::new(&grid))),
+            base: Base::Heightfield(Box::new(HeightMap::new(std::sync::Arc::new(grid)))),
             rocks: Vec::new(),
         };
         for (x, y, z) in [(0.0, 0.0, 0.3), (1.23, -3.1, 0.25), (-4.9, 3.9, 0.5)] {
