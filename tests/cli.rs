@@ -406,20 +406,28 @@ fn a_flag_equal_to_the_input_is_no_change() {
     );
 }
 
-/// `touchdown --help` ends with example command lines; `land --help`
-/// groups its flags under headings.
+/// `touchdown --help` ends with example command lines, each of which runs
+/// as printed; `land --help` groups its flags under headings.
 #[test]
-fn help_shows_examples_and_headings() {
+fn help_shows_examples_that_run_and_headings() {
     let top = String::from_utf8(touchdown(&["--help"]).stdout).unwrap();
     let examples = top.split("Examples:").nth(1).expect("an Examples section");
-    assert_eq!(
-        examples
-            .lines()
-            .filter(|l| l.trim_start().starts_with("touchdown "))
-            .count(),
-        3
-    );
+    let commands: Vec<Vec<&str>> = examples
+        .lines()
+        .filter_map(|l| l.trim_start().strip_prefix("touchdown "))
+        .map(|l| {
+            // The command ends where its explanation starts: two spaces.
+            let command = l.split("  ").next().unwrap();
+            command.split_whitespace().collect()
+        })
+        .collect();
+    assert_eq!(commands.len(), 4, "{examples}");
     assert!(examples.contains("touchdown land --legs 4 --tilt 10"));
+    let cwd = tempfile::tempdir().unwrap();
+    for args in &commands {
+        let out = common::touchdown_in(cwd.path(), args);
+        assert!(out.status.success(), "{args:?}: {}", stderr(&out));
+    }
     let land = String::from_utf8(touchdown(&["land", "--help"]).stdout).unwrap();
     let headings: Vec<&str> = land
         .lines()

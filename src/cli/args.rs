@@ -25,13 +25,16 @@ use std::path::PathBuf;
     about = "Rocket boosters landing on legs: skyhook MR vs passive dampers",
     long_about = "Rocket boosters landing on legs: the study's 1-DOF MR vs passive damper model, \
                   reproduced exactly; a full 3D booster on N legs with friction; control laws, MR lag and \
-                  yielding MR devices beyond the study; Monte Carlo campaigns.\n\nUnits: SI inside and in flags; tables print kN, cm, ms \
+                  yielding MR devices beyond the study; slopes, terrain and soil; Monte Carlo \
+                  campaigns and stability envelopes.\n\nUnits: SI inside and in flags; tables print kN, cm, ms \
                   as the study does. Exit codes: 0 ok, 1 a validation check failed, 2 bad input \
                   or unwritable output.",
     after_help = "Examples:\n  \
                   touchdown land --legs 4 --tilt 10          the 3D booster, tilted, MR vs passive (writes out/*.rrd)\n  \
                   touchdown table                            the study's Table 2, reproduced\n  \
-                  touchdown batch --model 3d --samples 500   a dispersed 3D Monte Carlo campaign on every core"
+                  touchdown batch --campaign dispersed-s2 --model 3d --samples 500\n  \
+                  \x20                                          a dispersed 3D Monte Carlo campaign on every core\n  \
+                  touchdown envelope --envelope slope-drift  where the booster stays upright on a slope, MR vs passive"
 )]
 pub struct Cli {
     #[command(subcommand)]
