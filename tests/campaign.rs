@@ -405,6 +405,81 @@ fn campaigns_take_every_law() {
     assert_eq!(s.dampers.len(), DamperKind::ALL.len());
 }
 
+/// A 3D campaign can disperse the ground's slope: its draws land on the
+/// slopes they name (each row's, inside the distribution's range), the
+/// other inputs draw as they do without it (the slope draws last), and
+/// the 1-DOF model refuses it.
+#[test]
+fn a_3d_campaign_disperses_the_slope() {
+    use touchdown::description::Distribution;
+    let plain = shipped();
+    let mut sloped = shipped();
+    sloped.campaign.model = touchdown::model::ModelKind::ThreeD;
+    sloped.campaign.dispersions.slope_deg = Some(Distribution::Uniform { min: 0.0, max: 8.0 });
+    sloped.campaign.dispersions.slope_azimuth_deg = Some(Distribution::Uniform {
+        min: 0.0,
+        max: 360.0,
+    });
+    for i in 0..50 {
+        let (a, b) = (plain.draw(i), sloped.draw(i));
+        assert_eq!(
+            (a.velocity_mps, a.mass_kg, a.mu),
+            (b.velocity_mps, b.mass_kg, b.mu)
+        );
+        assert_eq!((a.slope_deg, a.slope_azimuth_deg), (0.0, 0.0));
+        assert!((0.0..=8.0).contains(&b.slope_deg), "{b:?}");
+    }
+    let rows = campaign::run(&sloped, 0..3, &|_| {}).unwrap();
+    for r in &rows {
+        let d = sloped.draw(r.sample);
+        assert_eq!(
+            (r.slope_deg, r.slope_azimuth_deg),
+            (d.slope_deg, d.slope_azimuth_deg)
+        );
+        // The same landing as `land` on that slope gives.
+        let (v, s) = sloped.apply(&d);
+        assert_eq!(s.slope_deg, d.slope_deg);
+        let model = touchdown::model::three_d::ThreeDModel::resolved(&v, &s).unwrap();
+        let run = touchdown::model::three_d::land(&model, &v.damper, r.damper).0;
+        assert_eq!(run.peak_spring_n(), r.peak_spring_n);
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sloped.toml");
+    let text = std::fs::read_to_string("campaigns/dispersed-s2.toml").unwrap()
+        + "slope_deg = { dist = \"uniform\", min = 0.0, max = 8.0 }\n";
+    std::fs::write(&file, text).unwrap();
+    let out = touchdown(&[
+        "batch",
+        "--campaign",
+        file.to_str().unwrap(),
+        "--samples",
+        "2",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("dispersions.slope_deg: the 1-DOF leg"),
+        "{err}"
+    );
+    let out = touchdown(&[
+        "batch",
+        "--campaign",
+        file.to_str().unwrap(),
+        "--samples",
+        "2",
+        "--model",
+        "3d",
+        "-q",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = String::from_utf8_lossy(&out.stdout);
+    assert!(summary.contains("slope_deg (uniform)"), "{summary}");
+}
+
 /// Files a campaign names are found beside it, not in the working folder.
 #[test]
 fn campaign_files_are_found_beside_the_campaign() {

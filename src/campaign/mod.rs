@@ -51,6 +51,11 @@ pub struct LandingRow {
     pub ground_stiffness_n_per_m: f64,
     pub mu: f64,
     pub mass_kg: f64,
+    /// The ground's slope (deg; 3D); 0 in rows written before the column.
+    #[serde(default)]
+    pub slope_deg: f64,
+    #[serde(default)]
+    pub slope_azimuth_deg: f64,
     /// Peak strut spring force k s, the largest over the legs (N).
     pub peak_spring_n: f64,
     /// Peak total strut force |k s + c s_dot|, the largest over the legs (N).
@@ -157,6 +162,8 @@ fn row(c: &LoadedCampaign, index: usize, draw: &Draw, run: LandingRun) -> Landin
         ground_stiffness_n_per_m: draw.ground_stiffness_n_per_m,
         mu: draw.mu,
         mass_kg: draw.mass_kg,
+        slope_deg: draw.slope_deg,
+        slope_azimuth_deg: draw.slope_azimuth_deg,
         peak_spring_n: run.peak_spring_n(),
         peak_total_n: run.peak_total_n(),
         max_stroke_m: run.max_stroke_m(),

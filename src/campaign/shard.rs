@@ -88,6 +88,11 @@ fn check_row(r: &LandingRow, origin: &Origin) -> Result<(), Error> {
         ),
         (scenario::MU.keyed("mu"), r.mu),
         (vehicle::MASS.keyed("mass_kg"), r.mass_kg),
+        (scenario::SLOPE.keyed("slope_deg"), r.slope_deg),
+        (
+            scenario::SLOPE_AZIMUTH.keyed("slope_azimuth_deg"),
+            r.slope_azimuth_deg,
+        ),
     ];
     let figures = [
         (figure("peak_spring_n", "N"), r.peak_spring_n),

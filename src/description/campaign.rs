@@ -7,7 +7,9 @@
 //! depend on which thread, shard or machine lands it.
 
 use super::ModelKind;
-use super::scenario::{DRIFT, DRIFT_AZIMUTH, GROUND_STIFFNESS, MU, TILT, TILT_AZIMUTH, VELOCITY};
+use super::scenario::{
+    DRIFT, DRIFT_AZIMUTH, GROUND_STIFFNESS, MU, SLOPE, SLOPE_AZIMUTH, TILT, TILT_AZIMUTH, VELOCITY,
+};
 use super::vehicle::MASS;
 use super::{Scenario, Shipped, Vehicle, parse_toml};
 use crate::damper::DamperKind;
@@ -212,12 +214,15 @@ pub struct Dispersions {
     pub mu: Option<Distribution>,
     /// Mass carried per leg (kg).
     pub mass_kg: Option<Distribution>,
+    /// The ground's slope and which way it goes down (deg; 3D).
+    pub slope_deg: Option<Distribution>,
+    pub slope_azimuth_deg: Option<Distribution>,
 }
 
 impl Dispersions {
     /// Each input with its range, in drawing order (a fixed order: the
     /// draws of a sample must not depend on anything else).
-    fn fields(&self) -> [(&Option<Distribution>, Field); 8] {
+    fn fields(&self) -> [(&Option<Distribution>, Field); 10] {
         [
             (&self.velocity_mps, VELOCITY),
             (&self.tilt_deg, TILT),
@@ -233,6 +238,9 @@ impl Dispersions {
                     ..MASS
                 },
             ),
+            // Last: a campaign without them draws what it drew before.
+            (&self.slope_deg, SLOPE),
+            (&self.slope_azimuth_deg, SLOPE_AZIMUTH),
         ]
     }
 }
@@ -271,6 +279,8 @@ pub struct Draw {
     pub ground_stiffness_n_per_m: f64,
     pub mu: f64,
     pub mass_kg: f64,
+    pub slope_deg: f64,
+    pub slope_azimuth_deg: f64,
 }
 
 /// A campaign with its vehicle and base scenario loaded.
@@ -298,6 +308,15 @@ impl Campaign {
             super::load_beside(spec, shipped, &campaign.vehicle, &campaign.scenario)?;
         if campaign.model == ModelKind::ThreeD {
             vehicle.three_d()?;
+        }
+        if campaign.dispersions.slope_deg.is_some() && scenario.terrain.heightfield.is_some() {
+            return Err(conflict(
+                &origin,
+                "dispersions.slope_deg",
+                &format!("is given over scenario {}'s heightfield", campaign.scenario),
+                "a slope or a heightfield (tilt the heightfield's heights for both)",
+            )
+            .into());
         }
         Ok(LoadedCampaign {
             campaign,
@@ -355,8 +374,10 @@ impl LoadedCampaign {
             s.ground_stiffness_n_per_m(),
             s.mu.unwrap_or(self.vehicle.ground.mu),
             self.vehicle.leg.mass_kg,
+            s.slope_deg,
+            s.slope_azimuth_deg,
         ];
-        let mut v = [0.0; 8];
+        let mut v = [0.0; 10];
         for ((slot, (dist, field)), b) in v
             .iter_mut()
             .zip(self.campaign.dispersions.fields())
@@ -373,6 +394,8 @@ impl LoadedCampaign {
             ground_stiffness_n_per_m: v[5],
             mu: v[6],
             mass_kg: v[7],
+            slope_deg: v[8],
+            slope_azimuth_deg: v[9],
         }
     }
 
@@ -391,6 +414,8 @@ impl LoadedCampaign {
             s.ground_stiffness_n_per_m = Some(d.ground_stiffness_n_per_m);
         }
         s.mu = Some(d.mu);
+        s.slope_deg = d.slope_deg;
+        s.slope_azimuth_deg = d.slope_azimuth_deg;
         (vehicle, s)
     }
 }

@@ -42,6 +42,8 @@ pub fn campaign_rows(rows: &[LandingRow]) -> Result<Vec<u8>, Error> {
         ),
         ("mu", real(|r| r.mu)),
         ("mass_kg", real(|r| r.mass_kg)),
+        ("slope_deg", real(|r| r.slope_deg)),
+        ("slope_azimuth_deg", real(|r| r.slope_azimuth_deg)),
         ("peak_spring_n", real(|r| r.peak_spring_n)),
         ("peak_total_n", real(|r| r.peak_total_n)),
         ("max_stroke_m", real(|r| r.max_stroke_m)),

@@ -34,6 +34,13 @@ pub fn run(args: &BatchArgs) -> Result<bool, Error> {
         })?;
     if c.campaign.model == ModelKind::OneDof {
         crate::cli::args::flat_for_1dof(&c.scenario, &c.vehicle)?;
+        if c.campaign.dispersions.slope_deg.is_some() {
+            return Err(Error::Usage(
+                "dispersions.slope_deg: the 1-DOF leg stands on flat ground; disperse the \
+                 slope with --model 3d (or model = \"3d\"), or leave it out"
+                    .into(),
+            ));
+        }
     }
     let shard = args.shard.unwrap_or(Shard::ALL);
     let samples = shard.samples(c.campaign.samples);
