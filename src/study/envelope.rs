@@ -20,6 +20,7 @@ use crate::error::Error;
 use crate::model::three_d::{self, ThreeDModel};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 use std::ops::Range;
 
 /// One landing of an envelope: where on the grid, with which law, and its
@@ -240,6 +241,9 @@ pub struct EnvelopeReport {
     /// Bisection landings, beside the grid's.
     pub probes: usize,
     pub cells: Vec<EnvelopeRow>,
+    /// Where each (law, x index, y index) cell is in `cells`.
+    #[serde(skip)]
+    index: HashMap<(DamperKind, usize, usize), usize>,
 }
 
 impl EnvelopeReport {
@@ -260,6 +264,19 @@ impl EnvelopeReport {
                 }
             })
             .collect();
+        // A cell's grid indices from its values: they are the axes' own.
+        let positions = |a: &Axis| -> HashMap<u64, usize> {
+            (0..a.steps).map(|i| (a.at(i).to_bits(), i)).collect()
+        };
+        let (xs, ys) = (positions(&env.x), positions(&env.y));
+        let index = cells
+            .iter()
+            .enumerate()
+            .filter_map(|(n, c)| {
+                let (i, j) = (xs.get(&c.x.to_bits())?, ys.get(&c.y.to_bits())?);
+                Some(((c.damper, *i, *j), n))
+            })
+            .collect();
         EnvelopeReport {
             envelope: env.name.clone(),
             description: env.description.clone(),
@@ -274,15 +291,13 @@ impl EnvelopeReport {
             edge: edge(rows, env.boundary.along, across_axis),
             probes: rows.len() - cells.len(),
             cells,
+            index,
         }
     }
 
     /// The cell of `damper` at grid (i, j) (x index, y index).
     pub fn cell(&self, damper: DamperKind, i: usize, j: usize) -> Option<&EnvelopeRow> {
-        let (x, y) = (self.x.at(i), self.y.at(j));
-        self.cells
-            .iter()
-            .find(|r| r.damper == damper && r.x == x && r.y == y)
+        self.index.get(&(damper, i, j)).map(|&n| &self.cells[n])
     }
 }
 
