@@ -153,11 +153,34 @@ fn same_bytes_for_one_and_two_threads_and_for_merged_shards() {
         args.extend_from_slice(&["--rows", rows]);
         ok(&args).stdout
     };
-    let one = run(&["--threads", "1"], &out("one.csv"));
-    let two = run(&["--threads", "2"], &out("two.csv"));
+    let one = run(
+        &["--threads", "1", "--plot", &out("plots1")],
+        &out("one.csv"),
+    );
+    let two = run(
+        &["--threads", "2", "--plot", &out("plots2")],
+        &out("two.csv"),
+    );
     assert_eq!(one, two);
     let read = |name: &str| std::fs::read(out(name)).unwrap();
     assert_eq!(read("one.csv"), read("two.csv"));
+    // The heat maps: one per figure, the same bytes, each cell a square and
+    // each edge point a dot (the JSON's edge, all laws).
+    let report: serde_json::Value = serde_json::from_slice(&one).unwrap();
+    let (cells, edge) = (
+        report["cells"].as_array().unwrap().len(),
+        report["edge"].as_array().unwrap().len(),
+    );
+    assert_eq!(cells, 13 * 5 * 2);
+    for figure in ["tilt", "spring", "total", "decel"] {
+        let name = format!("envelope-slope-drift-{figure}.svg");
+        let svg = read(&format!("plots1/{name}"));
+        assert_eq!(svg, read(&format!("plots2/{name}")), "{name}");
+        let svg = String::from_utf8(svg).unwrap();
+        assert!(svg.starts_with("<svg"), "{name}");
+        assert_eq!(svg.matches("<circle").count(), edge, "{name}");
+        assert!(svg.matches("<rect").count() > cells, "{name}");
+    }
     run(&["--shard", "1/2"], &out("b.csv"));
     run(&["--shard", "0/2"], &out("a.csv"));
     let merged = run(
