@@ -66,22 +66,35 @@ fn largest_differences(a: &[Frame], b: &[Frame]) -> (f64, f64) {
 
 /// A flat heightfield is the flat ground: the booster lands on one, tilted
 /// so that one leg touches first and drifting so that the feet slide, the
-/// same to 1e-9 (m, m/s, kN) at every sample, with both laws.
+/// same to 1e-9 (m, m/s, kN) at every sample, with both laws; and on the
+/// soft ground of S5 at 6 m/s and 10 deg, where the first foot down sinks
+/// 1.08 m, more than three times its radius.
 #[test]
 fn a_flat_heightfield_lands_as_flat_ground() {
     let dir = tempfile::tempdir().unwrap();
-    let mut flat = Scenario::nominal();
-    flat.tilt_deg = 6.0;
-    flat.tilt_azimuth_deg = 30.0;
-    flat.drift_mps = 1.0;
-    let mut field = flat.clone();
-    field.terrain.heightfield = Some(heightfield(dir.path(), "flat.toml", 8.0, 0.5, |_, _| 0.0));
-    for kind in [DamperKind::Mr, DamperKind::Passive] {
-        let (ra, a) = booster_landing(&flat, kind);
+    let mut tilted = Scenario::nominal();
+    tilted.tilt_deg = 6.0;
+    tilted.tilt_azimuth_deg = 30.0;
+    tilted.drift_mps = 1.0;
+    let mut soft = Scenario::load("S5").unwrap();
+    soft.velocity_mps = 6.0;
+    soft.tilt_deg = 10.0;
+    let grid = heightfield(dir.path(), "flat.toml", 8.0, 0.5, |_, _| 0.0);
+    // Forces in kN to 1e-9, or on the soft ground to 1e-6 (a milli-newton:
+    // a foot going from slip to stick settles within the friction solve's
+    // tolerance, from another rounding).
+    for (flat, kind, forces) in [
+        (&tilted, DamperKind::Mr, 1e-9),
+        (&tilted, DamperKind::Passive, 1e-9),
+        (&soft, DamperKind::Passive, 1e-6),
+    ] {
+        let mut field = flat.clone();
+        field.terrain.heightfield = Some(grid.clone());
+        let (ra, a) = booster_landing(flat, kind);
         let (rb, b) = booster_landing(&field, kind);
         let (state, force) = largest_differences(&a, &b);
         assert!(
-            state < 1e-9 && force < 1e-9,
+            state < 1e-9 && force < forces,
             "{kind:?}: {state:e} m, {force:e} kN"
         );
         assert!(rb.problems().is_empty(), "{:?}", rb.problems());

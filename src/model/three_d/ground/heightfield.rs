@@ -91,9 +91,18 @@ impl HeightMap {
     /// The foot's centre must be over the grid ([`covers`](Self::covers)).
     pub fn touch(&self, centre: Vector, radius: f64, reach: f64) -> Touch {
         let c = self.local(centre);
-        let nearest = self
-            .field
-            .project_local_point_with_max_dist(c, false, radius + reach);
+        let near = |max_dist: f64| {
+            self.field
+                .project_local_point_with_max_dist(c, false, max_dist)
+        };
+        // Nothing within the foot's radius and reach: clear by more than the
+        // reach, or sunk further than that below the ground (a soft ground
+        // under a heavy foot), where the ground straight above is at most
+        // as far as its height.
+        let nearest = near(radius + reach).or_else(|| {
+            let ground = self.height_at(centre.x, centre.y)?;
+            (centre.z < ground).then(|| near(2.0 * (ground - centre.z)))?
+        });
         let Some(p) = nearest else {
             return clear(centre, radius, reach);
         };
@@ -209,7 +218,8 @@ mod tests {
     }
 
     /// A foot sunk below its centre's height is deeper than its radius,
-    /// with the normal still up; one far above is clear by the reach.
+    /// with the normal still up, however deep; one far above is clear by
+    /// the reach.
     #[test]
     fn sunk_and_clear_feet() {
         let flat = grid(5, 5, 1.0, |_, _| 0.5);
@@ -218,5 +228,9 @@ mod tests {
         assert!((t.normal - Vector::Z).length() < 1e-12, "{t:?}");
         let t = flat.touch(Vector::new(0.2, 0.1, 2.0), 0.3, 0.1);
         assert_eq!(t.depth, -0.1);
+        // Sunk 1.2 m, further than its radius and reach: still held.
+        let t = flat.touch(Vector::new(0.2, 0.1, -0.7), 0.3, 0.1);
+        assert!((t.depth - 1.5).abs() < 1e-12, "{t:?}");
+        assert!((t.normal - Vector::Z).length() < 1e-12, "{t:?}");
     }
 }
