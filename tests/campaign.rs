@@ -448,34 +448,20 @@ fn a_3d_campaign_disperses_the_slope() {
     let text = std::fs::read_to_string("campaigns/dispersed-s2.toml").unwrap()
         + "slope_deg = { dist = \"uniform\", min = 0.0, max = 8.0 }\n";
     std::fs::write(&file, text).unwrap();
-    let out = touchdown(&[
-        "batch",
-        "--campaign",
-        file.to_str().unwrap(),
-        "--samples",
-        "2",
-    ]);
+    let batch = |extra: &[&str]| {
+        let path = file.to_str().unwrap();
+        touchdown(&[&["batch", "--campaign", path, "--samples", "2"], extra].concat())
+    };
+    let out = batch(&[]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
         err.contains("dispersions.slope_deg: the 1-DOF leg"),
         "{err}"
     );
-    let out = touchdown(&[
-        "batch",
-        "--campaign",
-        file.to_str().unwrap(),
-        "--samples",
-        "2",
-        "--model",
-        "3d",
-        "-q",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = batch(&["--model", "3d", "-q"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
     let summary = String::from_utf8_lossy(&out.stdout);
     assert!(summary.contains("slope_deg (uniform)"), "{summary}");
 }
