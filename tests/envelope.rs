@@ -239,3 +239,47 @@ fn bad_envelope_files_are_named() {
         assert!(err.contains(want), "{want}: {err}");
     }
 }
+
+/// The gear is an input too: on an 8-degree slope, set down at 0.1 m/s, the
+/// shipped booster (hips 1.83 m out) tips over and the same booster with
+/// its hips 5 m out stands (the guide's table, as an envelope); a grid
+/// that makes the gear impossible is refused before it lands.
+#[test]
+fn a_wider_stance_stands_where_the_shipped_one_tips() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("slope8.toml"),
+        "id = \"slope8\"\nvelocity_mps = 0.1\nsurface = \"medium\"\nslope_deg = 8.0\n\
+         [sim]\nduration_s = 10.0\n",
+    )
+    .unwrap();
+    let file = dir.path().join("stance.toml");
+    let envelope = |vehicle: &str, from: f64| {
+        format!(
+            "name = \"stance\"\nvehicle = \"{vehicle}\"\nscenario = \"slope8.toml\"\n\
+             dampers = [\"passive\"]\n\
+             [x]\ninput = \"hip_radius_m\"\nfrom = {from:?}\nto = 5.0\nsteps = 2\n\
+             [y]\ninput = \"mu\"\nfrom = 0.6\nto = 0.6\nsteps = 1\n"
+        )
+    };
+    std::fs::write(&file, envelope("booster", 1.83)).unwrap();
+    let e = Envelope::load(file.to_str().unwrap()).unwrap();
+    let rows = envelope::run(&e, 0..1, &|_| {}).unwrap();
+    let r = EnvelopeReport::new(&e, &rows);
+    let kind = touchdown::damper::DamperKind::Passive;
+    let (narrow, wide) = (r.cell(kind, 0, 0).unwrap(), r.cell(kind, 1, 0).unwrap());
+    assert!(narrow.tipped_over && !narrow.upright, "{narrow:?}");
+    assert!(wide.upright && wide.max_tilt_deg < 20.0, "{wide:?}");
+    assert_eq!(r.edge.len(), 1);
+    assert!(1.83 < r.edge[0].at && r.edge[0].at < 5.0, "{:?}", r.edge);
+    // The paper leg's struts are vertical: hips at 0 m put every foot in
+    // one place.
+    std::fs::write(&file, envelope("paper-leg", 0.0)).unwrap();
+    let out = touchdown(&["envelope", "--envelope", file.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("hip_radius_m = 0 on the grid") && err.contains("feet overlap"),
+        "{err}"
+    );
+}

@@ -6,7 +6,7 @@
 use super::scenario::{
     DRIFT, DRIFT_AZIMUTH, GROUND_STIFFNESS, MU, SLOPE, SLOPE_AZIMUTH, TILT, TILT_AZIMUTH, VELOCITY,
 };
-use super::vehicle::{MASS, SOIL_UNLOADING_RATIO};
+use super::vehicle::{COM_HEIGHT, HIP_RADIUS, LEG_STIFFNESS, MASS, SOIL_UNLOADING_RATIO, SPLAY};
 use super::{Scenario, Shipped, Vehicle, parse_toml};
 use crate::damper::DamperKind;
 use crate::error::{Error, Origin};
@@ -42,6 +42,14 @@ pub enum Input {
     MassKg,
     /// The `soil` ground's unloading ratio (the vehicle's).
     SoilUnloadingRatio,
+    /// The strut spring (the vehicle's `leg.stiffness_n_per_m`).
+    LegStiffnessNPerM,
+    /// How far out the hips stand (`gear.hip_radius_m`): the stance.
+    HipRadiusM,
+    /// The struts' splay from the body axis (`gear.splay_deg`).
+    SplayDeg,
+    /// The centre of mass above the hip plane (`body.com_height_m`).
+    ComHeightM,
 }
 
 impl Input {
@@ -59,6 +67,10 @@ impl Input {
             Input::Mu => MU,
             Input::MassKg => MASS.keyed("mass_kg"),
             Input::SoilUnloadingRatio => SOIL_UNLOADING_RATIO.keyed("soil_unloading_ratio"),
+            Input::LegStiffnessNPerM => LEG_STIFFNESS.keyed("leg_stiffness_n_per_m"),
+            Input::HipRadiusM => HIP_RADIUS.keyed("hip_radius_m"),
+            Input::SplayDeg => SPLAY.keyed("splay_deg"),
+            Input::ComHeightM => COM_HEIGHT.keyed("com_height_m"),
         }
     }
 
@@ -94,8 +106,22 @@ impl Input {
             Input::Mu => s.mu = Some(value),
             Input::MassKg => vehicle.leg.mass_kg = value,
             Input::SoilUnloadingRatio => vehicle.ground.soil_unloading_ratio = value,
+            Input::LegStiffnessNPerM => vehicle.leg.stiffness_n_per_m = value,
+            Input::HipRadiusM => gear(vehicle).hip_radius_m = value,
+            Input::SplayDeg => gear(vehicle).splay_deg = value,
+            Input::ComHeightM => {
+                vehicle
+                    .body
+                    .as_mut()
+                    .expect("an envelope's vehicle is 3D")
+                    .com_height_m = value
+            }
         }
     }
+}
+
+fn gear(vehicle: &mut Vehicle) -> &mut super::Gear {
+    vehicle.gear.as_mut().expect("an envelope's vehicle is 3D")
 }
 
 /// One axis of the grid: `steps` values from `from` to `to`, both ends in.
@@ -229,6 +255,21 @@ impl Envelope {
         if let Some(d) = envelope.duration_s {
             scenario.sim.duration_s = d;
             scenario.sim.validate(&origin)?;
+        }
+        // A grid over the gear must stay a gear (its feet apart) all along
+        // each axis.
+        for axis in [&envelope.x, &envelope.y] {
+            for value in axis.values() {
+                let (mut v, mut s) = (vehicle.clone(), scenario.clone());
+                axis.input.apply(&mut v, &mut s, value);
+                v.validate(&origin).map_err(|e| {
+                    Error::Usage(format!(
+                        "{origin}: {} = {value} on the grid makes vehicle {} impossible: {e}",
+                        axis.input.key(),
+                        v.name
+                    ))
+                })?;
+            }
         }
         Ok(LoadedEnvelope {
             envelope,
