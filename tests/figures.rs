@@ -24,18 +24,7 @@ fn a_batch_row_is_the_landing_land_reports() {
     let dir = tempfile::tempdir().unwrap();
     for model in ["1dof", "3d"] {
         let rows = dir.path().join(format!("{model}.csv"));
-        ok(&[
-            "batch",
-            "--campaign",
-            "dispersed-s2",
-            "--model",
-            model,
-            "--samples",
-            "2",
-            "-q",
-            "--rows",
-            rows.to_str().unwrap(),
-        ]);
+        common::batch_rows(&rows, 2, &["--model", model]);
         let mut reader = csv::Reader::from_path(&rows).unwrap();
         let header = reader.headers().unwrap().clone();
         for record in reader.records() {

@@ -10,17 +10,7 @@ fn plots_are_the_studys_figures_and_repeat_to_the_byte() {
     let dir = tempfile::tempdir().unwrap();
     let p = |name: &str| dir.path().join(name);
     let rows = p("rows.csv");
-    let out = touchdown(&[
-        "batch",
-        "--campaign",
-        "dispersed-s2",
-        "--samples",
-        "300",
-        "-q",
-        "--rows",
-        rows.to_str().unwrap(),
-    ]);
-    assert!(out.status.success());
+    common::batch_rows(&rows, 300, &[]);
     for run in ["a", "b"] {
         let out = touchdown(&[
             "plot",

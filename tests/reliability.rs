@@ -149,22 +149,7 @@ fn a_refused_output_leaves_no_recording() {
 fn merge_refuses_rows_no_landing_gives() {
     let dir = tempfile::tempdir().unwrap();
     let rows = dir.path().join("rows.csv");
-    let ok = touchdown(&[
-        "batch",
-        "--campaign",
-        "dispersed-s2",
-        "--samples",
-        "20",
-        "-q",
-        "--rows",
-        rows.to_str().unwrap(),
-    ]);
-    assert!(
-        ok.status.success(),
-        "{}",
-        String::from_utf8_lossy(&ok.stderr)
-    );
-    let text = std::fs::read_to_string(&rows).unwrap();
+    let text = common::batch_rows(&rows, 20, &[]);
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
     // Row 3 of the file (the header is line 0) with one cell replaced.
@@ -360,18 +345,7 @@ fn a_file_named_out_is_explained() {
 fn merge_says_what_is_wrong_with_a_file() {
     let dir = tempfile::tempdir().unwrap();
     let rows = dir.path().join("rows.csv");
-    let ok = touchdown(&[
-        "batch",
-        "--campaign",
-        "dispersed-s2",
-        "--samples",
-        "10",
-        "-q",
-        "--rows",
-        rows.to_str().unwrap(),
-    ]);
-    assert!(ok.status.success());
-    let text = std::fs::read_to_string(&rows).unwrap();
+    let text = common::batch_rows(&rows, 10, &[]);
     let lines: Vec<&str> = text.lines().collect();
     let write = |name: &str, lines: &[&str]| {
         let path = dir.path().join(name);

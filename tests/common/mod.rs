@@ -44,6 +44,23 @@ pub fn ok(args: &[&str]) -> Output {
     out
 }
 
+/// `touchdown batch --campaign dispersed-s2 --samples N -q --rows FILE`,
+/// plus `extra`, insisting that it succeeds: the rows file's text.
+pub fn batch_rows(rows: &Path, samples: usize, extra: &[&str]) -> String {
+    let samples = samples.to_string();
+    let rows_arg = rows.to_str().expect("a UTF-8 path");
+    let base = [
+        "batch",
+        "--campaign",
+        "dispersed-s2",
+        "--samples",
+        &samples,
+        "-q",
+    ];
+    ok(&[&base[..], &["--rows", rows_arg], extra].concat());
+    std::fs::read_to_string(rows).expect("batch wrote its rows")
+}
+
 /// $TOUCHDOWN_PYTHON, else the .venv that `.ci/run` makes.
 pub fn python() -> PathBuf {
     if let Ok(p) = std::env::var("TOUCHDOWN_PYTHON") {
