@@ -384,10 +384,9 @@ pub fn log_terrain(rec: &RecordingStream, root: &str, model: &ThreeDModel) -> Re
     let (positions, triangles) = match &terrain.base {
         Base::Plane(plane) => {
             let (x, y) = (12.0, SIDE_BY_SIDE_M / 2.0);
-            let z = |x: f64, y: f64| -(plane.normal.x * x + plane.normal.y * y) / plane.normal.z;
             let corners = [(-x, -y), (x, -y), (-x, y), (x, y)];
             (
-                corners.map(|(x, y)| [x, y, z(x, y)]).to_vec(),
+                corners.map(|(x, y)| [x, y, plane.height_at(x, y)]).to_vec(),
                 vec![[0u32, 1, 2], [1, 3, 2]],
             )
         }

@@ -39,6 +39,12 @@ impl Plane {
         }
     }
 
+    /// The plane's height at (x, y) (m): it passes through the origin.
+    #[inline]
+    pub fn height_at(&self, x: f64, y: f64) -> f64 {
+        -(self.normal.x * x + self.normal.y * y) / self.normal.z
+    }
+
     /// Where a spherical foot of `radius` centred at `centre` meets the
     /// plane: its point nearest the plane, and how deep it is in.
     #[inline]
@@ -70,6 +76,7 @@ mod tests {
         let uphill = -along;
         let t = p.touch(uphill + p.normal * 0.3, 0.3);
         assert!(t.depth.abs() < 1e-15, "{}", t.depth);
+        assert!((p.height_at(uphill.x, uphill.y) - uphill.z).abs() < 1e-15);
         assert_eq!(Plane::sloped(0.0, 37.0), Plane::FLAT);
     }
 }

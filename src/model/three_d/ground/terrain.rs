@@ -63,7 +63,7 @@ impl Terrain {
     /// heightfield.
     pub fn height_at(&self, x: f64, y: f64) -> Option<f64> {
         match &self.base {
-            Base::Plane(p) => Some(-(p.normal.x * x + p.normal.y * y) / p.normal.z),
+            Base::Plane(p) => Some(p.height_at(x, y)),
             Base::Heightfield(h) => h.height_at(x, y),
         }
     }
