@@ -344,6 +344,7 @@ pub fn merge(
             )));
         }
         let mut lines: Vec<usize> = rows.iter().map(|r| r.line).collect();
+        lines.sort_unstable();
         lines.dedup();
         for line in lines {
             let slot = seen.get_mut(line).ok_or_else(|| {
@@ -383,9 +384,14 @@ pub fn merge(
         )));
     }
     let mut rows: Vec<EnvelopeRow> = parts.into_iter().flat_map(|(_, r)| r).collect();
-    // One run's order: by line, then law (as the envelope lists them);
-    // within those the files already keep order along the line.
+    // One run's order: by line, then law (as the envelope lists them),
+    // then along the line, whatever order the files hold them in.
     let law = |k: DamperKind| env.dampers.iter().position(|&d| d == k);
-    rows.sort_by_key(|r| (r.line, law(r.damper)));
+    let along = env.boundary.along;
+    rows.sort_by(|a, b| {
+        (a.line, law(a.damper))
+            .cmp(&(b.line, law(b.damper)))
+            .then(a.along(along).total_cmp(&b.along(along)))
+    });
     Ok(rows)
 }
