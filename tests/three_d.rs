@@ -6,10 +6,12 @@ mod common;
 
 use common::{assert_peaks_close, rel};
 use touchdown::damper::DamperKind;
+use touchdown::description::EngineKind;
 use touchdown::description::{GroundModel, Scenario, Vehicle};
 use touchdown::model::LandingRun;
 use touchdown::model::one_dof::OneDofLanding;
-use touchdown::model::three_d::{Frame, ThreeDLanding, ThreeDModel, land};
+use touchdown::model::three_d::engine::run_observed;
+use touchdown::model::three_d::{Frame, ReducedLanding, ThreeDModel, land};
 use touchdown::units::GRAVITY;
 
 const KINDS: [DamperKind; 2] = [DamperKind::Mr, DamperKind::Passive];
@@ -500,7 +502,7 @@ fn friction_stays_in_its_cone() {
             .collect();
         let (mut steps, mut on_circle) = (0, 0);
         let mut unconverged = 0;
-        ThreeDLanding::new(&model).run_observed(&mut laws, |l| {
+        run_observed(ReducedLanding::new(&model), &mut laws, |l| {
             unconverged = l.unconverged_friction_steps();
             for (i, leg) in l.leg_steps().iter().enumerate() {
                 let f = leg.friction.length();
@@ -560,7 +562,7 @@ fn slide_at_mu_g(dt: f64, duration: f64, tolerance: f64) {
         .collect();
     let h = model.dt_s / model.substeps as f64;
     let (mut t, mut p0, mut worst, mut slid_until) = (0.0, None, 0.0f64, None);
-    ThreeDLanding::new(&model).run_observed(&mut laws, |l| {
+    run_observed(ReducedLanding::new(&model), &mut laws, |l| {
         t += h;
         let p = l.momentum();
         let &mut (px0, pz0, t0) = p0.get_or_insert((p.x, p.z, t - h));
@@ -634,7 +636,7 @@ fn a_push_below_mu_n_holds_above_it_slides() {
             .collect();
         let h = model.dt_s / model.substeps as f64;
         let (mut t, mut fastest_slip, mut slowest_slip) = (0.0, 0.0f64, f64::INFINITY);
-        let (frames, _) = ThreeDLanding::new(&model).run_observed(&mut laws, |l| {
+        let (frames, _) = run_observed(ReducedLanding::new(&model), &mut laws, |l| {
             t += h;
             // Held: from the push's start; sliding: once it is full.
             if t > if slides { 4.5 } else { 3.0 } {

@@ -6,7 +6,7 @@
 use crate::campaign::{self, shard::Shard};
 use crate::damper::fields;
 use crate::damper::{CmaxBasis, DamperKind};
-use crate::description::{GroundModel, Scenario, Surface, Vehicle, VelocityFrame};
+use crate::description::{EngineKind, GroundModel, Scenario, Surface, Vehicle, VelocityFrame};
 use crate::description::{scenario, vehicle};
 use crate::error::{Error, Origin};
 use crate::field::{Bound, Field};
@@ -212,6 +212,10 @@ pub struct SimArgs {
     /// Simulated time from touchdown (s) [default: the scenario's, 3].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
+    /// The engine that steps the 3D model: rapier, or touchdown's reduced
+    /// step (its exact cross-check) [default: the scenario's, rapier].
+    #[arg(long, value_enum, help_heading = "3D")]
+    pub engine: Option<EngineKind>,
 }
 
 /// Which vehicle, and changes to it.
@@ -630,6 +634,7 @@ impl SimArgs {
             ],
             changed,
         );
+        set(&mut scenario.sim.engine, self.engine, "engine", changed);
     }
 }
 

@@ -9,6 +9,7 @@ pub mod vehicle;
 
 pub use campaign::{Campaign, Distribution, Draw, LoadedCampaign};
 pub use scenario::{Scenario, SimSettings, Surface, VelocityFrame};
+
 pub use vehicle::{Body, Footpad, Gear, GroundModel, GroundSettings, Leg, Vehicle};
 
 use crate::error::{Error, Origin};
@@ -196,6 +197,38 @@ pub(crate) fn check_dampers(
         ));
     }
     Ok(())
+}
+
+/// Which engine steps the 3D model: Rapier (the default), or touchdown's
+/// own reduced-coordinate step, its fast, exact cross-check.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum EngineKind {
+    /// rapier3d-f64: the booster's bodies and prismatic joints, its
+    /// collision pipeline for every contact of the vehicle with the ground.
+    #[default]
+    Rapier,
+    /// touchdown's reduced coordinates: the body's six and a stroke per leg.
+    Reduced,
+}
+
+impl EngineKind {
+    pub const ALL: [EngineKind; 2] = [EngineKind::Rapier, EngineKind::Reduced];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            EngineKind::Rapier => "rapier",
+            EngineKind::Reduced => "reduced",
+        }
+    }
+}
+
+impl std::fmt::Display for EngineKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// Which model lands the vehicle.

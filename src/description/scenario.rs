@@ -1,7 +1,7 @@
 //! The landing scenario: how fast, how tilted, on what ground.
 
 use super::terrain::Terrain;
-use super::{Shipped, parse_toml, resolve};
+use super::{EngineKind, Shipped, parse_toml, resolve};
 use crate::error::{Error, Origin};
 use crate::field::{Bound, Field, conflict};
 use serde::{Deserialize, Serialize};
@@ -118,6 +118,9 @@ pub struct SimSettings {
     /// Simulated time from touchdown (s); the study's is 3 s.
     #[serde(default = "SimSettings::default_duration")]
     pub duration_s: f64,
+    /// The engine that steps the 3D model (the 1-DOF leg has its own RK4).
+    #[serde(default)]
+    pub engine: EngineKind,
 }
 
 impl Default for SimSettings {
@@ -125,6 +128,7 @@ impl Default for SimSettings {
         SimSettings {
             dt_s: Self::default_dt(),
             duration_s: Self::default_duration(),
+            engine: EngineKind::default(),
         }
     }
 }

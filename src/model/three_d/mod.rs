@@ -4,36 +4,39 @@
 //! ground with Coulomb friction.
 //!
 //! Split as MuJoCo splits a model from its data: [`ThreeDModel`] is the
-//! static description resolved from a vehicle and a scenario;
-//! [`ThreeDLanding`] is the landing stepping it, in reduced coordinates
-//! (the body's six and one stroke per leg), in named stages
-//! ([`landing`]). Grounds are one type per model ([`ground`]); friction of
-//! all feet is solved together ([`friction`]).
+//! static description resolved from a vehicle and a scenario; an engine
+//! steps it ([`engine`]: one trait, one run loop, the shared [`Frame`]):
 //!
-//! The step is touchdown's own, not Rapier's: Rapier's sequential impulse
-//! solver visits the feet one after another, which breaks mirror symmetry
-//! (2% between mirror legs at a fine step) and leaves the far legs
-//! unconverged in dt; and it was slower than MuJoCo on this booster. The
-//! guide's 3D page (docs/guide/three-d.md) has the measurements.
+//! - [`rapier`] (the default): the body and feet are Rapier bodies, the
+//!   struts Rapier prismatic joints, every contact of the vehicle with the
+//!   ground found by Rapier's collision pipeline;
+//! - [`reduced`]: touchdown's own step in reduced coordinates (the body's
+//!   six and one stroke per leg), the struts held exactly, every foot's
+//!   friction solved together: the fast, exact cross-check.
+//!
+//! Grounds are one type per model and one shape per room ([`ground`]),
+//! shared by both; the guide's 3D page (docs/guide/three-d.md) holds the
+//! two against each other.
 
+pub mod engine;
 pub mod figures;
-pub mod friction;
 pub mod ground;
-pub mod landing;
-mod linalg;
+pub mod rapier;
+pub mod reduced;
 pub mod strut;
 
 use crate::damper::{
     Damper, DamperKind, DamperLaw, DamperSettings, Device, ForceLimitOutcome, StrutSizing,
 };
-use crate::description::{Footpad, GroundModel, Scenario, Vehicle, VelocityFrame};
+use crate::description::{EngineKind, Footpad, GroundModel, Scenario, Vehicle, VelocityFrame};
 use crate::error::Error;
 pub use crate::metrics::EnergyAudit;
 use crate::model::LandingRun;
 use crate::units::series_stiffness;
 use ground::{Ground, Plane, RigidGround, SoilGround, SpringGround, Terrain};
-pub use landing::ThreeDLanding;
 pub use parry3d_f64::math::{Pose, Rotation, Vector};
+pub use rapier::RapierLanding;
+pub use reduced::ReducedLanding;
 use strut::{StrutForce, StrutGeometry};
 
 /// The resolved, static description of a 3D landing.
@@ -71,51 +74,14 @@ pub struct ThreeDModel {
     /// or a test of friction; none unless a study sets one.
     pub push: Option<Push>,
     pub dt_s: f64,
-    /// Physics steps per sample with the viscous device (a device may ask
-    /// for more: [`ThreeDModel::substeps_with`]).
+    /// The engine that steps it.
+    pub engine: EngineKind,
+    /// Physics steps per sample with the viscous device, as the engine
+    /// needs them (a device may ask for more: [`ThreeDModel::substeps_with`]).
     pub substeps: usize,
     pub steps: usize,
     /// How each strut's damper law is sized: the 1-DOF leg it stands for.
     pub sizing: StrutSizing,
-}
-
-/// The most h w a physics step may span of the foot's own mode on its strut
-/// spring, w = sqrt(k / m_reduced): the spring is explicit in the step
-/// (symplectic Euler), stable below 2; 0.5 keeps that mode's phase to
-/// 1% and leaves the booster (h w = 0.055 at 1 ms) one step per sample.
-const FOOT_MODE_STEP: f64 = 0.5;
-
-/// The most physics steps a sample may take: a 3 s landing at 1 ms is
-/// then 300,000 steps, about a second.
-pub const MAX_PHYSICS_STEPS: usize = 100;
-
-/// Physics steps per sample: one, or as many as the foot's mode on its
-/// strut spring needs (the ground, the end stops and the dampers are
-/// implicit and ask for none); refused past [`MAX_PHYSICS_STEPS`].
-fn physics_steps(
-    dt_s: f64,
-    strut_k: f64,
-    foot_mass_kg: f64,
-    body_mass_kg: f64,
-) -> Result<usize, Error> {
-    let reduced = foot_mass_kg * body_mass_kg / (foot_mass_kg + body_mass_kg);
-    let omega = (strut_k / reduced).sqrt();
-    let steps = (dt_s * omega / FOOT_MODE_STEP).ceil().max(1.0);
-    if steps.is_finite() && steps <= MAX_PHYSICS_STEPS as f64 {
-        return Ok(steps as usize);
-    }
-    use crate::field::number;
-    Err(Error::Usage(format!(
-        "the foot's mode on its strut spring (w = sqrt(k / m) = {omega:.4e} rad/s, from \
-         the strut's {strut_k:.4e} N/m between the {} kg foot and the {} kg body) needs \
-         {steps:.3e} physics steps per {} s sample; at most {MAX_PHYSICS_STEPS} are allowed \
-         (dt w <= {}): lower leg.stiffness_n_per_m, raise gear.foot_mass_kg or \
-         leg.mass_kg, or lower --dt",
-        number(foot_mass_kg),
-        number(body_mass_kg),
-        number(dt_s),
-        MAX_PHYSICS_STEPS as f64 * FOOT_MODE_STEP
-    )))
 }
 
 /// Where the body's origin goes for the lowest foot (`feet`, from the
@@ -233,7 +199,18 @@ impl ThreeDModel {
                 )),
             ),
         };
-        let substeps = physics_steps(scenario.sim.dt_s, strut_k, gear.foot_mass_kg, body_mass)?;
+        let engine = scenario.sim.engine;
+        let substeps = match engine {
+            EngineKind::Reduced => {
+                reduced::physics_steps(scenario.sim.dt_s, strut_k, gear.foot_mass_kg, body_mass)?
+            }
+            EngineKind::Rapier => rapier::physics_steps(
+                scenario.sim.dt_s,
+                strut_k,
+                ground.stiffest_n_per_m(),
+                gear.foot_mass_kg,
+            )?,
+        };
         Ok(ThreeDModel {
             struts,
             body_mass_kg: body_mass,
@@ -258,6 +235,7 @@ impl ThreeDModel {
             initial_velocity,
             push: None,
             dt_s: scenario.sim.dt_s,
+            engine,
             substeps,
             steps: scenario.sim.steps(),
             sizing: StrutSizing {
@@ -357,6 +335,9 @@ pub struct Frame {
     pub com: Vector,
     pub com_velocity: Vector,
     pub angvel: Vector,
+    /// The ground's normal force on the body's hull (N): none on an engine
+    /// whose body does not meet the ground.
+    pub hull_normal_n: f64,
     pub legs: Vec<LegFrame>,
 }
 
@@ -398,7 +379,10 @@ pub fn land(
         .map(|_| dampers.build(kind, &sizing))
         .collect();
     let bounds = laws[0].bounds();
-    let (frames, audit) = ThreeDLanding::new(model).run(&mut laws);
+    let (frames, audit) = match model.engine {
+        EngineKind::Reduced => engine::run(ReducedLanding::new(model), &mut laws),
+        EngineKind::Rapier => engine::run(RapierLanding::new(model), &mut laws),
+    };
     (
         LandingRun {
             force_limit: ForceLimitOutcome::sum(laws.iter().map(DamperLaw::force_limit)),

@@ -7,9 +7,9 @@
 
 use super::Touch;
 use crate::description::terrain;
-use parry3d_f64::math::Vector;
+use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query::PointQuery;
-use parry3d_f64::shape::HeightField;
+use parry3d_f64::shape::{HeightField, SharedShape};
 use parry3d_f64::utils::Array2;
 use std::sync::Arc;
 
@@ -47,6 +47,21 @@ impl HeightMap {
             extent,
             source,
         }
+    }
+
+    /// The grid as a collider's shape, and where it sits: parry's frame in
+    /// the world's (its x along world y, y along z, z along x, centred).
+    pub fn shape(&self) -> (SharedShape, Pose) {
+        let turn = Rotation::from_mat3(&parry3d_f64::math::Matrix::from_cols(
+            Vector::Y,
+            Vector::Z,
+            Vector::X,
+        ));
+        let at = Vector::new(self.centre[0], self.centre[1], 0.0);
+        (
+            SharedShape::new(self.field.clone()),
+            Pose::from_parts(at, turn),
+        )
     }
 
     fn local(&self, p: Vector) -> Vector {

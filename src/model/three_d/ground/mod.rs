@@ -86,6 +86,17 @@ impl Ground {
         }
     }
 
+    /// The stiffest branch of the ground's law that an engine applies as a
+    /// force (N/m): the spring's, soil's unloading; none for the rigid
+    /// ground, which an engine holds as a constraint.
+    pub fn stiffest_n_per_m(&self) -> f64 {
+        match self {
+            Ground::Contact(g) => g.law.stiffness_n_per_m,
+            Ground::Series(_) => 0.0,
+            Ground::Soil(g) => g.unloading_n_per_m,
+        }
+    }
+
     /// Coulomb's friction coefficient.
     #[inline]
     pub fn mu(&self) -> f64 {

@@ -7,7 +7,8 @@ use super::heightfield::{HeightMap, clear};
 use super::{Plane, Rock, Touch};
 use crate::description::terrain;
 use crate::error::Error;
-use parry3d_f64::math::Vector;
+use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::shape::SharedShape;
 
 /// What the feet stand on.
 #[derive(Debug, Clone, PartialEq)]
@@ -89,6 +90,24 @@ impl Terrain {
              spacing_m) or move its origin_m",
             extent[0], extent[1], extent[2], extent[3]
         ))
+    }
+
+    /// The ground's parts as colliders' shapes and where each sits, for an
+    /// engine with a collision pipeline: the plane as a half-space, the
+    /// heightfield's grid, each rock as its cap's sphere.
+    pub fn shapes(&self) -> Vec<(SharedShape, Pose)> {
+        let base = match &self.base {
+            Base::Plane(p) => (SharedShape::halfspace(p.normal), Pose::IDENTITY),
+            Base::Heightfield(h) => h.shape(),
+        };
+        std::iter::once(base)
+            .chain(self.rocks.iter().map(|r| {
+                (
+                    SharedShape::ball(r.sphere_radius_m),
+                    Pose::from_translation(r.centre),
+                )
+            }))
+            .collect()
     }
 
     /// Where a spherical foot of `radius` centred at `centre` meets the

@@ -7,21 +7,21 @@
 //! so the joints hold exactly and need no solver. Each step runs in named
 //! stages, as JSBSim's `FGLGear` and MuJoCo's `mj_step` read:
 //!
-//! 1. [`kinematics`](ThreeDLanding::kinematics): where each foot, hip and
+//! 1. [`kinematics`](ReducedLanding::kinematics): where each foot, hip and
 //!    strut axis is, and where each foot touches the ground (done at the
 //!    end of the step before, for the next);
-//! 2. [`choose_coefficients`](ThreeDLanding::choose_coefficients) and
-//!    [`strut_forces`](ThreeDLanding::strut_forces): each law's coefficient
+//! 2. [`choose_coefficients`](ReducedLanding::choose_coefficients) and
+//!    [`strut_forces`](ReducedLanding::strut_forces): each law's coefficient
 //!    from the strut's state at the step's start, then each device's force;
-//! 3. [`assemble`](ThreeDLanding::assemble): the step's matrix (mass plus
+//! 3. [`assemble`](ReducedLanding::assemble): the step's matrix (mass plus
 //!    the implicit stiffness and damping of the struts) and its right-hand
 //!    side (gravity, the struts, the motion's own inertial forces);
-//! 4. [`solve_contacts`](ThreeDLanding::solve_contacts): the ground's
+//! 4. [`solve_contacts`](ReducedLanding::solve_contacts): the ground's
 //!    normal forces and the end stops (implicit springs, active where they
 //!    push), then Coulomb friction of all feet together;
-//! 5. [`book`](ThreeDLanding::book): the forces each leg felt and the work
+//! 5. [`book`](ReducedLanding::book): the forces each leg felt and the work
 //!    each force did, on the step's start kinematics;
-//! 6. [`integrate`](ThreeDLanding::integrate): positions from the new
+//! 6. [`integrate`](ReducedLanding::integrate): positions from the new
 //!    velocities (semi-implicit Euler).
 //!
 //! Stiff forces are linearly implicit (the force at the step's end, to first
@@ -31,17 +31,61 @@
 //! would damp; the model takes steps short enough for the foot's mode on
 //! its spring (`physics_steps` in the model).
 
-use super::friction::{FrictionProblem, FrictionSolver};
+pub mod friction;
+mod linalg;
+
+use super::engine::Engine;
 use super::ground::{NormalLaw, RigidGround, Touch};
-use super::linalg::{ArrowSystem, Projected, Row};
 use super::strut::StrutForce;
 use super::{Frame, LegFrame, ThreeDModel};
 use crate::damper::device::{DeviceState, ImplicitForce};
 use crate::damper::{Damper, DamperLaw, Device, StrutState};
 use crate::description::Footpad;
+use crate::error::Error;
 use crate::metrics::EnergyAudit;
 use crate::units::GRAVITY;
+use friction::{FrictionProblem, FrictionSolver};
+use linalg::{ArrowSystem, Projected, Row};
 use parry3d_f64::math::{Matrix, Pose, Rotation, Vector};
+
+/// The most h w a physics step may span of the foot's own mode on its strut
+/// spring, w = sqrt(k / m_reduced): the spring is explicit in the step
+/// (symplectic Euler), stable below 2; 0.5 keeps that mode's phase to
+/// 1% and leaves the booster (h w = 0.055 at 1 ms) one step per sample.
+const FOOT_MODE_STEP: f64 = 0.5;
+
+/// The most physics steps a sample may take: a 3 s landing at 1 ms is
+/// then 300,000 steps, about a second.
+pub const MAX_PHYSICS_STEPS: usize = 100;
+
+/// Physics steps per sample: one, or as many as the foot's mode on its
+/// strut spring needs (the ground, the end stops and the dampers are
+/// implicit and ask for none); refused past [`MAX_PHYSICS_STEPS`].
+pub fn physics_steps(
+    dt_s: f64,
+    strut_k: f64,
+    foot_mass_kg: f64,
+    body_mass_kg: f64,
+) -> Result<usize, Error> {
+    let reduced = foot_mass_kg * body_mass_kg / (foot_mass_kg + body_mass_kg);
+    let omega = (strut_k / reduced).sqrt();
+    let steps = (dt_s * omega / FOOT_MODE_STEP).ceil().max(1.0);
+    if steps.is_finite() && steps <= MAX_PHYSICS_STEPS as f64 {
+        return Ok(steps as usize);
+    }
+    use crate::field::number;
+    Err(Error::Usage(format!(
+        "the foot's mode on its strut spring (w = sqrt(k / m) = {omega:.4e} rad/s, from \
+         the strut's {strut_k:.4e} N/m between the {} kg foot and the {} kg body) needs \
+         {steps:.3e} physics steps per {} s sample; at most {MAX_PHYSICS_STEPS} are allowed \
+         (dt w <= {}): lower leg.stiffness_n_per_m, raise gear.foot_mass_kg or \
+         leg.mass_kg, or lower --dt",
+        number(foot_mass_kg),
+        number(body_mass_kg),
+        number(dt_s),
+        MAX_PHYSICS_STEPS as f64 * FOOT_MODE_STEP
+    )))
+}
 
 /// Where one leg is at the start of a step.
 #[derive(Debug, Clone, Copy)]
@@ -133,7 +177,7 @@ fn world_inertia(rotation: &Matrix, principal: Vector) -> Matrix {
 }
 
 /// A landing in progress: state, per-step outputs and workspaces.
-pub struct ThreeDLanding<'m> {
+pub struct ReducedLanding<'m> {
     pub model: &'m ThreeDModel,
     // State.
     t_s: f64,
@@ -191,7 +235,7 @@ struct Scratch {
     l: Vec<f64>,
 }
 
-impl<'m> ThreeDLanding<'m> {
+impl<'m> ReducedLanding<'m> {
     pub fn new(model: &'m ThreeDModel) -> Self {
         let n = model.legs();
         let pose = model.initial_pose;
@@ -212,7 +256,7 @@ impl<'m> ThreeDLanding<'m> {
                 })
             })
             .collect();
-        let mut landing = ThreeDLanding {
+        let mut landing = ReducedLanding {
             model,
             t_s: 0.0,
             com: pose.transform_point(model.body_com),
@@ -253,67 +297,6 @@ impl<'m> ThreeDLanding<'m> {
             self.com - self.rotation * self.model.body_com,
             self.rotation,
         )
-    }
-
-    /// Land under one law per strut, recording a frame per sample.
-    pub fn run(self, laws: &mut [Damper]) -> (Vec<Frame>, EnergyAudit) {
-        self.run_observed(laws, |_| {})
-    }
-
-    /// [`run`](Self::run), showing `observe` the landing after every
-    /// physics step.
-    pub fn run_observed(
-        mut self,
-        laws: &mut [Damper],
-        mut observe: impl FnMut(&Self),
-    ) -> (Vec<Frame>, EnergyAudit) {
-        let m = self.model;
-        self.devices = laws.iter().map(DamperLaw::device).collect();
-        let substeps = m.substeps_with(&self.devices);
-        let h = m.dt_s / substeps as f64;
-        let mut frames = Vec::with_capacity(m.steps + 1);
-        self.audit.initial_j = self.energy();
-        // Touchdown's sample pairs the state with the coefficient the laws
-        // would choose from it (asked of copies: the first step asks again).
-        for ((leg, law), kin) in self.legs.iter_mut().zip(laws.iter()).zip(&self.kin) {
-            let mut probe = *law;
-            leg.force.c_ns_per_m = probe.coefficient(&kin.strut);
-        }
-        frames.push(self.frame(0.0));
-        for step in 1..=m.steps {
-            for _ in 0..substeps {
-                self.step(laws, h);
-                observe(&self);
-            }
-            frames.push(self.frame(step as f64 * m.dt_s));
-            // Lying on its side, the body (which does not touch the ground
-            // itself) would sink through it: the landing is over.
-            if frames.last().is_some_and(|f| f.tilt_deg() > LYING_DEG) {
-                break;
-            }
-            // Off a heightfield there is no ground: stopped, and reported.
-            if frames
-                .last()
-                .is_some_and(|f| m.leg_off_terrain(f).is_some())
-            {
-                break;
-            }
-        }
-        let mut audit = self.audit;
-        audit.final_j = self.energy();
-        // What soil kept is its permanent sets' work, in closed form from
-        // each foot's deepest: the rest of the ground's work stays booked
-        // to the ground, so the residual checks the step's soil too.
-        audit.soil_j = self.deepest.iter().map(|&d| m.ground.kept_j(d)).sum();
-        audit.ground_j -= audit.soil_j;
-        audit.residual_j = audit.initial_j
-            - audit.final_j
-            - audit.damper_j
-            - audit.ground_j
-            - audit.soil_j
-            - audit.friction_j
-            - audit.end_stop_j;
-        (frames, audit)
     }
 
     /// Steps whose friction did not converge (none, on every landing the
@@ -773,6 +756,7 @@ impl<'m> ThreeDLanding<'m> {
             com: self.com,
             com_velocity: self.linvel,
             angvel: self.angvel,
+            hull_normal_n: 0.0,
             legs: self
                 .kin
                 .iter()
@@ -800,8 +784,43 @@ impl<'m> ThreeDLanding<'m> {
     }
 }
 
-/// Past this tilt the booster lies on its side and the run stops (deg).
-const LYING_DEG: f64 = 90.0;
+impl Engine for ReducedLanding<'_> {
+    const HULL_CONTACT: bool = false;
+
+    fn model(&self) -> &ThreeDModel {
+        self.model
+    }
+
+    fn start(&mut self, devices: &[Device]) {
+        self.devices = devices.to_vec();
+    }
+
+    fn step(&mut self, laws: &mut [Damper], h: f64) {
+        ReducedLanding::step(self, laws, h);
+    }
+
+    fn frame(&self, t: f64) -> Frame {
+        ReducedLanding::frame(self, t)
+    }
+
+    fn energy(&self) -> f64 {
+        ReducedLanding::energy(self)
+    }
+
+    fn books(&self) -> EnergyAudit {
+        let mut audit = self.audit;
+        // What soil kept is its permanent sets' work, in closed form from
+        // each foot's deepest: the rest of the ground's work stays booked
+        // to the ground, so the residual checks the step's soil too.
+        audit.soil_j = self
+            .deepest
+            .iter()
+            .map(|&d| self.model.ground.kept_j(d))
+            .sum();
+        audit.ground_j -= audit.soil_j;
+        audit
+    }
+}
 
 #[cfg(test)]
 mod tests {
@@ -818,7 +837,7 @@ mod tests {
         let booster = Vehicle::load("booster").unwrap();
         let model =
             ThreeDModel::new(&booster, &Scenario::nominal(), GroundModel::Contact, 0.6).unwrap();
-        let mut landing = ThreeDLanding::new(&model);
+        let mut landing = ReducedLanding::new(&model);
         landing.rotation = Rotation::IDENTITY;
         landing.angvel = Vector::ZERO;
         landing.linvel = Vector::new(0.0, 0.0, -3.0);

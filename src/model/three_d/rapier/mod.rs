@@ -1,0 +1,987 @@
+//! The 3D landing stepped by Rapier (rapier3d-f64): the booster's body and
+//! each foot are Rapier bodies, each strut a Rapier prismatic joint with its
+//! end stops as the joint's limits, gravity Rapier's; the strut's force is
+//! the project's own spring and damper law, applied to the body at the hip
+//! and to the foot along the strut each step.
+//!
+//! Rapier's collision pipeline finds every contact of the vehicle (the feet
+//! as balls, the body as a cylinder) with the ground (a half-space, the
+//! heightfield, the rocks). On the compliant grounds (`contact`, `soil`)
+//! the ground's own law and Coulomb friction push back ([`contact`]); on
+//! the rigid `series` ground Rapier's own contact does, made stiff enough
+//! that its softness adds no spring the file does not name.
+//!
+//! Each step runs in named stages, as the reduced step's:
+//! 1. [`kinematics`](RapierLanding::kinematics): each strut's stroke, rate
+//!    and the body's rate at the hip, read from the bodies' poses;
+//! 2. [`ground_forces`](RapierLanding::ground_forces): the ground's push and
+//!    friction at every contact point;
+//! 3. [`strut_forces`](RapierLanding::strut_forces): each law's coefficient
+//!    and each device's force, applied along the strut;
+//! 4. Rapier's step (joints, native contacts, integration);
+//! 5. [`book`](RapierLanding::book): what each leg felt, and each force's
+//!    work over the step.
+
+mod contact;
+
+use super::engine::Engine;
+use super::strut::StrutForce;
+use super::{Frame, LegFrame, ThreeDModel};
+use crate::damper::device::DeviceState;
+use crate::damper::{Damper, DamperLaw, Device, StrutState};
+use crate::description::{Footpad, GroundModel};
+use crate::error::Error;
+use crate::metrics::EnergyAudit;
+use crate::units::GRAVITY;
+use contact::{GroundPoint, PointKey, PointMemory, coulomb};
+use rapier3d_f64::prelude::*;
+
+/// The most h w a physics step may span of a mode Rapier steps explicitly
+/// here (the foot on its strut spring or on the ground's, symplectic Euler,
+/// stable below 2): 0.5 keeps its phase to 1%.
+const EXPLICIT_MODE_STEP: f64 = 0.5;
+
+/// The friction element's stiffness as h^2 k / m on the lightest mass it
+/// moves: its mode at h w = sqrt(2), stable (below 2) and stiff enough that
+/// a foot sticking creeps by under a millimetre.
+const FRICTION_MODE: f64 = 2.0;
+
+/// How far ahead of a touch Rapier reports a contact (m): more than a foot
+/// moves in a step at 40 m/s.
+const PREDICTION_M: f64 = 0.1;
+
+/// The most physics steps a sample may take.
+pub const MAX_PHYSICS_STEPS: usize = 100;
+
+/// Physics steps per sample on Rapier for a foot of `foot_mass_kg` on a
+/// strut of `strut_k` and a ground whose stiffest branch is `ground_k`:
+/// one, or as many as the explicit modes need; refused past
+/// [`MAX_PHYSICS_STEPS`].
+pub fn physics_steps(
+    dt_s: f64,
+    strut_k: f64,
+    ground_k: f64,
+    foot_mass_kg: f64,
+) -> Result<usize, Error> {
+    let omega = ((strut_k + ground_k) / foot_mass_kg).sqrt();
+    let steps = (dt_s * omega / EXPLICIT_MODE_STEP).ceil().max(1.0);
+    if steps.is_finite() && steps <= MAX_PHYSICS_STEPS as f64 {
+        return Ok(steps as usize);
+    }
+    use crate::field::number;
+    Err(Error::Usage(format!(
+        "on the rapier engine the foot's mode on its strut and ground springs (w = {omega:.4e} \
+         rad/s, from {} N/m on the {} kg foot) needs {steps:.3e} physics steps per {} s \
+         sample; at most {MAX_PHYSICS_STEPS} are allowed: lower ground.stiffness or \
+         leg.stiffness_n_per_m, raise gear.foot_mass_kg, lower --dt, or land with \
+         --engine reduced (its ground is implicit)",
+        number(strut_k + ground_k),
+        number(foot_mass_kg),
+        number(dt_s),
+    )))
+}
+
+/// A strut's damper as its step solves it: linear in the rate the step
+/// ends with (`d0 + slope u'`), or Bingham's, linear on each piece.
+#[derive(Debug, Clone, Copy)]
+enum StrutDamper {
+    Linear(f64, f64),
+    Bingham { c0: f64, yield_n: f64, v_eps: f64 },
+}
+
+/// One strut's step as stage 3 solves it.
+#[derive(Debug, Clone, Copy)]
+struct StrutStep {
+    leg: usize,
+    /// The law's coefficient this step (N s/m).
+    c: f64,
+    spring: f64,
+    /// The strut's push the step before (N).
+    before: f64,
+    /// How readily the foot (1 / kg; none where the rigid ground holds it)
+    /// and the body at the hip give along the strut.
+    foot_mobility: f64,
+    body_mobility: f64,
+    /// The explicit pushes on the foot along the strut: its weight,
+    /// friction, and the ground but at its deepest contact (N).
+    explicit: f64,
+    /// The deepest contact's normal and its law at the step's end,
+    /// N = push + gain r', r' the foot's rate into the ground.
+    ground: Option<(Vector, f64, f64)>,
+    deepest: Option<usize>,
+    damper: StrutDamper,
+    /// The damper's force and the ground's (if in), once solved (N).
+    solved: (f64, Option<f64>),
+}
+
+impl StrutStep {
+    /// The ground's whole push on the foot (N), with the deepest contact's
+    /// normal force as solved.
+    fn ground_push(&self, points: &[GroundPoint]) -> Vector {
+        let mut push = Vector::ZERO;
+        for (j, p) in points.iter().enumerate() {
+            if p.law.is_none() || !self.is_foot_of(p) {
+                continue;
+            }
+            let normal = match (Some(j) == self.deepest, self.solved.1) {
+                (true, Some(n)) => n,
+                _ => p.normal_n,
+            };
+            push += p.normal * normal + p.friction;
+        }
+        push
+    }
+
+    fn is_foot_of(&self, p: &GroundPoint) -> bool {
+        p.leg == Some(self.leg)
+    }
+
+    /// Backward Euler along the strut: the stroke rate u' the step ends
+    /// with, from where the body's motion (its last step's acceleration at
+    /// the strut, `accel`, and `others`, the other struts' changes) and the
+    /// explicit forces leave it; the damper at u', and the ground's push at
+    /// the foot's rate in, r' = r + slant (u' - u) less the body's share.
+    fn solve(
+        &self,
+        kin: &LegKinematics,
+        accel: Vector,
+        others: f64,
+        points: &[GroundPoint],
+        h: f64,
+    ) -> (f64, Option<f64>) {
+        let (a, u) = (kin.axis, kin.strut.stroke_rate);
+        let (p, q) = (self.foot_mobility, self.foot_mobility + self.body_mobility);
+        // The foot pushed up the strut closes it; the body's own change is
+        // the strut's, implicitly.
+        let free = u + h
+            * (accel.dot(a) + others + self.before * self.body_mobility
+                - self.spring * q
+                - self.explicit * p);
+        let ground = self.ground.zip(self.deepest).map(|((n, push, gain), j)| {
+            let rate = -(points[j].velocity + accel * h).dot(n);
+            (a.dot(n), push, gain, rate)
+        });
+        let linear = |d0: f64, slope: f64| {
+            let alone = (free - h * q * d0) / (1.0 + h * q * slope);
+            let Some((s, push, gain, rate)) = ground else {
+                return (d0 + slope * alone, None, alone);
+            };
+            // u' = free - h [s N p + D q], N = push + gain (rate + s (u' - u)).
+            let end = (free - h * s * p * (push + gain * (rate - s * u)) - h * q * d0)
+                / (1.0 + h * s * s * p * gain + h * q * slope);
+            let normal = push + gain * (rate + s * (end - u));
+            if normal > 0.0 {
+                (d0 + slope * end, Some(normal), end)
+            } else {
+                // The ground lets go: it does not pull.
+                (d0 + slope * alone, Some(0.0), alone)
+            }
+        };
+        let (damping, normal, _) = match self.damper {
+            StrutDamper::Linear(d0, slope) => linear(d0, slope),
+            StrutDamper::Bingham { c0, yield_n, v_eps } => {
+                // On the piece of its law the step ends on: linear about
+                // zero rate, c0 v + y sgn v past v_eps.
+                let inner = linear(0.0, c0 + yield_n / v_eps);
+                if inner.2.abs() <= v_eps {
+                    inner
+                } else {
+                    linear(yield_n * inner.2.signum(), c0)
+                }
+            }
+        };
+        (damping, normal)
+    }
+}
+
+/// Where one leg is at the start of a step.
+#[derive(Debug, Clone, Copy)]
+struct LegKinematics {
+    hip: Vector,
+    axis: Vector,
+    foot: Vector,
+    /// The body's velocity where the extended foot would be (m/s).
+    body_velocity: Vector,
+    strut: StrutState,
+}
+
+/// What one leg felt in the last step.
+#[derive(Debug, Clone, Copy, Default)]
+struct LegStep {
+    force: StrutForce,
+    normal_n: f64,
+    ground_normal: Option<Vector>,
+    friction: Vector,
+    side_load_n: f64,
+    in_contact: bool,
+}
+
+/// A landing in progress in a Rapier world.
+pub struct RapierLanding<'m> {
+    pub model: &'m ThreeDModel,
+    world: PhysicsWorld,
+    body: RigidBodyHandle,
+    hull: ColliderHandle,
+    feet: Vec<RigidBodyHandle>,
+    foot_colliders: Vec<ColliderHandle>,
+    grounds: Vec<ColliderHandle>,
+    struts: Vec<ImpulseJointHandle>,
+    /// The compliant grounds push back by their law; the rigid one through
+    /// Rapier's contacts.
+    own_ground: bool,
+    devices: Vec<Device>,
+    device_states: Vec<DeviceState>,
+    kin: Vec<LegKinematics>,
+    legs: Vec<LegStep>,
+    points: Vec<GroundPoint>,
+    memory: Vec<PointMemory>,
+    /// What the points that left for good kept of soil's work (J).
+    soil_kept_j: f64,
+    hull_normal_n: f64,
+    audit: EnergyAudit,
+    /// Each strut's stroke rate at the step's start, for its books (m/s).
+    strut_start_rates: Vec<f64>,
+    /// The body's acceleration at each extended foot over the last step
+    /// (m/s^2): gravity at touchdown.
+    body_accel: Vec<Vector>,
+    /// Stage 3's workspace.
+    strut_steps: Vec<StrutStep>,
+    /// The ground's push on each foot the step before (N).
+    ground_before: Vec<Vector>,
+}
+
+impl<'m> RapierLanding<'m> {
+    pub fn new(model: &'m ThreeDModel) -> Self {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -GRAVITY);
+        let ip = &mut world.integration_parameters;
+        ip.dt = model.dt_s / model.substeps as f64;
+        ip.num_solver_iterations = 1;
+        // No CCD: a foot moves millimetres a step against its 0.3 m radius.
+        ip.max_ccd_substeps = 0;
+        // Fresh manifolds every step, holding their own impulses.
+        ip.contact_recycling = false;
+        ip.contact_clustering = false;
+        ip.normalized_prediction_distance = PREDICTION_M;
+        ip.friction_model = FrictionModel::Coulomb;
+        // The rigid ground holds a foot as a stiff, non-bouncing support:
+        // at 1,000 Hz a 50 kg foot sees 2e9 N/m, 10^4 times the strut.
+        let stiff = SpringCoefficients::new(1000.0, 1.0);
+        ip.contact_softness = stiff;
+        ip.static_contact_softness = stiff;
+        ip.normalized_allowed_linear_error = 1e-6;
+
+        let own_ground = model.ground_model != GroundModel::Series;
+        // The compliant grounds' contacts are found, not solved.
+        let solver = if own_ground {
+            InteractionGroups::none()
+        } else {
+            InteractionGroups::all()
+        };
+        let pose = model.initial_pose;
+        let body = world.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .pose(pose)
+                .linvel(model.initial_velocity)
+                .additional_mass_properties(MassProperties::new(
+                    model.body_com,
+                    model.body_mass_kg,
+                    model.body_inertia,
+                ))
+                .gyroscopic_forces_enabled(true)
+                .can_sleep(false),
+        );
+        // parry's cylinder stands on its y axis: turned onto the body's z,
+        // its base on the hip plane.
+        let hull = world.colliders.insert_with_parent(
+            ColliderBuilder::cylinder(0.5 * model.body_height_m, model.body_radius_m)
+                .position(Pose::from_parts(
+                    Vector::Z * (0.5 * model.body_height_m),
+                    Rotation::from_rotation_arc(Vector::Y, Vector::Z),
+                ))
+                .density(0.0)
+                .friction(model.mu)
+                .restitution(0.0)
+                .solver_groups(solver),
+            body,
+            &mut world.bodies,
+        );
+        let ground_body = world.bodies.insert(RigidBodyBuilder::fixed());
+        let mut grounds = Vec::new();
+        for (shape, at) in model.terrain.shapes() {
+            grounds.push(
+                world.colliders.insert_with_parent(
+                    ColliderBuilder::new(shape)
+                        .position(at)
+                        .friction(model.mu)
+                        .restitution(0.0),
+                    ground_body,
+                    &mut world.bodies,
+                ),
+            );
+        }
+        let foot_inertia = 0.4 * model.foot_mass_kg * model.foot_radius_m.powi(2);
+        let mut feet = Vec::new();
+        let mut foot_colliders = Vec::new();
+        let mut struts = Vec::new();
+        for s in &model.struts {
+            let foot = world.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .pose(Pose::from_parts(
+                        pose.transform_point(s.extended_foot),
+                        pose.rotation,
+                    ))
+                    .linvel(model.initial_velocity)
+                    .additional_mass_properties(MassProperties::new(
+                        Vector::ZERO,
+                        model.foot_mass_kg,
+                        Vector::splat(foot_inertia),
+                    ))
+                    .can_sleep(false),
+            );
+            foot_colliders.push(
+                world.colliders.insert_with_parent(
+                    ColliderBuilder::ball(model.foot_radius_m)
+                        .density(0.0)
+                        .friction(model.mu)
+                        .restitution(0.0)
+                        .solver_groups(solver),
+                    foot,
+                    &mut world.bodies,
+                ),
+            );
+            // The strut: the foot slides on the axis through the extended
+            // foot, compressing toward the hip down to the stroke limit.
+            let mut joint = PrismaticJointBuilder::new(s.axis)
+                .local_anchor1(s.extended_foot)
+                .local_anchor2(Vector::ZERO)
+                .limits([-model.stroke_limit_m, 0.0])
+                .contacts_enabled(false)
+                .build()
+                .data;
+            if model.footpad == Footpad::Ball {
+                // A ball-jointed pad turns freely on the strut's end.
+                joint.locked_axes = JointAxesMask::LIN_Y | JointAxesMask::LIN_Z;
+            }
+            struts.push(world.impulse_joints.insert(body, foot, joint, true));
+            feet.push(foot);
+        }
+        // A step of no length applies the changes and finds the contacts
+        // of the touchdown pose.
+        let h = world.integration_parameters.dt;
+        world.integration_parameters.dt = 0.0;
+        world.step();
+        world.integration_parameters.dt = h;
+        let n = model.legs();
+        let mut landing = RapierLanding {
+            model,
+            world,
+            body,
+            hull,
+            feet,
+            foot_colliders,
+            grounds,
+            struts,
+            own_ground,
+            devices: vec![Device::Viscous; n],
+            device_states: vec![DeviceState::default(); n],
+            kin: Vec::with_capacity(n),
+            legs: vec![LegStep::default(); n],
+            points: Vec::new(),
+            memory: Vec::new(),
+            soil_kept_j: 0.0,
+            hull_normal_n: 0.0,
+            audit: EnergyAudit::default(),
+            strut_start_rates: vec![0.0; n],
+            body_accel: vec![Vector::new(0.0, 0.0, -GRAVITY); n],
+            strut_steps: Vec::with_capacity(n),
+            ground_before: vec![Vector::ZERO; n],
+        };
+        landing.kinematics();
+        landing.find_contacts();
+        landing
+    }
+
+    /// The booster's body in the world.
+    fn body(&self) -> &RigidBody {
+        &self.world.bodies[self.body]
+    }
+
+    /// Stage 1: each strut's stroke and rates, from the bodies' poses: the
+    /// foot's distance back up the axis from the extended foot, and the
+    /// two ends' velocities along it.
+    fn kinematics(&mut self) {
+        let body = &self.world.bodies[self.body];
+        let pose = *body.position();
+        self.kin.clear();
+        for (s, f) in self.model.struts.iter().zip(&self.feet) {
+            let foot = &self.world.bodies[*f];
+            let axis = pose.rotation * s.axis;
+            let extended = pose.transform_point(s.extended_foot);
+            let hip = pose.transform_point(s.hip);
+            let centre = foot.translation();
+            self.kin.push(LegKinematics {
+                hip,
+                axis,
+                foot: centre,
+                body_velocity: body.velocity_at_point(extended),
+                strut: StrutState {
+                    stroke: (extended - centre).dot(axis),
+                    stroke_rate: (body.velocity_at_point(extended) - foot.linvel()).dot(axis),
+                    body_rate: body.velocity_at_point(hip).dot(axis),
+                },
+            });
+        }
+    }
+
+    /// Every contact point of the vehicle with the ground, at the pose the
+    /// next step starts from, from Rapier's manifolds; each with its
+    /// memory (`memory[j]` is `points[j]`'s).
+    fn find_contacts(&mut self) {
+        let m = self.model;
+        self.points.clear();
+        let mut before = std::mem::take(&mut self.memory);
+        let bodies = &self.world.bodies;
+        for &ground in &self.grounds {
+            let ground_pose = *self.world.colliders[ground].position();
+            for pair in self.world.narrow_phase.contact_pairs_with(ground) {
+                let PairContacts::Rigid(contacts) = &pair.contacts else {
+                    continue;
+                };
+                let ground_first = pair.collider1 == ground;
+                let vehicle = if ground_first {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                let leg = self.foot_colliders.iter().position(|c| *c == vehicle);
+                let collider = &self.world.colliders[vehicle];
+                let (Some(owner), true) =
+                    (collider.parent(), leg.is_some() || vehicle == self.hull)
+                else {
+                    continue;
+                };
+                let on = &bodies[owner];
+                let vehicle_pose = *collider.position();
+                let first = self.points.len();
+                for manifold in &contacts.manifolds {
+                    let local_n = if ground_first {
+                        manifold.local_n1
+                    } else {
+                        manifold.local_n2
+                    };
+                    // The normal out of the ground, toward the vehicle.
+                    let normal = (ground_pose.rotation * local_n).normalize();
+                    for c in &manifold.points {
+                        let (on_ground, on_vehicle, fids) = if ground_first {
+                            (c.local_p1, c.local_p2, (c.fid1, c.fid2))
+                        } else {
+                            (c.local_p2, c.local_p1, (c.fid2, c.fid1))
+                        };
+                        let ground_point = ground_pose.transform_point(on_ground);
+                        // A ball's point nearest the ground is exact at
+                        // any pose; the hull's rides with the body.
+                        let point = match leg {
+                            Some(i) => self.kin[i].foot - normal * m.foot_radius_m,
+                            None => vehicle_pose.transform_point(on_vehicle),
+                        };
+                        let depth = (ground_point - point).dot(normal);
+                        // A foot is a ball: one contact on each part of the
+                        // ground, its deepest (two triangles of a
+                        // heightfield under it are one surface); the hull
+                        // keeps every point.
+                        if leg.is_some() && self.points.len() > first {
+                            if depth <= self.points[first].depth {
+                                continue;
+                            }
+                            self.points.truncate(first);
+                            before.push(self.memory.pop().expect("a memory per point"));
+                        }
+                        let friction_point = match (leg, m.footpad) {
+                            (Some(i), Footpad::Ball) => self.kin[i].foot,
+                            _ => point,
+                        };
+                        let key = PointKey {
+                            vehicle,
+                            ground,
+                            feature: match leg {
+                                Some(_) => (0, 0),
+                                None => (fids.0.0, fids.1.0),
+                            },
+                        };
+                        let memory = match before.iter().position(|p| p.key == key) {
+                            Some(at) => before.swap_remove(at),
+                            None => PointMemory {
+                                key,
+                                friction: Vector::ZERO,
+                                touching: false,
+                                deepest: 0.0,
+                            },
+                        };
+                        self.memory.push(memory);
+                        self.points.push(GroundPoint {
+                            body: owner,
+                            leg,
+                            point,
+                            friction_point,
+                            normal,
+                            depth,
+                            law: None,
+                            normal_n: 0.0,
+                            friction: Vector::ZERO,
+                            trial_friction: Vector::ZERO,
+                            velocity: on.velocity_at_point(point),
+                            friction_velocity: on.velocity_at_point(friction_point),
+                        });
+                    }
+                }
+            }
+        }
+        // A point gone from the manifolds has left the ground: what soil
+        // kept of it is booked, and it starts afresh if it comes back.
+        self.soil_kept_j += before
+            .iter()
+            .map(|p| m.ground.kept_j(p.deepest))
+            .sum::<f64>();
+    }
+
+    /// The lightest mass the friction element at a point moves, along the
+    /// worst tangent (kg): a foot moves alone along its strut's share of
+    /// the ground plane; across the strut it moves the body, which turns
+    /// about its centre of mass and which every point in the ground pushes
+    /// on at once (`sharing` of them), so each spring gets its share.
+    fn friction_mass(&self, p: &GroundPoint, sharing: usize) -> f64 {
+        let m = self.model;
+        let r = p.point - self.body().center_of_mass();
+        let lightest = m.body_inertia.min_element();
+        let body = sharing as f64 * (1.0 / m.body_mass_kg + r.length_squared() / lightest);
+        let foot = match p.leg {
+            Some(i) => (1.0 - self.kin[i].axis.dot(p.normal).powi(2)) / m.foot_mass_kg,
+            None => 0.0,
+        };
+        1.0 / (foot + body)
+    }
+
+    /// Stage 2: the ground's law and friction at every contact point, at
+    /// the step's start; the hull's applied. A foot's deepest contact is
+    /// solved with its strut in stage 3.
+    fn ground_forces(&mut self, h: f64) {
+        if !self.own_ground {
+            return;
+        }
+        let m = self.model;
+        let mu = m.ground.mu();
+        let in_ground = |p: &GroundPoint| {
+            let rate = -p.velocity.dot(p.normal);
+            p.depth > 0.0 || (p.leg.is_some() && p.depth + h * rate > 0.0)
+        };
+        let sharing = self.points.iter().filter(|p| in_ground(p)).count();
+        for j in 0..self.points.len() {
+            let p = self.points[j];
+            let memory = &mut self.memory[j];
+            let rate = -p.velocity.dot(p.normal);
+            // In the ground by the step's end: a foot solved with its strut
+            // meets the ground within the step it reaches it in.
+            if !in_ground(&p) {
+                memory.friction = Vector::ZERO;
+                memory.touching = false;
+                continue;
+            }
+            memory.deepest = memory.deepest.max(p.depth);
+            // Short of the ground, the law it meets (soil's loading branch
+            // where it is virgin), at the depth to go.
+            let (law, d) = m.ground.law_at(p.depth.max(0.0), memory.deepest);
+            let d = d + p.depth.min(0.0);
+            let normal = law.force(d, rate);
+            // The material point's slip over the last step, answered by the
+            // element's spring (as the step moved the point: symplectic
+            // Euler, by the velocity the step ended with).
+            let stiffness = FRICTION_MODE * self.friction_mass(&p, sharing) / (h * h);
+            let memory = &mut self.memory[j];
+            let trial = if memory.touching {
+                memory.friction - p.friction_velocity * (stiffness * h)
+            } else {
+                Vector::ZERO
+            };
+            memory.touching = true;
+            let friction = coulomb(trial, p.normal, mu * normal);
+            self.memory[j].friction = friction;
+            let point = &mut self.points[j];
+            point.law = Some((law, d));
+            point.normal_n = normal;
+            point.friction = friction;
+            point.trial_friction = trial;
+            if p.leg.is_none() {
+                let body = &mut self.world.bodies[p.body];
+                body.add_force_at_point(p.normal * normal, p.point, false);
+                body.add_force_at_point(friction, p.friction_point, false);
+            }
+        }
+    }
+
+    /// Stage 3: each law's coefficient from its strut's state at the step's
+    /// start and each device's force, applied along the strut, equal and
+    /// opposite at the hip and the foot; with the ground under the foot.
+    ///
+    /// The damper and the ground's push on the foot are implicit along the
+    /// strut: the forces at the rates the step ends with, once the step's
+    /// other forces (the spring, friction) have acted on the foot and the
+    /// body at the hip, as backward Euler has it for the strut alone: two
+    /// unknowns, the stroke rate and the foot's rate into the ground, tied
+    /// by the strut's slant to the ground. A viscous damper's c / m_foot is
+    /// ~1,000/s, and the ground's damping ~400/s, past what an explicit
+    /// force holds accurately at 1 ms; and every strut's force is settled
+    /// before Rapier's solver visits the joints, so none depends on the
+    /// order it visits them in (a joint motor would: 5e-4 between mirror
+    /// legs). Bingham's force is solved on the piece of its law the step
+    /// ends on; a hysteretic device's is its force at the step's middle,
+    /// held (as in the reduced step).
+    fn strut_forces(&mut self, laws: &mut [Damper], h: f64) {
+        let m = self.model;
+        let k = m.strut_stiffness_n_per_m;
+        let mu = m.ground.mu();
+        let body = &self.world.bodies[self.body];
+        let (com, rotation) = (body.center_of_mass(), body.position().rotation);
+        let inverse_inertia = |x: Vector| rotation * ((rotation.inverse() * x) / m.body_inertia);
+        let mut struts = std::mem::take(&mut self.strut_steps);
+        struts.clear();
+        for i in 0..self.kin.len() {
+            let kin = self.kin[i];
+            // A foot the rigid ground holds this step (Rapier's contact
+            // stops it) does not give.
+            let held = !self.own_ground
+                && self
+                    .points
+                    .iter()
+                    .any(|p| p.leg == Some(i) && p.depth - h * p.velocity.dot(p.normal) > 0.0);
+            // The foot's deepest contact, solved with the strut; the rest of
+            // the ground's push on it is explicit.
+            let deepest = (0..self.points.len())
+                .filter(|&j| self.points[j].leg == Some(i) && self.points[j].law.is_some())
+                .max_by(|&x, &y| self.points[x].depth.total_cmp(&self.points[y].depth));
+            // The foot's weight, friction, and the ground but at its deepest.
+            let explicit: Vector = (0..self.points.len())
+                .filter(|&j| self.points[j].leg == Some(i))
+                .map(|j| {
+                    let p = &self.points[j];
+                    let normal = if Some(j) == deepest { 0.0 } else { p.normal_n };
+                    p.friction + p.normal * normal
+                })
+                .sum::<Vector>()
+                + Vector::new(0.0, 0.0, -GRAVITY * m.foot_mass_kg);
+            let c = laws[i].coefficient(&kin.strut);
+            let u = kin.strut.stroke_rate;
+            let damper = match self.devices[i] {
+                Device::Viscous => StrutDamper::Linear(0.0, c),
+                Device::Bingham(b) => StrutDamper::Bingham {
+                    c0: b.c0,
+                    yield_n: b.yield_force(c),
+                    v_eps: b.v_eps,
+                },
+                device => {
+                    let (force, next) = device.step_force(c, u, self.device_states[i], h, u);
+                    self.device_states[i] = next;
+                    StrutDamper::Linear(force.force_n, 0.0)
+                }
+            };
+            let a = kin.axis;
+            let lever = (kin.hip - com).cross(a);
+            struts.push(StrutStep {
+                leg: i,
+                c,
+                spring: k * kin.strut.stroke,
+                before: self.legs[i].force.total_n(),
+                foot_mobility: if held { 0.0 } else { 1.0 / m.foot_mass_kg },
+                body_mobility: 1.0 / m.body_mass_kg + lever.dot(inverse_inertia(lever)),
+                explicit: explicit.dot(a),
+                ground: deepest.map(|j| {
+                    let p = &self.points[j];
+                    let (law, d) = p.law.expect("a contact in the ground has its law");
+                    (
+                        p.normal,
+                        law.stiffness_n_per_m * d,
+                        law.damping_ns_per_m + h * law.stiffness_n_per_m,
+                    )
+                }),
+                deepest,
+                damper,
+                solved: (0.0, None),
+            });
+        }
+        // Two sweeps, every strut at once (no order, so no leg first): the
+        // first takes the body to move on as over the last step but for
+        // each strut's own change; the second adds what the others' changes
+        // do to the body at each strut: their pushes, and the ground's
+        // pushes across their struts, which their joints hand to the body.
+        for sweep in 0..2 {
+            let changes: Vec<(f64, Vector)> = struts
+                .iter()
+                .enumerate()
+                .map(|(j, s)| {
+                    let a = self.kin[j].axis;
+                    let ground = s.ground_push(&self.points) - self.ground_before[j];
+                    (s.spring + s.solved.0 - s.before, ground - a * ground.dot(a))
+                })
+                .collect();
+            for i in 0..struts.len() {
+                let kin = &self.kin[i];
+                let at = (kin.hip - com).cross(kin.axis);
+                let others = if sweep == 0 {
+                    0.0
+                } else {
+                    // The body's answer at strut i to a push F at a point r
+                    // (from the centre of mass): a_i . F / M + (r_i x a_i) .
+                    // I^-1 (r x F); a strut's push is -dF a_j at its hip.
+                    let answer = |r: Vector, f: Vector| {
+                        kin.axis.dot(f) / m.body_mass_kg + at.dot(inverse_inertia(r.cross(f)))
+                    };
+                    (0..struts.len())
+                        .map(|j| {
+                            let (push, across) = changes[j];
+                            let strut = if j == i {
+                                0.0
+                            } else {
+                                answer(self.kin[j].hip - com, -self.kin[j].axis * push)
+                            };
+                            strut + answer(self.kin[j].foot - com, across)
+                        })
+                        .sum()
+                };
+                let accel = self.body_accel[i];
+                let s = &struts[i];
+                let solved = s.solve(kin, accel, others, &self.points, h);
+                struts[i].solved = solved;
+            }
+        }
+        for (i, st) in struts.iter().enumerate() {
+            let kin = self.kin[i];
+            let (damping, normal) = st.solved;
+            self.legs[i].force = StrutForce {
+                c_ns_per_m: st.c,
+                spring_n: st.spring,
+                damping_n: damping,
+            };
+            self.strut_start_rates[i] = kin.strut.stroke_rate;
+            let push = kin.axis * (st.spring + damping);
+            self.world.bodies[self.body].add_force_at_point(-push, kin.hip, false);
+            let foot = self.feet[i];
+            self.world.bodies[foot].add_force(push, false);
+            if let (Some(j), Some(normal)) = (st.deepest, normal) {
+                // Friction is held to the normal force the step applies.
+                let p = &mut self.points[j];
+                p.normal_n = normal;
+                p.friction = coulomb(p.trial_friction, p.normal, mu * normal);
+                self.memory[j].friction = p.friction;
+            }
+            for p in self
+                .points
+                .iter()
+                .filter(|p| p.leg == Some(i) && p.law.is_some())
+            {
+                let b = &mut self.world.bodies[foot];
+                b.add_force_at_point(p.normal * p.normal_n, p.point, false);
+                b.add_force_at_point(p.friction, p.friction_point, false);
+            }
+            self.ground_before[i] = st.ground_push(&self.points);
+        }
+        self.strut_steps = struts;
+    }
+
+    /// Stage 5: what each leg felt over the step, and each force's work, as
+    /// its impulse times the mean of the start and end velocities along it.
+    fn book(&mut self, h: f64) {
+        let before: Vec<Vector> = self.kin.iter().map(|k| k.body_velocity).collect();
+        self.kinematics();
+        for ((a, k), v) in self.body_accel.iter_mut().zip(&self.kin).zip(before) {
+            *a = (k.body_velocity - v) / h;
+        }
+        for (i, leg) in self.legs.iter_mut().enumerate() {
+            let rate_mid = 0.5 * (self.strut_start_rates[i] + self.kin[i].strut.stroke_rate);
+            let joint = self
+                .world
+                .impulse_joints
+                .get(self.struts[i])
+                .expect("a strut per leg");
+            self.audit.damper_j += leg.force.damping_n * rate_mid * h;
+            // The impulses on the foot's frame: along the axis, the end
+            // stops' (the limits); across it, the joint holding the foot.
+            let imp = joint.impulses;
+            leg.side_load_n = imp[1].hypot(imp[2]) / h;
+            let stop = imp[0];
+            if stop != 0.0 {
+                // The limit's impulse acts on the foot along the axis's
+                // negative (the joint's coordinate is -stroke).
+                self.audit.end_stop_j += stop * rate_mid;
+            }
+            leg.normal_n = 0.0;
+            leg.friction = Vector::ZERO;
+            leg.in_contact = false;
+            leg.ground_normal = None;
+        }
+        self.hull_normal_n = 0.0;
+        let bodies = &self.world.bodies;
+        for p in &self.points {
+            let b = &bodies[p.body];
+            let v_mid = 0.5 * (p.velocity + b.velocity_at_point(p.point));
+            let vf_mid = 0.5 * (p.friction_velocity + b.velocity_at_point(p.friction_point));
+            self.audit.ground_j -= p.normal_n * p.normal.dot(v_mid) * h;
+            self.audit.friction_j -= p.friction.dot(vf_mid) * h;
+            match p.leg {
+                Some(i) => {
+                    let leg = &mut self.legs[i];
+                    leg.normal_n += p.normal_n;
+                    leg.friction += p.friction;
+                    leg.in_contact |= p.normal_n > 0.0;
+                    leg.ground_normal = Some(p.normal);
+                }
+                None => self.hull_normal_n += p.normal_n,
+            }
+        }
+        if !self.own_ground {
+            self.book_native_contacts(h);
+        }
+    }
+
+    /// The rigid ground's pushes, from Rapier's contact impulses: each leg's
+    /// normal force and friction, the hull's, and their work.
+    fn book_native_contacts(&mut self, h: f64) {
+        for &ground in &self.grounds {
+            for pair in self.world.narrow_phase.contact_pairs_with(ground) {
+                let PairContacts::Rigid(contacts) = &pair.contacts else {
+                    continue;
+                };
+                let vehicle = if pair.collider1 == ground {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                let leg = self.foot_colliders.iter().position(|c| *c == vehicle);
+                for manifold in &contacts.manifolds {
+                    let n = manifold.data.normal;
+                    let sign = if pair.collider1 == ground { 1.0 } else { -1.0 };
+                    let normal: f64 = manifold.points.iter().map(|c| c.data.impulse).sum();
+                    let normal = normal / h;
+                    match leg {
+                        Some(i) => {
+                            let l = &mut self.legs[i];
+                            l.normal_n += normal;
+                            l.in_contact |= normal > 0.0;
+                            l.ground_normal = Some(n * sign);
+                        }
+                        None => self.hull_normal_n += normal,
+                    }
+                }
+            }
+        }
+    }
+
+    /// Kinetic and potential energy of the body and feet, plus what the
+    /// struts' springs store (J). The ground's and friction's whole work is
+    /// in their books, what they still hold included.
+    fn energy(&self) -> f64 {
+        let m = self.model;
+        let mut e = 0.0;
+        for h in std::iter::once(&self.body).chain(&self.feet) {
+            let b = &self.world.bodies[*h];
+            e += b.kinetic_energy() + b.mass() * GRAVITY * b.center_of_mass().z;
+        }
+        e + self
+            .kin
+            .iter()
+            .map(|k| 0.5 * m.strut_stiffness_n_per_m * k.strut.stroke.powi(2))
+            .sum::<f64>()
+    }
+
+    fn frame(&self, t: f64) -> Frame {
+        let m = self.model;
+        let body = self.body();
+        let k = m.strut_stiffness_n_per_m;
+        Frame {
+            t_s: t,
+            pose: *body.position(),
+            com: body.center_of_mass(),
+            com_velocity: body.linvel(),
+            angvel: body.angvel(),
+            hull_normal_n: self.hull_normal_n,
+            legs: self
+                .kin
+                .iter()
+                .zip(&self.legs)
+                .enumerate()
+                .map(|(i, (kin, leg))| {
+                    let touching = self
+                        .points
+                        .iter()
+                        .filter(|p| p.leg == Some(i))
+                        .map(|p| p.depth)
+                        .fold(f64::NEG_INFINITY, f64::max);
+                    let ground_normal = leg.ground_normal.unwrap_or_else(|| {
+                        m.terrain
+                            .touch(kin.foot, m.foot_radius_m, m.reach_m(0.0))
+                            .normal
+                    });
+                    LegFrame {
+                        state: kin.strut,
+                        force: StrutForce {
+                            spring_n: k * kin.strut.stroke,
+                            ..leg.force
+                        },
+                        hip: kin.hip,
+                        foot: kin.foot,
+                        ground_normal_n: leg.normal_n,
+                        ground_normal,
+                        friction_n: leg.friction,
+                        side_load_n: leg.side_load_n,
+                        in_contact: leg.in_contact || touching > -1e-6,
+                    }
+                })
+                .collect(),
+        }
+    }
+}
+
+impl Engine for RapierLanding<'_> {
+    const HULL_CONTACT: bool = true;
+
+    fn model(&self) -> &ThreeDModel {
+        self.model
+    }
+
+    fn start(&mut self, devices: &[Device]) {
+        self.devices = devices.to_vec();
+    }
+
+    fn step(&mut self, laws: &mut [Damper], h: f64) {
+        self.world.integration_parameters.dt = h;
+        for handle in std::iter::once(self.body).chain(self.feet.iter().copied()) {
+            let b = &mut self.world.bodies[handle];
+            b.reset_forces(false);
+            b.reset_torques(false);
+        }
+        self.ground_forces(h);
+        self.strut_forces(laws, h);
+        self.world.step();
+        self.book(h);
+        self.find_contacts();
+    }
+
+    fn frame(&self, t: f64) -> Frame {
+        RapierLanding::frame(self, t)
+    }
+
+    fn energy(&self) -> f64 {
+        RapierLanding::energy(self)
+    }
+
+    fn books(&self) -> EnergyAudit {
+        let mut audit = self.audit;
+        audit.soil_j = self.soil_kept_j
+            + self
+                .memory
+                .iter()
+                .map(|p| self.model.ground.kept_j(p.deepest))
+                .sum::<f64>();
+        audit.ground_j -= audit.soil_j;
+        audit
+    }
+}
