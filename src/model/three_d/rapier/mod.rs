@@ -105,6 +105,9 @@ struct StrutStep {
     /// The explicit pushes on the foot along the strut: its weight,
     /// friction, and the ground but at its deepest contact (N).
     explicit: f64,
+    /// On the rigid ground, where Rapier's contact stops the foot this
+    /// step: the foot's velocity along the ground, which it keeps.
+    stopped: Option<Vector>,
     /// The deepest contact's normal and its law at the step's end,
     /// N = push + gain r', r' the foot's rate into the ground.
     ground: Option<(Vector, f64, f64)>,
@@ -153,6 +156,12 @@ impl StrutStep {
         let (p, q) = (self.foot_mobility, self.foot_mobility + self.body_mobility);
         // The foot pushed up the strut closes it; the body's own change is
         // the strut's, implicitly.
+        // A foot the rigid ground stops keeps only its slide along it: the
+        // stroke rate is the body's less that.
+        let u = match self.stopped {
+            Some(slide) => (kin.body_velocity - slide).dot(a),
+            None => u,
+        };
         let free = u + h
             * (accel.dot(a) + others + self.before * self.body_mobility
                 - self.spring * q
@@ -244,6 +253,8 @@ pub struct RapierLanding<'m> {
     /// The body's acceleration at each extended foot over the last step
     /// (m/s^2): gravity at touchdown.
     body_accel: Vec<Vector>,
+    /// Each foot's velocity at the step's start (m/s).
+    foot_start_velocity: Vec<Vector>,
     /// Stage 3's workspace.
     strut_steps: Vec<StrutStep>,
     /// The ground's push on each foot the step before (N).
@@ -395,6 +406,7 @@ impl<'m> RapierLanding<'m> {
             strut_start_rates: vec![0.0; n],
             body_accel: vec![Vector::new(0.0, 0.0, -GRAVITY); n],
             strut_steps: Vec::with_capacity(n),
+            foot_start_velocity: vec![Vector::ZERO; n],
             ground_before: vec![Vector::ZERO; n],
         };
         landing.kinematics();
@@ -649,11 +661,19 @@ impl<'m> RapierLanding<'m> {
             let kin = self.kin[i];
             // A foot the rigid ground holds this step (Rapier's contact
             // stops it) does not give.
-            let held = !self.own_ground
-                && self
-                    .points
+            // A foot the rigid ground holds this step: Rapier's contact
+            // stops it going in.
+            let stopped = if self.own_ground {
+                None
+            } else {
+                self.points
                     .iter()
-                    .any(|p| p.leg == Some(i) && p.depth - h * p.velocity.dot(p.normal) > 0.0);
+                    .find(|p| p.leg == Some(i) && p.depth - h * p.velocity.dot(p.normal) > 0.0)
+                    .map(|p| {
+                        let v = self.world.bodies[self.feet[i]].linvel();
+                        v - p.normal * v.dot(p.normal).min(0.0)
+                    })
+            };
             // The foot's deepest contact, solved with the strut; the rest of
             // the ground's push on it is explicit.
             let deepest = (0..self.points.len())
@@ -691,7 +711,12 @@ impl<'m> RapierLanding<'m> {
                 c,
                 spring: k * kin.strut.stroke,
                 before: self.legs[i].force.total_n(),
-                foot_mobility: if held { 0.0 } else { 1.0 / m.foot_mass_kg },
+                foot_mobility: if stopped.is_some() {
+                    0.0
+                } else {
+                    1.0 / m.foot_mass_kg
+                },
+                stopped,
                 body_mobility: 1.0 / m.body_mass_kg + lever.dot(inverse_inertia(lever)),
                 explicit: explicit.dot(a),
                 ground: deepest.map(|j| {
@@ -839,6 +864,41 @@ impl<'m> RapierLanding<'m> {
         }
         if !self.own_ground {
             self.book_native_contacts(h);
+            // The rigid ground's work on each foot, from the foot's
+            // momentum: the ground's impulse is what moved the foot beyond
+            // its weight, the strut and the joint's hold on it (Rapier's
+            // joint impulses are the ones on the body, in the joint's frame
+            // on the body); its part along the normal is the ground's,
+            // the rest friction's.
+            let m = self.model;
+            let body_rotation = self.world.bodies[self.body].position().rotation;
+            let weight = Vector::new(0.0, 0.0, -GRAVITY * m.foot_mass_kg);
+            for i in 0..self.kin.len() {
+                let Some(n) = self.legs[i]
+                    .ground_normal
+                    .filter(|_| self.legs[i].in_contact)
+                else {
+                    continue;
+                };
+                let foot = &self.world.bodies[self.feet[i]];
+                let joint = self
+                    .world
+                    .impulse_joints
+                    .get(self.struts[i])
+                    .expect("a strut per leg");
+                let imp = joint.impulses;
+                let on_body = body_rotation
+                    * joint.data.local_frame1.rotation
+                    * Vector::new(imp[0], imp[1], imp[2]);
+                let push = self.kin[i].axis * self.legs[i].force.total_n();
+                let (start, end) = (self.foot_start_velocity[i], foot.linvel());
+                let ground = (end - start) * m.foot_mass_kg - (push + weight) * h + on_body;
+                let mid = 0.5 * (start + end);
+                let along = n * ground.dot(n);
+                self.audit.ground_j -= along.dot(mid);
+                self.audit.friction_j -= (ground - along).dot(mid);
+                self.legs[i].friction = (ground - along) / h;
+            }
         }
     }
 
@@ -960,6 +1020,9 @@ impl Engine for RapierLanding<'_> {
         }
         self.ground_forces(h);
         self.strut_forces(laws, h);
+        for (v, f) in self.foot_start_velocity.iter_mut().zip(&self.feet) {
+            *v = self.world.bodies[*f].linvel();
+        }
         self.world.step();
         self.book(h);
         self.find_contacts();
