@@ -16,6 +16,13 @@ use touchdown::units::GRAVITY;
 
 const KINDS: [DamperKind; 2] = [DamperKind::Mr, DamperKind::Passive];
 
+/// `s` on `engine`.
+fn on(engine: EngineKind, s: &Scenario) -> Scenario {
+    let mut s = s.clone();
+    s.sim.engine = engine;
+    s
+}
+
 fn vehicle(name: &str, legs: usize) -> Vehicle {
     let mut v = Vehicle::load(name).unwrap();
     v.gear.as_mut().unwrap().legs = legs;
@@ -42,27 +49,30 @@ fn with_ground(mut s: Scenario, kg: f64) -> Scenario {
 /// leg, for S1..S5 and 3, 4 and 6 legs, both laws, within 1%.
 #[test]
 fn paper_leg_reduces_to_the_1dof_reference() {
-    let mut worst: f64 = 0.0;
-    for legs in [3, 4, 6] {
-        let v = vehicle("paper-leg", legs);
-        for id in ["S1", "S2", "S3", "S4", "S5"] {
-            let s = Scenario::load(id).unwrap();
-            for kind in KINDS {
-                let reference = OneDofLanding::new(&v, &s).run(&v.damper, kind);
-                let r1 = &reference.legs[0];
-                let (r3, _) = run(&v, &s, GroundModel::Series, kind);
-                assert_eq!(r3.legs.len(), legs);
-                for (i, l) in r3.legs.iter().enumerate() {
-                    let context = format!("{legs} legs {id} {kind:?} leg {i}, 3D vs 1-DOF");
-                    worst = worst.max(assert_peaks_close(l, r1, 0.01, |_| false, context));
+    for engine in EngineKind::ALL {
+        let mut worst: f64 = 0.0;
+        for legs in [3, 4, 6] {
+            let v = vehicle("paper-leg", legs);
+            for id in ["S1", "S2", "S3", "S4", "S5"] {
+                let s = on(engine, &Scenario::load(id).unwrap());
+                for kind in KINDS {
+                    let reference = OneDofLanding::new(&v, &s).run(&v.damper, kind);
+                    let r1 = &reference.legs[0];
+                    let (r3, _) = run(&v, &s, GroundModel::Series, kind);
+                    assert_eq!(r3.legs.len(), legs);
+                    for (i, l) in r3.legs.iter().enumerate() {
+                        let context =
+                            format!("{engine} {legs} legs {id} {kind:?} leg {i}, 3D vs 1-DOF");
+                        worst = worst.max(assert_peaks_close(l, r1, 0.01, |_| false, context));
+                    }
                 }
             }
         }
+        eprintln!(
+            "{engine}: paper-leg vs 1-DOF: largest difference {:.3}%",
+            worst * 100.0
+        );
     }
-    eprintln!(
-        "paper-leg vs 1-DOF: largest difference {:.3}%",
-        worst * 100.0
-    );
 }
 
 /// A foot on its own, very stiff ground spring is a foot on rigid ground:
@@ -70,17 +80,23 @@ fn paper_leg_reduces_to_the_1dof_reference() {
 /// strut (k_eff = k kg / (k + kg), almost k), within 1%, on the vertical
 /// and on the splayed legs (both grounds have the same friction). The MR
 /// touchdown spike is the last to converge: on the booster it is 2% low at
-/// 1e9 N/m, 0.3% at 1e10.
+/// 1e9 N/m, 0.3% at 1e10. On Rapier, the paper-leg only: the splayed
+/// booster on Rapier's rigid contact is a known limit (its MR spike 3% low
+/// at 1 ms; docs/guide/three-d.md, "The ground in Rapier").
 #[test]
 fn stiff_contact_ground_matches_series() {
-    for name in ["paper-leg", "booster"] {
+    for (engine, name) in [
+        (EngineKind::Reduced, "paper-leg"),
+        (EngineKind::Reduced, "booster"),
+        (EngineKind::Rapier, "paper-leg"),
+    ] {
         let v = vehicle(name, 4);
-        let s = with_ground(Scenario::load("S2").unwrap(), 1e10);
+        let s = on(engine, &with_ground(Scenario::load("S2").unwrap(), 1e10));
         for kind in KINDS {
             let (series, _) = run(&v, &s, GroundModel::Series, kind);
             let (contact, _) = run(&v, &s, GroundModel::Contact, kind);
             for (i, (a, b)) in contact.legs.iter().zip(&series.legs).enumerate() {
-                let context = format!("{name} {kind:?} leg {i}, contact vs series");
+                let context = format!("{engine} {name} {kind:?} leg {i}, contact vs series");
                 assert_peaks_close(a, b, 0.01, |_| false, context);
             }
         }
@@ -101,7 +117,10 @@ fn leg_spread(r: &LandingRun) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// At tilt 0 every leg of a symmetric vehicle lands the same.
+/// At tilt 0 every leg of a symmetric vehicle lands the same: to 1e-9 on
+/// the reduced step; on Rapier to 1e-5 (measured 2e-6 on the series
+/// ground, where Rapier's solver visits the feet's contacts in order, and
+/// to rounding on the contact ground, whose pushes are settled before).
 #[test]
 fn symmetric_landing_gives_identical_legs() {
     for (name, ground) in [
@@ -109,13 +128,15 @@ fn symmetric_landing_gives_identical_legs() {
         ("paper-leg", GroundModel::Contact),
     ] {
         let v = vehicle(name, 4);
-        for kind in KINDS {
-            let (r, _) = run(&v, &Scenario::nominal(), ground, kind);
-            let spread = leg_spread(&r);
-            assert!(
-                spread < 1e-9,
-                "{name} {ground:?} {kind:?}: legs differ by {spread:e}"
-            );
+        for (engine, bound) in [(EngineKind::Reduced, 1e-9), (EngineKind::Rapier, 1e-5)] {
+            for kind in KINDS {
+                let (r, _) = run(&v, &on(engine, &Scenario::nominal()), ground, kind);
+                let spread = leg_spread(&r);
+                assert!(
+                    spread < bound,
+                    "{engine} {name} {ground:?} {kind:?}: legs differ by {spread:e}"
+                );
+            }
         }
     }
 }
@@ -125,30 +146,32 @@ fn symmetric_landing_gives_identical_legs() {
 /// ground force less its foot's own weight (on spring ground and on soil).
 #[test]
 fn settled_legs_carry_the_weight() {
-    let mut s = Scenario::nominal();
-    s.sim.duration_s = 8.0;
-    for (name, ground) in [
-        ("paper-leg", GroundModel::Series),
-        ("booster", GroundModel::Contact),
-        ("booster", GroundModel::Soil),
-    ] {
-        for legs in [3, 4] {
-            let v = vehicle(name, legs);
-            let model = ThreeDModel::new(&v, &s, ground, v.ground.mu).unwrap();
-            let (_, frames) = land(&model, &v.damper, DamperKind::Passive);
-            let share = model.body_mass_kg * GRAVITY / legs as f64;
-            let last = frames.last().unwrap();
-            for (i, l) in last.legs.iter().enumerate() {
-                let carried = match ground {
-                    GroundModel::Series => l.force.total_n(),
-                    GroundModel::Contact | GroundModel::Soil => {
-                        l.ground_normal_n - model.foot_mass_kg * GRAVITY
-                    }
-                };
-                assert!(
-                    rel(carried, share) < 5e-3,
-                    "{name} {legs} legs, leg {i}: {carried} N vs M g / N = {share} N"
-                );
+    for engine in EngineKind::ALL {
+        let mut s = on(engine, &Scenario::nominal());
+        s.sim.duration_s = 8.0;
+        for (name, ground) in [
+            ("paper-leg", GroundModel::Series),
+            ("booster", GroundModel::Contact),
+            ("booster", GroundModel::Soil),
+        ] {
+            for legs in [3, 4] {
+                let v = vehicle(name, legs);
+                let model = ThreeDModel::new(&v, &s, ground, v.ground.mu).unwrap();
+                let (_, frames) = land(&model, &v.damper, DamperKind::Passive);
+                let share = model.body_mass_kg * GRAVITY / legs as f64;
+                let last = frames.last().unwrap();
+                for (i, l) in last.legs.iter().enumerate() {
+                    let carried = match ground {
+                        GroundModel::Series => l.force.total_n(),
+                        GroundModel::Contact | GroundModel::Soil => {
+                            l.ground_normal_n - model.foot_mass_kg * GRAVITY
+                        }
+                    };
+                    assert!(
+                        rel(carried, share) < 5e-3,
+                        "{engine} {name} {legs} legs, leg {i}: {carried} N vs M g / N = {share} N"
+                    );
+                }
             }
         }
     }
@@ -163,40 +186,48 @@ fn settled_legs_carry_the_weight() {
 /// that would need more than 100 steps is refused, naming what to change.
 #[test]
 fn a_stiff_strut_takes_the_steps_its_foot_asks_for() {
-    let mut v = vehicle("booster", 4);
-    v.leg.stiffness_n_per_m = 1.5e8;
-    let s = Scenario::nominal();
-    let model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.6).unwrap();
-    let (m_foot, m_body) = (50.0, 4.0 * v.leg.mass_kg);
-    let reduced = m_foot * m_body / (m_foot + m_body);
-    let want = (1e-3 * (1.5e8 / reduced).sqrt() / 0.5).ceil() as usize;
-    assert_eq!((model.substeps, want), (4, 4));
-    let mut fine = s.clone();
-    fine.sim.dt_s = 1e-4;
-    for kind in KINDS {
-        let (coarse, _) = run(&v, &s, GroundModel::Contact, kind);
-        let e = coarse.vehicle.as_ref().unwrap().energy.relative_residual();
-        assert!(e.abs() < 0.01, "{kind:?}: energy residual {e:e}");
-        let (reference, _) = run(&v, &fine, GroundModel::Contact, kind);
-        assert_legs_close(
-            &coarse,
-            0,
-            &reference,
-            0,
-            0.01,
-            &format!("{kind:?} stiff strut"),
-        );
-    }
-    v.leg.stiffness_n_per_m = 1e14;
-    let refused = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.6).unwrap_err();
-    let message = refused.to_string();
-    for named in [
-        "leg.stiffness_n_per_m",
-        "gear.foot_mass_kg",
-        "--dt",
-        "at most 100",
-    ] {
-        assert!(message.contains(named), "{message}");
+    for engine in EngineKind::ALL {
+        let mut v = vehicle("booster", 4);
+        v.leg.stiffness_n_per_m = 1.5e8;
+        let s = on(engine, &Scenario::nominal());
+        let model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.6).unwrap();
+        let (m_foot, m_body) = (50.0, 4.0 * v.leg.mass_kg);
+        // The reduced step's foot mode is on its strut against the body; on
+        // Rapier, whose strut spring and second contacts are explicit, on the
+        // strut and ground springs together.
+        let omega = match engine {
+            EngineKind::Reduced => (1.5e8 / (m_foot * m_body / (m_foot + m_body))).sqrt(),
+            EngineKind::Rapier => ((1.5e8 + 8e5) / m_foot).sqrt(),
+        };
+        let want = (1e-3 * omega / 0.5).ceil() as usize;
+        assert_eq!((model.substeps, want), (4, 4), "{engine}");
+        let mut fine = s.clone();
+        fine.sim.dt_s = 1e-4;
+        for kind in KINDS {
+            let (coarse, _) = run(&v, &s, GroundModel::Contact, kind);
+            let e = coarse.vehicle.as_ref().unwrap().energy.relative_residual();
+            assert!(e.abs() < 0.01, "{kind:?}: energy residual {e:e}");
+            let (reference, _) = run(&v, &fine, GroundModel::Contact, kind);
+            assert_legs_close(
+                &coarse,
+                0,
+                &reference,
+                0,
+                0.01,
+                &format!("{kind:?} stiff strut"),
+            );
+        }
+        v.leg.stiffness_n_per_m = 1e14;
+        let refused = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.6).unwrap_err();
+        let message = refused.to_string();
+        for named in [
+            "leg.stiffness_n_per_m",
+            "gear.foot_mass_kg",
+            "--dt",
+            "at most 100",
+        ] {
+            assert!(message.contains(named), "{message}");
+        }
     }
 }
 
@@ -214,23 +245,25 @@ fn energy_books_close() {
     ] {
         let mut v = vehicle(name, 4);
         v.gear.as_mut().unwrap().footpad = pad;
-        let mut s = Scenario::nominal();
-        s.tilt_deg = tilt;
-        for kind in KINDS {
-            let (r, _) = run(&v, &s, v.ground.model, kind);
-            let e = r.vehicle.unwrap().energy;
-            assert!(e.damper_j > 0.0, "{name} tilt {tilt} {kind:?}: {e:?}");
-            // Friction only takes energy (a level paper-leg landing has none
-            // to take: its books may hold a rounding either way).
-            assert!(
-                e.friction_j >= -1e-9 * e.initial_j,
-                "{name} tilt {tilt} {kind:?}: {e:?}"
-            );
-            assert!(
-                e.relative_residual().abs() < 0.01,
-                "{name} tilt {tilt} {pad:?} {kind:?}: {e:?} ({:.3}%)",
-                e.relative_residual() * 100.0
-            );
+        for engine in EngineKind::ALL {
+            let mut s = on(engine, &Scenario::nominal());
+            s.tilt_deg = tilt;
+            for kind in KINDS {
+                let (r, _) = run(&v, &s, v.ground.model, kind);
+                let e = r.vehicle.unwrap().energy;
+                assert!(e.damper_j > 0.0, "{name} tilt {tilt} {kind:?}: {e:?}");
+                // Friction only takes energy (a level paper-leg landing has none
+                // to take: its books may hold a rounding either way).
+                assert!(
+                    e.friction_j >= -1e-9 * e.initial_j,
+                    "{name} tilt {tilt} {kind:?}: {e:?}"
+                );
+                assert!(
+                    e.relative_residual().abs() < 0.01,
+                    "{engine} {name} tilt {tilt} {pad:?} {kind:?}: {e:?} ({:.3}%)",
+                    e.relative_residual() * 100.0
+                );
+            }
         }
     }
 }
@@ -240,9 +273,17 @@ fn energy_books_close() {
 #[test]
 fn tilt_loads_the_first_leg() {
     let v = vehicle("booster", 4);
-    for kind in KINDS {
-        let (level, _) = run(&v, &Scenario::nominal(), GroundModel::Contact, kind);
-        let mut s = Scenario::nominal();
+    for (engine, kind) in EngineKind::ALL
+        .into_iter()
+        .flat_map(|e| KINDS.map(|k| (e, k)))
+    {
+        let (level, _) = run(
+            &v,
+            &on(engine, &Scenario::nominal()),
+            GroundModel::Contact,
+            kind,
+        );
+        let mut s = on(engine, &Scenario::nominal());
         s.tilt_deg = 10.0;
         let (tilted, _) = run(&v, &s, GroundModel::Contact, kind);
         let first = &tilted.legs[0];
@@ -267,12 +308,15 @@ fn tilt_loads_the_first_leg() {
 #[test]
 fn steep_tilt_tips_over() {
     let v = vehicle("booster", 4);
-    let mut s = Scenario::nominal();
-    s.tilt_deg = 40.0;
-    for kind in KINDS {
+    for (engine, kind) in EngineKind::ALL
+        .into_iter()
+        .flat_map(|e| KINDS.map(|k| (e, k)))
+    {
+        let mut s = on(engine, &Scenario::nominal());
+        s.tilt_deg = 40.0;
         let (r, _) = run(&v, &s, GroundModel::Contact, kind);
         let veh = r.vehicle.unwrap();
-        assert!(veh.tipped_over, "{kind:?}: {veh:?}");
+        assert!(veh.tipped_over, "{engine} {kind:?}: {veh:?}");
         assert!(veh.tip_over_s.unwrap() > 0.0 && veh.max_tilt_deg > 60.0);
         assert!(
             r.legs
@@ -286,19 +330,21 @@ fn steep_tilt_tips_over() {
 /// keeps the centre of mass's horizontal speed, so it travels drift x time.
 #[test]
 fn frictionless_drift_conserves_horizontal_momentum() {
-    let v = vehicle("booster", 4);
-    let mut s = Scenario::nominal();
-    s.drift_mps = 0.5;
-    s.drift_azimuth_deg = 30.0;
-    s.sim.duration_s = 1.0;
-    let model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.0).unwrap();
-    let (_, frames) = land(&model, &v.damper, DamperKind::Mr);
-    let (first, last) = (&frames[0], frames.last().unwrap());
-    let travel = last.com - first.com;
-    let (sin, cos) = 30f64.to_radians().sin_cos();
-    let want = 0.5 * (last.t_s - first.t_s);
-    assert!(rel(travel.x, want * cos) < 1e-6, "{travel:?}");
-    assert!(rel(travel.y, want * sin) < 1e-6, "{travel:?}");
+    for engine in EngineKind::ALL {
+        let v = vehicle("booster", 4);
+        let mut s = on(engine, &Scenario::nominal());
+        s.drift_mps = 0.5;
+        s.drift_azimuth_deg = 30.0;
+        s.sim.duration_s = 1.0;
+        let model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.0).unwrap();
+        let (_, frames) = land(&model, &v.damper, DamperKind::Mr);
+        let (first, last) = (&frames[0], frames.last().unwrap());
+        let travel = last.com - first.com;
+        let (sin, cos) = 30f64.to_radians().sin_cos();
+        let want = 0.5 * (last.t_s - first.t_s);
+        assert!(rel(travel.x, want * cos) < 1e-6, "{engine} {travel:?}");
+        assert!(rel(travel.y, want * sin) < 1e-6, "{engine} {travel:?}");
+    }
 }
 
 /// The yielding MR devices in 3D reduce to the 1-DOF leg: paper-leg on the
@@ -311,16 +357,19 @@ fn frictionless_drift_conserves_horizontal_momentum() {
 #[test]
 fn yielding_devices_reduce_to_the_1dof_leg() {
     use touchdown::damper::DeviceKind;
-    for device in DeviceKind::YIELDING {
+    for (engine, device) in EngineKind::ALL
+        .into_iter()
+        .flat_map(|e| DeviceKind::YIELDING.map(|d| (e, d)))
+    {
         let mut v = vehicle("paper-leg", 4);
         v.damper.device.model = device;
         for id in ["S1", "S2", "S3"] {
-            let s = Scenario::load(id).unwrap();
+            let s = on(engine, &Scenario::load(id).unwrap());
             for kind in [DamperKind::Mr, DamperKind::SkyhookContinuous] {
                 let r1 = OneDofLanding::new(&v, &s).run(&v.damper, kind);
                 let (r3, _) = run(&v, &s, GroundModel::Series, kind);
                 for l in &r3.legs {
-                    let context = format!("{device:?} {id} {kind:?}, 3D vs 1-DOF");
+                    let context = format!("{engine} {device:?} {id} {kind:?}, 3D vs 1-DOF");
                     let skip = |what: &str| spikes(device, kind, what);
                     assert_peaks_close(l, &r1.legs[0], 0.01, skip, context);
                 }
@@ -334,11 +383,14 @@ fn yielding_devices_reduce_to_the_1dof_leg() {
         // The splayed booster on its contact ground, tilted: the books close.
         let mut b = vehicle("booster", 4);
         b.damper.device.model = device;
-        let mut s = Scenario::nominal();
+        let mut s = on(engine, &Scenario::nominal());
         s.tilt_deg = 10.0;
         let (r, _) = run(&b, &s, GroundModel::Contact, DamperKind::Mr);
         let e = r.vehicle.unwrap().energy.relative_residual();
-        assert!(e.abs() < 0.01, "{device:?} booster: energy residual {e:e}");
+        assert!(
+            e.abs() < 0.01,
+            "{engine} {device:?} booster: energy residual {e:e}"
+        );
     }
 }
 
@@ -349,12 +401,15 @@ fn bingham_s1_gap_is_the_foot() {
     let mut v = vehicle("paper-leg", 4);
     v.damper.device.model = touchdown::damper::DeviceKind::Bingham;
     v.gear.as_mut().unwrap().foot_mass_kg = 10.0;
-    let s = Scenario::load("S1").unwrap();
-    let r1 = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::Mr);
-    let (r3, _) = run(&v, &s, GroundModel::Series, DamperKind::Mr);
-    for l in &r3.legs {
-        // The total is the touchdown spike, set by the foot: left out.
-        assert_peaks_close(l, &r1.legs[0], 0.01, |w| w == "total", "3D vs 1-DOF");
+    for engine in EngineKind::ALL {
+        let s = on(engine, &Scenario::load("S1").unwrap());
+        let r1 = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::Mr);
+        let (r3, _) = run(&v, &s, GroundModel::Series, DamperKind::Mr);
+        for l in &r3.legs {
+            // The total is the touchdown spike, set by the foot: left out.
+            let context = format!("{engine}: 3D vs 1-DOF");
+            assert_peaks_close(l, &r1.legs[0], 0.01, |w| w == "total", context);
+        }
     }
 }
 
@@ -380,10 +435,13 @@ fn spikes(device: touchdown::damper::DeviceKind, kind: DamperKind, what: &str) -
 #[test]
 fn yielding_devices_converge_in_dt_in_3d() {
     use touchdown::damper::DeviceKind;
-    let s = Scenario::load("S2").unwrap();
-    let mut fine = s.clone();
-    fine.sim.dt_s = s.sim.dt_s / 2.0;
-    for device in DeviceKind::YIELDING {
+    for (engine, device) in EngineKind::ALL
+        .into_iter()
+        .flat_map(|e| DeviceKind::YIELDING.map(|d| (e, d)))
+    {
+        let s = on(engine, &Scenario::load("S2").unwrap());
+        let mut fine = s.clone();
+        fine.sim.dt_s = s.sim.dt_s / 2.0;
         let mut v = vehicle("paper-leg", 4);
         v.damper.device.model = device;
         for kind in [DamperKind::Mr, DamperKind::SkyhookContinuous] {
@@ -398,7 +456,10 @@ fn yielding_devices_converge_in_dt_in_3d() {
                     if spikes(device, kind, what) {
                         continue;
                     }
-                    assert!(rel(p, q) < 5e-3, "{device:?} {kind:?} {what}: {p} vs {q}");
+                    assert!(
+                        rel(p, q) < 5e-3,
+                        "{engine} {device:?} {kind:?} {what}: {p} vs {q}"
+                    );
                 }
             }
         }
@@ -419,47 +480,66 @@ fn assert_legs_close(
     assert_peaks_close(&got.legs[i], &want.legs[j], tolerance, |_| false, context);
 }
 
-fn booster_at(tilt: f64, azimuth: f64, dt: f64) -> (Vehicle, Scenario) {
+fn booster_at(engine: EngineKind, tilt: f64, azimuth: f64, dt: f64) -> (Vehicle, Scenario) {
     let v = vehicle("booster", 4);
-    let mut s = Scenario::nominal();
+    let mut s = on(engine, &Scenario::nominal());
     s.tilt_deg = tilt;
     s.tilt_azimuth_deg = azimuth;
     s.sim.dt_s = dt;
     (v, s)
 }
 
-/// Mirror-image legs land the same to 1e-6 (measured: to rounding), at the
-/// default step and at a ten times finer one: all four at tilt 0, legs 1
-/// and 3 at tilt 10 toward leg 0, legs 0 and 1 (and 2 and 3) at tilt 10
-/// toward azimuth 45. Every foot's friction is solved in one problem, in no
-/// order, so no leg comes first.
+/// Mirror-image legs land the same, at the default step and at a ten times
+/// finer one: all four at tilt 0, legs 1 and 3 at tilt 10 toward leg 0,
+/// legs 0 and 1 (and 2 and 3) at tilt 10 toward azimuth 45. On the reduced
+/// step to 1e-6 (measured: to rounding): every foot's friction is solved in
+/// one problem, in no order. On Rapier to 1e-3, the bound
+/// (measured: 2e-6): every strut's and foot's push is settled at once
+/// before Rapier's solver, whose order is the joints', holds the feet on
+/// their struts.
 #[test]
 fn mirror_legs_are_exact() {
-    for dt in [1e-3, 1e-4] {
-        for kind in KINDS {
-            let (v, s) = booster_at(0.0, 0.0, dt);
-            let (r, _) = run(&v, &s, GroundModel::Contact, kind);
-            for i in 1..4 {
-                assert_legs_close(&r, i, &r, 0, 1e-6, &format!("tilt 0 dt {dt} {kind:?}"));
+    for (engine, bound) in [(EngineKind::Reduced, 1e-6), (EngineKind::Rapier, 1e-3)] {
+        for dt in [1e-3, 1e-4] {
+            for kind in KINDS {
+                let (v, s) = booster_at(engine, 0.0, 0.0, dt);
+                let (r, _) = run(&v, &s, GroundModel::Contact, kind);
+                for i in 1..4 {
+                    assert_legs_close(
+                        &r,
+                        i,
+                        &r,
+                        0,
+                        bound,
+                        &format!("{engine} tilt 0 dt {dt} {kind:?}"),
+                    );
+                }
+                let (mut v, s) = booster_at(engine, 10.0, 0.0, dt);
+                let (r, _) = run(&v, &s, GroundModel::Contact, kind);
+                assert_legs_close(
+                    &r,
+                    3,
+                    &r,
+                    1,
+                    bound,
+                    &format!("{engine} tilt 10 dt {dt} {kind:?}"),
+                );
+                v.gear.as_mut().unwrap().footpad = touchdown::description::Footpad::Ball;
+                let (r, _) = run(&v, &s, GroundModel::Contact, kind);
+                assert_legs_close(
+                    &r,
+                    3,
+                    &r,
+                    1,
+                    bound,
+                    &format!("{engine} ball pads, tilt 10 dt {dt} {kind:?}"),
+                );
+                let (v, s) = booster_at(engine, 10.0, 45.0, dt);
+                let (r, _) = run(&v, &s, GroundModel::Contact, kind);
+                let what = format!("{engine} tilt 10 toward 45 dt {dt} {kind:?}");
+                assert_legs_close(&r, 1, &r, 0, bound, &what);
+                assert_legs_close(&r, 3, &r, 2, bound, &what);
             }
-            let (mut v, s) = booster_at(10.0, 0.0, dt);
-            let (r, _) = run(&v, &s, GroundModel::Contact, kind);
-            assert_legs_close(&r, 3, &r, 1, 1e-6, &format!("tilt 10 dt {dt} {kind:?}"));
-            v.gear.as_mut().unwrap().footpad = touchdown::description::Footpad::Ball;
-            let (r, _) = run(&v, &s, GroundModel::Contact, kind);
-            assert_legs_close(
-                &r,
-                3,
-                &r,
-                1,
-                1e-6,
-                &format!("ball pads, tilt 10 dt {dt} {kind:?}"),
-            );
-            let (v, s) = booster_at(10.0, 45.0, dt);
-            let (r, _) = run(&v, &s, GroundModel::Contact, kind);
-            let what = format!("tilt 10 toward 45 dt {dt} {kind:?}");
-            assert_legs_close(&r, 1, &r, 0, 1e-6, &what);
-            assert_legs_close(&r, 3, &r, 2, 1e-6, &what);
         }
     }
 }
@@ -475,14 +555,18 @@ fn every_leg_converges_in_dt() {
         (10.0, 0.0, &[0][..]),
         (10.0, 45.0, &[0, 1][..]),
     ] {
-        for kind in KINDS {
-            let (v, s) = booster_at(tilt, azimuth, 1e-3);
+        for (engine, kind) in EngineKind::ALL
+            .into_iter()
+            .flat_map(|e| KINDS.map(|k| (e, k)))
+        {
+            let (v, s) = booster_at(engine, tilt, azimuth, 1e-3);
             let (coarse, _) = run(&v, &s, GroundModel::Contact, kind);
-            let (v, s) = booster_at(tilt, azimuth, 1e-4);
+            let (v, s) = booster_at(engine, tilt, azimuth, 1e-4);
             let (fine, _) = run(&v, &s, GroundModel::Contact, kind);
             for i in 0..4 {
                 let tolerance = if first_down.contains(&i) { 3e-3 } else { 1e-2 };
-                let what = format!("tilt {tilt} toward {azimuth} {kind:?}, 1 ms vs 0.1 ms");
+                let what =
+                    format!("{engine} tilt {tilt} toward {azimuth} {kind:?}, 1 ms vs 0.1 ms");
                 assert_legs_close(&coarse, i, &fine, i, tolerance, &what);
             }
         }
@@ -491,11 +575,12 @@ fn every_leg_converges_in_dt() {
 
 /// Friction is a circle: on every foot at every physics step of a tilted
 /// landing, |friction| <= mu N (1 + 1e-9); and the feet that slide are on
-/// it, not inside a square of half-width mu N.
+/// it, not inside a square of half-width mu N. The reduced step's, watched
+/// through its own stages (tests/rapier.rs holds Rapier to the same).
 #[test]
 fn friction_stays_in_its_cone() {
     for tilt in [10.0, 20.0] {
-        let (v, s) = booster_at(tilt, 0.0, 1e-3);
+        let (v, s) = booster_at(EngineKind::Reduced, tilt, 0.0, 1e-3);
         let model = ThreeDModel::new(&v, &s, GroundModel::Contact, v.ground.mu).unwrap();
         let mut laws: Vec<_> = (0..4)
             .map(|_| v.damper.build(DamperKind::Mr, &model.sizing))
@@ -533,7 +618,8 @@ fn friction_stays_in_its_cone() {
 /// momentum at 1 ms and 1e-4 at 0.1 ms; then it stops when mu g says. On
 /// vertical struts, so that every foot slides straight along the drift; and
 /// a short body (2 m): friction at the feet of the 12 m one pitches it onto
-/// its front feet, which then stop sliding.
+/// its front feet, which then stop sliding. The reduced step's (its own
+/// momentum each physics step; tests/rapier.rs has Rapier's).
 #[test]
 fn a_sliding_vehicle_decelerates_at_mu_g() {
     // The fine step only checks the closed form, over the first second.
@@ -547,7 +633,7 @@ fn slide_at_mu_g(dt: f64, duration: f64, tolerance: f64) {
     let body = v.body.as_mut().unwrap();
     body.height_m = 2.0;
     body.com_height_m = 1.0;
-    let mut s = Scenario::nominal();
+    let mut s = on(EngineKind::Reduced, &Scenario::nominal());
     s.velocity_mps = 0.5;
     s.drift_mps = 3.0;
     s.sim.duration_s = duration;
@@ -610,7 +696,9 @@ fn slide_at_mu_g(dt: f64, duration: f64, tolerance: f64) {
 /// struts and ground 100 times the shipped ones) and short (2 m, the push
 /// does not tip it). On the shipped gear the same push finds the legs first
 /// that are stiffest across it, or, once the body leans, pushes the feet
-/// apart along the leaning struts: single feet slip below mu M g.
+/// apart along the leaning struts: single feet slip below mu M g. The
+/// reduced step's (its feet's slip each physics step; tests/rapier.rs has
+/// Rapier's).
 #[test]
 fn a_push_below_mu_n_holds_above_it_slides() {
     use touchdown::model::three_d::{Push, Vector};
@@ -619,7 +707,7 @@ fn a_push_below_mu_n_holds_above_it_slides() {
     let body = v.body.as_mut().unwrap();
     body.height_m = 2.0;
     body.com_height_m = 1.0;
-    let mut s = with_ground(Scenario::nominal(), 8e7);
+    let mut s = on(EngineKind::Reduced, &with_ground(Scenario::nominal(), 8e7));
     s.velocity_mps = 0.5;
     s.sim.duration_s = 5.0;
     let mut model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.3).unwrap();
@@ -684,8 +772,11 @@ fn on_a_slope_it_stays_or_slides_at_g_sin_minus_mu_cos() {
     body.height_m = 2.0;
     body.com_height_m = 1.0;
     let mu = 0.3;
-    for (slope, slides) in [(10.0f64, false), (25.0, true)] {
-        let mut s = with_ground(Scenario::nominal(), 8e7);
+    for (engine, slope, slides) in EngineKind::ALL
+        .into_iter()
+        .flat_map(|e| [(e, 10.0f64, false), (e, 25.0, true)])
+    {
+        let mut s = on(engine, &with_ground(Scenario::nominal(), 8e7));
         s.velocity_mps = 0.05;
         s.sim.duration_s = 4.0;
         s.slope_deg = slope;
@@ -693,7 +784,7 @@ fn on_a_slope_it_stays_or_slides_at_g_sin_minus_mu_cos() {
         let model = ThreeDModel::new(&v, &s, GroundModel::Contact, mu).unwrap();
         let (run, frames) = touchdown::model::three_d::land(&model, &v.damper, DamperKind::Passive);
         let books = run.vehicle.unwrap().energy.relative_residual();
-        assert!(books.abs() < 0.01, "{slope} deg: books {books:e}");
+        assert!(books.abs() < 0.01, "{engine} {slope} deg: books {books:e}");
         let total_mass = model.body_mass_kg + 4.0 * model.foot_mass_kg;
         let down = model
             .terrain
@@ -707,19 +798,19 @@ fn on_a_slope_it_stays_or_slides_at_g_sin_minus_mu_cos() {
             let want = GRAVITY * (sin - mu * cos);
             assert!(
                 rel(accel, want) < 0.01,
-                "{slope} deg: {accel} vs {want} m/s^2"
+                "{engine} {slope} deg: {accel} vs {want} m/s^2"
             );
         } else {
             assert!(
                 b.com_velocity.length() < 1e-3,
-                "{slope} deg: {:?}",
+                "{engine} {slope} deg: {:?}",
                 b.com_velocity
             );
             let normal: f64 = b.legs.iter().map(|l| l.ground_normal_n).sum();
             let want = total_mass * GRAVITY * cos;
             assert!(
                 rel(normal, want) < 0.01,
-                "{slope} deg: {normal} vs {want} N"
+                "{engine} {slope} deg: {normal} vs {want} N"
             );
         }
     }

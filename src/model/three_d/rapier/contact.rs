@@ -41,8 +41,6 @@ pub(super) struct PointMemory {
     /// The friction element's force on the vehicle at the last step (N):
     /// zero while clear.
     pub friction: Vector,
-    /// In the ground the step before: a point that was not starts unstretched.
-    pub touching: bool,
     /// Soil: the deepest the point has been (m).
     pub deepest: f64,
 }

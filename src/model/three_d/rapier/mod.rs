@@ -113,8 +113,12 @@ struct StrutStep {
     ground: Option<(Vector, f64, f64)>,
     deepest: Option<usize>,
     damper: StrutDamper,
-    /// The damper's force and the ground's (if in), once solved (N).
-    solved: (f64, Option<f64>),
+    /// The damper's force, the ground's (if in) and the end stop's, once
+    /// solved (N).
+    solved: (f64, Option<f64>, f64),
+    /// The stroke at the step's start and its limit (m).
+    stroke: f64,
+    limit: f64,
 }
 
 impl StrutStep {
@@ -151,7 +155,7 @@ impl StrutStep {
         others: f64,
         points: &[GroundPoint],
         h: f64,
-    ) -> (f64, Option<f64>) {
+    ) -> (f64, Option<f64>, f64) {
         let (a, u) = (kin.axis, kin.strut.stroke_rate);
         let (p, q) = (self.foot_mobility, self.foot_mobility + self.body_mobility);
         // The foot pushed up the strut closes it; the body's own change is
@@ -186,20 +190,50 @@ impl StrutStep {
                 (d0 + slope * alone, Some(0.0), alone)
             }
         };
-        let (damping, normal, _) = match self.damper {
-            StrutDamper::Linear(d0, slope) => linear(d0, slope),
+        // The end stops: where the step would take the stroke past its
+        // limit (or past full extension), the stop holds it there, pushing
+        // the strut's ends apart (or together) as hard as that takes.
+        let stops = |d0: f64, slope: f64| {
+            let free_run = linear(d0, slope);
+            let next = self.stroke + h * free_run.2;
+            let target = if next > self.limit {
+                self.limit
+            } else if next < 0.0 {
+                0.0
+            } else {
+                return (free_run.0, free_run.1, 0.0, free_run.2);
+            };
+            let held = (target - self.stroke) / h;
+            let (normal, slant) = match ground {
+                Some((s, push, gain, rate)) => {
+                    (Some((push + gain * (rate + s * (held - u))).max(0.0)), s)
+                }
+                None => (None, 0.0),
+            };
+            let damping = d0 + slope * held;
+            let stop =
+                (free - h * (slant * normal.unwrap_or(0.0) * p + damping * q) - held) / (h * q);
+            let pushes = if target > 0.0 { stop > 0.0 } else { stop < 0.0 };
+            if pushes {
+                (damping, normal, stop, held)
+            } else {
+                (free_run.0, free_run.1, 0.0, free_run.2)
+            }
+        };
+        let (damping, normal, stop, _) = match self.damper {
+            StrutDamper::Linear(d0, slope) => stops(d0, slope),
             StrutDamper::Bingham { c0, yield_n, v_eps } => {
                 // On the piece of its law the step ends on: linear about
                 // zero rate, c0 v + y sgn v past v_eps.
-                let inner = linear(0.0, c0 + yield_n / v_eps);
-                if inner.2.abs() <= v_eps {
+                let inner = stops(0.0, c0 + yield_n / v_eps);
+                if inner.3.abs() <= v_eps {
                     inner
                 } else {
-                    linear(yield_n * inner.2.signum(), c0)
+                    stops(yield_n * inner.3.signum(), c0)
                 }
             }
         };
-        (damping, normal)
+        (damping, normal, stop)
     }
 }
 
@@ -253,6 +287,13 @@ pub struct RapierLanding<'m> {
     /// The body's acceleration at each extended foot over the last step
     /// (m/s^2): gravity at touchdown.
     body_accel: Vec<Vector>,
+    /// Time since touchdown (s).
+    t_s: f64,
+    /// The ground's pushes of the last step, for [`Self::contact_forces`].
+    applied: Vec<(Option<usize>, f64, Vector)>,
+    /// Each strut's end stop push this step (N), apart at the stroke
+    /// limit, together at full extension.
+    end_stop_n: Vec<f64>,
     /// Each foot's velocity at the step's start (m/s).
     foot_start_velocity: Vec<Vector>,
     /// Stage 3's workspace.
@@ -407,11 +448,31 @@ impl<'m> RapierLanding<'m> {
             body_accel: vec![Vector::new(0.0, 0.0, -GRAVITY); n],
             strut_steps: Vec::with_capacity(n),
             foot_start_velocity: vec![Vector::ZERO; n],
+            applied: Vec::new(),
+            end_stop_n: vec![0.0; n],
+            t_s: 0.0,
             ground_before: vec![Vector::ZERO; n],
         };
         landing.kinematics();
         landing.find_contacts();
         landing
+    }
+
+    /// Every contact point the ground pushed on in the last step: which
+    /// leg's foot (none: the hull), the normal force (N) and friction (N).
+    pub fn contact_forces(&self) -> &[(Option<usize>, f64, Vector)] {
+        &self.applied
+    }
+
+    /// The whole vehicle's linear momentum, body and feet (kg m/s).
+    pub fn momentum(&self) -> Vector {
+        std::iter::once(&self.body)
+            .chain(&self.feet)
+            .map(|h| {
+                let b = &self.world.bodies[*h];
+                b.linvel() * b.mass()
+            })
+            .sum()
     }
 
     /// The booster's body in the world.
@@ -526,7 +587,6 @@ impl<'m> RapierLanding<'m> {
                             None => PointMemory {
                                 key,
                                 friction: Vector::ZERO,
-                                touching: false,
                                 deepest: 0.0,
                             },
                         };
@@ -596,7 +656,6 @@ impl<'m> RapierLanding<'m> {
             // meets the ground within the step it reaches it in.
             if !in_ground(&p) {
                 memory.friction = Vector::ZERO;
-                memory.touching = false;
                 continue;
             }
             memory.deepest = memory.deepest.max(p.depth);
@@ -605,17 +664,12 @@ impl<'m> RapierLanding<'m> {
             let (law, d) = m.ground.law_at(p.depth.max(0.0), memory.deepest);
             let d = d + p.depth.min(0.0);
             let normal = law.force(d, rate);
-            // The material point's slip over the last step, answered by the
-            // element's spring (as the step moved the point: symplectic
-            // Euler, by the velocity the step ended with).
+            // The element's spring answers the material point's slip over
+            // this step, at the velocity it starts with (from rest on a new
+            // contact: sliding from its first step).
             let stiffness = FRICTION_MODE * self.friction_mass(&p, sharing) / (h * h);
             let memory = &mut self.memory[j];
-            let trial = if memory.touching {
-                memory.friction - p.friction_velocity * (stiffness * h)
-            } else {
-                Vector::ZERO
-            };
-            memory.touching = true;
+            let trial = memory.friction - p.friction_velocity * (stiffness * h);
             let friction = coulomb(trial, p.normal, mu * normal);
             self.memory[j].friction = friction;
             let point = &mut self.points[j];
@@ -710,7 +764,7 @@ impl<'m> RapierLanding<'m> {
                 leg: i,
                 c,
                 spring: k * kin.strut.stroke,
-                before: self.legs[i].force.total_n(),
+                before: self.legs[i].force.total_n() + self.end_stop_n[i],
                 foot_mobility: if stopped.is_some() {
                     0.0
                 } else {
@@ -730,7 +784,9 @@ impl<'m> RapierLanding<'m> {
                 }),
                 deepest,
                 damper,
-                solved: (0.0, None),
+                solved: (0.0, None, 0.0),
+                stroke: kin.strut.stroke,
+                limit: m.stroke_limit_m,
             });
         }
         // Two sweeps, every strut at once (no order, so no leg first): the
@@ -745,7 +801,8 @@ impl<'m> RapierLanding<'m> {
                 .map(|(j, s)| {
                     let a = self.kin[j].axis;
                     let ground = s.ground_push(&self.points) - self.ground_before[j];
-                    (s.spring + s.solved.0 - s.before, ground - a * ground.dot(a))
+                    let push = s.spring + s.solved.0 + s.solved.2;
+                    (push - s.before, ground - a * ground.dot(a))
                 })
                 .collect();
             for i in 0..struts.len() {
@@ -780,14 +837,15 @@ impl<'m> RapierLanding<'m> {
         }
         for (i, st) in struts.iter().enumerate() {
             let kin = self.kin[i];
-            let (damping, normal) = st.solved;
+            let (damping, normal, stop) = st.solved;
             self.legs[i].force = StrutForce {
                 c_ns_per_m: st.c,
                 spring_n: st.spring,
                 damping_n: damping,
             };
+            self.end_stop_n[i] = stop;
             self.strut_start_rates[i] = kin.strut.stroke_rate;
-            let push = kin.axis * (st.spring + damping);
+            let push = kin.axis * (st.spring + damping + stop);
             self.world.bodies[self.body].add_force_at_point(-push, kin.hip, false);
             let foot = self.feet[i];
             self.world.bodies[foot].add_force(push, false);
@@ -828,22 +886,24 @@ impl<'m> RapierLanding<'m> {
                 .get(self.struts[i])
                 .expect("a strut per leg");
             self.audit.damper_j += leg.force.damping_n * rate_mid * h;
-            // The impulses on the foot's frame: along the axis, the end
-            // stops' (the limits); across it, the joint holding the foot.
+            // The joint's impulses across the strut hold the foot on it.
             let imp = joint.impulses;
             leg.side_load_n = imp[1].hypot(imp[2]) / h;
-            let stop = imp[0];
-            if stop != 0.0 {
-                // The limit's impulse acts on the foot along the axis's
-                // negative (the joint's coordinate is -stroke).
-                self.audit.end_stop_j += stop * rate_mid;
-            }
+            // The end stop's whole work, what it takes in an impact.
+            self.audit.end_stop_j += self.end_stop_n[i] * rate_mid * h;
             leg.normal_n = 0.0;
             leg.friction = Vector::ZERO;
             leg.in_contact = false;
             leg.ground_normal = None;
         }
         self.hull_normal_n = 0.0;
+        self.applied.clear();
+        self.applied.extend(
+            self.points
+                .iter()
+                .filter(|p| p.law.is_some())
+                .map(|p| (p.leg, p.normal_n, p.friction)),
+        );
         let bodies = &self.world.bodies;
         for p in &self.points {
             let b = &bodies[p.body];
@@ -1020,6 +1080,12 @@ impl Engine for RapierLanding<'_> {
         }
         self.ground_forces(h);
         self.strut_forces(laws, h);
+        if let Some(push) = self.model.push {
+            // At the centre of mass, at the step's start (as the reduced
+            // step has it).
+            self.world.bodies[self.body].add_force(push.at(self.t_s), false);
+        }
+        self.t_s += h;
         for (v, f) in self.foot_start_velocity.iter_mut().zip(&self.feet) {
             *v = self.world.bodies[*f].linvel();
         }

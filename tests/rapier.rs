@@ -1,0 +1,277 @@
+//! The Rapier engine on its own: its friction against Coulomb's law, its
+//! compliant ground against the closed form of a foot at rest, what its
+//! collision pipeline adds (the hull on the ground, a foot on a rock and
+//! the ground at once), and the two engines held against each other.
+//! (Every 3D test of tests/three_d.rs runs on both engines too.)
+
+mod common;
+
+use common::rel;
+use touchdown::damper::DamperKind;
+use touchdown::description::{EngineKind, GroundModel, Scenario, Vehicle};
+use touchdown::model::three_d::engine::run_observed;
+use touchdown::model::three_d::{Push, RapierLanding, ThreeDModel, Vector, land};
+use touchdown::units::GRAVITY;
+
+fn rapier(mut s: Scenario) -> Scenario {
+    s.sim.engine = EngineKind::Rapier;
+    s
+}
+
+fn booster(legs: usize) -> Vehicle {
+    let mut v = Vehicle::load("booster").unwrap();
+    v.gear.as_mut().unwrap().legs = legs;
+    v
+}
+
+/// The stiff, short vehicle of the closed-form friction tests: vertical
+/// struts 100 times the shipped ones on ground 100 times stiffer, a 2 m
+/// body, so the stance does not deform or tip under a push.
+fn stiff_short() -> Vehicle {
+    let mut v = Vehicle::load("paper-leg").unwrap();
+    v.leg.stiffness_n_per_m *= 100.0;
+    v.damper.passive.c_ns_per_m *= 10.0;
+    let body = v.body.as_mut().unwrap();
+    body.height_m = 2.0;
+    body.com_height_m = 1.0;
+    v
+}
+
+/// Friction is a circle at every contact, in Rapier: at every physics step
+/// of `land --legs 4 --tilt 10` (and tilt 20), and of a landing on a 5
+/// degree slope, |friction| <= mu N (1 + 1e-6) at every contact point; and
+/// the feet that slide are on the circle, not inside a square.
+#[test]
+fn friction_stays_in_its_cone() {
+    for (tilt, slope) in [(10.0, 0.0), (20.0, 0.0), (0.0, 5.0)] {
+        let v = booster(4);
+        let mut s = rapier(Scenario::nominal());
+        s.tilt_deg = tilt;
+        s.slope_deg = slope;
+        let model = ThreeDModel::resolved(&v, &s).unwrap();
+        let mut laws: Vec<_> = (0..4)
+            .map(|_| v.damper.build(DamperKind::Mr, &model.sizing))
+            .collect();
+        let (mut pushed, mut on_circle) = (0, 0);
+        run_observed(RapierLanding::new(&model), &mut laws, |l| {
+            for &(leg, normal, friction) in l.contact_forces() {
+                let (f, limit) = (friction.length(), model.mu * normal);
+                assert!(
+                    f <= limit * (1.0 + 1e-6),
+                    "tilt {tilt} slope {slope} {leg:?}: friction {f} N over mu N = {limit} N"
+                );
+                if normal > 0.0 {
+                    pushed += 1;
+                    on_circle += usize::from(f > limit * (1.0 - 1e-9));
+                }
+            }
+        });
+        assert!(
+            on_circle > 0 && on_circle < pushed,
+            "tilt {tilt} slope {slope}: {on_circle} of {pushed} on the circle"
+        );
+    }
+}
+
+/// A vehicle sliding on flat ground decelerates at mu g until it stops: the
+/// stiff short vehicle set down drifting at 3 m/s with mu = 0.1; while every
+/// foot slides, the horizontal momentum follows the closed form
+/// P_x(t) = P_x(0) - mu (M g t + P_z(t) - P_z(0)) (the bounce is in P_z) to
+/// 1e-3 of the initial momentum, and it stops when mu g says (within 5%).
+#[test]
+fn a_sliding_vehicle_decelerates_at_mu_g() {
+    let v = stiff_short();
+    let mut s = rapier(Scenario::nominal());
+    s.surface = None;
+    s.ground_stiffness_n_per_m = Some(8e7);
+    s.velocity_mps = 0.5;
+    s.drift_mps = 3.0;
+    s.sim.duration_s = 3.5;
+    let mu = 0.1;
+    let model = ThreeDModel::new(&v, &s, GroundModel::Contact, mu).unwrap();
+    let total = model.body_mass_kg + 4.0 * model.foot_mass_kg;
+    let mut laws: Vec<_> = (0..4)
+        .map(|_| v.damper.build(DamperKind::Passive, &model.sizing))
+        .collect();
+    let h = model.dt_s / model.substeps as f64;
+    let (mut t, mut start, mut worst, mut stopped) = (0.0, None, 0.0f64, None);
+    run_observed(RapierLanding::new(&model), &mut laws, |l| {
+        t += h;
+        let p = l.momentum();
+        let forces = l.contact_forces();
+        let sliding = !forces.is_empty()
+            && forces
+                .iter()
+                .all(|&(_, n, f)| (f + Vector::X * mu * n).length() <= 1e-3 * mu * n.max(1.0));
+        let &mut (px0, pz0, t0) = start.get_or_insert((p.x, p.z, t - h));
+        if stopped.is_none() {
+            if sliding || t < 0.05 {
+                let want = px0 - mu * (total * GRAVITY * (t - t0) + p.z - pz0);
+                if sliding {
+                    worst = worst.max((p.x - want).abs() / px0);
+                }
+            } else {
+                stopped = Some((t, p.x / total));
+            }
+        }
+    });
+    assert!(worst < 1e-3, "momentum off the closed form by {worst:e}");
+    let (stop, speed) = stopped.expect("the vehicle stops");
+    let want = 3.0 / (mu * GRAVITY);
+    assert!(
+        speed.abs() < 0.1,
+        "still at {speed} m/s when it stuck at {stop} s"
+    );
+    assert!(
+        rel(stop, want) < 0.05,
+        "stopped at {stop} s, mu g says {want} s"
+    );
+}
+
+/// A push on the settled stiff short vehicle, brought up over 1 s from
+/// t = 3 s and held: below mu M g it holds (no foot moves a millimetre
+/// along the ground: the friction element's give); above it, the vehicle
+/// accelerates at (F - mu M g) / M once it is full.
+#[test]
+fn a_push_below_mu_n_holds_above_it_slides() {
+    let v = stiff_short();
+    let mut s = rapier(Scenario::nominal());
+    s.surface = None;
+    s.ground_stiffness_n_per_m = Some(8e7);
+    s.velocity_mps = 0.5;
+    s.sim.duration_s = 5.0;
+    let mut model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.3).unwrap();
+    let total = model.body_mass_kg + 4.0 * model.foot_mass_kg;
+    let limit = model.mu * total * GRAVITY;
+    for (fraction, slides) in [(0.5, false), (0.9, false), (1.2, true)] {
+        model.push = Some(Push {
+            force_n: Vector::new(fraction * limit, 0.0, 0.0),
+            from_s: 3.0,
+            ramp_s: 1.0,
+        });
+        let (_, frames) = land(&model, &v.damper, DamperKind::Passive);
+        let (start, end) = (&frames[4500], frames.last().unwrap());
+        if slides {
+            let want = (fraction - 1.0) * limit / total;
+            let accel = (end.com_velocity.x - start.com_velocity.x) / (end.t_s - start.t_s);
+            assert!(
+                rel(accel, want) < 0.01,
+                "{fraction}: {accel} vs {want} m/s^2"
+            );
+        } else {
+            let moved = frames[3000..]
+                .iter()
+                .flat_map(|f| f.legs.iter().zip(&frames[3000].legs))
+                .map(|(l, at)| (l.foot.x - at.foot.x).hypot(l.foot.y - at.foot.y))
+                .fold(0.0, f64::max);
+            assert!(moved < 1e-3, "{fraction} of mu M g: a foot moved {moved} m");
+        }
+    }
+}
+
+/// The compliant ground is the file's spring and nothing else: at rest,
+/// each foot of the vertical-strut vehicle on the `contact` ground carries
+/// (M / N + m_foot) g and sinks that over k_ground, within 1% (Rapier's own
+/// contact softness adds no spring in series: its solver does not push on
+/// these contacts). For 3 and 4 legs, on 800 and 200 kN/m (settled at
+/// 12 s), on both engines.
+#[test]
+fn a_foot_at_rest_sinks_its_load_over_the_ground_stiffness() {
+    for (engine, legs, kg) in EngineKind::ALL
+        .into_iter()
+        .flat_map(|e| [(e, 4, 8e5), (e, 3, 8e5), (e, 4, 2e5)])
+    {
+        let mut v = Vehicle::load("paper-leg").unwrap();
+        v.gear.as_mut().unwrap().legs = legs;
+        let mut s = Scenario::nominal();
+        s.sim.engine = engine;
+        s.surface = None;
+        s.ground_stiffness_n_per_m = Some(kg);
+        s.sim.duration_s = 12.0;
+        let model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.6).unwrap();
+        let (_, frames) = land(&model, &v.damper, DamperKind::Passive);
+        let want = (model.body_mass_kg / legs as f64 + model.foot_mass_kg) * GRAVITY / kg;
+        for (i, l) in frames.last().unwrap().legs.iter().enumerate() {
+            let sink = model.foot_radius_m - l.foot.z;
+            assert!(
+                rel(sink, want) < 0.01,
+                "{engine} {legs} legs on {kg} N/m, leg {i}: sinks {sink} m, want {want} m"
+            );
+        }
+    }
+}
+
+/// Tipped over, the booster lies on the ground in Rapier: tilted 40 deg it
+/// falls past 60 deg, its hull meets the ground (a contact on the body's
+/// collider), and its centre of mass stays above the ground by its radius
+/// less what the ground gives under the whole body's weight (M g / k_g);
+/// the reduced step, whose body does not meet the ground, stops the run
+/// once the body lies on its side.
+#[test]
+fn a_tipped_booster_lies_on_its_hull() {
+    let v = booster(4);
+    let mut s = rapier(Scenario::nominal());
+    s.tilt_deg = 40.0;
+    s.sim.duration_s = 6.0;
+    let model = ThreeDModel::resolved(&v, &s).unwrap();
+    let (run, frames) = land(&model, &v.damper, DamperKind::Passive);
+    assert!(run.tipped_over().unwrap(), "{:?}", run.vehicle);
+    assert!(run.problems().is_empty(), "{:?}", run.problems());
+    let touched = frames.iter().position(|f| f.hull_normal_n > 0.0);
+    let touched = touched.expect("the hull meets the ground");
+    let give = model.body_mass_kg * GRAVITY / model.ground_stiffness_n_per_m;
+    let lowest = frames.iter().map(|f| f.com.z).fold(f64::INFINITY, f64::min);
+    assert!(
+        lowest > model.body_radius_m - give,
+        "the centre of mass went down to {lowest} m (radius {} m, give {give} m)",
+        model.body_radius_m
+    );
+    let last = frames.last().unwrap();
+    assert!(last.tilt_deg() > 80.0, "lies at {} deg", last.tilt_deg());
+    assert_eq!(last.t_s, 6.0, "the landing ran on to its end");
+    assert!(frames[touched].t_s > 0.5);
+    let mut reduced = s.clone();
+    reduced.sim.engine = EngineKind::Reduced;
+    let model = ThreeDModel::resolved(&v, &reduced).unwrap();
+    let (_, frames) = land(&model, &v.damper, DamperKind::Passive);
+    assert!(frames.last().unwrap().t_s < 6.0);
+    assert!(frames.iter().all(|f| f.hull_normal_n == 0.0));
+}
+
+/// A foot on a rock's edge meets the rock and the ground together: with a
+/// rock beside leg 0's foot, a little lower than the foot is wide, the foot
+/// carries load on both at once in Rapier (two contacts in one step).
+#[test]
+fn a_foot_straddling_a_rock_carries_load_on_both() {
+    use touchdown::description::terrain::Rock;
+    let v = booster(4);
+    let mut s = rapier(Scenario::nominal());
+    let model = ThreeDModel::resolved(&v, &s).unwrap();
+    let foot = model
+        .initial_pose
+        .transform_point(model.struts[0].extended_foot);
+    // A cap 0.6 m wide and 0.15 m high, its centre 0.45 m out from the foot.
+    s.terrain.rocks.push(Rock {
+        x_m: foot.x + 0.45,
+        y_m: foot.y,
+        radius_m: 0.6,
+        height_m: 0.15,
+    });
+    let model = ThreeDModel::resolved(&v, &s).unwrap();
+    let mut laws: Vec<_> = (0..4)
+        .map(|_| v.damper.build(DamperKind::Passive, &model.sizing))
+        .collect();
+    let mut both = 0;
+    run_observed(RapierLanding::new(&model), &mut laws, |l| {
+        let on_leg_0 = l
+            .contact_forces()
+            .iter()
+            .filter(|(leg, n, _)| *leg == Some(0) && *n > 0.0)
+            .count();
+        both += usize::from(on_leg_0 >= 2);
+    });
+    assert!(
+        both > 100,
+        "leg 0 stood on the rock and the ground in {both} steps"
+    );
+}
