@@ -210,6 +210,8 @@ pub struct ScenarioReport {
 /// What a 3D landing resolved its inputs to.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ThreeDSetupReport {
+    /// The engine that stepped it: `rapier` or `reduced`.
+    pub engine: crate::description::EngineKind,
     pub legs: usize,
     /// How the feet meet the struts: `rigid` or `ball`.
     pub footpad: &'static str,
@@ -249,6 +251,7 @@ fn is_zero_count(n: &usize) -> bool {
 impl ThreeDSetupReport {
     pub fn new(model: &ThreeDModel, scenario: &Scenario) -> Self {
         ThreeDSetupReport {
+            engine: model.engine,
             legs: model.legs(),
             footpad: model.footpad.name(),
             ground_model: model.ground_model.name(),

@@ -392,7 +392,7 @@ fn a_flag_equal_to_the_input_is_no_change() {
         .collect();
     assert_eq!(names.len(), 1);
     assert!(
-        names[0].starts_with("S2-3d-") && names[0].ends_with(".rrd"),
+        names[0].starts_with("S2-3d-rapier-") && names[0].ends_with(".rrd"),
         "{names:?}"
     );
     let out = common::touchdown_in(
@@ -401,7 +401,7 @@ fn a_flag_equal_to_the_input_is_no_change() {
     );
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(
-        cwd.path().join("out/S1-3d.rrd").is_file(),
+        cwd.path().join("out/S1-3d-rapier.rrd").is_file(),
         "no hash for no change"
     );
 }

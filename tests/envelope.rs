@@ -13,7 +13,7 @@ use touchdown::study::envelope::{self, EnvelopeReport};
 
 /// An envelope file over tilt azimuth (0 to 360 at 15) x tilt (6 and 14
 /// deg) for the booster on `legs` legs, in `dir`.
-fn azimuth_envelope(dir: &Path, legs: usize) -> String {
+fn azimuth_envelope(dir: &Path, legs: usize, engine: &str) -> String {
     let booster = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/vehicles/booster.toml"
@@ -21,11 +21,13 @@ fn azimuth_envelope(dir: &Path, legs: usize) -> String {
     .unwrap()
     .replace("legs = 4 ", &format!("legs = {legs} "));
     std::fs::write(dir.join("vehicle.toml"), booster).unwrap();
-    let path = dir.join(format!("azimuth-{legs}.toml"));
+    let path = dir.join(format!("azimuth-{legs}-{engine}.toml"));
     std::fs::write(
         &path,
-        r#"name = "azimuth"
+        format!(
+            r#"name = "azimuth"
 vehicle = "vehicle.toml"
+engine = "{engine}"
 dampers = ["mr"]
 [x]
 input = "tilt_azimuth_deg"
@@ -40,7 +42,8 @@ steps = 2
 [boundary]
 along = "y"
 iterations = 0
-"#,
+"#
+        ),
     )
     .unwrap();
     path.to_string_lossy().into_owned()
@@ -54,8 +57,15 @@ iterations = 0
 #[test]
 fn a_symmetric_envelope_repeats_every_360_over_n_degrees() {
     let dir = tempfile::tempdir().unwrap();
-    for legs in [3usize, 4] {
-        let e = Envelope::load(&azimuth_envelope(dir.path(), legs)).unwrap();
+    // The reduced step to 1e-7; Rapier to 1e-4 (measured 2e-5: its solver
+    // visits the joints in the legs' order, which the azimuth turns).
+    for (engine, bound, legs) in [
+        ("reduced", 1e-7, 3usize),
+        ("reduced", 1e-7, 4),
+        ("rapier", 1e-4, 3),
+        ("rapier", 1e-4, 4),
+    ] {
+        let e = Envelope::load(&azimuth_envelope(dir.path(), legs, engine)).unwrap();
         assert_eq!(e.vehicle.gear.as_ref().unwrap().legs, legs);
         let lines = e.envelope.axes().1.steps;
         let rows = envelope::run(&e, 0..lines, &|_| {}).unwrap();
@@ -79,13 +89,13 @@ fn a_symmetric_envelope_repeats_every_360_over_n_degrees() {
                     ("decel", a.peak_decel_g, b.peak_decel_g),
                 ] {
                     worst = worst.max(rel(p, q));
-                    assert!(rel(p, q) < 1e-7, "{context}: {what} {p} vs {q}");
+                    assert!(rel(p, q) < bound, "{engine} {context}: {what} {p} vs {q}");
                 }
                 compared += 1;
             }
         }
         assert_eq!(compared, 2 * (25 - period));
-        eprintln!("{legs} legs: figures repeat to {worst:.1e}");
+        eprintln!("{engine}, {legs} legs: figures repeat to {worst:.1e}");
         // Not the same everywhere: a leg down first loads it more than a
         // pair down together, so the figures do vary with azimuth.
         let kind = e.envelope.dampers[0];

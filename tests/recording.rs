@@ -196,11 +196,11 @@ fn land_records_by_default_under_out() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let rrd = cwd.path().join("out/S1-3d.rrd");
+    let rrd = cwd.path().join("out/S1-3d-rapier.rrd");
     assert!(rrd.is_file(), "no {}", rrd.display());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("out/S1-3d.rrd") && err.contains("rerun out/S1-3d.rrd"),
+        err.contains("out/S1-3d-rapier.rrd") && err.contains("rerun out/S1-3d-rapier.rrd"),
         "{err}"
     );
     serde_json::from_slice::<Value>(&out.stdout).expect("stdout is the JSON report alone");

@@ -198,7 +198,15 @@ proptest::proptest! {
     /// lighter than their feet (under 10 kg a leg against 50 kg feet),
     /// where a 4 kg body at 88 m/s opens the books by 1.3 to 2.3%, and
     /// coarser steps (at dt = 0.1 s, 1.15% for a 4 kg body at 42 m/s): the
-    /// guard reports those, and `land` exits 1 (tested below).
+    /// guard reports those, and `land` exits 1 (tested below). On Rapier,
+    /// bodies of 100 kg a leg and up, struts of 10 kN/m and up, ground up
+    /// to 1e10 N/m, at up to 20 m/s (its measured range;
+    /// docs/guide/three-d.md): its strut step takes
+    /// the body to move on over a step as it did over the last one, which
+    /// a body not much heavier than its feet does not (10 kg a leg on stiff
+    /// ground opens its books by 2%), nor one stopped in a step by its end
+    /// stops on ground past 1e10 N/m (600 t at 68 m/s on a 100 N/m strut:
+    /// 7%; 200 t at 20 m/s on 2e11 N/m: 2.4%): the guard reports those.
     #[test]
     fn in_range_inputs_land_or_are_refused(
         log_mass in 1.0f64..6.0,
@@ -211,7 +219,7 @@ proptest::proptest! {
         log_dt in -4.0f64..-3.0,
     ) {
         use touchdown::damper::DamperKind;
-        use touchdown::description::{GroundModel, Scenario, Vehicle};
+        use touchdown::description::{EngineKind, GroundModel, Scenario, Vehicle};
         use touchdown::model::one_dof::OneDofLanding;
         use touchdown::model::three_d::{ThreeDModel, land};
         let mut v = Vehicle::load("booster").unwrap();
@@ -231,9 +239,17 @@ proptest::proptest! {
                 let run = one.run(&v.damper, kind);
                 proptest::prop_assert!(run.problems().is_empty(), "1-DOF {kind:?}: {:?}", run.problems());
             }
-            if let Ok(model) = ThreeDModel::new(&v, &s, GroundModel::Contact, mu) {
-                let (run, _) = land(&model, &v.damper, kind);
-                proptest::prop_assert!(run.problems().is_empty(), "3D {kind:?}: {:?}", run.problems());
+            for engine in EngineKind::ALL {
+                let rapier_range =
+                    log_mass >= 2.0 && log_leg_k >= 4.0 && log_ground_k <= 10.0 && velocity <= 20.0;
+                if engine == EngineKind::Rapier && !rapier_range {
+                    continue;
+                }
+                s.sim.engine = engine;
+                if let Ok(model) = ThreeDModel::new(&v, &s, GroundModel::Contact, mu) {
+                    let (run, _) = land(&model, &v.damper, kind);
+                    proptest::prop_assert!(run.problems().is_empty(), "3D {engine} {kind:?}: {:?}", run.problems());
+                }
             }
         }
     }
@@ -241,8 +257,12 @@ proptest::proptest! {
 
 /// A 1 kg-a-leg body (4 kg on the booster's 50 kg feet), nearly undamped,
 /// on soft legs.
-const LIGHT_BODY: [&str; 7] = [
+/// On the reduced step: these are its corners (the guard and its report
+/// are the engines' shared loop's).
+const LIGHT_BODY: [&str; 9] = [
     "land",
+    "--engine",
+    "reduced",
     "--mass",
     "1",
     "--c-passive",
@@ -523,6 +543,7 @@ vehicle = "light.toml"
 scenario = "S2"
 dampers = ["passive"]
 model = "3d"
+engine = "reduced"
 samples = 4
 seed = 1
 
@@ -564,15 +585,12 @@ mass_kg = { dist = "uniform", min = 1.0, max = 1.0001 }
     assert_eq!(landed + failed.len() as u64, 4, "{doc}");
     // The rows say why, in their own column.
     let mut reader = csv::Reader::from_path(&rows).unwrap();
-    let column = reader
-        .headers()
-        .unwrap()
-        .iter()
-        .position(|h| h == "problems")
-        .unwrap();
+    let headers = reader.headers().unwrap().clone();
+    let at = |name: &str| headers.iter().position(|h| h == name).unwrap();
+    let (column, sample_column) = (at("problems"), at("sample"));
     for record in reader.records() {
         let record = record.unwrap();
-        let sample: u64 = record[4].parse().unwrap();
+        let sample: u64 = record[sample_column].parse().unwrap();
         assert_eq!(
             record[column].contains("energy books are off"),
             failed.contains(&sample),

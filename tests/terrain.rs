@@ -8,7 +8,7 @@ mod common;
 use common::touchdown;
 use touchdown::damper::DamperKind;
 use touchdown::description::terrain::{Heightfield, Rock};
-use touchdown::description::{GroundModel, Scenario, Vehicle};
+use touchdown::description::{EngineKind, GroundModel, Scenario, Vehicle};
 use touchdown::model::three_d::{Frame, ThreeDModel, land};
 
 /// A heightfield file of `f(x, y)` over a square of side `2 half` at
@@ -83,22 +83,47 @@ fn a_flat_heightfield_lands_as_flat_ground() {
     // Forces in kN to 1e-9, or on the soft ground to 1e-6 (a milli-newton:
     // a foot going from slip to stick settles within the friction solve's
     // tolerance, from another rounding).
-    for (flat, kind, forces) in [
-        (&tilted, DamperKind::Mr, 1e-9),
-        (&tilted, DamperKind::Passive, 1e-9),
-        (&soft, DamperKind::Passive, 1e-6),
+    //
+    // On Rapier the two meet the feet through different shapes of its
+    // collision pipeline (a half-space, the grid's triangles): the same to
+    // rounding, until a foot's switch between sticking and slipping falls
+    // a step apart (at 0.2 s here); measured after it 2e-4 m and 1 kN, the
+    // peaks to 1e-5. Held to 1e-3 m, 2 kN and peaks to 1e-4.
+    for (engine, flat, kind, states, forces) in [
+        (EngineKind::Reduced, &tilted, DamperKind::Mr, 1e-9, 1e-9),
+        (
+            EngineKind::Reduced,
+            &tilted,
+            DamperKind::Passive,
+            1e-9,
+            1e-9,
+        ),
+        (EngineKind::Reduced, &soft, DamperKind::Passive, 1e-9, 1e-6),
+        (EngineKind::Rapier, &tilted, DamperKind::Mr, 1e-3, 2.0),
+        (EngineKind::Rapier, &tilted, DamperKind::Passive, 1e-3, 2.0),
+        (EngineKind::Rapier, &soft, DamperKind::Passive, 1e-3, 2.0),
     ] {
+        let mut flat = flat.clone();
+        flat.sim.engine = engine;
         let mut field = flat.clone();
         field.terrain.heightfield = Some(grid.clone());
-        let (ra, a) = booster_landing(flat, kind);
+        let (ra, a) = booster_landing(&flat, kind);
         let (rb, b) = booster_landing(&field, kind);
         let (state, force) = largest_differences(&a, &b);
         assert!(
-            state < 1e-9 && force < forces,
-            "{kind:?}: {state:e} m, {force:e} kN"
+            state < states && force < forces,
+            "{engine} {kind:?}: {state:e} m, {force:e} kN"
         );
         assert!(rb.problems().is_empty(), "{:?}", rb.problems());
-        assert!((ra.peak_total_n() - rb.peak_total_n()).abs() < 1e-6);
+        let peaks = if engine == EngineKind::Reduced {
+            1e-6
+        } else {
+            1e-4 * ra.peak_total_n()
+        };
+        assert!(
+            (ra.peak_total_n() - rb.peak_total_n()).abs() < peaks,
+            "{engine} {kind:?}"
+        );
     }
 }
 
@@ -122,16 +147,29 @@ fn a_ramp_lands_as_the_sloped_plane() {
     ramp.terrain.heightfield = Some(heightfield(dir.path(), "ramp.toml", 8.0, 0.5, |x, _| {
         -rise * x
     }));
-    let (_, a) = booster_landing(&plane, DamperKind::Passive);
-    let (_, b) = booster_landing(&ramp, DamperKind::Passive);
-    // The uphill leg touches first on both, and the landing goes somewhere.
-    assert!(a[0].legs[2].in_contact && !a[0].legs[0].in_contact);
-    assert!(a.last().unwrap().tilt_deg() > 1.0);
     // Forces to a newton's thousandth: at the sample a foot goes from
     // slipping to sticking, the friction solve settles within its
-    // tolerance, in another order of rounding.
-    let (state, force) = largest_differences(&a, &b);
-    assert!(state < 1e-9 && force < 1e-6, "{state:e} m, {force:e} kN");
+    // tolerance, in another order of rounding. On Rapier (a half-space
+    // against the grid's triangles, as on the flat heightfield above) to
+    // 1e-3 m and 2 kN: measured 1e-4 m and 0.5 kN.
+    for (engine, states, forces) in [
+        (EngineKind::Reduced, 1e-9, 1e-6),
+        (EngineKind::Rapier, 1e-3, 2.0),
+    ] {
+        let (mut plane, mut ramp) = (plane.clone(), ramp.clone());
+        plane.sim.engine = engine;
+        ramp.sim.engine = engine;
+        let (_, a) = booster_landing(&plane, DamperKind::Passive);
+        let (_, b) = booster_landing(&ramp, DamperKind::Passive);
+        // The uphill leg touches first on both, and the landing goes somewhere.
+        assert!(a[0].legs[2].in_contact && !a[0].legs[0].in_contact);
+        assert!(a.last().unwrap().tilt_deg() > 1.0);
+        let (state, force) = largest_differences(&a, &b);
+        assert!(
+            state < states && force < forces,
+            "{engine}: {state:e} m, {force:e} kN"
+        );
+    }
 }
 
 /// A rock under leg 2: leg 2 touches first, alone, and carries more than

@@ -11,7 +11,7 @@ pub mod shard;
 pub mod summary;
 
 use crate::damper::DamperKind;
-use crate::description::{Draw, LoadedCampaign};
+use crate::description::{Draw, EngineKind, LoadedCampaign};
 use crate::error::Error;
 use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::{self, ThreeDModel};
@@ -40,6 +40,10 @@ pub struct LandingRow {
     pub seed: u64,
     pub samples: usize,
     pub model: ModelKind,
+    /// The engine that landed it (3D); empty for the 1-DOF model, and in
+    /// rows written before the column.
+    #[serde(default)]
+    pub engine: Option<EngineKind>,
     pub sample: usize,
     pub damper: DamperKind,
     // The sample's inputs (a `Draw`, spelt out: CSV has no nesting).
@@ -152,6 +156,7 @@ fn row(c: &LoadedCampaign, index: usize, draw: &Draw, run: LandingRun) -> Landin
         seed: campaign.seed,
         samples: campaign.samples,
         model: campaign.model,
+        engine: (campaign.model == ModelKind::ThreeD).then_some(c.scenario.sim.engine),
         sample: index,
         damper: run.damper,
         velocity_mps: draw.velocity_mps,

@@ -119,22 +119,25 @@ pub fn merge(parts: Vec<(String, Vec<LandingRow>)>) -> Result<Vec<LandingRow>, E
     else {
         return Err(Error::Usage("no rows to merge: the files are empty".into()));
     };
-    let identity = |r: &LandingRow| (r.campaign.clone(), r.seed, r.samples, r.model);
+    let identity = |r: &LandingRow| (r.campaign.clone(), r.seed, r.samples, r.model, r.engine);
+    let engine = |r: &LandingRow| r.engine.map_or(String::new(), |e| format!(" on {e}"));
     for (name, rows) in &parts {
         if let Some(r) = rows.iter().find(|r| identity(r) != identity(&first)) {
             return Err(Error::Usage(format!(
-                "{name}: sample {} is from campaign `{}` (seed {}, {} samples, model {}), \
-                 but {} is from `{}` (seed {}, {} samples, model {}); merge only the shards of one run",
+                "{name}: sample {} is from campaign `{}` (seed {}, {} samples, model {}{}), \
+                 but {} is from `{}` (seed {}, {} samples, model {}{}); merge only the shards of one run",
                 r.sample,
                 r.campaign,
                 r.seed,
                 r.samples,
                 r.model.name(),
+                engine(r),
                 parts[0].0,
                 first.campaign,
                 first.seed,
                 first.samples,
-                first.model.name()
+                first.model.name(),
+                engine(&first)
             )));
         }
     }

@@ -4,6 +4,7 @@
 
 use super::LandingRow;
 use crate::damper::DamperKind;
+use crate::description::EngineKind;
 use crate::model::ModelKind;
 use serde::Serialize;
 
@@ -90,6 +91,9 @@ pub struct CampaignSummary {
     pub campaign: String,
     pub seed: u64,
     pub model: ModelKind,
+    /// The engine that landed it (3D).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub engine: Option<EngineKind>,
     /// Samples the campaign has.
     pub samples: usize,
     /// Samples in the rows summarised: all of them, or one shard's share.
@@ -146,6 +150,7 @@ pub fn summarise(rows: &[LandingRow]) -> Option<CampaignSummary> {
         campaign: first.campaign.clone(),
         seed: first.seed,
         model: first.model,
+        engine: first.engine,
         samples: first.samples,
         landed_samples: landed.len(),
         dampers,

@@ -479,6 +479,9 @@ pub struct BatchArgs {
     /// The model to land with [default: the campaign's].
     #[arg(long, value_enum)]
     pub model: Option<ModelKind>,
+    /// The engine that lands the 3D model: rapier or reduced [default: the campaign's, else rapier].
+    #[arg(long, value_enum)]
+    pub engine: Option<EngineKind>,
     /// Land only shard I of N (0 <= I < N) of the samples; merge the shards' --rows with `touchdown merge`.
     #[arg(long, value_name = "I/N", allow_hyphen_values = true)]
     pub shard: Option<Shard>,
@@ -516,6 +519,9 @@ pub struct EnvelopeArgs {
     /// into this folder.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    /// The engine that lands the grid: rapier or reduced [default: the envelope's, else rapier].
+    #[arg(long, value_enum)]
+    pub engine: Option<EngineKind>,
     #[command(flatten)]
     pub workers: Workers,
     /// The report as a table, --json (grid, cells and edge) or --csv (the edge).

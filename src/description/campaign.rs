@@ -6,11 +6,11 @@
 //! sample index, seeded by the campaign's seed), so a sample's inputs do not
 //! depend on which thread, shard or machine lands it.
 
-use super::ModelKind;
 use super::scenario::{
     DRIFT, DRIFT_AZIMUTH, GROUND_STIFFNESS, MU, SLOPE, SLOPE_AZIMUTH, TILT, TILT_AZIMUTH, VELOCITY,
 };
 use super::vehicle::MASS;
+use super::{EngineKind, ModelKind};
 use super::{Scenario, Shipped, Vehicle, parse_toml};
 use crate::damper::DamperKind;
 use crate::error::{Error, InputError, Origin};
@@ -261,6 +261,9 @@ pub struct Campaign {
     pub dampers: Vec<DamperKind>,
     #[serde(default)]
     pub model: ModelKind,
+    /// The engine that lands the 3D model [default: the scenario's, rapier].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<EngineKind>,
     pub samples: usize,
     pub seed: u64,
     #[serde(default)]
@@ -304,8 +307,11 @@ impl Campaign {
         let campaign: Campaign = parse_toml(&text, &origin)?;
         campaign.validate(&origin)?;
         let shipped = SHIPPED.iter().any(|s| s.name.eq_ignore_ascii_case(spec));
-        let (vehicle, scenario) =
+        let (vehicle, mut scenario) =
             super::load_beside(spec, shipped, &campaign.vehicle, &campaign.scenario)?;
+        if let Some(engine) = campaign.engine {
+            scenario.sim.engine = engine;
+        }
         if campaign.model == ModelKind::ThreeD {
             vehicle.three_d()?;
         }

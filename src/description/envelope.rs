@@ -7,7 +7,7 @@ use super::scenario::{
     DRIFT, DRIFT_AZIMUTH, GROUND_STIFFNESS, MU, SLOPE, SLOPE_AZIMUTH, TILT, TILT_AZIMUTH, VELOCITY,
 };
 use super::vehicle::{COM_HEIGHT, HIP_RADIUS, LEG_STIFFNESS, MASS, SOIL_UNLOADING_RATIO, SPLAY};
-use super::{Scenario, Shipped, Vehicle, parse_toml};
+use super::{EngineKind, Scenario, Shipped, Vehicle, parse_toml};
 use crate::damper::DamperKind;
 use crate::error::{Error, Origin};
 use crate::field::{Bound, Field, conflict};
@@ -210,6 +210,9 @@ pub struct Envelope {
     /// enough for a slow tip-over to show.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub duration_s: Option<f64>,
+    /// The engine that lands the grid [default: the scenario's, rapier].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<EngineKind>,
     pub x: Axis,
     pub y: Axis,
     #[serde(default)]
@@ -255,6 +258,9 @@ impl Envelope {
         if let Some(d) = envelope.duration_s {
             scenario.sim.duration_s = d;
             scenario.sim.validate(&origin)?;
+        }
+        if let Some(engine) = envelope.engine {
+            scenario.sim.engine = engine;
         }
         // A grid over the gear must stay a gear (its feet apart) all along
         // each axis.

@@ -2,6 +2,7 @@
 //! columns as the CSV, typed, for pandas/polars/DuckDB without parsing.
 
 use crate::campaign::LandingRow;
+use crate::description::EngineKind;
 use crate::error::Error;
 use arrow::array::{ArrayRef, BooleanArray, Float64Array, StringArray, UInt64Array};
 use arrow::datatypes::{Field, Schema};
@@ -29,6 +30,7 @@ pub fn campaign_rows(rows: &[LandingRow]) -> Result<Vec<u8>, Error> {
         ("seed", whole(|r| r.seed)),
         ("samples", whole(|r| r.samples as u64)),
         ("model", text(|r| r.model.name())),
+        ("engine", text(|r| r.engine.map_or("", EngineKind::name))),
         ("sample", whole(|r| r.sample as u64)),
         ("damper", text(|r| r.damper.name())),
         ("velocity_mps", real(|r| r.velocity_mps)),

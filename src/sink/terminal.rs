@@ -367,8 +367,9 @@ fn land_3d(r: &LandReport) -> String {
     }
     let s = &r.scenario;
     format!(
-        "3D landing: vehicle {}, {} legs ({} feet), {} ground {:.0} kN/m{}, mu {}\n\
+        "3D landing on {}: vehicle {}, {} legs ({} feet), {} ground {:.0} kN/m{}, mu {}\n\
          scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0{}; dt {} ms ({} physics step{} per sample), {} s\n\n{}\n{}{}",
+        d.engine,
         s.vehicle,
         d.legs,
         d.footpad,

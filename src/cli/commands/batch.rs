@@ -17,6 +17,10 @@ pub fn run(args: &BatchArgs) -> Result<bool, Error> {
     if let Some(seed) = args.seed {
         c.campaign.seed = seed;
     }
+    if let Some(engine) = args.engine {
+        c.campaign.engine = Some(engine);
+        c.scenario.sim.engine = engine;
+    }
     if let Some(model) = args.model {
         c.campaign.model = model;
         if model == ModelKind::ThreeD {

@@ -12,7 +12,11 @@ use crate::cli::{in_pool, progress_bar_of};
 
 /// Returns whether every landing was one (exit 1 otherwise, as `land`).
 pub fn run(args: &EnvelopeArgs) -> Result<bool, Error> {
-    let e = Envelope::load(&args.envelope)?;
+    let mut e = Envelope::load(&args.envelope)?;
+    if let Some(engine) = args.engine {
+        e.envelope.engine = Some(engine);
+        e.scenario.sim.engine = engine;
+    }
     for path in args.rows.iter().chain(&args.output.output) {
         sink::check_writable(path)?;
     }

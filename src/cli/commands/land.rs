@@ -72,13 +72,14 @@ pub fn run(args: &LandArgs) -> Result<bool, Error> {
                 runs: runs.iter().map(RunReport::from).collect(),
                 reductions: crate::report::reductions(&runs),
             };
-            let target = args.recording.target(&report.scenario, "3d")?;
+            let tag = format!("3d-{}", model.engine);
+            let target = args.recording.target(&report.scenario, &tag)?;
             if let Some(target) = &target {
                 let reference = OneDofLanding::new(&vehicle, &scenario);
                 let landings: Vec<_> = kinds.iter().copied().zip(&frames[..]).collect();
                 rerun_sink::record_3d(
                     target,
-                    &format!("{} 3D", scenario.id),
+                    &format!("{} 3D ({})", scenario.id, model.engine),
                     &model,
                     &landings,
                     |kind| reference.run_traced(&vehicle.damper, kind).1,

@@ -50,6 +50,11 @@ const FRICTION_MODE: f64 = 2.0;
 /// moves in a step at 40 m/s.
 const PREDICTION_M: f64 = 0.1;
 
+/// How far past its end stops a strut's joint limits sit (m): the stops are
+/// the strut step's own (stage 3, their work booked); Rapier's limits only
+/// catch a stroke that got past them.
+const BACKSTOP_M: f64 = 0.05;
+
 /// The most physics steps a sample may take.
 pub const MAX_PHYSICS_STEPS: usize = 100;
 
@@ -407,7 +412,7 @@ impl<'m> RapierLanding<'m> {
             let mut joint = PrismaticJointBuilder::new(s.axis)
                 .local_anchor1(s.extended_foot)
                 .local_anchor2(Vector::ZERO)
-                .limits([-model.stroke_limit_m, 0.0])
+                .limits([-model.stroke_limit_m - BACKSTOP_M, BACKSTOP_M])
                 .contacts_enabled(false)
                 .build()
                 .data;
@@ -609,12 +614,83 @@ impl<'m> RapierLanding<'m> {
                 }
             }
         }
+        self.sunk_feet(&mut before);
         // A point gone from the manifolds has left the ground: what soil
         // kept of it is booked, and it starts afresh if it comes back.
         self.soil_kept_j += before
             .iter()
             .map(|p| m.ground.kept_j(p.deepest))
             .sum::<f64>();
+    }
+
+    /// A foot sunk deeper than its radius into a heightfield (soft ground
+    /// under a heavy foot) has its centre under the grid's triangles, where
+    /// a ball-triangle contact turns over or is not found: its contact with
+    /// the grid is then the terrain's own nearest-point query, which looks
+    /// as far as the ground above it (the plane's half-space holds a foot
+    /// at any depth).
+    fn sunk_feet(&mut self, before: &mut Vec<PointMemory>) {
+        let m = self.model;
+        let super::ground::Base::Heightfield(grid) = &m.terrain.base else {
+            return;
+        };
+        let ground = self.grounds[0];
+        for i in 0..self.kin.len() {
+            let foot = self.kin[i].foot;
+            // memory[j] is points[j]'s: it names the point's ground.
+            let held = (0..self.points.len())
+                .find(|&j| self.points[j].leg == Some(i) && self.memory[j].key.ground == ground);
+            let sound = held.is_some_and(|j| {
+                let p = &self.points[j];
+                p.depth < m.foot_radius_m && p.normal.z > 0.0
+            });
+            if sound || !grid.covers(foot) {
+                continue;
+            }
+            let touch = grid.touch(foot, m.foot_radius_m, m.reach_m(0.0));
+            if touch.depth <= -m.reach_m(0.0) {
+                continue;
+            }
+            let on = &self.world.bodies[self.feet[i]];
+            let friction_point = match m.footpad {
+                Footpad::Ball => foot,
+                Footpad::Rigid => touch.point,
+            };
+            let point = GroundPoint {
+                body: self.feet[i],
+                leg: Some(i),
+                point: touch.point,
+                friction_point,
+                normal: touch.normal,
+                depth: touch.depth,
+                law: None,
+                normal_n: 0.0,
+                friction: Vector::ZERO,
+                trial_friction: Vector::ZERO,
+                velocity: on.velocity_at_point(touch.point),
+                friction_velocity: on.velocity_at_point(friction_point),
+            };
+            match held {
+                Some(j) => self.points[j] = point,
+                None => {
+                    let key = PointKey {
+                        vehicle: self.foot_colliders[i],
+                        ground,
+                        feature: (0, 0),
+                    };
+                    let memory = match before.iter().position(|p| p.key == key) {
+                        Some(at) => before.swap_remove(at),
+                        None => PointMemory {
+                            key,
+                            friction: Vector::ZERO,
+                            deepest: 0.0,
+                        },
+                    };
+                    self.memory.push(memory);
+                    self.points.push(point);
+                }
+            }
+        }
     }
 
     /// The lightest mass the friction element at a point moves, along the
@@ -648,6 +724,9 @@ impl<'m> RapierLanding<'m> {
             p.depth > 0.0 || (p.leg.is_some() && p.depth + h * rate > 0.0)
         };
         let sharing = self.points.iter().filter(|p| in_ground(p)).count();
+        let body = &self.world.bodies[self.body];
+        let (com, rotation) = (body.center_of_mass(), body.position().rotation);
+        let inverse_inertia = |x: Vector| rotation * ((rotation.inverse() * x) / m.body_inertia);
         for j in 0..self.points.len() {
             let p = self.points[j];
             let memory = &mut self.memory[j];
@@ -663,7 +742,24 @@ impl<'m> RapierLanding<'m> {
             // where it is virgin), at the depth to go.
             let (law, d) = m.ground.law_at(p.depth.max(0.0), memory.deepest);
             let d = d + p.depth.min(0.0);
-            let normal = law.force(d, rate);
+            let normal = match p.leg {
+                // A foot's is solved with its strut (stage 3); this is its
+                // estimate at the step's start, for friction's cap.
+                Some(_) => law.force(d, rate),
+                // The hull's is linearly implicit in the body's give at the
+                // point along the normal, shared with the other points on
+                // the ground: the ground's damping, sized for a foot, is
+                // past what an explicit force holds on the body's swing.
+                None if d > 0.0 => {
+                    let r = p.point - com;
+                    let turn = r.cross(p.normal);
+                    let give =
+                        sharing as f64 * (1.0 / m.body_mass_kg + turn.dot(inverse_inertia(turn)));
+                    let gain = law.damping_ns_per_m + h * law.stiffness_n_per_m;
+                    ((law.stiffness_n_per_m * d + gain * rate) / (1.0 + h * gain * give)).max(0.0)
+                }
+                None => 0.0,
+            };
             // The element's spring answers the material point's slip over
             // this step, at the velocity it starts with (from rest on a new
             // contact: sliding from its first step).
