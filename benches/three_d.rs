@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use std::process::Command;
 use touchdown::campaign;
 use touchdown::damper::DamperKind;
-use touchdown::description::{Campaign, GroundModel, Scenario, Vehicle};
+use touchdown::description::{Campaign, EngineKind, GroundModel, Scenario, Vehicle};
 use touchdown::model::ModelKind;
 use touchdown::model::one_dof::OneDofLanding;
 use touchdown::model::three_d::{ThreeDModel, land};
@@ -47,10 +47,15 @@ fn tilted() -> Scenario {
     s
 }
 
+fn on(engine: EngineKind, mut s: Scenario) -> Scenario {
+    s.sim.engine = engine;
+    s
+}
+
 /// Median CPU ms of one `land --legs 4 --tilt 10 --damper mr` landing.
-fn touchdown_landing_ms(reps: usize) -> f64 {
+fn touchdown_landing_ms(engine: EngineKind, reps: usize) -> f64 {
     let booster = Vehicle::load("booster").unwrap();
-    let model = ThreeDModel::resolved(&booster, &tilted()).unwrap();
+    let model = ThreeDModel::resolved(&booster, &on(engine, tilted())).unwrap();
     median(
         (0..reps)
             .map(|_| {
@@ -64,9 +69,11 @@ fn touchdown_landing_ms(reps: usize) -> f64 {
 
 /// CPU ms per landing of a 3D campaign (the shipped dispersed S2, both
 /// laws) on one thread.
-fn touchdown_campaign_ms(samples: usize, reps: usize) -> f64 {
+fn touchdown_campaign_ms(engine: EngineKind, samples: usize, reps: usize) -> f64 {
     let mut shipped = Campaign::load("dispersed-s2").unwrap();
     shipped.campaign.model = ModelKind::ThreeD;
+    shipped.campaign.engine = Some(engine);
+    shipped.scenario.sim.engine = engine;
     let landings = (samples * shipped.campaign.dampers.len()) as f64;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -125,7 +132,14 @@ fn mujoco_ms(python: &PathBuf) -> Result<(String, f64), String> {
 fn versus_mujoco() {
     println!("== 3D speed against MuJoCo (CPU ms per 3 s landing, same run)");
     let python = mujoco_python();
-    let (mut ours, mut camp, mut theirs) = (vec![], vec![], vec![]);
+    // Per engine: a landing and a campaign's landing; the targets of
+    // issue #20 (Rapier <= 1.0x and 0.8x, reduced <= 0.5x both).
+    let engines = [
+        (EngineKind::Rapier, 1.0, 0.8),
+        (EngineKind::Reduced, 0.5, 0.5),
+    ];
+    let mut ours = vec![(vec![], vec![]); engines.len()];
+    let mut theirs = vec![];
     let mut version = String::new();
     for _ in 0..5 {
         if let Some(p) = &python {
@@ -137,26 +151,30 @@ fn versus_mujoco() {
                 Err(e) => println!("   MuJoCo not measured: {e}"),
             }
         }
-        ours.push(touchdown_landing_ms(15));
-        camp.push(touchdown_campaign_ms(16, 3));
+        for ((engine, _, _), (land, camp)) in engines.iter().zip(ours.iter_mut()) {
+            land.push(touchdown_landing_ms(*engine, 15));
+            camp.push(touchdown_campaign_ms(*engine, 16, 3));
+        }
     }
-    let (ours, camp) = (median(ours), median(camp));
-    if theirs.is_empty() {
-        println!("   MuJoCo not measured: no Python with mujoco (see docs/guide/speed.md)");
-        println!("   touchdown land --legs 4 --tilt 10 --damper mr: {ours:.2} ms");
-        println!("   touchdown 3D campaign, one thread, per landing: {camp:.2} ms");
-        return;
+    let mj = (!theirs.is_empty()).then(|| median(theirs));
+    match mj {
+        Some(mj) => {
+            println!("   MuJoCo {version} C rollout (its own contact, Euler, 1 ms): {mj:.2} ms")
+        }
+        None => println!("   MuJoCo not measured: no Python with mujoco (see docs/guide/speed.md)"),
     }
-    let mj = median(theirs);
-    println!("   MuJoCo {version} C rollout (its own contact, Euler, 1 ms): {mj:.2} ms");
-    println!(
-        "   touchdown land --legs 4 --tilt 10 --damper mr:       {ours:.2} ms = {:.2}x MuJoCo (target <= 1.0x)",
-        ours / mj
-    );
-    println!(
-        "   touchdown 3D campaign, one thread, per landing:     {camp:.2} ms = {:.2}x MuJoCo (target <= 0.6x)",
-        camp / mj
-    );
+    for ((engine, land_target, camp_target), (land, camp)) in engines.iter().zip(ours) {
+        let (land, camp) = (median(land), median(camp));
+        for (what, ms, target) in [
+            ("land --legs 4 --tilt 10 --damper mr", land, land_target),
+            ("3D campaign, one thread, per landing", camp, camp_target),
+        ] {
+            let ratio = mj.map_or(String::new(), |mj| {
+                format!(" = {:.2}x MuJoCo (target <= {target}x)", ms / mj)
+            });
+            println!("   {engine:8} {what:38} {ms:6.2} ms{ratio}");
+        }
+    }
 }
 
 fn landing_3d(c: &mut Criterion) {
@@ -168,10 +186,19 @@ fn landing_3d(c: &mut Criterion) {
         let l = OneDofLanding::new(&booster, &tilted);
         b.iter(|| black_box(&l).run(&booster.damper, DamperKind::Mr))
     });
+    for engine in EngineKind::ALL {
+        let model = ThreeDModel::new(
+            &booster,
+            &on(engine, tilted.clone()),
+            GroundModel::Contact,
+            0.6,
+        )
+        .unwrap();
+        group.bench_function(format!("booster_4_legs_contact_tilt_10_{engine}"), |b| {
+            b.iter(|| land(black_box(&model), &booster.damper, DamperKind::Mr))
+        });
+    }
     let contact = ThreeDModel::new(&booster, &tilted, GroundModel::Contact, 0.6).unwrap();
-    group.bench_function("booster_4_legs_contact_tilt_10", |b| {
-        b.iter(|| land(black_box(&contact), &booster.damper, DamperKind::Mr))
-    });
     // The same landing, recorded to an .rrd as `land` does by default.
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("bench.rrd");

@@ -64,6 +64,15 @@ pub struct VehicleMetrics {
     /// Simulated time (s): shorter than asked when the run stopped after a
     /// tip-over, or when a foot left the terrain's heightfield.
     pub end_s: f64,
+    /// The least height of the body's base above the ground under it over
+    /// the landing (m).
+    pub min_base_clearance_m: f64,
+    /// When the body's hull first met the ground (s), and the most the
+    /// ground pushed on it (N): None where it did not, or on an engine
+    /// whose body does not meet the ground (`hull_modelled`).
+    pub hull_contact_s: Option<f64>,
+    pub hull_peak_force_n: Option<f64>,
+    pub hull_modelled: bool,
     /// The leg whose foot left the heightfield's grid, stopping the run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub left_terrain_leg: Option<usize>,

@@ -61,6 +61,16 @@ pub struct VehicleReport {
     pub settle_s: Option<f64>,
     pub slide_m: f64,
     pub end_s: f64,
+    /// The least height of the body's base above the ground (m).
+    pub min_base_clearance_m: f64,
+    /// When the hull first met the ground (s) and the most it was pushed
+    /// (kN); left out where it did not, or where the engine does not model
+    /// it (`hull_modelled`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hull_contact_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hull_peak_force_kn: Option<f64>,
+    pub hull_modelled: bool,
     pub energy: EnergyAudit,
     /// The audit's residual over the initial energy (%).
     pub energy_residual_pct: f64,
@@ -77,6 +87,10 @@ impl From<&VehicleMetrics> for VehicleReport {
             settle_s: v.settle_s,
             slide_m: v.slide_m,
             end_s: v.end_s,
+            min_base_clearance_m: v.min_base_clearance_m,
+            hull_contact_s: v.hull_contact_s,
+            hull_peak_force_kn: v.hull_peak_force_n.map(|n| n / 1e3),
+            hull_modelled: v.hull_modelled,
             energy: v.energy,
             energy_residual_pct: v.energy.relative_residual() * 100.0,
         }

@@ -205,8 +205,10 @@ fn a_foot_at_rest_sinks_its_load_over_the_ground_stiffness() {
 /// falls past 60 deg, its hull meets the ground (a contact on the body's
 /// collider), and its centre of mass stays above the ground by its radius
 /// less what the ground gives under the whole body's weight (M g / k_g);
-/// the reduced step, whose body does not meet the ground, stops the run
-/// once the body lies on its side.
+/// the report says when the hull met the ground, how hard, and the base's
+/// least clearance. The reduced step, whose body does not meet the ground,
+/// stops the run once the body lies on its side, reports the clearance and
+/// says it does not model the hull's contact.
 #[test]
 fn a_tipped_booster_lies_on_its_hull() {
     let v = booster(4);
@@ -230,12 +232,26 @@ fn a_tipped_booster_lies_on_its_hull() {
     assert!(last.tilt_deg() > 80.0, "lies at {} deg", last.tilt_deg());
     assert_eq!(last.t_s, 6.0, "the landing ran on to its end");
     assert!(frames[touched].t_s > 0.5);
+    // The report: when the hull met the ground and how hard, and how near
+    // the base came (lying, the splayed legs hold the base off the ground).
+    let veh = run.vehicle.as_ref().unwrap();
+    assert_eq!(veh.hull_contact_s, Some(frames[touched].t_s));
+    let peak = frames.iter().map(|f| f.hull_normal_n).fold(0.0, f64::max);
+    assert_eq!(veh.hull_peak_force_n, Some(peak));
+    assert!(peak > model.body_mass_kg * GRAVITY / 4.0, "{peak} N");
+    assert!(
+        veh.hull_modelled && veh.min_base_clearance_m < 2.0,
+        "{veh:?}"
+    );
     let mut reduced = s.clone();
     reduced.sim.engine = EngineKind::Reduced;
     let model = ThreeDModel::resolved(&v, &reduced).unwrap();
-    let (_, frames) = land(&model, &v.damper, DamperKind::Passive);
+    let (run, frames) = land(&model, &v.damper, DamperKind::Passive);
     assert!(frames.last().unwrap().t_s < 6.0);
     assert!(frames.iter().all(|f| f.hull_normal_n == 0.0));
+    let veh = run.vehicle.unwrap();
+    assert!(!veh.hull_modelled && veh.hull_contact_s.is_none());
+    assert!(veh.min_base_clearance_m.is_finite());
 }
 
 /// A foot on a rock's edge meets the rock and the ground together: with a

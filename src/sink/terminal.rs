@@ -342,6 +342,20 @@ fn land_3d(r: &LandReport) -> String {
                 .map_or("-".into(), |v| format!("{:.3}", v.slide_m))
         }),
         ("bottomed out", |run| yes_no(run.bottomed_out)),
+        ("least base clearance (m)", |run| {
+            run.vehicle
+                .as_ref()
+                .map_or("-".into(), |v| format!("{:.3}", v.min_base_clearance_m))
+        }),
+        ("hull on the ground (s)", |run| {
+            run.vehicle
+                .as_ref()
+                .map_or("-".into(), |v| match v.hull_contact_s {
+                    Some(t) => format!("{t}"),
+                    None if v.hull_modelled => "no".into(),
+                    None => "not modelled".into(),
+                })
+        }),
         ("energy audit residual (%)", |run| {
             run.vehicle
                 .as_ref()

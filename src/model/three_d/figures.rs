@@ -33,6 +33,7 @@ pub fn figures(
     audit: EnergyAudit,
     damper: DamperKind,
     (c_min, c_max): (f64, f64),
+    hull_modelled: bool,
 ) -> LandingRun {
     let last = frames.last().expect("a run has frames");
     let final_strokes: Vec<f64> = last.legs.iter().map(|l| l.state.stroke).collect();
@@ -60,6 +61,14 @@ pub fn figures(
         .iter()
         .find(|f| f.tilt_deg() > TIP_OVER_DEG)
         .map(|f| f.t_s);
+    let clearance = |f: &Frame| {
+        let axis = f.pose.rotation * crate::model::three_d::Vector::Z;
+        model
+            .terrain
+            .disc_clearance(f.pose.translation, axis, model.body_radius_m)
+            .unwrap_or(f64::INFINITY)
+    };
+    let hull = frames.iter().find(|f| f.hull_normal_n > 0.0);
     let start = frames[0].pose.translation;
     let end = last.pose.translation;
     let vehicle = VehicleMetrics {
@@ -74,6 +83,10 @@ pub fn figures(
         }),
         slide_m: (end.x - start.x).hypot(end.y - start.y),
         end_s: last.t_s,
+        min_base_clearance_m: frames.iter().map(clearance).fold(f64::INFINITY, f64::min),
+        hull_contact_s: hull.map(|f| f.t_s),
+        hull_peak_force_n: hull.map(|_| max(frames.iter().map(|f| f.hull_normal_n))),
+        hull_modelled,
         left_terrain_leg: model.leg_off_terrain(last),
         energy: audit,
     };

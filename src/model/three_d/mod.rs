@@ -379,14 +379,21 @@ pub fn land(
         .map(|_| dampers.build(kind, &sizing))
         .collect();
     let bounds = laws[0].bounds();
-    let (frames, audit) = match model.engine {
-        EngineKind::Reduced => engine::run(ReducedLanding::new(model), &mut laws),
-        EngineKind::Rapier => engine::run(RapierLanding::new(model), &mut laws),
+    use engine::Engine;
+    let ((frames, audit), hull) = match model.engine {
+        EngineKind::Reduced => (
+            engine::run(ReducedLanding::new(model), &mut laws),
+            ReducedLanding::HULL_CONTACT,
+        ),
+        EngineKind::Rapier => (
+            engine::run(RapierLanding::new(model), &mut laws),
+            RapierLanding::HULL_CONTACT,
+        ),
     };
     (
         LandingRun {
             force_limit: ForceLimitOutcome::sum(laws.iter().map(DamperLaw::force_limit)),
-            ..figures::figures(model, &frames, audit, kind, bounds)
+            ..figures::figures(model, &frames, audit, kind, bounds, hull)
         },
         frames,
     )

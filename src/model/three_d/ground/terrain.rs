@@ -92,6 +92,28 @@ impl Terrain {
         ))
     }
 
+    /// How far the lowest point of a disc (the body's base: `centre`, its
+    /// `axis`, `radius`) is above the ground (m), along the plane's normal
+    /// or, on a heightfield, straight up from the grid's height under it;
+    /// None off the grid. Rocks are left out: the base clears the ground.
+    pub fn disc_clearance(&self, centre: Vector, axis: Vector, radius: f64) -> Option<f64> {
+        let up = match &self.base {
+            Base::Plane(p) => p.normal,
+            Base::Heightfield(_) => Vector::Z,
+        };
+        // The disc's rim reaches furthest down along -up where -up leaves
+        // the disc's plane.
+        let across = -up - axis * (-up).dot(axis);
+        let lowest = match across.try_normalize() {
+            Some(d) => centre + d * radius,
+            None => centre,
+        };
+        match &self.base {
+            Base::Plane(p) => Some(lowest.dot(p.normal)),
+            Base::Heightfield(h) => h.height_at(lowest.x, lowest.y).map(|z| lowest.z - z),
+        }
+    }
+
     /// The ground's parts as colliders' shapes and where each sits, for an
     /// engine with a collision pipeline: the plane as a half-space, the
     /// heightfield's grid, each rock as its cap's sphere.

@@ -55,6 +55,10 @@ const PREDICTION_M: f64 = 0.1;
 /// catch a stroke that got past them.
 const BACKSTOP_M: f64 = 0.05;
 
+/// How near the ground the body's hull comes before Rapier looks for its
+/// contacts (m): more than it falls in a step.
+const HULL_MARGIN_M: f64 = 1.0;
+
 /// The most physics steps a sample may take.
 pub const MAX_PHYSICS_STEPS: usize = 100;
 
@@ -301,8 +305,10 @@ pub struct RapierLanding<'m> {
     end_stop_n: Vec<f64>,
     /// Each foot's velocity at the step's start (m/s).
     foot_start_velocity: Vec<Vector>,
-    /// Stage 3's workspace.
+    /// Stage 3's workspaces: the struts' steps and, between its sweeps,
+    /// each strut's change of push and of the ground's push across it.
     strut_steps: Vec<StrutStep>,
+    changes: Vec<(f64, Vector)>,
     /// The ground's push on each foot the step before (N).
     ground_before: Vec<Vector>,
 }
@@ -452,6 +458,7 @@ impl<'m> RapierLanding<'m> {
             strut_start_rates: vec![0.0; n],
             body_accel: vec![Vector::new(0.0, 0.0, -GRAVITY); n],
             strut_steps: Vec::with_capacity(n),
+            changes: Vec::with_capacity(n),
             foot_start_velocity: vec![Vector::ZERO; n],
             applied: Vec::new(),
             end_stop_n: vec![0.0; n],
@@ -621,6 +628,26 @@ impl<'m> RapierLanding<'m> {
             .iter()
             .map(|p| m.ground.kept_j(p.deepest))
             .sum::<f64>();
+    }
+
+    /// The hull's collider takes part in Rapier's collision pipeline only
+    /// while the body is within a metre of the ground (a cylinder against
+    /// the ground is a support-map query, a sixth of a step's cost):
+    /// switched when that changes.
+    fn hull_near_ground(&mut self) {
+        let m = self.model;
+        let pose = *self.body().position();
+        let axis = pose.rotation * Vector::Z;
+        let rim = |at: f64| {
+            m.terrain
+                .disc_clearance(pose.translation + axis * at, axis, m.body_radius_m)
+                .unwrap_or(0.0)
+        };
+        let near = rim(0.0).min(rim(m.body_height_m)) < HULL_MARGIN_M;
+        let hull = &mut self.world.colliders[self.hull];
+        if hull.is_enabled() != near {
+            hull.set_enabled(near);
+        }
     }
 
     /// A foot sunk deeper than its radius into a heightfield (soft ground
@@ -806,11 +833,10 @@ impl<'m> RapierLanding<'m> {
         let (com, rotation) = (body.center_of_mass(), body.position().rotation);
         let inverse_inertia = |x: Vector| rotation * ((rotation.inverse() * x) / m.body_inertia);
         let mut struts = std::mem::take(&mut self.strut_steps);
+        let mut changes = std::mem::take(&mut self.changes);
         struts.clear();
-        for i in 0..self.kin.len() {
+        for (i, law) in laws.iter_mut().enumerate() {
             let kin = self.kin[i];
-            // A foot the rigid ground holds this step (Rapier's contact
-            // stops it) does not give.
             // A foot the rigid ground holds this step: Rapier's contact
             // stops it going in.
             let stopped = if self.own_ground {
@@ -839,7 +865,7 @@ impl<'m> RapierLanding<'m> {
                 })
                 .sum::<Vector>()
                 + Vector::new(0.0, 0.0, -GRAVITY * m.foot_mass_kg);
-            let c = laws[i].coefficient(&kin.strut);
+            let c = law.coefficient(&kin.strut);
             let u = kin.strut.stroke_rate;
             let damper = match self.devices[i] {
                 Device::Viscous => StrutDamper::Linear(0.0, c),
@@ -891,16 +917,13 @@ impl<'m> RapierLanding<'m> {
         // do to the body at each strut: their pushes, and the ground's
         // pushes across their struts, which their joints hand to the body.
         for sweep in 0..2 {
-            let changes: Vec<(f64, Vector)> = struts
-                .iter()
-                .enumerate()
-                .map(|(j, s)| {
-                    let a = self.kin[j].axis;
-                    let ground = s.ground_push(&self.points) - self.ground_before[j];
-                    let push = s.spring + s.solved.0 + s.solved.2;
-                    (push - s.before, ground - a * ground.dot(a))
-                })
-                .collect();
+            changes.clear();
+            changes.extend(struts.iter().enumerate().map(|(j, s)| {
+                let a = self.kin[j].axis;
+                let ground = s.ground_push(&self.points) - self.ground_before[j];
+                let push = s.spring + s.solved.0 + s.solved.2;
+                (push - s.before, ground - a * ground.dot(a))
+            }));
             for i in 0..struts.len() {
                 let kin = &self.kin[i];
                 let at = (kin.hip - com).cross(kin.axis);
@@ -964,15 +987,20 @@ impl<'m> RapierLanding<'m> {
             self.ground_before[i] = st.ground_push(&self.points);
         }
         self.strut_steps = struts;
+        self.changes = changes;
     }
 
     /// Stage 5: what each leg felt over the step, and each force's work, as
     /// its impulse times the mean of the start and end velocities along it.
     fn book(&mut self, h: f64) {
-        let before: Vec<Vector> = self.kin.iter().map(|k| k.body_velocity).collect();
+        // The body's acceleration at each strut over the step: its
+        // velocity there before, less after.
+        for (a, k) in self.body_accel.iter_mut().zip(&self.kin) {
+            *a = k.body_velocity;
+        }
         self.kinematics();
-        for ((a, k), v) in self.body_accel.iter_mut().zip(&self.kin).zip(before) {
-            *a = (k.body_velocity - v) / h;
+        for (a, k) in self.body_accel.iter_mut().zip(&self.kin) {
+            *a = (k.body_velocity - *a) / h;
         }
         for (i, leg) in self.legs.iter_mut().enumerate() {
             let rate_mid = 0.5 * (self.strut_start_rates[i] + self.kin[i].strut.stroke_rate);
@@ -1174,6 +1202,7 @@ impl Engine for RapierLanding<'_> {
             b.reset_forces(false);
             b.reset_torques(false);
         }
+        self.hull_near_ground();
         self.ground_forces(h);
         self.strut_forces(laws, h);
         if let Some(push) = self.model.push {
