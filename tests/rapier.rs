@@ -291,3 +291,59 @@ fn a_foot_straddling_a_rock_carries_load_on_both() {
         "leg 0 stood on the rock and the ground in {both} steps"
     );
 }
+
+/// The two engines agree, leg by leg: peak spring force, peak total force
+/// and stroke within 1% on every leg and 0.5% on the legs down first (those
+/// touching at t = 0), at tilt 0, tilt 10 toward leg 0 and toward 45 deg, on
+/// a 5 degree slope, on the series ground (the paper-leg), on soil, with 3
+/// and 6 legs, both laws (measured: within 0.46%, first-down legs 0.24%;
+/// the guide's agreement table).
+#[test]
+fn the_engines_agree_leg_by_leg() {
+    use common::assert_peaks_close;
+    let booster_at = |legs: usize, f: fn(&mut Scenario)| {
+        let mut s = Scenario::nominal();
+        f(&mut s);
+        (booster(legs), s)
+    };
+    let mut cases = vec![
+        ("tilt 0", booster_at(4, |_| {})),
+        ("tilt 10", booster_at(4, |s| s.tilt_deg = 10.0)),
+        (
+            "tilt 10 toward 45",
+            booster_at(4, |s| {
+                s.tilt_deg = 10.0;
+                s.tilt_azimuth_deg = 45.0
+            }),
+        ),
+        ("5 deg slope", booster_at(4, |s| s.slope_deg = 5.0)),
+        (
+            "soil",
+            booster_at(4, |s| s.ground_model = Some(GroundModel::Soil)),
+        ),
+        ("3 legs, tilt 10", booster_at(3, |s| s.tilt_deg = 10.0)),
+        ("6 legs, tilt 10", booster_at(6, |s| s.tilt_deg = 10.0)),
+    ];
+    cases.push((
+        "series, paper-leg",
+        (Vehicle::load("paper-leg").unwrap(), Scenario::nominal()),
+    ));
+    for (name, (v, s)) in cases {
+        let mut reduced = s.clone();
+        reduced.sim.engine = EngineKind::Reduced;
+        let (a, b) = (
+            ThreeDModel::resolved(&v, &rapier(s)).unwrap(),
+            ThreeDModel::resolved(&v, &reduced).unwrap(),
+        );
+        for kind in [DamperKind::Mr, DamperKind::Passive] {
+            let (ra, _) = land(&a, &v.damper, kind);
+            let (rb, _) = land(&b, &v.damper, kind);
+            for (i, (la, lb)) in ra.legs.iter().zip(&rb.legs).enumerate() {
+                let first = lb.touchdown_s == Some(0.0);
+                let bound = if first { 5e-3 } else { 1e-2 };
+                let context = format!("{name} {kind:?} leg {i}, rapier vs reduced");
+                assert_peaks_close(la, lb, bound, |_| false, context);
+            }
+        }
+    }
+}
