@@ -45,6 +45,21 @@ pub(super) struct PointMemory {
     pub deepest: f64,
 }
 
+impl PointMemory {
+    /// The memory of the point `key` from the last step's (taken out of
+    /// them), or a fresh one for a point new to the ground.
+    pub fn recalled(before: &mut Vec<PointMemory>, key: PointKey) -> PointMemory {
+        match before.iter().position(|p| p.key == key) {
+            Some(at) => before.swap_remove(at),
+            None => PointMemory {
+                key,
+                friction: Vector::ZERO,
+                deepest: 0.0,
+            },
+        }
+    }
+}
+
 /// One contact point of this step, with the force the ground puts on it.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct GroundPoint {

@@ -594,15 +594,7 @@ impl<'m> RapierLanding<'m> {
                                 None => (fids.0.0, fids.1.0),
                             },
                         };
-                        let memory = match before.iter().position(|p| p.key == key) {
-                            Some(at) => before.swap_remove(at),
-                            None => PointMemory {
-                                key,
-                                friction: Vector::ZERO,
-                                deepest: 0.0,
-                            },
-                        };
-                        self.memory.push(memory);
+                        self.memory.push(PointMemory::recalled(&mut before, key));
                         self.points.push(GroundPoint {
                             body: owner,
                             leg,
@@ -705,15 +697,7 @@ impl<'m> RapierLanding<'m> {
                         ground,
                         feature: (0, 0),
                     };
-                    let memory = match before.iter().position(|p| p.key == key) {
-                        Some(at) => before.swap_remove(at),
-                        None => PointMemory {
-                            key,
-                            friction: Vector::ZERO,
-                            deepest: 0.0,
-                        },
-                    };
-                    self.memory.push(memory);
+                    self.memory.push(PointMemory::recalled(before, key));
                     self.points.push(point);
                 }
             }

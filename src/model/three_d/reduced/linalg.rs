@@ -14,6 +14,8 @@
 // Index loops here read as the formulas they compute (L[i][k] z[k]).
 #![allow(clippy::needless_range_loop)]
 
+use nalgebra::{Cholesky, Matrix6, U6, Vector6};
+
 /// A row of a Jacobian: the coefficients of the body's six velocities and
 /// of one leg's stroke rate.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,10 +43,8 @@ pub struct ArrowSystem {
     body: [[f64; 6]; 6],
     coupling: Vec<[f64; 6]>,
     diagonal: Vec<f64>,
-    /// Cholesky factor of the body's Schur complement (lower triangle), and
-    /// the reciprocals of its diagonal (a multiply is cheaper than a divide).
-    factor: [[f64; 6]; 6],
-    inverse_diagonal: [f64; 6],
+    /// nalgebra's fixed-size Cholesky of the body's Schur complement.
+    factor: Cholesky<f64, U6>,
 }
 
 impl ArrowSystem {
@@ -53,8 +53,7 @@ impl ArrowSystem {
             body: [[0.0; 6]; 6],
             coupling: vec![[0.0; 6]; legs],
             diagonal: vec![0.0; legs],
-            factor: [[0.0; 6]; 6],
-            inverse_diagonal: [0.0; 6],
+            factor: Cholesky::new_unchecked(Matrix6::identity()),
         }
     }
 
@@ -112,24 +111,8 @@ impl ArrowSystem {
                 }
             }
         }
-        let l = &mut self.factor;
-        for j in 0..6 {
-            let mut sum = s[j][j];
-            for k in 0..j {
-                sum -= l[j][k] * l[j][k];
-            }
-            debug_assert!(sum > 0.0, "the step's matrix is positive definite");
-            l[j][j] = sum.sqrt();
-            let inv = 1.0 / l[j][j];
-            self.inverse_diagonal[j] = inv;
-            for i in j + 1..6 {
-                let mut sum = s[i][j];
-                for k in 0..j {
-                    sum -= l[i][k] * l[j][k];
-                }
-                l[i][j] = sum * inv;
-            }
-        }
+        let schur = Matrix6::from_fn(|i, j| if j <= i { s[i][j] } else { s[j][i] });
+        self.factor = Cholesky::new(schur).expect("the step's matrix is positive definite");
     }
 
     /// Solve the factored system in place: `x` holds the right-hand side on
@@ -143,21 +126,9 @@ impl ArrowSystem {
                 *b -= cj * f;
             }
         }
-        let (l, inv) = (&self.factor, &self.inverse_diagonal);
-        for i in 0..6 {
-            let mut sum = body[i];
-            for k in 0..i {
-                sum -= l[i][k] * body[k];
-            }
-            body[i] = sum * inv[i];
-        }
-        for i in (0..6).rev() {
-            let mut sum = body[i];
-            for k in i + 1..6 {
-                sum -= l[k][i] * body[k];
-            }
-            body[i] = sum * inv[i];
-        }
+        let mut v = Vector6::from_column_slice(body);
+        self.factor.solve_mut(&mut v);
+        body.copy_from_slice(v.as_slice());
         for ((c, d), r) in self.coupling.iter().zip(&self.diagonal).zip(strokes) {
             let mut dot = 0.0;
             for (cj, b) in c.iter().zip(body.iter()) {
@@ -174,15 +145,9 @@ impl ArrowSystem {
         let c = &self.coupling[r.leg];
         let d = self.diagonal[r.leg];
         let f = r.stroke / d;
-        let mut z = [0.0; 6];
-        let (l, inv) = (&self.factor, &self.inverse_diagonal);
-        for i in 0..6 {
-            let mut sum = r.body[i] - c[i] * f;
-            for k in 0..i {
-                sum -= l[i][k] * z[k];
-            }
-            z[i] = sum * inv[i];
-        }
+        let mut z = Vector6::from_fn(|i, _| r.body[i] - c[i] * f);
+        self.factor.l_dirty().solve_lower_triangular_mut(&mut z);
+        let z: [f64; 6] = z.into();
         Projected {
             z,
             leg: r.leg,
