@@ -64,6 +64,13 @@ pub struct VehicleMetrics {
     /// Simulated time (s): shorter than asked when the run stopped after a
     /// tip-over, or when a foot left the terrain's heightfield.
     pub end_s: f64,
+    /// How the landing ended: upright, tipping, tipped or moving.
+    pub outcome: crate::model::three_d::stability::Outcome,
+    /// The static stability margin (m): the centre of mass's projection to
+    /// the nearest edge of the feet's support polygon, negative outside;
+    /// its least over the samples with a foot down, and at the end.
+    pub min_stability_margin_m: Option<f64>,
+    pub final_stability_margin_m: Option<f64>,
     /// The least height of the body's base above the ground under it over
     /// the landing (m).
     pub min_base_clearance_m: f64,

@@ -61,6 +61,11 @@ pub struct VehicleReport {
     pub settle_s: Option<f64>,
     pub slide_m: f64,
     pub end_s: f64,
+    /// How it ended: `upright`, `tipping`, `tipped` or `moving`.
+    pub outcome: crate::model::three_d::stability::Outcome,
+    /// The static stability margin, its least and at the end (m).
+    pub min_stability_margin_m: Option<f64>,
+    pub final_stability_margin_m: Option<f64>,
     /// The least height of the body's base above the ground (m).
     pub min_base_clearance_m: f64,
     /// When the hull first met the ground (s) and the most it was pushed
@@ -87,6 +92,9 @@ impl From<&VehicleMetrics> for VehicleReport {
             settle_s: v.settle_s,
             slide_m: v.slide_m,
             end_s: v.end_s,
+            outcome: v.outcome,
+            min_stability_margin_m: v.min_stability_margin_m,
+            final_stability_margin_m: v.final_stability_margin_m,
             min_base_clearance_m: v.min_base_clearance_m,
             hull_contact_s: v.hull_contact_s,
             hull_peak_force_kn: v.hull_peak_force_n.map(|n| n / 1e3),

@@ -815,3 +815,61 @@ fn on_a_slope_it_stays_or_slides_at_g_sin_minus_mu_cos() {
         }
     }
 }
+
+/// A landing's outcome is decided from its end: a level landing of 3 and 4
+/// legs is `upright`, its stability margin the inscribed radius of its
+/// stance, R cos(pi / N) for feet at R from the centre of mass's projection
+/// (closed form, to 1e-6 m; on Rapier to 1e-4 m, measured 3e-5: its legs
+/// land 2e-6 apart, a stance that much off regular); the 10 degree slope
+/// landed straight down is
+/// `tipping` at 3 s (its margin negative, its tilt growing) and `tipped`
+/// when run on to 10 s. On both engines.
+#[test]
+fn a_landing_ends_upright_tipping_or_tipped() {
+    use touchdown::model::three_d::stability::Outcome;
+    for engine in EngineKind::ALL {
+        for legs in [3, 4] {
+            let v = vehicle("booster", legs);
+            let mut s = on(engine, &Scenario::nominal());
+            s.sim.duration_s = 8.0;
+            let model = ThreeDModel::resolved(&v, &s).unwrap();
+            let (run, frames) = land(&model, &v.damper, DamperKind::Passive);
+            let veh = run.vehicle.unwrap();
+            assert_eq!(veh.outcome, Outcome::Upright, "{engine} {legs} legs");
+            let last = frames.last().unwrap();
+            let reach: f64 = last
+                .legs
+                .iter()
+                .map(|l| {
+                    let p = l.foot - l.ground_normal * model.foot_radius_m;
+                    (p.x - last.com.x).hypot(p.y - last.com.y)
+                })
+                .sum::<f64>()
+                / legs as f64;
+            let want = reach * (std::f64::consts::PI / legs as f64).cos();
+            let got = veh.final_stability_margin_m.unwrap();
+            let bound = if engine == EngineKind::Reduced {
+                1e-6
+            } else {
+                1e-4
+            };
+            assert!(
+                (got - want).abs() < bound,
+                "{engine} {legs} legs: margin {got} m, R cos(pi/N) = {want} m"
+            );
+        }
+        let v = vehicle("booster", 4);
+        let mut s = on(engine, &Scenario::nominal());
+        s.slope_deg = 10.0;
+        s.velocity_frame = touchdown::description::VelocityFrame::Vertical;
+        let model = ThreeDModel::resolved(&v, &s).unwrap();
+        let (run, _) = land(&model, &v.damper, DamperKind::Mr);
+        let veh = run.vehicle.unwrap();
+        assert_eq!(veh.outcome, Outcome::Tipping, "{engine}: {veh:?}");
+        assert!(veh.final_stability_margin_m.unwrap() < 0.0);
+        s.sim.duration_s = 10.0;
+        let model = ThreeDModel::resolved(&v, &s).unwrap();
+        let (run, _) = land(&model, &v.damper, DamperKind::Mr);
+        assert_eq!(run.vehicle.unwrap().outcome, Outcome::Tipped, "{engine}");
+    }
+}

@@ -342,6 +342,21 @@ fn land_3d(r: &LandReport) -> String {
                 .map_or("-".into(), |v| format!("{:.3}", v.slide_m))
         }),
         ("bottomed out", |run| yes_no(run.bottomed_out)),
+        ("outcome", |run| {
+            run.vehicle
+                .as_ref()
+                .map_or("-".into(), |v| v.outcome.name().into())
+        }),
+        ("stability margin, least / end (m)", |run| {
+            let m = |x: Option<f64>| x.map_or("-".into(), |x| format!("{x:.2}"));
+            run.vehicle.as_ref().map_or("-".into(), |v| {
+                format!(
+                    "{} / {}",
+                    m(v.min_stability_margin_m),
+                    m(v.final_stability_margin_m)
+                )
+            })
+        }),
         ("least base clearance (m)", |run| {
             run.vehicle
                 .as_ref()

@@ -1,7 +1,7 @@
 //! The figures of a 3D landing, from its frames: per leg and for the
 //! vehicle as a whole.
 
-use super::{Frame, ThreeDModel};
+use super::{Frame, ThreeDModel, stability};
 use crate::damper::DamperKind;
 use crate::metrics::{
     EnergyAudit, LegMetrics, SETTLE_RATE_MPS, SETTLE_STROKE_M, VehicleMetrics, reached_end_stop,
@@ -69,6 +69,7 @@ pub fn figures(
             .unwrap_or(f64::INFINITY)
     };
     let hull = frames.iter().find(|f| f.hull_normal_n > 0.0);
+    let margins = frames.iter().filter_map(|f| stability::margin(model, f));
     let start = frames[0].pose.translation;
     let end = last.pose.translation;
     let vehicle = VehicleMetrics {
@@ -83,6 +84,9 @@ pub fn figures(
         }),
         slide_m: (end.x - start.x).hypot(end.y - start.y),
         end_s: last.t_s,
+        outcome: stability::outcome(model, frames, tip_over_s.is_some()),
+        min_stability_margin_m: margins.clone().reduce(f64::min),
+        final_stability_margin_m: stability::margin(model, last),
         min_base_clearance_m: frames.iter().map(clearance).fold(f64::INFINITY, f64::min),
         hull_contact_s: hull.map(|f| f.t_s),
         hull_peak_force_n: hull.map(|_| max(frames.iter().map(|f| f.hull_normal_n))),

@@ -23,6 +23,7 @@ pub mod figures;
 pub mod ground;
 pub mod rapier;
 pub mod reduced;
+pub mod stability;
 pub mod strut;
 
 use crate::damper::{

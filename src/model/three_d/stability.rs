@@ -1,0 +1,175 @@
+//! Is the lander standing? The static stability margin of a sample, and
+//! the outcome of a landing, from its frames (either engine's).
+//!
+//! The margin is the lander engineer's: the distance from the centre of
+//! mass's projection along gravity to the nearest edge of the support
+//! polygon (the convex hull of the feet's contact points in the ground),
+//! positive inside, negative outside; with one or two feet down the polygon
+//! is a point or a segment, and the margin the distance to it, negative.
+
+use super::{Frame, ThreeDModel};
+use serde::Serialize;
+
+/// How a landing ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Outcome {
+    /// Standing: the margin positive, the body's tilt rate and sink rate
+    /// decayed (a slow creep of the feet is still upright).
+    Upright,
+    /// The centre of mass outside the feet and the tilt growing.
+    Tipping,
+    /// Past the tip-over angle.
+    Tipped,
+    /// Neither decided at the end.
+    Moving,
+}
+
+impl Outcome {
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::Upright => "upright",
+            Outcome::Tipping => "tipping",
+            Outcome::Tipped => "tipped",
+            Outcome::Moving => "moving",
+        }
+    }
+}
+
+/// Tilt rate under which the body has stopped turning (deg/s).
+pub const UPRIGHT_TILT_RATE_DEG_S: f64 = 0.5;
+/// Sink rate under which the body has stopped sinking (m/s).
+pub const UPRIGHT_SINK_RATE_MPS: f64 = 0.02;
+/// Over how long the end's tilt rate is read (s).
+const RATE_SPAN_S: f64 = 0.1;
+
+/// The static stability margin of a sample (m); None with no foot down.
+pub fn margin(model: &ThreeDModel, frame: &Frame) -> Option<f64> {
+    let feet: Vec<[f64; 2]> = frame
+        .legs
+        .iter()
+        .filter(|l| l.in_contact)
+        .map(|l| {
+            let p = l.foot - l.ground_normal * model.foot_radius_m;
+            [p.x, p.y]
+        })
+        .collect();
+    if feet.is_empty() {
+        return None;
+    }
+    Some(signed_distance(
+        &convex_hull(feet),
+        [frame.com.x, frame.com.y],
+    ))
+}
+
+/// How the landing ended, from its last samples: `tipped` past the tip-over
+/// angle; `upright` with the margin positive and the tilt and sink rates
+/// under their bounds; `tipping` with the margin negative and the tilt
+/// growing; else `moving`.
+pub fn outcome(model: &ThreeDModel, frames: &[Frame], tipped: bool) -> Outcome {
+    if tipped {
+        return Outcome::Tipped;
+    }
+    let [.., before, last] = frames else {
+        return Outcome::Moving;
+    };
+    let back = ((RATE_SPAN_S / model.dt_s).round() as usize).clamp(1, frames.len() - 1);
+    let before = if back == 1 {
+        before
+    } else {
+        &frames[frames.len() - 1 - back]
+    };
+    let span = (last.t_s - before.t_s).max(model.dt_s);
+    let tilt_rate = (last.tilt_deg() - before.tilt_deg()) / span;
+    let sink_rate = last.com_velocity.z.abs();
+    match margin(model, last) {
+        Some(m)
+            if m > 0.0
+                && tilt_rate.abs() < UPRIGHT_TILT_RATE_DEG_S
+                && sink_rate < UPRIGHT_SINK_RATE_MPS =>
+        {
+            Outcome::Upright
+        }
+        m if m.is_none_or(|m| m < 0.0) && tilt_rate > 0.0 => Outcome::Tipping,
+        _ => Outcome::Moving,
+    }
+}
+
+/// The convex hull of points in the plane, counter-clockwise (Andrew's
+/// monotone chain); one or two points stay as they are.
+fn convex_hull(mut p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
+    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(2 * p.len());
+    for pass in [&p[..], &p.iter().rev().copied().collect::<Vec<_>>()[..]] {
+        let start = hull.len();
+        for &q in pass {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(q);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// Distance from `c` to the segment a-b.
+fn to_segment(c: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let length2 = dx * dx + dy * dy;
+    let t = if length2 > 0.0 {
+        (((c[0] - a[0]) * dx + (c[1] - a[1]) * dy) / length2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (c[0] - a[0] - t * dx).hypot(c[1] - a[1] - t * dy)
+}
+
+/// Signed distance from `c` to the edge of a counter-clockwise convex
+/// polygon: positive inside; a point or a segment has no inside.
+fn signed_distance(hull: &[[f64; 2]], c: [f64; 2]) -> f64 {
+    let edges = (0..hull.len()).map(|i| (hull[i], hull[(i + 1) % hull.len()]));
+    let nearest = edges
+        .clone()
+        .map(|(a, b)| to_segment(c, a, b))
+        .fold(f64::INFINITY, f64::min);
+    let inside = hull.len() >= 3
+        && edges
+            .into_iter()
+            .all(|(a, b)| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) > 0.0);
+    if inside { nearest } else { -nearest }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A square of side 2 about the origin: the centre is 1 inside; a point
+    /// 0.5 past an edge is 0.5 outside; two feet make a segment, and the
+    /// margin is the distance to it, negative.
+    #[test]
+    fn the_margin_of_a_square_a_point_outside_and_a_segment() {
+        let square = convex_hull(vec![
+            [1.0, 1.0],
+            [-1.0, 1.0],
+            [-1.0, -1.0],
+            [1.0, -1.0],
+            [0.0, 0.5],
+        ]);
+        assert_eq!(square.len(), 4, "{square:?}");
+        assert!((signed_distance(&square, [0.0, 0.0]) - 1.0).abs() < 1e-15);
+        assert!((signed_distance(&square, [1.5, 0.0]) + 0.5).abs() < 1e-15);
+        let pair = convex_hull(vec![[1.0, 0.0], [-1.0, 0.0]]);
+        assert!((signed_distance(&pair, [0.0, 0.25]) + 0.25).abs() < 1e-15);
+    }
+}
