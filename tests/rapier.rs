@@ -347,3 +347,42 @@ fn the_engines_agree_leg_by_leg() {
         }
     }
 }
+
+/// Rows of two engines do not merge: a campaign's shards landed one on
+/// each engine are refused, the message naming both; the 3D rows carry
+/// their engine in a column.
+#[test]
+fn merge_refuses_rows_of_two_engines() {
+    let dir = tempfile::tempdir().unwrap();
+    let shard = |i: usize, engine: &str| {
+        let rows = dir.path().join(format!("{engine}.csv"));
+        let text = common::batch_rows(
+            &rows,
+            4,
+            &[
+                "--model",
+                "3d",
+                "--engine",
+                engine,
+                "--shard",
+                &format!("{i}/2"),
+            ],
+        );
+        assert!(text.lines().next().unwrap().contains(",engine,"), "{text}");
+        assert!(
+            text.lines()
+                .nth(1)
+                .unwrap()
+                .contains(&format!(",{engine},"))
+        );
+        rows
+    };
+    let (a, b) = (shard(0, "reduced"), shard(1, "rapier"));
+    let out = common::touchdown(&["merge", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("on rapier") && err.contains("on reduced"),
+        "{err}"
+    );
+}

@@ -15,6 +15,7 @@
 //! and not. A landing that is not one (its `problems`) counts as not upright.
 
 use crate::damper::DamperKind;
+use crate::description::EngineKind;
 use crate::description::envelope::{Along, Axis, LoadedEnvelope};
 use crate::error::Error;
 use crate::model::three_d::{self, ThreeDModel};
@@ -28,6 +29,10 @@ use std::ops::Range;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EnvelopeRow {
     pub envelope: String,
+    /// The engine that landed it; rows written before the column were the
+    /// reduced step's, the only engine then.
+    #[serde(default = "EnvelopeRow::earlier_engine")]
+    pub engine: EngineKind,
     pub damper: DamperKind,
     /// False: a grid cell; true: a landing of the bisection, between cells.
     pub probe: bool,
@@ -53,6 +58,10 @@ pub struct EnvelopeRow {
 }
 
 impl EnvelopeRow {
+    fn earlier_engine() -> EngineKind {
+        EngineKind::Reduced
+    }
+
     /// Its position along the bisection axis.
     pub fn along(&self, along: Along) -> f64 {
         match along {
@@ -176,6 +185,7 @@ fn land_at(
     let problems = Some(run.problems().join("; ")).filter(|p| !p.is_empty());
     Ok(EnvelopeRow {
         envelope: e.envelope.name.clone(),
+        engine: model.engine,
         damper: kind,
         probe,
         line,
@@ -334,6 +344,13 @@ pub fn merge(
             return Err(Error::Usage(format!(
                 "{file} holds rows of envelope `{}`, not `{}`",
                 r.envelope, env.name
+            )));
+        }
+        if let Some(r) = rows.iter().find(|r| r.engine != e.scenario.sim.engine) {
+            return Err(Error::Usage(format!(
+                "{file} holds rows landed on the {} engine; this run lands `{}` on {}: \
+                 merge the rows of one engine (--engine)",
+                r.engine, env.name, e.scenario.sim.engine
             )));
         }
         if let Some(r) = rows.iter().find(|r| !env.dampers.contains(&r.damper)) {
