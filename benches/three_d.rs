@@ -92,6 +92,75 @@ fn touchdown_campaign_ms(engine: EngineKind, samples: usize, reps: usize) -> f64
     )
 }
 
+/// Median CPU ms of Rapier's own floor under the booster: its body and
+/// four feet on four prismatic joints (the engine's settings, 1 ms, 3,000
+/// steps), stepped with nothing else, and with one force written on each
+/// body every step (as the engine writes the struts' and the ground's):
+/// what a landing in Rapier cannot go under.
+fn rapier_floor_ms(write_forces: bool, reps: usize) -> f64 {
+    use rapier3d_f64::prelude::*;
+    let booster = Vehicle::load("booster").unwrap();
+    let model = ThreeDModel::resolved(&booster, &tilted()).unwrap();
+    median(
+        (0..reps)
+            .map(|_| {
+                let mut world = PhysicsWorld::new();
+                world.gravity = Vector::new(0.0, 0.0, -9.81);
+                let ip = &mut world.integration_parameters;
+                ip.dt = 1e-3;
+                ip.num_solver_iterations = 1;
+                ip.max_ccd_substeps = 0;
+                let pose = model.initial_pose;
+                let body = world.bodies.insert(
+                    RigidBodyBuilder::dynamic()
+                        .pose(pose)
+                        .additional_mass_properties(MassProperties::new(
+                            model.body_com,
+                            model.body_mass_kg,
+                            model.body_inertia,
+                        ))
+                        .can_sleep(false),
+                );
+                let mut feet = vec![];
+                for s in &model.struts {
+                    let foot = world.bodies.insert(
+                        RigidBodyBuilder::dynamic()
+                            .pose(Pose::from_parts(
+                                pose.transform_point(s.extended_foot),
+                                pose.rotation,
+                            ))
+                            .additional_mass_properties(MassProperties::new(
+                                Vector::ZERO,
+                                model.foot_mass_kg,
+                                Vector::splat(1.8),
+                            ))
+                            .can_sleep(false),
+                    );
+                    let joint = PrismaticJointBuilder::new(s.axis)
+                        .local_anchor1(s.extended_foot)
+                        .local_anchor2(Vector::ZERO)
+                        .limits([-model.stroke_limit_m, 0.0]);
+                    world.impulse_joints.insert(body, foot, joint, true);
+                    feet.push(foot);
+                }
+                let t0 = thread_cpu_s();
+                for _ in 0..3000 {
+                    if write_forces {
+                        for h in std::iter::once(body).chain(feet.iter().copied()) {
+                            let b = &mut world.bodies[h];
+                            b.reset_forces(false);
+                            b.add_force(Vector::new(0.0, 0.0, 1.0), false);
+                        }
+                    }
+                    world.step();
+                }
+                black_box(&world);
+                (thread_cpu_s() - t0) * 1e3
+            })
+            .collect(),
+    )
+}
+
 fn mujoco_python() -> Option<PathBuf> {
     std::env::var_os("TOUCHDOWN_MUJOCO_PYTHON")
         .map(PathBuf::from)
@@ -139,6 +208,7 @@ fn versus_mujoco() {
         (EngineKind::Reduced, 0.5, 0.5),
     ];
     let mut ours = vec![(vec![], vec![]); engines.len()];
+    let (mut bare, mut forced) = (vec![], vec![]);
     let mut theirs = vec![];
     let mut version = String::new();
     for _ in 0..5 {
@@ -155,6 +225,8 @@ fn versus_mujoco() {
             land.push(touchdown_landing_ms(*engine, 15));
             camp.push(touchdown_campaign_ms(*engine, 16, 3));
         }
+        bare.push(rapier_floor_ms(false, 5));
+        forced.push(rapier_floor_ms(true, 5));
     }
     let mj = (!theirs.is_empty()).then(|| median(theirs));
     match mj {
@@ -174,6 +246,13 @@ fn versus_mujoco() {
             });
             println!("   {engine:8} {what:38} {ms:6.2} ms{ratio}");
         }
+    }
+    for (what, ms) in [
+        ("Rapier's floor: body, 4 feet, 4 joints", median(bare)),
+        ("  the same, a force written per body", median(forced)),
+    ] {
+        let ratio = mj.map_or(String::new(), |mj| format!(" = {:.2}x MuJoCo", ms / mj));
+        println!("   {what:47} {ms:6.2} ms{ratio}");
     }
 }
 
