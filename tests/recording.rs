@@ -328,3 +328,39 @@ fn the_blueprint_shows_each_law_beside_its_1dof_run() {
         }
     }
 }
+
+/// A booster that tips over and lies on its hull (Rapier): the recording's
+/// hull series peaks at the ground's push the report gives; on the reduced
+/// step, which does not model the hull, the series stays at zero.
+#[test]
+fn the_recording_shows_the_hull_on_the_ground() {
+    for (engine, lies) in [("rapier", true), ("reduced", false)] {
+        let (out, back) = land_recorded(&[
+            "--tilt",
+            "40",
+            "--duration",
+            "6",
+            "--damper",
+            "passive",
+            "--engine",
+            engine,
+            "--json",
+        ]);
+        let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let logged = back.series_max("/plots/vehicle/hull_ground_kN/passive");
+        let vehicle = &doc["runs"][0]["vehicle"];
+        match vehicle["hull_peak_force_kn"].as_f64() {
+            Some(reported) if lies => {
+                assert!(
+                    (logged - reported).abs() < 1e-9 * reported,
+                    "{logged} vs {reported}"
+                );
+            }
+            None if !lies => {
+                assert_eq!(logged, 0.0);
+                assert_eq!(vehicle["hull_modelled"], false);
+            }
+            other => panic!("{engine}: hull peak {other:?}"),
+        }
+    }
+}

@@ -224,10 +224,13 @@ const LEG_QUANTITIES: [Quantity<LegFrame>; 6] = [
     ("ground_normal_kN", |l| l.ground_normal_n / 1e3),
 ];
 
-const VEHICLE_QUANTITIES: [Quantity<Frame>; 3] = [
+const VEHICLE_QUANTITIES: [Quantity<Frame>; 4] = [
     ("height_m", |f| f.com.z),
     ("tilt_deg", Frame::tilt_deg),
     ("vertical_velocity_mps", |f| f.com_velocity.z),
+    // The ground's push on the body's hull: zero but where it lies on the
+    // ground (and always on an engine that does not model it).
+    ("hull_ground_kN", |f| f.hull_normal_n / 1e3),
 ];
 
 /// The 1-DOF run's series, named as the 3D legs' so they share plots.
@@ -529,6 +532,7 @@ pub fn send_blueprint(rec: &RecordingStream, layout: Layout<'_>) -> Result<(), E
                 "Vehicle vertical velocity (m/s)",
                 "vehicle/vertical_velocity_mps",
             ),
+            plot("Ground on the hull (kN)", "vehicle/hull_ground_kN"),
         ])
     };
     let root: ContainerLike = match layout {
