@@ -514,3 +514,61 @@ proptest::proptest! {
         }
     }
 }
+
+/// A 3D campaign counts its landings' outcomes: each row says how its
+/// landing ended, and the summary's share upright is the rows' (3D only:
+/// the 1-DOF rows leave it empty and the share is null).
+#[test]
+fn a_3d_campaign_counts_its_outcomes() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows = dir.path().join("rows.csv");
+    let out = common::touchdown(&[
+        "batch",
+        "--campaign",
+        "dispersed-s2",
+        "--model",
+        "3d",
+        "--samples",
+        "6",
+        "-q",
+        "--json",
+        "--rows",
+        rows.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let mut reader = csv::Reader::from_path(&rows).unwrap();
+    let headers = reader.headers().unwrap().clone();
+    let at = |name: &str| headers.iter().position(|h| h == name).unwrap();
+    let (law, outcome) = (at("damper"), at("outcome"));
+    let records: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    for d in doc["dampers"].as_array().unwrap() {
+        let name = d["damper"].as_str().unwrap();
+        let mine: Vec<_> = records.iter().filter(|r| &r[law] == name).collect();
+        assert!(
+            mine.iter()
+                .all(|r| ["upright", "tipping", "tipped", "moving"].contains(&&r[outcome]))
+        );
+        let upright = mine.iter().filter(|r| &r[outcome] == "upright").count();
+        let share = d["p_upright"].as_f64().unwrap();
+        assert!(
+            (share - upright as f64 / mine.len() as f64).abs() < 1e-12,
+            "{name}: {share}"
+        );
+    }
+    let out = common::ok(&[
+        "batch",
+        "--campaign",
+        "dispersed-s2",
+        "--samples",
+        "4",
+        "-q",
+        "--json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(doc["dampers"][0]["p_upright"].is_null(), "{doc}");
+}

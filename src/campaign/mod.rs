@@ -14,6 +14,7 @@ use crate::damper::DamperKind;
 use crate::description::{Draw, EngineKind, LoadedCampaign};
 use crate::error::Error;
 use crate::model::one_dof::OneDofLanding;
+use crate::model::three_d::stability::Outcome;
 use crate::model::three_d::{self, ThreeDModel};
 use crate::model::{LandingRun, ModelKind};
 use rayon::prelude::*;
@@ -74,6 +75,10 @@ pub struct LandingRow {
     pub bottomed_out: Option<bool>,
     /// 3D: the body tilted past the tip-over angle.
     pub tipped_over: Option<bool>,
+    /// 3D: how the landing ended (upright, tipping, tipped, moving); empty
+    /// in rows written before the column.
+    #[serde(default)]
+    pub outcome: Option<Outcome>,
     /// When the landing settled (s); empty when it did not within the run.
     pub settle_s: Option<f64>,
     /// Why this is not a landing ([`LandingRun::problems`], joined by
@@ -175,6 +180,7 @@ fn row(c: &LoadedCampaign, index: usize, draw: &Draw, run: LandingRun) -> Landin
         peak_decel_g: run.peak_decel_g(),
         bottomed_out: run.bottomed_out(),
         tipped_over: run.tipped_over(),
+        outcome: run.vehicle.as_ref().map(|v| v.outcome),
         settle_s: run.settle_s(),
         problems,
     }

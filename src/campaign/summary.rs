@@ -6,6 +6,7 @@ use super::LandingRow;
 use crate::damper::DamperKind;
 use crate::description::EngineKind;
 use crate::model::ModelKind;
+use crate::model::three_d::stability::Outcome;
 use serde::Serialize;
 
 /// The spread of one figure over a campaign's landings.
@@ -60,6 +61,9 @@ pub struct DamperSummary {
     pub p_bottomed_out: Option<f64>,
     /// Share of landings that tipped over (3D only).
     pub p_tipped_over: Option<f64>,
+    /// Share of landings that ended upright (3D only; the rest tipping,
+    /// tipped or still moving at the end of the run).
+    pub p_upright: Option<f64>,
     /// Share of landings that settled within the run.
     pub p_settled: f64,
 }
@@ -76,10 +80,11 @@ impl DamperSummary {
     }
 
     /// The probabilities with their names.
-    pub fn shares(&self) -> [(&'static str, Option<f64>); 3] {
+    pub fn shares(&self) -> [(&'static str, Option<f64>); 4] {
         [
             ("bottomed_out", self.p_bottomed_out),
             ("tipped_over", self.p_tipped_over),
+            ("upright", self.p_upright),
             ("settled", Some(self.p_settled)),
         ]
     }
@@ -140,6 +145,7 @@ pub fn summarise(rows: &[LandingRow]) -> Option<CampaignSummary> {
                 peak_decel_g: spread(|r| r.peak_decel_g),
                 p_bottomed_out: share(of, |r| r.bottomed_out),
                 p_tipped_over: share(of, |r| r.tipped_over),
+                p_upright: share(of, |r| r.outcome.map(|o| o == Outcome::Upright)),
                 p_settled: share(of, |r| Some(r.settle_s.is_some())).unwrap_or(0.0),
             }
         })

@@ -62,6 +62,7 @@ pub fn campaign_rows(rows: &[LandingRow]) -> Result<Vec<u8>, Error> {
             "tipped_over",
             Arc::new(rows.iter().map(|r| r.tipped_over).collect::<BooleanArray>()),
         ),
+        ("outcome", text(|r| r.outcome.map_or("", |o| o.name()))),
         (
             "settle_s",
             Arc::new(rows.iter().map(|r| r.settle_s).collect::<Float64Array>()),

@@ -698,7 +698,12 @@ pub fn campaign_summary(s: &CampaignSummary) -> String {
     let mut columns = vec![("probability (%)", "")];
     columns.extend(s.dampers.iter().map(|d| (d.damper.name(), "")));
     let mut p = TextTable::new(&columns);
-    let names = ["bottomed out", "tipped over", "settled in the run"];
+    let names = [
+        "bottomed out",
+        "tipped over",
+        "upright at the end",
+        "settled in the run",
+    ];
     for (i, name) in names.iter().enumerate() {
         let mut row = vec![name.to_string()];
         row.extend(s.dampers.iter().map(|d| {

@@ -8,10 +8,10 @@
 //! is a point or a segment, and the margin the distance to it, negative.
 
 use super::{Frame, ThreeDModel};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// How a landing ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Outcome {
     /// Standing: the margin positive, the body's tilt rate and sink rate
