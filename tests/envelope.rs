@@ -70,6 +70,17 @@ fn a_symmetric_envelope_repeats_every_360_over_n_degrees() {
         let lines = e.envelope.axes().1.steps;
         let rows = envelope::run(&e, 0..lines, &|_| {}).unwrap();
         let r = EnvelopeReport::new(&e, &rows);
+        // Every cell's outcome is counted, and the tipped ones are the
+        // cells not upright (every one here is a landing).
+        for c in &r.upright {
+            let o = c.outcomes;
+            assert_eq!(
+                o.upright + o.tipping + o.tipped + o.moving,
+                c.cells,
+                "{c:?}"
+            );
+            assert_eq!(o.tipped, c.cells - c.upright, "{c:?}");
+        }
         let period = 24 / legs; // grid steps of 15 degrees in 360 / N
         let mut compared = 0;
         let mut worst: f64 = 0.0;

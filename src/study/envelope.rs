@@ -18,6 +18,7 @@ use crate::damper::DamperKind;
 use crate::description::EngineKind;
 use crate::description::envelope::{Along, Axis, LoadedEnvelope};
 use crate::error::Error;
+use crate::model::three_d::stability::Outcome;
 use crate::model::three_d::{self, ThreeDModel};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -44,6 +45,10 @@ pub struct EnvelopeRow {
     pub upright: bool,
     pub tipped_over: bool,
     pub bottomed_out: bool,
+    /// How the landing ended at the end of its run (upright, tipping,
+    /// tipped, moving); empty in rows written before the column.
+    #[serde(default)]
+    pub outcome: Option<Outcome>,
     /// Largest tilt of the body axis from the vertical (deg).
     pub max_tilt_deg: f64,
     /// Peak strut spring force, the largest over the legs (N).
@@ -194,6 +199,7 @@ fn land_at(
         upright: problems.is_none() && !v.tipped_over,
         tipped_over: v.tipped_over,
         bottomed_out: run.bottomed_out().unwrap_or(false),
+        outcome: Some(v.outcome),
         max_tilt_deg: v.max_tilt_deg,
         peak_spring_n: run.peak_spring_n(),
         peak_total_n: run.peak_total_n(),
@@ -231,6 +237,35 @@ pub struct UprightCount {
     pub damper: DamperKind,
     pub upright: usize,
     pub cells: usize,
+    /// The cells by how they ended at the end of their run: standing still
+    /// (`upright` above counts every cell that did not tip past 60 deg,
+    /// still moving or not), tipping, tipped, moving.
+    pub outcomes: OutcomeCounts,
+}
+
+/// Cells by outcome.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct OutcomeCounts {
+    pub upright: usize,
+    pub tipping: usize,
+    pub tipped: usize,
+    pub moving: usize,
+}
+
+impl OutcomeCounts {
+    fn of<'a>(rows: impl Iterator<Item = &'a EnvelopeRow>) -> OutcomeCounts {
+        let mut c = OutcomeCounts::default();
+        for r in rows {
+            match r.outcome {
+                Some(Outcome::Upright) => c.upright += 1,
+                Some(Outcome::Tipping) => c.tipping += 1,
+                Some(Outcome::Tipped) => c.tipped += 1,
+                Some(Outcome::Moving) => c.moving += 1,
+                None => {}
+            }
+        }
+        c
+    }
 }
 
 /// The envelope's report: its grid, its cells, its edge, and per law how
@@ -270,6 +305,7 @@ impl EnvelopeReport {
                 UprightCount {
                     damper,
                     upright: mine.clone().filter(|r| r.upright).count(),
+                    outcomes: OutcomeCounts::of(mine.clone()),
                     cells: mine.count(),
                 }
             })
