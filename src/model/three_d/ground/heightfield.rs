@@ -17,8 +17,9 @@ use std::sync::Arc;
 #[derive(Debug, Clone)]
 pub struct HeightMap {
     /// parry's heightfield is y-up and centred on its origin: its local
-    /// frame is (world y - cy, world z, world x - cx), a rotation.
-    field: HeightField,
+    /// frame is (world y - cy, world z, world x - cx), a rotation. Shared,
+    /// so that every landing's collider is this grid, not a copy of it.
+    field: Arc<HeightField>,
     centre: [f64; 2],
     /// x from, x to, y from, y to (m).
     pub extent: [f64; 4],
@@ -42,7 +43,7 @@ impl HeightMap {
         let heights = Array2::new(nx, ny, source.heights_m.concat());
         let scale = Vector::new(extent[3] - extent[2], 1.0, extent[1] - extent[0]);
         HeightMap {
-            field: HeightField::new(heights, scale),
+            field: Arc::new(HeightField::new(heights, scale)),
             centre,
             extent,
             source,
@@ -58,10 +59,7 @@ impl HeightMap {
             Vector::X,
         ));
         let at = Vector::new(self.centre[0], self.centre[1], 0.0);
-        (
-            SharedShape::new(self.field.clone()),
-            Pose::from_parts(at, turn),
-        )
+        (SharedShape(self.field.clone()), Pose::from_parts(at, turn))
     }
 
     fn local(&self, p: Vector) -> Vector {
