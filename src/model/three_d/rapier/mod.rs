@@ -1058,7 +1058,9 @@ impl<'m> RapierLanding<'m> {
                 let on_body = body_rotation
                     * joint.data.local_frame1.rotation
                     * Vector::new(imp[0], imp[1], imp[2]);
-                let push = self.kin[i].axis * self.legs[i].force.total_n();
+                // The strut's whole push on the foot: spring, damper and
+                // end stop.
+                let push = self.kin[i].axis * (self.legs[i].force.total_n() + self.end_stop_n[i]);
                 let (start, end) = (self.foot_start_velocity[i], foot.linvel());
                 let ground = (end - start) * m.foot_mass_kg - (push + weight) * h + on_body;
                 let mid = 0.5 * (start + end);
