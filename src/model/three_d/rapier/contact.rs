@@ -87,6 +87,35 @@ pub(super) struct GroundPoint {
     pub friction_velocity: Vector,
 }
 
+impl GroundPoint {
+    /// A point found this step, on `body` (a foot, `leg`, or the hull),
+    /// before the ground has pushed on it: friction acts at `friction_point`
+    /// (the contact point, or a ball-jointed pad's centre).
+    pub fn found(
+        body: &RigidBody,
+        handle: RigidBodyHandle,
+        leg: Option<usize>,
+        (point, friction_point): (Vector, Vector),
+        normal: Vector,
+        depth: f64,
+    ) -> GroundPoint {
+        GroundPoint {
+            body: handle,
+            leg,
+            point,
+            friction_point,
+            normal,
+            depth,
+            law: None,
+            normal_n: 0.0,
+            friction: Vector::ZERO,
+            trial_friction: Vector::ZERO,
+            velocity: body.velocity_at_point(point),
+            friction_velocity: body.velocity_at_point(friction_point),
+        }
+    }
+}
+
 /// The Coulomb element at one point: its force, stiff against the slip of
 /// the foot's material point there, held under the cap mu N. `trial` is
 /// the last step's force less the spring's answer to this step's slip;

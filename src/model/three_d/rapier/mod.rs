@@ -1,8 +1,9 @@
 //! The 3D landing stepped by Rapier (rapier3d-f64): the booster's body and
-//! each foot are Rapier bodies, each strut a Rapier prismatic joint with its
-//! end stops as the joint's limits, gravity Rapier's; the strut's force is
-//! the project's own spring and damper law, applied to the body at the hip
-//! and to the foot along the strut each step.
+//! each foot are Rapier bodies, each strut a Rapier prismatic joint, gravity
+//! Rapier's; the strut's force is the project's own spring and damper law
+//! and its end stops' (stage 3), applied to the body at the hip and to the
+//! foot along the strut each step. The joint's limits sit past the stops,
+//! a backstop.
 //!
 //! Rapier's collision pipeline finds every contact of the vehicle (the feet
 //! as balls, the body as a cylinder) with the ground (a half-space, the
@@ -136,7 +137,7 @@ impl StrutStep {
     fn ground_push(&self, points: &[GroundPoint]) -> Vector {
         let mut push = Vector::ZERO;
         for (j, p) in points.iter().enumerate() {
-            if p.law.is_none() || !self.is_foot_of(p) {
+            if p.law.is_none() || p.leg != Some(self.leg) {
                 continue;
             }
             let normal = match (Some(j) == self.deepest, self.solved.1) {
@@ -146,10 +147,6 @@ impl StrutStep {
             push += p.normal * normal + p.friction;
         }
         push
-    }
-
-    fn is_foot_of(&self, p: &GroundPoint) -> bool {
-        p.leg == Some(self.leg)
     }
 
     /// Backward Euler along the strut: the stroke rate u' the step ends
@@ -167,14 +164,14 @@ impl StrutStep {
     ) -> (f64, Option<f64>, f64) {
         let (a, u) = (kin.axis, kin.strut.stroke_rate);
         let (p, q) = (self.foot_mobility, self.foot_mobility + self.body_mobility);
-        // The foot pushed up the strut closes it; the body's own change is
-        // the strut's, implicitly.
         // A foot the rigid ground stops keeps only its slide along it: the
         // stroke rate is the body's less that.
         let u = match self.stopped {
             Some(slide) => (kin.body_velocity - slide).dot(a),
             None => u,
         };
+        // The foot pushed up the strut closes it; the body's own change is
+        // the strut's, implicitly.
         let free = u + h
             * (accel.dot(a) + others + self.before * self.body_mobility
                 - self.spring * q
@@ -492,6 +489,17 @@ impl<'m> RapierLanding<'m> {
         &self.world.bodies[self.body]
     }
 
+    /// The body's centre of mass, and its inverse inertia in the world frame
+    /// (R I^-1 R^T, applied to a vector).
+    fn body_inertia(&self) -> (Vector, impl Fn(Vector) -> Vector + use<>) {
+        let body = self.body();
+        let (com, rotation) = (body.center_of_mass(), body.position().rotation);
+        let principal = self.model.body_inertia;
+        (com, move |x: Vector| {
+            rotation * ((rotation.inverse() * x) / principal)
+        })
+    }
+
     /// Stage 1: each strut's stroke and rates, from the bodies' poses: the
     /// foot's distance back up the axis from the extended foot, and the
     /// two ends' velocities along it.
@@ -505,14 +513,15 @@ impl<'m> RapierLanding<'m> {
             let extended = pose.transform_point(s.extended_foot);
             let hip = pose.transform_point(s.hip);
             let centre = foot.translation();
+            let body_velocity = body.velocity_at_point(extended);
             self.kin.push(LegKinematics {
                 hip,
                 axis,
                 foot: centre,
-                body_velocity: body.velocity_at_point(extended),
+                body_velocity,
                 strut: StrutState {
                     stroke: (extended - centre).dot(axis),
-                    stroke_rate: (body.velocity_at_point(extended) - foot.linvel()).dot(axis),
+                    stroke_rate: (body_velocity - foot.linvel()).dot(axis),
                     body_rate: body.velocity_at_point(hip).dot(axis),
                 },
             });
@@ -595,20 +604,14 @@ impl<'m> RapierLanding<'m> {
                             },
                         };
                         self.memory.push(PointMemory::recalled(&mut before, key));
-                        self.points.push(GroundPoint {
-                            body: owner,
+                        self.points.push(GroundPoint::found(
+                            on,
+                            owner,
                             leg,
-                            point,
-                            friction_point,
+                            (point, friction_point),
                             normal,
                             depth,
-                            law: None,
-                            normal_n: 0.0,
-                            friction: Vector::ZERO,
-                            trial_friction: Vector::ZERO,
-                            velocity: on.velocity_at_point(point),
-                            friction_velocity: on.velocity_at_point(friction_point),
-                        });
+                        ));
                     }
                 }
             }
@@ -670,25 +673,18 @@ impl<'m> RapierLanding<'m> {
             if touch.depth <= -m.reach_m(0.0) {
                 continue;
             }
-            let on = &self.world.bodies[self.feet[i]];
             let friction_point = match m.footpad {
                 Footpad::Ball => foot,
                 Footpad::Rigid => touch.point,
             };
-            let point = GroundPoint {
-                body: self.feet[i],
-                leg: Some(i),
-                point: touch.point,
-                friction_point,
-                normal: touch.normal,
-                depth: touch.depth,
-                law: None,
-                normal_n: 0.0,
-                friction: Vector::ZERO,
-                trial_friction: Vector::ZERO,
-                velocity: on.velocity_at_point(touch.point),
-                friction_velocity: on.velocity_at_point(friction_point),
-            };
+            let point = GroundPoint::found(
+                &self.world.bodies[self.feet[i]],
+                self.feet[i],
+                Some(i),
+                (touch.point, friction_point),
+                touch.normal,
+                touch.depth,
+            );
             match held {
                 Some(j) => self.points[j] = point,
                 None => {
@@ -735,23 +731,21 @@ impl<'m> RapierLanding<'m> {
             p.depth > 0.0 || (p.leg.is_some() && p.depth + h * rate > 0.0)
         };
         let sharing = self.points.iter().filter(|p| in_ground(p)).count();
-        let body = &self.world.bodies[self.body];
-        let (com, rotation) = (body.center_of_mass(), body.position().rotation);
-        let inverse_inertia = |x: Vector| rotation * ((rotation.inverse() * x) / m.body_inertia);
+        let (com, inverse_inertia) = self.body_inertia();
         for j in 0..self.points.len() {
             let p = self.points[j];
-            let memory = &mut self.memory[j];
-            let rate = -p.velocity.dot(p.normal);
             // In the ground by the step's end: a foot solved with its strut
             // meets the ground within the step it reaches it in.
             if !in_ground(&p) {
-                memory.friction = Vector::ZERO;
+                self.memory[j].friction = Vector::ZERO;
                 continue;
             }
-            memory.deepest = memory.deepest.max(p.depth);
+            let rate = -p.velocity.dot(p.normal);
+            let deepest = self.memory[j].deepest.max(p.depth);
+            self.memory[j].deepest = deepest;
             // Short of the ground, the law it meets (soil's loading branch
             // where it is virgin), at the depth to go.
-            let (law, d) = m.ground.law_at(p.depth.max(0.0), memory.deepest);
+            let (law, d) = m.ground.law_at(p.depth.max(0.0), deepest);
             let d = d + p.depth.min(0.0);
             let normal = match p.leg {
                 // A foot's is solved with its strut (stage 3); this is its
@@ -775,8 +769,7 @@ impl<'m> RapierLanding<'m> {
             // this step, at the velocity it starts with (from rest on a new
             // contact: sliding from its first step).
             let stiffness = FRICTION_MODE * self.friction_mass(&p, sharing) / (h * h);
-            let memory = &mut self.memory[j];
-            let trial = memory.friction - p.friction_velocity * (stiffness * h);
+            let trial = self.memory[j].friction - p.friction_velocity * (stiffness * h);
             let friction = coulomb(trial, p.normal, mu * normal);
             self.memory[j].friction = friction;
             let point = &mut self.points[j];
@@ -813,9 +806,7 @@ impl<'m> RapierLanding<'m> {
         let m = self.model;
         let k = m.strut_stiffness_n_per_m;
         let mu = m.ground.mu();
-        let body = &self.world.bodies[self.body];
-        let (com, rotation) = (body.center_of_mass(), body.position().rotation);
-        let inverse_inertia = |x: Vector| rotation * ((rotation.inverse() * x) / m.body_inertia);
+        let (com, inverse_inertia) = self.body_inertia();
         let mut struts = std::mem::take(&mut self.strut_steps);
         let mut changes = std::mem::take(&mut self.changes);
         struts.clear();
@@ -1031,50 +1022,14 @@ impl<'m> RapierLanding<'m> {
             }
         }
         if !self.own_ground {
-            self.book_native_contacts(h);
-            // The rigid ground's work on each foot, from the foot's
-            // momentum: the ground's impulse is what moved the foot beyond
-            // its weight, the strut and the joint's hold on it (Rapier's
-            // joint impulses are the ones on the body, in the joint's frame
-            // on the body); its part along the normal is the ground's,
-            // the rest friction's.
-            let m = self.model;
-            let body_rotation = self.world.bodies[self.body].position().rotation;
-            let weight = Vector::new(0.0, 0.0, -GRAVITY * m.foot_mass_kg);
-            for i in 0..self.kin.len() {
-                let Some(n) = self.legs[i]
-                    .ground_normal
-                    .filter(|_| self.legs[i].in_contact)
-                else {
-                    continue;
-                };
-                let foot = &self.world.bodies[self.feet[i]];
-                let joint = self
-                    .world
-                    .impulse_joints
-                    .get(self.struts[i])
-                    .expect("a strut per leg");
-                let imp = joint.impulses;
-                let on_body = body_rotation
-                    * joint.data.local_frame1.rotation
-                    * Vector::new(imp[0], imp[1], imp[2]);
-                // The strut's whole push on the foot: spring, damper and
-                // end stop.
-                let push = self.kin[i].axis * (self.legs[i].force.total_n() + self.end_stop_n[i]);
-                let (start, end) = (self.foot_start_velocity[i], foot.linvel());
-                let ground = (end - start) * m.foot_mass_kg - (push + weight) * h + on_body;
-                let mid = 0.5 * (start + end);
-                let along = n * ground.dot(n);
-                self.audit.ground_j -= along.dot(mid);
-                self.audit.friction_j -= (ground - along).dot(mid);
-                self.legs[i].friction = (ground - along) / h;
-            }
+            self.book_rigid_ground(h);
         }
     }
 
-    /// The rigid ground's pushes, from Rapier's contact impulses: each leg's
-    /// normal force and friction, the hull's, and their work.
-    fn book_native_contacts(&mut self, h: f64) {
+    /// The rigid ground's pushes, which Rapier's contacts applied: each leg's
+    /// normal force and the hull's from the contacts' impulses; each foot's
+    /// friction and the work of both from the foot's momentum.
+    fn book_rigid_ground(&mut self, h: f64) {
         for &ground in &self.grounds {
             for pair in self.world.narrow_phase.contact_pairs_with(ground) {
                 let PairContacts::Rigid(contacts) = &pair.contacts else {
@@ -1102,6 +1057,43 @@ impl<'m> RapierLanding<'m> {
                     }
                 }
             }
+        }
+        // The rigid ground's work on each foot, from the foot's
+        // momentum: the ground's impulse is what moved the foot beyond
+        // its weight, the strut and the joint's hold on it (Rapier's
+        // joint impulses are the ones on the body, in the joint's frame
+        // on the body); its part along the normal is the ground's,
+        // the rest friction's.
+        let m = self.model;
+        let body_rotation = self.world.bodies[self.body].position().rotation;
+        let weight = Vector::new(0.0, 0.0, -GRAVITY * m.foot_mass_kg);
+        for i in 0..self.kin.len() {
+            let Some(n) = self.legs[i]
+                .ground_normal
+                .filter(|_| self.legs[i].in_contact)
+            else {
+                continue;
+            };
+            let foot = &self.world.bodies[self.feet[i]];
+            let joint = self
+                .world
+                .impulse_joints
+                .get(self.struts[i])
+                .expect("a strut per leg");
+            let imp = joint.impulses;
+            let on_body = body_rotation
+                * joint.data.local_frame1.rotation
+                * Vector::new(imp[0], imp[1], imp[2]);
+            // The strut's whole push on the foot: spring, damper and
+            // end stop.
+            let push = self.kin[i].axis * (self.legs[i].force.total_n() + self.end_stop_n[i]);
+            let (start, end) = (self.foot_start_velocity[i], foot.linvel());
+            let ground = (end - start) * m.foot_mass_kg - (push + weight) * h + on_body;
+            let mid = 0.5 * (start + end);
+            let along = n * ground.dot(n);
+            self.audit.ground_j -= along.dot(mid);
+            self.audit.friction_j -= (ground - along).dot(mid);
+            self.legs[i].friction = (ground - along) / h;
         }
     }
 
