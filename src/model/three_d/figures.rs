@@ -69,7 +69,7 @@ pub fn figures(
             .unwrap_or(f64::INFINITY)
     };
     let hull = frames.iter().find(|f| f.hull_normal_n > 0.0);
-    let margins = frames.iter().filter_map(|f| stability::margin(model, f));
+    let final_margin = stability::margin(model, last);
     let start = frames[0].pose.translation;
     let end = last.pose.translation;
     let vehicle = VehicleMetrics {
@@ -84,9 +84,12 @@ pub fn figures(
         }),
         slide_m: (end.x - start.x).hypot(end.y - start.y),
         end_s: last.t_s,
-        outcome: stability::outcome(model, frames, tip_over_s.is_some()),
-        min_stability_margin_m: margins.clone().reduce(f64::min),
-        final_stability_margin_m: stability::margin(model, last),
+        outcome: stability::outcome(model, frames, tip_over_s.is_some(), final_margin),
+        min_stability_margin_m: frames
+            .iter()
+            .filter_map(|f| stability::margin(model, f))
+            .reduce(f64::min),
+        final_stability_margin_m: final_margin,
         min_base_clearance_m: frames.iter().map(clearance).fold(f64::INFINITY, f64::min),
         hull_contact_s: hull.map(|f| f.t_s),
         hull_peak_force_n: hull.map(|_| max(frames.iter().map(|f| f.hull_normal_n))),

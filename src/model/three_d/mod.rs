@@ -85,6 +85,28 @@ pub struct ThreeDModel {
     pub sizing: StrutSizing,
 }
 
+/// The most h w a physics step may span of a mode an engine steps
+/// explicitly (symplectic Euler, stable below 2): 0.5 keeps its phase to 1%
+/// (the booster's foot on its strut, h w = 0.055 at 1 ms, takes one step a
+/// sample).
+pub const MODE_STEP: f64 = 0.5;
+
+/// The most physics steps a sample may take: a 3 s landing at 1 ms is
+/// then 300,000 steps, about a second on the reduced step.
+pub const MAX_PHYSICS_STEPS: usize = 100;
+
+/// Physics steps per sample of `dt_s` for a mode of `omega` (rad/s) stepped
+/// explicitly: one, or as many as keep h w under [`MODE_STEP`]; `Err` with
+/// the count it would need past [`MAX_PHYSICS_STEPS`] (the engine says why).
+pub fn mode_steps(dt_s: f64, omega: f64) -> Result<usize, f64> {
+    let steps = (dt_s * omega / MODE_STEP).ceil().max(1.0);
+    if steps.is_finite() && steps <= MAX_PHYSICS_STEPS as f64 {
+        Ok(steps as usize)
+    } else {
+        Err(steps)
+    }
+}
+
 /// Where the body's origin goes for the lowest foot (`feet`, from the
 /// origin) to just touch the ground: on a plane with nothing on it, in
 /// closed form (the foot nearest the plane, its bottom on it); on a

@@ -63,27 +63,29 @@ pub fn margin(model: &ThreeDModel, frame: &Frame) -> Option<f64> {
     ))
 }
 
-/// How the landing ended, from its last samples: `tipped` past the tip-over
-/// angle; `upright` with the margin positive and the tilt and sink rates
-/// under their bounds; `tipping` with the margin negative and the tilt
-/// growing; else `moving`.
-pub fn outcome(model: &ThreeDModel, frames: &[Frame], tipped: bool) -> Outcome {
+/// How the landing ended, from its last samples and the margin of the last
+/// (`margin`): `tipped` past the tip-over angle; `upright` with the margin
+/// positive and the tilt and sink rates under their bounds; `tipping` with
+/// the margin negative (or no foot down) and the tilt growing; else
+/// `moving`.
+pub fn outcome(
+    model: &ThreeDModel,
+    frames: &[Frame],
+    tipped: bool,
+    margin: Option<f64>,
+) -> Outcome {
     if tipped {
         return Outcome::Tipped;
     }
-    let [.., before, last] = frames else {
+    if frames.len() < 2 {
         return Outcome::Moving;
-    };
+    }
     let back = ((RATE_SPAN_S / model.dt_s).round() as usize).clamp(1, frames.len() - 1);
-    let before = if back == 1 {
-        before
-    } else {
-        &frames[frames.len() - 1 - back]
-    };
+    let (before, last) = (&frames[frames.len() - 1 - back], &frames[frames.len() - 1]);
     let span = (last.t_s - before.t_s).max(model.dt_s);
     let tilt_rate = (last.tilt_deg() - before.tilt_deg()) / span;
     let sink_rate = last.com_velocity.z.abs();
-    match margin(model, last) {
+    match margin {
         Some(m)
             if m > 0.0
                 && tilt_rate.abs() < UPRIGHT_TILT_RATE_DEG_S

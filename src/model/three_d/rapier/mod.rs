@@ -27,7 +27,7 @@ mod contact;
 
 use super::engine::Engine;
 use super::strut::StrutForce;
-use super::{Frame, LegFrame, ThreeDModel};
+use super::{Frame, LegFrame, MAX_PHYSICS_STEPS, ThreeDModel, mode_steps};
 use crate::damper::device::DeviceState;
 use crate::damper::{Damper, DamperLaw, Device, StrutState};
 use crate::description::{Footpad, GroundModel};
@@ -36,11 +36,6 @@ use crate::metrics::EnergyAudit;
 use crate::units::GRAVITY;
 use contact::{GroundPoint, PointKey, PointMemory, coulomb};
 use rapier3d_f64::prelude::*;
-
-/// The most h w a physics step may span of a mode Rapier steps explicitly
-/// here (the foot on its strut spring or on the ground's, symplectic Euler,
-/// stable below 2): 0.5 keeps its phase to 1%.
-const EXPLICIT_MODE_STEP: f64 = 0.5;
 
 /// The friction element's stiffness as h^2 k / m on the lightest mass it
 /// moves: its mode at h w = sqrt(2), stable (below 2) and stiff enough that
@@ -60,9 +55,6 @@ const BACKSTOP_M: f64 = 0.05;
 /// contacts (m): more than it falls in a step.
 const HULL_MARGIN_M: f64 = 1.0;
 
-/// The most physics steps a sample may take.
-pub const MAX_PHYSICS_STEPS: usize = 100;
-
 /// Physics steps per sample on Rapier for a foot of `foot_mass_kg` on a
 /// strut of `strut_k` and a ground whose stiffest branch is `ground_k`:
 /// one, or as many as the explicit modes need; refused past
@@ -74,10 +66,10 @@ pub fn physics_steps(
     foot_mass_kg: f64,
 ) -> Result<usize, Error> {
     let omega = ((strut_k + ground_k) / foot_mass_kg).sqrt();
-    let steps = (dt_s * omega / EXPLICIT_MODE_STEP).ceil().max(1.0);
-    if steps.is_finite() && steps <= MAX_PHYSICS_STEPS as f64 {
-        return Ok(steps as usize);
-    }
+    let steps = match mode_steps(dt_s, omega) {
+        Ok(steps) => return Ok(steps),
+        Err(steps) => steps,
+    };
     use crate::field::number;
     Err(Error::Usage(format!(
         "on the rapier engine the foot's mode on its strut and ground springs (w = {omega:.4e} \

@@ -37,7 +37,7 @@ mod linalg;
 use super::engine::Engine;
 use super::ground::{NormalLaw, RigidGround, Touch};
 use super::strut::StrutForce;
-use super::{Frame, LegFrame, ThreeDModel};
+use super::{Frame, LegFrame, MAX_PHYSICS_STEPS, MODE_STEP, ThreeDModel, mode_steps};
 use crate::damper::device::{DeviceState, ImplicitForce};
 use crate::damper::{Damper, DamperLaw, Device, StrutState};
 use crate::description::Footpad;
@@ -47,16 +47,6 @@ use crate::units::GRAVITY;
 use friction::{FrictionProblem, FrictionSolver};
 use linalg::{ArrowSystem, Projected, Row};
 use parry3d_f64::math::{Matrix, Pose, Rotation, Vector};
-
-/// The most h w a physics step may span of the foot's own mode on its strut
-/// spring, w = sqrt(k / m_reduced): the spring is explicit in the step
-/// (symplectic Euler), stable below 2; 0.5 keeps that mode's phase to
-/// 1% and leaves the booster (h w = 0.055 at 1 ms) one step per sample.
-const FOOT_MODE_STEP: f64 = 0.5;
-
-/// The most physics steps a sample may take: a 3 s landing at 1 ms is
-/// then 300,000 steps, about a second.
-pub const MAX_PHYSICS_STEPS: usize = 100;
 
 /// Physics steps per sample: one, or as many as the foot's mode on its
 /// strut spring needs (the ground, the end stops and the dampers are
@@ -69,10 +59,10 @@ pub fn physics_steps(
 ) -> Result<usize, Error> {
     let reduced = foot_mass_kg * body_mass_kg / (foot_mass_kg + body_mass_kg);
     let omega = (strut_k / reduced).sqrt();
-    let steps = (dt_s * omega / FOOT_MODE_STEP).ceil().max(1.0);
-    if steps.is_finite() && steps <= MAX_PHYSICS_STEPS as f64 {
-        return Ok(steps as usize);
-    }
+    let steps = match mode_steps(dt_s, omega) {
+        Ok(steps) => return Ok(steps),
+        Err(steps) => steps,
+    };
     use crate::field::number;
     Err(Error::Usage(format!(
         "the foot's mode on its strut spring (w = sqrt(k / m) = {omega:.4e} rad/s, from \
@@ -83,7 +73,7 @@ pub fn physics_steps(
         number(foot_mass_kg),
         number(body_mass_kg),
         number(dt_s),
-        MAX_PHYSICS_STEPS as f64 * FOOT_MODE_STEP
+        MAX_PHYSICS_STEPS as f64 * MODE_STEP
     )))
 }
 
