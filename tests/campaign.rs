@@ -522,7 +522,7 @@ proptest::proptest! {
 fn a_3d_campaign_counts_its_outcomes() {
     let dir = tempfile::tempdir().unwrap();
     let rows = dir.path().join("rows.csv");
-    let out = common::touchdown(&[
+    let out = ok(&[
         "batch",
         "--campaign",
         "dispersed-s2",
@@ -535,11 +535,6 @@ fn a_3d_campaign_counts_its_outcomes() {
         "--rows",
         rows.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let mut reader = csv::Reader::from_path(&rows).unwrap();
     let headers = reader.headers().unwrap().clone();
@@ -560,7 +555,7 @@ fn a_3d_campaign_counts_its_outcomes() {
             "{name}: {share}"
         );
     }
-    let out = common::ok(&[
+    let out = ok(&[
         "batch",
         "--campaign",
         "dispersed-s2",

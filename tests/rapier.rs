@@ -49,9 +49,7 @@ fn friction_stays_in_its_cone() {
         s.tilt_deg = tilt;
         s.slope_deg = slope;
         let model = ThreeDModel::resolved(&v, &s).unwrap();
-        let mut laws: Vec<_> = (0..4)
-            .map(|_| v.damper.build(DamperKind::Mr, &model.sizing))
-            .collect();
+        let mut laws = common::laws(&v, &model, DamperKind::Mr);
         let (mut pushed, mut on_circle) = (0, 0);
         run_observed(RapierLanding::new(&model), &mut laws, |l| {
             for &(leg, normal, friction) in l.contact_forces() {
@@ -90,9 +88,7 @@ fn a_sliding_vehicle_decelerates_at_mu_g() {
     let mu = 0.1;
     let model = ThreeDModel::new(&v, &s, GroundModel::Contact, mu).unwrap();
     let total = model.body_mass_kg + 4.0 * model.foot_mass_kg;
-    let mut laws: Vec<_> = (0..4)
-        .map(|_| v.damper.build(DamperKind::Passive, &model.sizing))
-        .collect();
+    let mut laws = common::laws(&v, &model, DamperKind::Passive);
     let h = model.dt_s / model.substeps as f64;
     let (mut t, mut start, mut worst, mut stopped) = (0.0, None, 0.0f64, None);
     run_observed(RapierLanding::new(&model), &mut laws, |l| {
@@ -274,9 +270,7 @@ fn a_foot_straddling_a_rock_carries_load_on_both() {
         height_m: 0.15,
     });
     let model = ThreeDModel::resolved(&v, &s).unwrap();
-    let mut laws: Vec<_> = (0..4)
-        .map(|_| v.damper.build(DamperKind::Passive, &model.sizing))
-        .collect();
+    let mut laws = common::laws(&v, &model, DamperKind::Passive);
     let mut both = 0;
     run_observed(RapierLanding::new(&model), &mut laws, |l| {
         let on_leg_0 = l

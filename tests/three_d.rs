@@ -582,9 +582,7 @@ fn friction_stays_in_its_cone() {
     for tilt in [10.0, 20.0] {
         let (v, s) = booster_at(EngineKind::Reduced, tilt, 0.0, 1e-3);
         let model = ThreeDModel::new(&v, &s, GroundModel::Contact, v.ground.mu).unwrap();
-        let mut laws: Vec<_> = (0..4)
-            .map(|_| v.damper.build(DamperKind::Mr, &model.sizing))
-            .collect();
+        let mut laws = common::laws(&v, &model, DamperKind::Mr);
         let (mut steps, mut on_circle) = (0, 0);
         let mut unconverged = 0;
         run_observed(ReducedLanding::new(&model), &mut laws, |l| {
@@ -643,9 +641,7 @@ fn slide_at_mu_g(dt: f64, duration: f64, tolerance: f64) {
     let mu = 0.1;
     let model = ThreeDModel::new(&v, &s, GroundModel::Contact, mu).unwrap();
     let total_mass = model.body_mass_kg + 4.0 * model.foot_mass_kg;
-    let mut laws: Vec<_> = (0..4)
-        .map(|_| v.damper.build(DamperKind::Passive, &model.sizing))
-        .collect();
+    let mut laws = common::laws(&v, &model, DamperKind::Passive);
     let h = model.dt_s / model.substeps as f64;
     let (mut t, mut p0, mut worst, mut slid_until) = (0.0, None, 0.0f64, None);
     run_observed(ReducedLanding::new(&model), &mut laws, |l| {
@@ -719,9 +715,7 @@ fn a_push_below_mu_n_holds_above_it_slides() {
             from_s: 3.0,
             ramp_s: 1.0,
         });
-        let mut laws: Vec<_> = (0..4)
-            .map(|_| v.damper.build(DamperKind::Passive, &model.sizing))
-            .collect();
+        let mut laws = common::laws(&v, &model, DamperKind::Passive);
         let h = model.dt_s / model.substeps as f64;
         let (mut t, mut fastest_slip, mut slowest_slip) = (0.0, 0.0f64, f64::INFINITY);
         let (frames, _) = run_observed(ReducedLanding::new(&model), &mut laws, |l| {

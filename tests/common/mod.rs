@@ -15,6 +15,18 @@ pub fn rel(a: f64, b: f64) -> f64 {
     ((a - b) / b).abs()
 }
 
+/// One `kind` law of `v`'s dampers per strut of `model`, sized for it: what
+/// a test stepping an engine itself hands it.
+pub fn laws(
+    v: &touchdown::description::Vehicle,
+    model: &touchdown::model::three_d::ThreeDModel,
+    kind: touchdown::damper::DamperKind,
+) -> Vec<touchdown::damper::Damper> {
+    (0..model.legs())
+        .map(|_| v.damper.build(kind, &model.sizing))
+        .collect()
+}
+
 /// Run the `touchdown` binary.
 pub fn touchdown(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_touchdown"))
