@@ -41,9 +41,17 @@ fn median(mut x: Vec<f64>) -> f64 {
     x[x.len() / 2]
 }
 
+/// The tilted booster over MuJoCo's 3 s (`--duration 3`: not run until
+/// decided, which may end sooner).
 fn tilted() -> Scenario {
     let mut s = Scenario::nominal();
     s.tilt_deg = 10.0;
+    three_s(s)
+}
+
+/// A scenario run for 3 s, as the benchmarks' names say.
+fn three_s(mut s: Scenario) -> Scenario {
+    s.sim.duration_s = Some(3.0);
     s
 }
 
@@ -74,6 +82,7 @@ fn touchdown_campaign_ms(engine: EngineKind, samples: usize, reps: usize) -> f64
     shipped.campaign.model = ModelKind::ThreeD;
     shipped.campaign.engine = Some(engine);
     shipped.scenario.sim.engine = engine;
+    shipped.scenario.sim.duration_s = Some(3.0);
     let landings = (samples * shipped.campaign.dampers.len()) as f64;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -297,7 +306,13 @@ fn landing_3d(c: &mut Criterion) {
         })
     });
     let paper = Vehicle::load("paper-leg").unwrap();
-    let series = ThreeDModel::new(&paper, &Scenario::nominal(), GroundModel::Series, 0.6).unwrap();
+    let series = ThreeDModel::new(
+        &paper,
+        &three_s(Scenario::nominal()),
+        GroundModel::Series,
+        0.6,
+    )
+    .unwrap();
     group.bench_function("paper_leg_4_legs_series", |b| {
         b.iter(|| land(black_box(&series), &paper.damper, DamperKind::Mr))
     });
@@ -328,19 +343,21 @@ fn grounds_3d(c: &mut Criterion) {
     group.sample_size(10);
     let booster = Vehicle::load("booster").unwrap();
     let terrain = |name: &str| {
-        Scenario::load(&format!(
-            "{}/scenarios/terrain/{name}.toml",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .unwrap()
+        three_s(
+            Scenario::load(&format!(
+                "{}/scenarios/terrain/{name}.toml",
+                env!("CARGO_MANIFEST_DIR")
+            ))
+            .unwrap(),
+        )
     };
     for (name, scenario, ground) in [
         (
             "flat_contact_baseline",
-            Scenario::nominal(),
+            three_s(Scenario::nominal()),
             GroundModel::Contact,
         ),
-        ("flat_soil", Scenario::nominal(), GroundModel::Soil),
+        ("flat_soil", three_s(Scenario::nominal()), GroundModel::Soil),
         (
             "rock_under_leg_2",
             terrain("rock-under-leg-2"),

@@ -3,6 +3,7 @@
 //! precision (rounding only happens in terminal tables).
 
 use crate::damper::DamperKind;
+use crate::description::scenario::STUDY_DURATION_S;
 use crate::description::{Scenario, Vehicle};
 use crate::metrics::{EnergyAudit, LegMetrics, VehicleMetrics};
 use crate::model::LandingRun;
@@ -223,6 +224,7 @@ pub struct ScenarioReport {
     pub mr_device: &'static str,
     pub mr_lag_ms: f64,
     pub dt_s: f64,
+    /// How long the landing runs (s); with `until_decided`, at most.
     pub duration_s: f64,
     /// 3D only: the resolved 3D setup.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
@@ -234,6 +236,8 @@ pub struct ScenarioReport {
 pub struct ThreeDSetupReport {
     /// The engine that stepped it: `rapier` or `reduced`.
     pub engine: crate::description::EngineKind,
+    /// Run until the outcome is upright or tipped (no duration given).
+    pub until_decided: bool,
     pub legs: usize,
     /// How the feet meet the struts: `rigid` or `ball`.
     pub footpad: &'static str,
@@ -274,6 +278,7 @@ impl ThreeDSetupReport {
     pub fn new(model: &ThreeDModel, scenario: &Scenario) -> Self {
         ThreeDSetupReport {
             engine: model.engine,
+            until_decided: model.until_decided,
             legs: model.legs(),
             footpad: model.footpad.name(),
             ground_model: model.ground_model.name(),
@@ -320,9 +325,17 @@ impl ScenarioReport {
             mr_device: vehicle.damper.device.model.name(),
             mr_lag_ms: vehicle.damper.mr.lag_ms,
             dt_s: scenario.sim.dt_s,
-            duration_s: scenario.sim.duration_s,
+            duration_s: scenario.sim.duration_s.unwrap_or(STUDY_DURATION_S),
             three_d: None,
         }
+    }
+
+    /// The report of the 3D landing of `model`: its setup, and the longest
+    /// it runs.
+    pub fn with_three_d(mut self, model: &ThreeDModel, scenario: &Scenario) -> Self {
+        self.duration_s = model.steps as f64 * model.dt_s;
+        self.three_d = Some(ThreeDSetupReport::new(model, scenario));
+        self
     }
 }
 

@@ -314,7 +314,7 @@ fn bad_campaigns_exit_2_naming_the_field() {
 fn three_d_campaign_reports_vehicle_outcomes() {
     let mut c = shipped();
     c.campaign.model = ModelKind::ThreeD;
-    c.scenario.sim.duration_s = 1.0;
+    c.scenario.sim.duration_s = Some(1.0);
     let rows = campaign::run(&c, 0..2, &|_| {}).unwrap();
     assert_eq!(rows.len(), 4);
     for r in &rows {

@@ -115,7 +115,7 @@ proptest! {
         s.surface = None;
         s.ground_stiffness_n_per_m = Some(kg);
         s.sim.dt_s = dt;
-        s.sim.duration_s = 1.0;
+        s.sim.duration_s = Some(1.0);
         let kind = if mr { DamperKind::Mr } else { DamperKind::Passive };
         let mut fast = OneDofLanding::new(&vehicle, &s);
         fast.model.integrator = Integrator::StepMap;

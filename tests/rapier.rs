@@ -84,7 +84,7 @@ fn a_sliding_vehicle_decelerates_at_mu_g() {
     s.ground_stiffness_n_per_m = Some(8e7);
     s.velocity_mps = 0.5;
     s.drift_mps = 3.0;
-    s.sim.duration_s = 3.5;
+    s.sim.duration_s = Some(3.5);
     let mu = 0.1;
     let model = ThreeDModel::new(&v, &s, GroundModel::Contact, mu).unwrap();
     let total = model.body_mass_kg + 4.0 * model.foot_mass_kg;
@@ -135,7 +135,7 @@ fn a_push_below_mu_n_holds_above_it_slides() {
     s.surface = None;
     s.ground_stiffness_n_per_m = Some(8e7);
     s.velocity_mps = 0.5;
-    s.sim.duration_s = 5.0;
+    s.sim.duration_s = Some(5.0);
     let mut model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.3).unwrap();
     let total = model.body_mass_kg + 4.0 * model.foot_mass_kg;
     let limit = model.mu * total * GRAVITY;
@@ -183,7 +183,7 @@ fn a_foot_at_rest_sinks_its_load_over_the_ground_stiffness() {
         s.sim.engine = engine;
         s.surface = None;
         s.ground_stiffness_n_per_m = Some(kg);
-        s.sim.duration_s = 12.0;
+        s.sim.duration_s = Some(12.0);
         let model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.6).unwrap();
         let (_, frames) = land(&model, &v.damper, DamperKind::Passive);
         let want = (model.body_mass_kg / legs as f64 + model.foot_mass_kg) * GRAVITY / kg;
@@ -210,7 +210,7 @@ fn a_tipped_booster_lies_on_its_hull() {
     let v = booster(4);
     let mut s = rapier(Scenario::nominal());
     s.tilt_deg = 40.0;
-    s.sim.duration_s = 6.0;
+    s.sim.duration_s = Some(6.0);
     let model = ThreeDModel::resolved(&v, &s).unwrap();
     let (run, frames) = land(&model, &v.damper, DamperKind::Passive);
     assert!(run.tipped_over().unwrap(), "{:?}", run.vehicle);

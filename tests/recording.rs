@@ -42,14 +42,24 @@ fn a_3d_recording_reads_back() {
         }
         assert!(entities.contains(&format!("/plots/spring_force_kN/1dof/{damper}")));
     }
-    // One row per simulated sample: 3 s at 1 ms is 3001 samples.
-    let samples = 3001;
-    for path in [
-        "/plots/spring_force_kN/mr/leg0",
-        "/world/mr/booster",
-        "/world/passive/leg2/strut",
-    ] {
-        assert_eq!(back.rows(path), samples, "{path}");
+    // One row per simulated sample: a landing run until decided ends at
+    // its own time, each law's at 1 ms samples from t = 0.
+    for (run, damper) in doc["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(["mr", "passive"])
+    {
+        let end_s = run["vehicle"]["end_s"].as_f64().unwrap();
+        assert!(end_s > 3.0, "{damper}: ended at {end_s} s");
+        let samples = (end_s / 1e-3).round() as usize + 1;
+        for path in [
+            format!("/plots/spring_force_kN/{damper}/leg0"),
+            format!("/world/{damper}/booster"),
+            format!("/world/{damper}/leg2/strut"),
+        ] {
+            assert_eq!(back.rows(&path), samples, "{path}");
+        }
     }
     // A logged force equals the one in the JSON output (f64 in, f64 out).
     for (run, damper) in doc["runs"]

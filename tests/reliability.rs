@@ -232,7 +232,7 @@ proptest::proptest! {
         s.velocity_mps = velocity;
         s.tilt_deg = tilt;
         s.sim.dt_s = 10f64.powf(log_dt);
-        s.sim.duration_s = 0.5f64.max(s.sim.dt_s);
+        s.sim.duration_s = Some(0.5f64.max(s.sim.dt_s));
         for kind in [DamperKind::Mr, DamperKind::Passive] {
             let one = OneDofLanding::new(&v, &s);
             if one.check_stable(&v.damper, kind).is_ok() {

@@ -52,7 +52,7 @@ fn a_foot_at_rest_on_soil_sits_at_its_set_plus_load_over_unloading_stiffness() {
     for engine in EngineKind::ALL {
         let mut s = Scenario::nominal();
         s.sim.engine = engine;
-        s.sim.duration_s = 4.0;
+        s.sim.duration_s = Some(4.0);
         let model = ThreeDModel::new(&v, &s, GroundModel::Soil, 0.6).unwrap();
         let spring = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.6).unwrap();
         let kg = model.ground_stiffness_n_per_m;

@@ -79,6 +79,12 @@ fn a_flat_heightfield_lands_as_flat_ground() {
     let mut soft = Scenario::load("S5").unwrap();
     soft.velocity_mps = 6.0;
     soft.tilt_deg = 10.0;
+    // The study's 3 s, the impact and the rebound: run on until decided
+    // (some 5 s), a foot's switch between sliding and sticking falls a
+    // step apart on the soft ground, the two then 3e-8 m and 25 N apart.
+    for s in [&mut tilted, &mut soft] {
+        s.sim.duration_s = Some(3.0);
+    }
     let grid = heightfield(dir.path(), "flat.toml", 8.0, 0.5, |_, _| 0.0);
     // Forces in kN to 1e-9, or on the soft ground to 1e-6 (a milli-newton:
     // a foot going from slip to stick settles within the friction solve's
@@ -140,7 +146,7 @@ fn a_ramp_lands_as_the_sloped_plane() {
     plane.slope_deg = 8.0;
     plane.slope_azimuth_deg = 0.0;
     plane.velocity_mps = 1.0;
-    plane.sim.duration_s = 1.0;
+    plane.sim.duration_s = Some(1.0);
     let mut ramp = plane.clone();
     ramp.slope_deg = 0.0;
     ramp.slope_azimuth_deg = 0.0;

@@ -16,6 +16,16 @@ use touchdown::units::GRAVITY;
 
 const KINDS: [DamperKind; 2] = [DamperKind::Mr, DamperKind::Passive];
 
+/// Study scenario `id` on `engine`, run the study's 3 s as the 1-DOF leg
+/// it is held against is: the peaks over the same window (run until
+/// decided, a Bingham strut would stop at upright, 0.6 s, while its
+/// regularised yield still creeps under 1 cm/s).
+fn study_on(engine: EngineKind, id: &str) -> Scenario {
+    let mut s = on(engine, &Scenario::load(id).unwrap());
+    s.sim.duration_s = Some(touchdown::description::scenario::STUDY_DURATION_S);
+    s
+}
+
 /// `s` on `engine`.
 fn on(engine: EngineKind, s: &Scenario) -> Scenario {
     let mut s = s.clone();
@@ -54,7 +64,7 @@ fn paper_leg_reduces_to_the_1dof_reference() {
         for legs in [3, 4, 6] {
             let v = vehicle("paper-leg", legs);
             for id in ["S1", "S2", "S3", "S4", "S5"] {
-                let s = on(engine, &Scenario::load(id).unwrap());
+                let s = study_on(engine, id);
                 for kind in KINDS {
                     let reference = OneDofLanding::new(&v, &s).run(&v.damper, kind);
                     let r1 = &reference.legs[0];
@@ -148,7 +158,7 @@ fn symmetric_landing_gives_identical_legs() {
 fn settled_legs_carry_the_weight() {
     for engine in EngineKind::ALL {
         let mut s = on(engine, &Scenario::nominal());
-        s.sim.duration_s = 8.0;
+        s.sim.duration_s = Some(8.0);
         for (name, ground) in [
             ("paper-leg", GroundModel::Series),
             ("booster", GroundModel::Contact),
@@ -335,7 +345,7 @@ fn frictionless_drift_conserves_horizontal_momentum() {
         let mut s = on(engine, &Scenario::nominal());
         s.drift_mps = 0.5;
         s.drift_azimuth_deg = 30.0;
-        s.sim.duration_s = 1.0;
+        s.sim.duration_s = Some(1.0);
         let model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.0).unwrap();
         let (_, frames) = land(&model, &v.damper, DamperKind::Mr);
         let (first, last) = (&frames[0], frames.last().unwrap());
@@ -364,7 +374,7 @@ fn yielding_devices_reduce_to_the_1dof_leg() {
         let mut v = vehicle("paper-leg", 4);
         v.damper.device.model = device;
         for id in ["S1", "S2", "S3"] {
-            let s = on(engine, &Scenario::load(id).unwrap());
+            let s = study_on(engine, id);
             for kind in [DamperKind::Mr, DamperKind::SkyhookContinuous] {
                 let r1 = OneDofLanding::new(&v, &s).run(&v.damper, kind);
                 let (r3, _) = run(&v, &s, GroundModel::Series, kind);
@@ -402,7 +412,7 @@ fn bingham_s1_gap_is_the_foot() {
     v.damper.device.model = touchdown::damper::DeviceKind::Bingham;
     v.gear.as_mut().unwrap().foot_mass_kg = 10.0;
     for engine in EngineKind::ALL {
-        let s = on(engine, &Scenario::load("S1").unwrap());
+        let s = study_on(engine, "S1");
         let r1 = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::Mr);
         let (r3, _) = run(&v, &s, GroundModel::Series, DamperKind::Mr);
         for l in &r3.legs {
@@ -634,7 +644,7 @@ fn slide_at_mu_g(dt: f64, duration: f64, tolerance: f64) {
     let mut s = on(EngineKind::Reduced, &Scenario::nominal());
     s.velocity_mps = 0.5;
     s.drift_mps = 3.0;
-    s.sim.duration_s = duration;
+    s.sim.duration_s = Some(duration);
     s.sim.dt_s = dt;
     // Small: braking at mu g pitches the body onto its front feet, and past
     // about mu = 0.2 the rear feet swing back and slide the other way.
@@ -705,7 +715,7 @@ fn a_push_below_mu_n_holds_above_it_slides() {
     body.com_height_m = 1.0;
     let mut s = on(EngineKind::Reduced, &with_ground(Scenario::nominal(), 8e7));
     s.velocity_mps = 0.5;
-    s.sim.duration_s = 5.0;
+    s.sim.duration_s = Some(5.0);
     let mut model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.3).unwrap();
     let total_mass = model.body_mass_kg + 4.0 * model.foot_mass_kg;
     let limit = model.mu * total_mass * GRAVITY;
@@ -772,7 +782,7 @@ fn on_a_slope_it_stays_or_slides_at_g_sin_minus_mu_cos() {
     {
         let mut s = on(engine, &with_ground(Scenario::nominal(), 8e7));
         s.velocity_mps = 0.05;
-        s.sim.duration_s = 4.0;
+        s.sim.duration_s = Some(4.0);
         s.slope_deg = slope;
         s.slope_azimuth_deg = 45.0;
         let model = ThreeDModel::new(&v, &s, GroundModel::Contact, mu).unwrap();
@@ -815,9 +825,10 @@ fn on_a_slope_it_stays_or_slides_at_g_sin_minus_mu_cos() {
 /// stance, R cos(pi / N) for feet at R from the centre of mass's projection
 /// (closed form, to 1e-6 m; on Rapier to 1e-4 m, measured 3e-5: its legs
 /// land 2e-6 apart, a stance that much off regular); the 10 degree slope
-/// landed straight down is
-/// `tipping` at 3 s (its margin negative, its tilt growing) and `tipped`
-/// when run on to 10 s. On both engines.
+/// landed straight down is `tipping` at `--duration 3` (its margin
+/// negative, its tilt growing) and, given no duration, run on until it is
+/// `tipped`: it stops there, past 60 degrees and well short of the 30 s
+/// bound. On both engines.
 #[test]
 fn a_landing_ends_upright_tipping_or_tipped() {
     use touchdown::model::three_d::stability::Outcome;
@@ -825,7 +836,7 @@ fn a_landing_ends_upright_tipping_or_tipped() {
         for legs in [3, 4] {
             let v = vehicle("booster", legs);
             let mut s = on(engine, &Scenario::nominal());
-            s.sim.duration_s = 8.0;
+            s.sim.duration_s = Some(8.0);
             let model = ThreeDModel::resolved(&v, &s).unwrap();
             let (run, frames) = land(&model, &v.damper, DamperKind::Passive);
             let veh = run.vehicle.unwrap();
@@ -856,14 +867,56 @@ fn a_landing_ends_upright_tipping_or_tipped() {
         let mut s = on(engine, &Scenario::nominal());
         s.slope_deg = 10.0;
         s.velocity_frame = touchdown::description::VelocityFrame::Vertical;
+        s.sim.duration_s = Some(3.0);
         let model = ThreeDModel::resolved(&v, &s).unwrap();
         let (run, _) = land(&model, &v.damper, DamperKind::Mr);
         let veh = run.vehicle.unwrap();
         assert_eq!(veh.outcome, Outcome::Tipping, "{engine}: {veh:?}");
         assert!(veh.final_stability_margin_m.unwrap() < 0.0);
-        s.sim.duration_s = 10.0;
+        s.sim.duration_s = None;
         let model = ThreeDModel::resolved(&v, &s).unwrap();
-        let (run, _) = land(&model, &v.damper, DamperKind::Mr);
-        assert_eq!(run.vehicle.unwrap().outcome, Outcome::Tipped, "{engine}");
+        let (run, frames) = land(&model, &v.damper, DamperKind::Mr);
+        let veh = run.vehicle.unwrap();
+        assert_eq!(veh.outcome, Outcome::Tipped, "{engine}");
+        let tip = veh.tip_over_s.unwrap();
+        assert!(tip > 3.0 && tip < 10.0, "{engine}: tipped at {tip} s");
+        assert_eq!(veh.end_s, tip, "{engine}: ran on past the tip-over");
+        assert!(frames.last().unwrap().tilt_deg() > 60.0);
+    }
+}
+
+/// Given no duration, a 3D landing runs until its outcome is decided: the
+/// tilted booster stands upright (at 5.3 s measured: it rocks and slides
+/// till then), held so for half a second at every look, and the run stops
+/// there, seconds before a fixed 10 s run's end; its peaks
+/// (reached in the first second) are the fixed run's to the bit, and the
+/// fixed run is upright at its end too. On both engines.
+#[test]
+fn a_landing_given_no_duration_stops_once_upright() {
+    use touchdown::model::three_d::stability::{Outcome, UPRIGHT_HOLD_S};
+    for engine in EngineKind::ALL {
+        let v = vehicle("booster", 4);
+        let mut s = on(engine, &Scenario::nominal());
+        s.tilt_deg = 10.0;
+        s.sim.duration_s = None;
+        let model = ThreeDModel::resolved(&v, &s).unwrap();
+        let (decided, frames) = land(&model, &v.damper, DamperKind::Mr);
+        s.sim.duration_s = Some(10.0);
+        let model = ThreeDModel::resolved(&v, &s).unwrap();
+        let (fixed, _) = land(&model, &v.damper, DamperKind::Mr);
+        let (d, f) = (decided.vehicle.unwrap(), fixed.vehicle.unwrap());
+        assert_eq!(d.outcome, Outcome::Upright, "{engine}");
+        assert_eq!(f.outcome, Outcome::Upright, "{engine}");
+        assert!(
+            d.end_s > 3.0 + UPRIGHT_HOLD_S && d.end_s < 8.0,
+            "{engine}: decided at {} s",
+            d.end_s
+        );
+        assert_eq!(frames.last().unwrap().t_s, d.end_s);
+        for (a, b) in decided.legs.iter().zip(&fixed.legs) {
+            assert_eq!(a.peak_spring_n, b.peak_spring_n, "{engine}");
+            assert_eq!(a.max_stroke_m, b.max_stroke_m, "{engine}");
+        }
+        assert_eq!(d.max_tilt_deg, f.max_tilt_deg, "{engine}");
     }
 }

@@ -209,7 +209,9 @@ pub struct SimArgs {
     /// Time step (s) [default: the scenario's, 0.001].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub dt: Option<f64>,
-    /// Simulated time from touchdown (s) [default: the scenario's, 3].
+    /// Simulated time from touchdown (s) [default: the scenario's; none:
+    /// the study's 3 s in 1-DOF, and a 3D landing runs until it is upright
+    /// or tipped, at most 30 s].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// The engine that steps the 3D model: rapier, or touchdown's reduced
@@ -629,15 +631,11 @@ pub(crate) const CLI: Origin = Origin::CommandLine;
 
 impl SimArgs {
     pub(crate) fn apply(&self, scenario: &mut Scenario, changed: &mut Vec<String>) {
-        set_numbers(
-            [
-                (&mut scenario.sim.dt_s, self.dt, scenario::DT),
-                (
-                    &mut scenario.sim.duration_s,
-                    self.duration,
-                    scenario::DURATION,
-                ),
-            ],
+        set_numbers([(&mut scenario.sim.dt_s, self.dt, scenario::DT)], changed);
+        set(
+            &mut scenario.sim.duration_s,
+            self.duration.map(Some),
+            named(&scenario::DURATION),
             changed,
         );
         set(&mut scenario.sim.engine, self.engine, "engine", changed);

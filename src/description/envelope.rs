@@ -256,7 +256,7 @@ impl Envelope {
             .into());
         }
         if let Some(d) = envelope.duration_s {
-            scenario.sim.duration_s = d;
+            scenario.sim.duration_s = Some(d);
             scenario.sim.validate(&origin)?;
         }
         if let Some(engine) = envelope.engine {

@@ -44,6 +44,13 @@ pub const DURATION: Field = Field::new("sim.duration_s", "--duration", "s")
 /// More steps than this would not fit a trace in memory comfortably.
 pub const MAX_STEPS: usize = 50_000_000;
 
+/// The study's run length (s): a 1-DOF landing's when none is given.
+pub const STUDY_DURATION_S: f64 = 3.0;
+
+/// How long a 3D landing given no duration runs at most while its outcome
+/// is not decided (s): a slow tip-over on a slope shows in under 10 s.
+pub const DECIDE_BOUND_S: f64 = 30.0;
+
 macro_rules! shipped {
     ($($id:literal),*) => {
         &[$(Shipped {
@@ -115,9 +122,11 @@ pub struct SimSettings {
     /// Fixed time step (s); the study's is 1 ms.
     #[serde(default = "SimSettings::default_dt")]
     pub dt_s: f64,
-    /// Simulated time from touchdown (s); the study's is 3 s.
-    #[serde(default = "SimSettings::default_duration")]
-    pub duration_s: f64,
+    /// Simulated time from touchdown (s). None: the study's 3 s for the
+    /// 1-DOF leg; a 3D landing runs until its outcome is decided (upright
+    /// or tipped), at most [`DECIDE_BOUND_S`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration_s: Option<f64>,
     /// The engine that steps the 3D model (the 1-DOF leg has its own RK4).
     #[serde(default)]
     pub engine: EngineKind,
@@ -127,7 +136,7 @@ impl Default for SimSettings {
     fn default() -> Self {
         SimSettings {
             dt_s: Self::default_dt(),
-            duration_s: Self::default_duration(),
+            duration_s: None,
             engine: EngineKind::default(),
         }
     }
@@ -137,37 +146,32 @@ impl SimSettings {
     fn default_dt() -> f64 {
         1e-3
     }
-    fn default_duration() -> f64 {
-        3.0
-    }
 
-    /// Number of steps: the duration rounded to whole steps.
-    pub fn steps(&self) -> usize {
-        (self.duration_s / self.dt_s).round() as usize
+    /// Steps of a run given `duration_s`, or `otherwise` seconds: the
+    /// duration rounded to whole steps.
+    pub fn steps_or(&self, otherwise: f64) -> usize {
+        (self.duration_s.unwrap_or(otherwise) / self.dt_s).round() as usize
     }
 
     pub fn validate(&self, origin: &Origin) -> Result<(), Error> {
         DT.check(self.dt_s, origin)?;
-        DURATION.check(self.duration_s, origin)?;
+        DURATION.check_opt(self.duration_s, origin)?;
         // Not steps() == 0: that rounds, and would run a 0.06 s landing
         // as one 0.1 s step.
-        if self.duration_s < self.dt_s {
+        if let Some(d) = self.duration_s.filter(|d| *d < self.dt_s) {
             return Err(conflict(
                 origin,
                 DURATION.name(origin),
-                &format!(
-                    "= {} s is shorter than one step of {} s",
-                    self.duration_s, self.dt_s
-                ),
+                &format!("= {d} s is shorter than one step of {} s", self.dt_s),
                 "duration >= dt",
             )
             .into());
         }
-        if self.steps() > MAX_STEPS {
+        if self.steps_or(DECIDE_BOUND_S) > MAX_STEPS {
             return Err(conflict(
                 origin,
                 DT.name(origin),
-                &format!("gives {} steps", self.steps()),
+                &format!("gives {} steps", self.steps_or(DECIDE_BOUND_S)),
                 &format!("duration / dt <= {MAX_STEPS}"),
             )
             .into());

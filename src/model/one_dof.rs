@@ -14,6 +14,7 @@
 
 use crate::damper::device::{self, DeviceModel, DeviceState, StageState};
 use crate::damper::{DamperKind, DamperLaw, DamperSettings, Device, StrutSizing, StrutState};
+use crate::description::scenario::STUDY_DURATION_S;
 use crate::description::{Scenario, Vehicle};
 use crate::error::Error;
 use crate::field::number;
@@ -443,7 +444,7 @@ impl OneDofLanding {
                 gravity: GRAVITY,
                 contact_clamp: true,
                 dt_s: scenario.sim.dt_s,
-                steps: scenario.sim.steps(),
+                steps: scenario.sim.steps_or(STUDY_DURATION_S),
                 integrator: Integrator::default(),
             },
             initial: State {

@@ -342,10 +342,10 @@ fn land_3d(r: &LandReport) -> String {
                 .map_or("-".into(), |v| format!("{:.3}", v.slide_m))
         }),
         ("bottomed out", |run| yes_no(run.bottomed_out)),
-        ("outcome", |run| {
-            run.vehicle
-                .as_ref()
-                .map_or("-".into(), |v| v.outcome.name().into())
+        ("outcome, at the end (s)", |run| {
+            run.vehicle.as_ref().map_or("-".into(), |v| {
+                format!("{}, {:.2}", v.outcome.name(), v.end_s)
+            })
         }),
         ("stability margin, least / end (m)", |run| {
             let m = |x: Option<f64>| x.map_or("-".into(), |x| format!("{x:.2}"));
@@ -397,7 +397,7 @@ fn land_3d(r: &LandReport) -> String {
     let s = &r.scenario;
     format!(
         "3D landing on {}: vehicle {}, {} legs ({} feet), {} ground {:.0} kN/m{}, mu {}\n\
-         scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0{}; dt {} ms ({} physics step{} per sample), {} s\n\n{}\n{}{}",
+         scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0{}; dt {} ms ({} physics step{} per sample), {}\n\n{}\n{}{}",
         d.engine,
         s.vehicle,
         d.legs,
@@ -439,7 +439,11 @@ fn land_3d(r: &LandReport) -> String {
         } else {
             "s"
         },
-        s.duration_s,
+        if d.until_decided {
+            format!("until upright or tipped (at most {} s)", s.duration_s)
+        } else {
+            format!("{} s", s.duration_s)
+        },
         t.render(),
         v.render(),
         law_notes(&r.runs)

@@ -137,7 +137,7 @@ pub fn underdamped(vehicle: &Vehicle, dt: f64) -> Check {
 /// at m g / k_eff.
 pub fn static_equilibrium(vehicle: &Vehicle, scenario: &Scenario) -> Check {
     let mut s = scenario.clone();
-    s.sim.duration_s = STATIC_SETTLE_S;
+    s.sim.duration_s = Some(STATIC_SETTLE_S);
     let landing = OneDofLanding::new(vehicle, &s);
     let mut law = vehicle.damper.build(DamperKind::Passive, &landing.sizing);
     let end = landing.model.run(

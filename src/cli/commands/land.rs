@@ -4,7 +4,7 @@ use crate::error::Error;
 use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::{self, Frame, ThreeDModel};
 use crate::model::{LandingRun, ModelKind};
-use crate::report::{LandReport, RunReport, ScenarioReport, ThreeDSetupReport};
+use crate::report::{LandReport, RunReport, ScenarioReport};
 use crate::sink;
 use crate::sink::rerun::{self as rerun_sink};
 use crate::trace::Trace;
@@ -64,8 +64,8 @@ pub fn run(args: &LandArgs) -> Result<bool, Error> {
                 .iter()
                 .map(|&kind| three_d::land(&model, &vehicle.damper, kind))
                 .unzip();
-            let mut scenario_report = ScenarioReport::new(&vehicle, &scenario, changed);
-            scenario_report.three_d = Some(ThreeDSetupReport::new(&model, &scenario));
+            let scenario_report =
+                ScenarioReport::new(&vehicle, &scenario, changed).with_three_d(&model, &scenario);
             let report = LandReport {
                 model: ModelKind::ThreeD,
                 scenario: scenario_report,

@@ -4,7 +4,7 @@ use crate::error::Error;
 use crate::model::ModelKind;
 use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::ThreeDModel;
-use crate::report::{ParetoReport, ScenarioReport, ThreeDSetupReport};
+use crate::report::{ParetoReport, ScenarioReport};
 use crate::sink;
 use crate::study::{self};
 
@@ -38,7 +38,7 @@ pub fn run(args: &ParetoArgs) -> Result<(), Error> {
         ),
         ModelKind::ThreeD => {
             let model = ThreeDModel::resolved(&vehicle, &scenario)?;
-            scenario_report.three_d = Some(ThreeDSetupReport::new(&model, &scenario));
+            scenario_report = scenario_report.with_three_d(&model, &scenario);
             study::pareto::pareto(&model, &vehicle.damper, stroke_limit)
         }
     };

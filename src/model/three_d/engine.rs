@@ -6,6 +6,7 @@
 //! run loop, the figures, the books' closing, the sinks) is shared and
 //! learns nothing of which engine ran.
 
+use super::stability::Decider;
 use super::{Frame, ThreeDModel};
 use crate::damper::{Damper, DamperLaw, Device};
 use crate::metrics::EnergyAudit;
@@ -45,10 +46,12 @@ pub fn run_observed<E: Engine>(
     let devices: Vec<Device> = laws.iter().map(DamperLaw::device).collect();
     engine.start(&devices);
     let m = engine.model();
-    let (steps, dt) = (m.steps, m.dt_s);
+    let (steps, dt, until_decided) = (m.steps, m.dt_s, m.until_decided);
     let substeps = m.substeps_with(&devices);
     let h = dt / substeps as f64;
-    let mut frames = Vec::with_capacity(steps + 1);
+    // Until decided, most landings end well before the bound.
+    let mut frames = Vec::with_capacity(if until_decided { 4096 } else { steps + 1 });
+    let mut decider = Decider::default();
     let initial_j = engine.energy();
     // Touchdown's sample pairs the state with the coefficient the laws
     // would choose from it (asked of copies: the first step asks again).
@@ -69,7 +72,7 @@ pub fn run_observed<E: Engine>(
         let over = (!E::HULL_CONTACT && frame.tilt_deg() > LYING_DEG)
             || engine.model().leg_off_terrain(&frame).is_some();
         frames.push(frame);
-        if over {
+        if over || (until_decided && decider.decided(engine.model(), &frames)) {
             break;
         }
     }

@@ -29,6 +29,7 @@ pub mod strut;
 use crate::damper::{
     Damper, DamperKind, DamperLaw, DamperSettings, Device, ForceLimitOutcome, StrutSizing,
 };
+use crate::description::scenario::DECIDE_BOUND_S;
 use crate::description::{EngineKind, Footpad, GroundModel, Scenario, Vehicle, VelocityFrame};
 use crate::error::Error;
 pub use crate::metrics::EnergyAudit;
@@ -80,7 +81,10 @@ pub struct ThreeDModel {
     /// Physics steps per sample with the viscous device, as the engine
     /// needs them (a device may ask for more: [`ThreeDModel::substeps_with`]).
     pub substeps: usize,
+    /// Samples to run: all of them, or (`until_decided`) at most this many,
+    /// stopping once the outcome is upright or tipped.
     pub steps: usize,
+    pub until_decided: bool,
     /// How each strut's damper law is sized: the 1-DOF leg it stands for.
     pub sizing: StrutSizing,
 }
@@ -260,7 +264,8 @@ impl ThreeDModel {
             dt_s: scenario.sim.dt_s,
             engine,
             substeps,
-            steps: scenario.sim.steps(),
+            steps: scenario.sim.steps_or(DECIDE_BOUND_S),
+            until_decided: scenario.sim.duration_s.is_none(),
             sizing: StrutSizing {
                 mass_kg: vehicle.leg.mass_kg,
                 stiffness_n_per_m: k,

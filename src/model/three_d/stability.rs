@@ -7,6 +7,7 @@
 //! positive inside, negative outside; with one or two feet down the polygon
 //! is a point or a segment, and the margin the distance to it, negative.
 
+use super::figures::TIP_OVER_DEG;
 use super::{Frame, ThreeDModel};
 use serde::{Deserialize, Serialize};
 
@@ -42,6 +43,46 @@ pub const UPRIGHT_TILT_RATE_DEG_S: f64 = 0.5;
 pub const UPRIGHT_SINK_RATE_MPS: f64 = 0.02;
 /// Over how long the end's tilt rate is read (s).
 const RATE_SPAN_S: f64 = 0.1;
+
+/// How long a landing stays upright before a run until decided stops (s):
+/// longer than a strut's rebound, whose turning points pass the rate
+/// bounds for an instant.
+pub const UPRIGHT_HOLD_S: f64 = 0.5;
+/// How often a run until decided looks at its outcome (s).
+const DECIDE_EVERY_S: f64 = 0.01;
+
+/// Whether a landing run until decided is over: tipped past the tip-over
+/// angle, or upright at every look for [`UPRIGHT_HOLD_S`].
+#[derive(Debug, Clone, Default)]
+pub struct Decider {
+    upright_since_s: Option<f64>,
+}
+
+impl Decider {
+    /// Look at the landing's samples so far (the last one just taken).
+    pub fn decided(&mut self, model: &ThreeDModel, frames: &[Frame]) -> bool {
+        let Some(last) = frames.last() else {
+            return false;
+        };
+        if last.tilt_deg() > TIP_OVER_DEG {
+            return true;
+        }
+        let every = ((DECIDE_EVERY_S / model.dt_s).round() as usize).max(1);
+        if !frames.len().is_multiple_of(every) {
+            return false;
+        }
+        match outcome(model, frames, false, margin(model, last)) {
+            Outcome::Upright => {
+                let since = *self.upright_since_s.get_or_insert(last.t_s);
+                last.t_s - since >= UPRIGHT_HOLD_S
+            }
+            _ => {
+                self.upright_since_s = None;
+                false
+            }
+        }
+    }
+}
 
 /// The static stability margin of a sample (m); None with no foot down.
 pub fn margin(model: &ThreeDModel, frame: &Frame) -> Option<f64> {

@@ -631,9 +631,10 @@ impl<'m> RapierLanding<'m> {
                 .unwrap_or(0.0)
         };
         let near = rim(0.0).min(rim(m.body_height_m)) < HULL_MARGIN_M;
-        let hull = &mut self.world.colliders[self.hull];
-        if hull.is_enabled() != near {
-            hull.set_enabled(near);
+        // Read first: a mutable access marks the collider changed, and
+        // Rapier's narrow phase then redoes its pairs.
+        if self.world.colliders[self.hull].is_enabled() != near {
+            self.world.colliders[self.hull].set_enabled(near);
         }
     }
 
