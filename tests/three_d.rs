@@ -920,3 +920,47 @@ fn a_landing_given_no_duration_stops_once_upright() {
         assert_eq!(d.max_tilt_deg, f.max_tilt_deg, "{engine}");
     }
 }
+
+/// A strut that reaches its end stop has bottomed out, however near the
+/// limit the stop holds it: at 30 m/s every strut of the booster lands on
+/// its stop (the stops take energy), and every leg says so on both engines, as the 1-DOF twin with the
+/// gear's limit does; at 3 m/s no stop is touched and no leg says so. The
+/// stop halts a strut up to a step's travel short of the limit, more than
+/// the 1 mm a stroke needed to count before.
+#[test]
+fn a_strut_on_its_end_stop_has_bottomed_out() {
+    use touchdown::metrics::END_STOP_REACH_M;
+    let v = vehicle("booster", 4);
+    let limit = v.gear.as_ref().unwrap().stroke_limit_m;
+    let mut short_of_reach = false;
+    for engine in EngineKind::ALL {
+        for (speed, bottoms) in [(30.0, true), (3.0, false)] {
+            let mut s = on(engine, &Scenario::nominal());
+            s.velocity_mps = speed;
+            s.sim.duration_s = Some(1.0);
+            let (r, frames) = run(&v, &s, v.ground.model, DamperKind::Mr);
+            let context = format!("{engine} at {speed} m/s");
+            let stops_j = r.vehicle.unwrap().energy.end_stop_j;
+            assert_eq!(stops_j > 0.0, bottoms, "{context}: stops took {stops_j} J");
+            for (i, l) in r.legs.iter().enumerate() {
+                assert_eq!(l.bottomed_out, Some(bottoms), "{context}, leg {i}");
+                short_of_reach |= bottoms && l.max_stroke_m < limit - END_STOP_REACH_M;
+                let on_stop = frames
+                    .iter()
+                    .map(|f| f.legs[i].force)
+                    .find(|f| f.end_stop_n > 0.0);
+                assert_eq!(on_stop.is_some(), bottoms, "{context}, leg {i}");
+            }
+            let twin = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::Mr);
+            assert_eq!(
+                twin.legs[0].bottomed_out,
+                Some(bottoms),
+                "1-DOF at {speed} m/s"
+            );
+        }
+    }
+    assert!(
+        short_of_reach,
+        "no strut stopped short of the old 1 mm reach"
+    );
+}

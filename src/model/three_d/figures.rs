@@ -49,7 +49,11 @@ pub fn figures(
                 touchdown_s: frames.iter().find(|f| leg(f).in_contact).map(|f| f.t_s),
                 peak_side_load_n: Some(max(frames.iter().map(|f| leg(f).side_load_n))),
                 peak_ground_normal_n: Some(max(frames.iter().map(|f| leg(f).ground_normal_n))),
-                bottomed_out: Some(reached_end_stop(max_stroke, model.stroke_limit_m)),
+                // On its stop at any sample, or at the limit between two.
+                bottomed_out: Some(
+                    frames.iter().any(|f| leg(f).force.on_compression_stop())
+                        || reached_end_stop(max_stroke, model.stroke_limit_m),
+                ),
             }
         })
         .collect();

@@ -26,11 +26,28 @@ pub struct StrutForce {
     /// Step 3, the damper: c s_dot on the viscous device, the device's own
     /// force on the others (N).
     pub damping_n: f64,
+    /// The end stops: the compression stop's push at the stroke limit
+    /// (positive), the extension stop's pull at full extension (negative);
+    /// zero off both (N). Kept out of [`Self::total_n`]: a rigid stop's
+    /// force is an impact's, its size set by the step.
+    pub end_stop_n: f64,
 }
 
 impl StrutForce {
-    /// The axial force, positive pushing hip and foot apart (N).
+    /// The axial force of the strut's law, positive pushing hip and foot
+    /// apart: spring and damper (N).
     pub fn total_n(&self) -> f64 {
         self.spring_n + self.damping_n
+    }
+
+    /// Everything the strut pushes its ends apart with: the law's force
+    /// and the end stop's (N).
+    pub fn axial_n(&self) -> f64 {
+        self.total_n() + self.end_stop_n
+    }
+
+    /// Whether the strut is on its compression stop: bottomed.
+    pub fn on_compression_stop(&self) -> bool {
+        self.end_stop_n > 0.0
     }
 }

@@ -289,9 +289,6 @@ pub struct RapierLanding<'m> {
     t_s: f64,
     /// The ground's pushes of the last step, for [`Self::contact_forces`].
     applied: Vec<(Option<usize>, f64, Vector)>,
-    /// Each strut's end stop push this step (N), apart at the stroke
-    /// limit, together at full extension.
-    end_stop_n: Vec<f64>,
     /// Each foot's velocity at the step's start (m/s).
     foot_start_velocity: Vec<Vector>,
     /// Stage 3's workspaces: the struts' steps and, between its sweeps,
@@ -450,7 +447,6 @@ impl<'m> RapierLanding<'m> {
             changes: Vec::with_capacity(n),
             foot_start_velocity: vec![Vector::ZERO; n],
             applied: Vec::new(),
-            end_stop_n: vec![0.0; n],
             t_s: 0.0,
             ground_before: vec![Vector::ZERO; n],
         };
@@ -854,7 +850,7 @@ impl<'m> RapierLanding<'m> {
                 leg: i,
                 c,
                 spring: k * kin.strut.stroke,
-                before: self.legs[i].force.total_n() + self.end_stop_n[i],
+                before: self.legs[i].force.axial_n(),
                 foot_mobility: if stopped.is_some() {
                     0.0
                 } else {
@@ -929,8 +925,8 @@ impl<'m> RapierLanding<'m> {
                 c_ns_per_m: st.c,
                 spring_n: st.spring,
                 damping_n: damping,
+                end_stop_n: stop,
             };
-            self.end_stop_n[i] = stop;
             self.strut_start_rates[i] = kin.strut.stroke_rate;
             let push = kin.axis * (st.spring + damping + stop);
             self.world.bodies[self.body].add_force_at_point(-push, kin.hip, false);
@@ -982,7 +978,7 @@ impl<'m> RapierLanding<'m> {
             let imp = joint.impulses;
             leg.side_load_n = imp[1].hypot(imp[2]) / h;
             // The end stop's whole work, what it takes in an impact.
-            self.audit.end_stop_j += self.end_stop_n[i] * rate_mid * h;
+            self.audit.end_stop_j += leg.force.end_stop_n * rate_mid * h;
             leg.normal_n = 0.0;
             leg.friction = Vector::ZERO;
             leg.in_contact = false;
@@ -1079,7 +1075,7 @@ impl<'m> RapierLanding<'m> {
                 * Vector::new(imp[0], imp[1], imp[2]);
             // The strut's whole push on the foot: spring, damper and
             // end stop.
-            let push = self.kin[i].axis * (self.legs[i].force.total_n() + self.end_stop_n[i]);
+            let push = self.kin[i].axis * self.legs[i].force.axial_n();
             let (start, end) = (self.foot_start_velocity[i], foot.linvel());
             let ground = (end - start) * m.foot_mass_kg - (push + weight) * h + on_body;
             let mid = 0.5 * (start + end);

@@ -660,9 +660,14 @@ impl<'m> ReducedLanding<'m> {
             // whole force, not only its damping, so what the stiff implicit
             // spring takes in an impact is booked too (its stored energy is
             // then not counted in `energy`).
-            for stop in &self.springs[3 * i + 1..3 * i + 3] {
+            // The strut's push from its stops: the compression stop's
+            // apart, the extension stop's together.
+            let mut end_stop_n = 0.0;
+            for (stop, apart) in self.springs[3 * i + 1..3 * i + 3].iter().zip([-1.0, 1.0]) {
                 if stop.active {
-                    self.audit.end_stop_j -= stop.force(&self.u_end, h) * mid(&stop.row) * h;
+                    let f = stop.force(&self.u_end, h);
+                    self.audit.end_stop_j -= f * mid(&stop.row) * h;
+                    end_stop_n += apart * f;
                 }
             }
             let ground = self.springs[3 * i];
@@ -696,6 +701,7 @@ impl<'m> ReducedLanding<'m> {
             let side = joint - kin.axis * joint.dot(kin.axis);
             let leg = &mut self.legs[i];
             leg.force.damping_n = damping;
+            leg.force.end_stop_n = end_stop_n;
             leg.normal_n = normal;
             leg.friction = friction;
             leg.slip_mps = slip_mps;
