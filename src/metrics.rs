@@ -116,9 +116,30 @@ fn is_zero(v: &f64) -> bool {
 }
 
 impl EnergyAudit {
-    /// Residual as a fraction of the initial energy.
+    /// The energy the landing's forces took out of the vehicle or stored:
+    /// every entry of the books, each force's work (J). Unlike the initial
+    /// energy it does not move with the datum of the potential energy.
+    pub fn turnover_j(&self) -> f64 {
+        [
+            self.damper_j,
+            self.ground_j,
+            self.soil_j,
+            self.friction_j,
+            self.end_stop_j,
+        ]
+        .iter()
+        .map(|w| w.abs())
+        .sum()
+    }
+
+    /// Residual as a fraction of the energy the landing took out
+    /// ([`Self::turnover_j`]): raising or lowering the ground changes it
+    /// by no more than rounding. Zero where no force did work.
     pub fn relative_residual(&self) -> f64 {
-        self.residual_j / self.initial_j
+        match self.turnover_j() {
+            0.0 => 0.0,
+            scale => self.residual_j / scale,
+        }
     }
 }
 

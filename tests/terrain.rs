@@ -296,3 +296,56 @@ fn shipped_terrain_scenarios_land() {
         assert!(err.contains("1-DOF leg stands on flat ground"), "{err}");
     }
 }
+
+/// Raising or lowering the ground changes no figure (issue 25, item 1): a
+/// flat heightfield at z = -10.129 m and at +1e4 m lands the tilted,
+/// drifting booster as the same grid at z = 0 does, and the energy books'
+/// residual (a share of the energy the landing took out, which no datum
+/// moves) stays. Against the initial energy, potential energy from z = 0
+/// included, the first read -1325% and the second diluted the guard 1000x.
+/// The reduced step is the same to rounding (measured 4e-11 on the peaks,
+/// 1e-9 of a percent on the books); on Rapier a foot's switch between
+/// sticking and sliding can fall a step apart at another height, as on the
+/// flat heightfield against the plane (measured 1.5e-4 on the far leg's
+/// peaks, 2e-6 of a percent on the books).
+#[test]
+fn raising_or_lowering_the_ground_changes_no_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    for (engine, peaks, books_pct) in [
+        (EngineKind::Reduced, 1e-9, 1e-8),
+        (EngineKind::Rapier, 1e-3, 1e-4),
+    ] {
+        let mut s = Scenario::nominal();
+        s.sim.engine = engine;
+        s.sim.duration_s = Some(1.5);
+        s.tilt_deg = 6.0;
+        s.drift_mps = 1.0;
+        let landing = |z: f64| {
+            let name = format!("flat-{z}.toml");
+            let mut at = s.clone();
+            at.terrain.heightfield = Some(heightfield(dir.path(), &name, 8.0, 0.5, |_, _| z));
+            booster_landing(&at, DamperKind::Mr).0
+        };
+        let datum = landing(0.0);
+        let pct = |r: &touchdown::model::LandingRun| {
+            r.vehicle.as_ref().unwrap().energy.relative_residual() * 100.0
+        };
+        for z in [-10.129, 1e4] {
+            let moved = landing(z);
+            assert!(
+                moved.problems().is_empty(),
+                "{engine} at {z} m: {:?}",
+                moved.problems()
+            );
+            for (i, (a, b)) in moved.legs.iter().zip(&datum.legs).enumerate() {
+                let context = format!("{engine}, ground at {z} m, leg {i}");
+                common::assert_peaks_close(a, b, peaks, |_| false, context);
+            }
+            let (a, b) = (pct(&moved), pct(&datum));
+            assert!(
+                (a - b).abs() < books_pct && a.abs() < 1.0,
+                "{engine} at {z} m: books {a}% against {b}%"
+            );
+        }
+    }
+}

@@ -36,8 +36,8 @@ pub struct LandingRun {
 }
 
 /// The most a 3D landing's energy books may be off, as a share of the
-/// energy at touchdown, before its figures are not reported as a landing:
-/// every shipped landing closes within 0.07%, the tests hold 1%.
+/// energy its forces took out ([`EnergyAudit::turnover_j`]), before its
+/// figures are not reported as a landing: the tests hold 1%.
 pub const ENERGY_BOOKS_BOUND: f64 = 0.01;
 
 impl LandingRun {
@@ -79,7 +79,7 @@ impl LandingRun {
             let books = v.energy.relative_residual();
             if !books.is_finite() || books.abs() > ENERGY_BOOKS_BOUND {
                 problems.push(format!(
-                    "the energy books are off by {:.3}% of the energy at touchdown (bound {}%): \
+                    "the energy books are off by {:.3}% of the energy the landing took out (bound {}%): \
                      the step did not resolve this landing; lower --dt",
                     books * 100.0,
                     ENERGY_BOOKS_BOUND * 100.0
@@ -196,7 +196,7 @@ mod tests {
         assert!(p[0].contains("leg 2") && p[0].contains("NaN"), "{p:?}");
         let mut open = good.clone();
         let energy = &mut open.vehicle.as_mut().unwrap().energy;
-        energy.residual_j = 0.02 * energy.initial_j;
+        energy.residual_j = 0.02 * energy.turnover_j();
         let p = open.problems();
         assert!(p.len() == 1 && p[0].contains("2.000%"), "{p:?}");
     }
