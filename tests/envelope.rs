@@ -304,3 +304,117 @@ fn a_wider_stance_stands_where_the_shipped_one_tips() {
         "{err}"
     );
 }
+
+/// A merge joins only the shards of one envelope's setup (issue 25, item
+/// 3): a shard of a wider grid, of another y input, run with other
+/// iterations or from another base scenario is refused with exit 2, naming the
+/// file, though its envelope's name and lines fit; the run's own shards
+/// merge; rows from before the setup column are refused, not trusted.
+#[test]
+fn a_merge_joins_only_the_shards_of_one_setup() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, x_to: f64, y_input: &str, iterations: usize, scenario: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(
+            &path,
+            format!(
+                r#"name = "small"
+scenario = "{scenario}"
+vehicle = "booster"
+engine = "reduced"
+dampers = ["mr"]
+duration_s = 0.2
+[x]
+input = "tilt_deg"
+from = 0.0
+to = {x_to}
+steps = 2
+[y]
+input = "{y_input}"
+from = 0.0
+to = 1.0
+steps = 2
+[boundary]
+along = "x"
+iterations = {iterations}
+"#
+            ),
+        )
+        .unwrap();
+        path.to_string_lossy().into_owned()
+    };
+    let base = write("base.toml", 10.0, "drift_mps", 1, "S2");
+    let rows = |file: &str, shard: &str| {
+        let out = dir
+            .path()
+            .join(format!("{file}-{shard}.csv").replace('/', "of"));
+        let rows = out.to_string_lossy().into_owned();
+        ok(&[
+            "envelope",
+            "--envelope",
+            file,
+            "--shard",
+            shard,
+            "-q",
+            "--rows",
+            &rows,
+        ]);
+        rows
+    };
+    let mine = rows(&base, "1/2");
+    let merge = |other: &str| {
+        touchdown(&[
+            "envelope",
+            "--envelope",
+            &base,
+            "-q",
+            "--merge",
+            other,
+            &mine,
+        ])
+    };
+    let own = merge(&rows(&base, "0/2"));
+    assert!(
+        own.status.success(),
+        "{}",
+        String::from_utf8_lossy(&own.stderr)
+    );
+    for (name, x_to, y_input, iterations, scenario) in [
+        ("wider.toml", 14.0, "drift_mps", 1, "S2"),
+        ("other-y.toml", 10.0, "mu", 1, "S2"),
+        ("iterations.toml", 10.0, "drift_mps", 2, "S2"),
+        ("scenario.toml", 10.0, "drift_mps", 1, "S3"),
+    ] {
+        let other = rows(&write(name, x_to, y_input, iterations, scenario), "0/2");
+        let out = merge(&other);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains(&other) && err.contains("another setup"),
+            "{name}: {err}"
+        );
+    }
+    // An earlier touchdown's rows: the setup column gone.
+    let first = rows(&base, "0/2");
+    let text = std::fs::read_to_string(&first).unwrap();
+    let setup = text
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "setup")
+        .unwrap();
+    let old: String = text
+        .lines()
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells.remove(setup);
+            cells.join(",") + "\n"
+        })
+        .collect();
+    std::fs::write(&first, old).unwrap();
+    let out = merge(&first);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("carry no setup"), "{err}");
+}

@@ -34,6 +34,10 @@ pub struct EnvelopeRow {
     /// reduced step's, the only engine then.
     #[serde(default = "EnvelopeRow::earlier_engine")]
     pub engine: EngineKind,
+    /// The setup the row was landed in ([`setup_digest`]); empty in rows
+    /// written before the column.
+    #[serde(default)]
+    pub setup: String,
     pub damper: DamperKind,
     /// False: a grid cell; true: a landing of the bisection, between cells.
     pub probe: bool,
@@ -120,6 +124,7 @@ pub fn run(
     lines: Range<usize>,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<EnvelopeRow>, Error> {
+    let setup = setup_digest(e);
     let rows: Vec<Vec<EnvelopeRow>> = tasks(e, lines)
         .into_par_iter()
         .map(|(line, kind)| {
@@ -128,7 +133,34 @@ pub fn run(
             rows
         })
         .collect::<Result<_, _>>()?;
-    Ok(rows.into_iter().flatten().collect())
+    let mut rows: Vec<EnvelopeRow> = rows.into_iter().flatten().collect();
+    for row in &mut rows {
+        row.setup.clone_from(&setup);
+    }
+    Ok(rows)
+}
+
+/// What an envelope's rows were landed in, as 16 hex digits of SHA-256:
+/// the envelope (its grid, inputs, laws and bisection), the vehicle and
+/// the scenario as resolved (the flags' changes in them, the engine) and
+/// the heightfield's heights. Shards merge only with one setup's rows.
+pub fn setup_digest(e: &LoadedEnvelope) -> String {
+    use sha2::{Digest, Sha256};
+    let mut hash = Sha256::new();
+    let described = serde_json::to_vec(&(&e.envelope, &e.vehicle, &e.scenario))
+        .expect("a loaded envelope serialises");
+    hash.update(described);
+    if let Some(grid) = &e.scenario.terrain.grid {
+        // Its heights, not its path: an edited file is another ground.
+        for z in grid.heights_m.iter().flatten() {
+            hash.update(z.to_bits().to_le_bytes());
+        }
+        hash.update(serde_json::to_vec(&(grid.spacing_m, grid.origin_m)).expect("numbers"));
+    }
+    hash.finalize()[..8]
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
 
 /// One line with one law: its cells, then each bracket between cells that
@@ -191,6 +223,8 @@ fn land_at(
     Ok(EnvelopeRow {
         envelope: e.envelope.name.clone(),
         engine: model.engine,
+        // Set for the whole run, once (`run`).
+        setup: String::new(),
         damper: kind,
         probe,
         line,
@@ -374,6 +408,7 @@ pub fn merge(
 ) -> Result<Vec<EnvelopeRow>, Error> {
     let env = &e.envelope;
     let (along_axis, across_axis) = env.axes();
+    let setup = setup_digest(e);
     let mut seen: Vec<Option<&str>> = vec![None; across_axis.steps];
     for (file, rows) in &parts {
         if let Some(r) = rows.iter().find(|r| r.envelope != env.name) {
@@ -388,6 +423,21 @@ pub fn merge(
                  merge the rows of one engine (--engine)",
                 r.engine, env.name, e.scenario.sim.engine
             )));
+        }
+        if let Some(r) = rows.iter().find(|r| r.setup != setup) {
+            return Err(Error::Usage(if r.setup.is_empty() {
+                format!(
+                    "{file} has rows that carry no setup (written by an earlier touchdown): \
+                     land its lines again to merge them"
+                )
+            } else {
+                format!(
+                    "{file} holds rows of another setup of `{}` (setup {}, this run's {setup}): \
+                     its grid, inputs, laws, iterations, vehicle, scenario or flags differ; \
+                     merge the shards of one run, with the flags it was run with",
+                    env.name, r.setup
+                )
+            }));
         }
         if let Some(r) = rows.iter().find(|r| !env.dampers.contains(&r.damper)) {
             return Err(Error::Usage(format!(
