@@ -109,6 +109,9 @@ pub struct EnergyAudit {
     pub end_stop_j: f64,
     /// What the books do not explain: solver and integration error.
     pub residual_j: f64,
+    /// The body's largest kinetic energy over the landing (J): with the
+    /// books' entries, the energy that moved, the residual's scale.
+    pub peak_kinetic_j: f64,
 }
 
 fn is_zero(v: &f64) -> bool {
@@ -116,9 +119,11 @@ fn is_zero(v: &f64) -> bool {
 }
 
 impl EnergyAudit {
-    /// The energy the landing's forces took out of the vehicle or stored:
-    /// every entry of the books, each force's work (J). Unlike the initial
-    /// energy it does not move with the datum of the potential energy.
+    /// The energy that moved in the landing: every entry of the books
+    /// (each force's work: what the landing took out or stored) and the
+    /// body's largest kinetic energy (what falling turned potential energy
+    /// into) (J). Unlike the initial energy it does not move with the
+    /// datum of the potential energy.
     pub fn turnover_j(&self) -> f64 {
         [
             self.damper_j,
@@ -129,12 +134,13 @@ impl EnergyAudit {
         ]
         .iter()
         .map(|w| w.abs())
-        .sum()
+        .sum::<f64>()
+            + self.peak_kinetic_j
     }
 
-    /// Residual as a fraction of the energy the landing took out
+    /// Residual as a fraction of the energy that moved
     /// ([`Self::turnover_j`]): raising or lowering the ground changes it
-    /// by no more than rounding. Zero where no force did work.
+    /// by no more than rounding. Zero where nothing moved.
     pub fn relative_residual(&self) -> f64 {
         match self.turnover_j() {
             0.0 => 0.0,

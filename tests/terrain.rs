@@ -300,8 +300,8 @@ fn shipped_terrain_scenarios_land() {
 /// Raising or lowering the ground changes no figure (issue 25, item 1): a
 /// flat heightfield at z = -10.129 m and at +1e4 m lands the tilted,
 /// drifting booster as the same grid at z = 0 does, and the energy books'
-/// residual (a share of the energy the landing took out, which no datum
-/// moves) stays. Against the initial energy, potential energy from z = 0
+/// residual (a share of the energy that moved, which no datum moves)
+/// stays. Against the initial energy, potential energy from z = 0
 /// included, the first read -1325% and the second diluted the guard 1000x.
 /// The reduced step is the same to rounding (measured 4e-11 on the peaks,
 /// 1e-9 of a percent on the books); on Rapier a foot's switch between

@@ -36,7 +36,7 @@ pub struct LandingRun {
 }
 
 /// The most a 3D landing's energy books may be off, as a share of the
-/// energy its forces took out ([`EnergyAudit::turnover_j`]), before its
+/// energy that moved ([`EnergyAudit::turnover_j`]), before its
 /// figures are not reported as a landing: the tests hold 1%.
 pub const ENERGY_BOOKS_BOUND: f64 = 0.01;
 
@@ -79,7 +79,7 @@ impl LandingRun {
             let books = v.energy.relative_residual();
             if !books.is_finite() || books.abs() > ENERGY_BOOKS_BOUND {
                 problems.push(format!(
-                    "the energy books are off by {:.3}% of the energy the landing took out (bound {}%): \
+                    "the energy books are off by {:.3}% of the energy that moved (bound {}%): \
                      the step did not resolve this landing; lower --dt",
                     books * 100.0,
                     ENERGY_BOOKS_BOUND * 100.0

@@ -77,6 +77,10 @@ pub fn run_observed<E: Engine>(
         }
     }
     let mut audit = engine.books();
+    audit.peak_kinetic_j = frames
+        .iter()
+        .map(|f| engine.model().body_kinetic_j(f))
+        .fold(0.0, f64::max);
     audit.initial_j = initial_j;
     audit.final_j = engine.energy();
     audit.residual_j = audit.initial_j

@@ -280,6 +280,14 @@ impl ThreeDModel {
         self.struts.len()
     }
 
+    /// The body's kinetic energy at a sample (J): its centre of mass's
+    /// motion and its turn about it.
+    pub fn body_kinetic_j(&self, f: &Frame) -> f64 {
+        let spin = f.pose.rotation.inverse() * f.angvel;
+        0.5 * self.body_mass_kg * f.com_velocity.length_squared()
+            + 0.5 * (self.body_inertia * spin).dot(spin)
+    }
+
     /// How far clear of a foot moving at `speed` the ground is looked for
     /// (m): more than twice what it moves in a sample, and 5 cm.
     #[inline]
