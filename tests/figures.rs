@@ -53,8 +53,13 @@ fn a_batch_row_is_the_landing_land_reports() {
                 "--no-rrd",
                 "--json",
             ];
+            // The 1-DOF leg is refused the sideways inputs it has no place
+            // for; the campaign draws them all the same, for its 3D twin.
+            let sideways = ["--tilt-azimuth", "--drift", "--drift-azimuth", "--mu"];
             for (flag, column) in flags {
-                args.extend([flag, cell(column)]);
+                if model == "3d" || !sideways.contains(&flag) {
+                    args.extend([flag, cell(column)]);
+                }
             }
             let doc = json(&args);
             let run = &doc["runs"][0];

@@ -82,6 +82,69 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         &["land", "--model", "1dof", "--slope", "5", "--no-rrd"],
         &["--slope", "--model 3d"],
     ),
+    // Inputs the 1-DOF leg has no place for: were listed as changed and
+    // ignored, exit 0.
+    (
+        &["land", "--model", "1dof", "--drift", "2", "--no-rrd"],
+        &["drift_mps (--drift)", "not sideways", "--model 3d"],
+    ),
+    (
+        &[
+            "land",
+            "--model",
+            "1dof",
+            "--drift-azimuth",
+            "20",
+            "--no-rrd",
+        ],
+        &["--drift-azimuth", "--model 3d"],
+    ),
+    (
+        &["land", "--model", "1dof", "--mu", "0.3", "--no-rrd"],
+        &["mu (--mu)", "no friction"],
+    ),
+    (
+        &[
+            "land",
+            "--model",
+            "1dof",
+            "--tilt-azimuth",
+            "30",
+            "--no-rrd",
+        ],
+        &["--tilt-azimuth", "v0 = v cos(tilt)"],
+    ),
+    (
+        &[
+            "land",
+            "--model",
+            "1dof",
+            "--slope-azimuth",
+            "30",
+            "--no-rrd",
+        ],
+        &["--slope-azimuth", "flat ground"],
+    ),
+    (
+        &[
+            "land",
+            "--model",
+            "1dof",
+            "--ground-model",
+            "contact",
+            "--no-rrd",
+        ],
+        &["\"contact\"", "`series`"],
+    ),
+    (
+        &["land", "--model", "1dof", "--engine", "reduced", "--no-rrd"],
+        &["--engine", "no 3D engine"],
+    ),
+    // The soil's ratio off soil: was listed as changed and ignored.
+    (
+        &["land", "--soil-unloading-ratio", "3", "--no-rrd"],
+        &["--soil-unloading-ratio", "`contact`", "--ground-model soil"],
+    ),
     // A duration shorter than one step: was run as one 0.1 s step.
     (
         &["land", "--dt", "0.1", "--duration", "0.06", "--no-rrd"],
@@ -600,4 +663,63 @@ mass_kg = { dist = "uniform", min = 1.0, max = 1.0001 }
     let out = touchdown(&["merge", rows.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stdout).contains("NOT A LANDING: passive:"));
+}
+
+/// `--velocity-frame vertical` is honoured by the 1-DOF leg, not ignored:
+/// straight down at v, its v0 is v whatever the tilt, so a tilted landing
+/// is the upright one to the bit; in the body frame the tilt takes v0 to
+/// v cos(tilt).
+#[test]
+fn the_1dof_leg_lands_straight_down_in_the_vertical_frame() {
+    let land = |extra: &[&str]| -> serde_json::Value {
+        let out = common::ok(&[&["land", "--model", "1dof", "--json", "--no-rrd"], extra].concat());
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let upright = land(&[]);
+    let vertical = land(&["--tilt", "20", "--velocity-frame", "vertical"]);
+    let body = land(&["--tilt", "20"]);
+    let v0 = |doc: &serde_json::Value| doc["scenario"]["vertical_velocity_mps"].as_f64().unwrap();
+    assert_eq!(v0(&vertical), 3.0);
+    assert_eq!(v0(&body), 3.0 * 20f64.to_radians().cos());
+    assert_eq!(vertical["runs"], upright["runs"]);
+    assert_ne!(body["runs"], upright["runs"]);
+}
+
+/// An envelope axis over an input no landing of its grid uses is refused,
+/// naming the axis and why: a drift direction with no drift anywhere, the
+/// soil's ratio on the contact ground; with the drift on the other axis,
+/// its direction is used and the file loads.
+#[test]
+fn an_envelope_axis_no_landing_uses_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = |name: &str, x: &str, y: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(
+            &path,
+            format!(
+                "name = \"unused\"\nvehicle = \"booster\"\ndampers = [\"mr\"]\n\
+                 [x]\ninput = \"{x}\"\nfrom = 0.0\nto = 60.0\nsteps = 2\n\
+                 [y]\ninput = \"{y}\"\nfrom = 1.0\nto = 2.0\nsteps = 2\n"
+            ),
+        )
+        .unwrap();
+        path.to_string_lossy().into_owned()
+    };
+    use touchdown::description::envelope::Envelope;
+    for (x, y, why) in [
+        ("drift_azimuth_deg", "mu", "the drift is 0 in every cell"),
+        ("tilt_azimuth_deg", "mu", "the tilt is 0 in every cell"),
+        ("slope_azimuth_deg", "mu", "the slope is 0 in every cell"),
+        ("tilt_deg", "soil_unloading_ratio", "the ground is not soil"),
+    ] {
+        let path = file(&format!("{x}-{y}.toml"), x, y);
+        let err = Envelope::load(&path).err().unwrap().to_string();
+        assert!(
+            err.contains(why) && err.contains(x.max(y)),
+            "{x}, {y}: {err}"
+        );
+        let out = touchdown(&["envelope", "--envelope", &path, "-q"]);
+        assert_eq!(out.status.code(), Some(2), "{x}, {y}");
+    }
+    Envelope::load(&file("drift.toml", "drift_azimuth_deg", "drift_mps")).unwrap();
 }

@@ -671,8 +671,74 @@ pub(crate) fn landing(
     let vehicle = vehicle.resolve(model.default_vehicle(), &mut changed)?;
     if model == ModelKind::OneDof {
         flat_for_1dof(&scenario, &vehicle)?;
+        only_1dof_inputs(&scenario, &changed)?;
     }
+    soil_ratio_on_soil(&scenario, &vehicle, &changed)?;
     Ok((scenario, vehicle, changed))
+}
+
+/// The 1-DOF leg moves along its own axis only: an input it has no place
+/// for (sideways motion, friction, directions about the vertical, the 3D
+/// engine) is refused, not listed as changed and ignored.
+fn only_1dof_inputs(s: &Scenario, changed: &[String]) -> Result<(), Error> {
+    let given = |name: &str| changed.iter().any(|c| c == name);
+    let sideways = "the 1-DOF leg moves only along its axis, not sideways";
+    let unused: [(bool, &str, &str); 7] = [
+        (s.drift_mps != 0.0, "drift_mps (--drift)", sideways),
+        (
+            s.drift_azimuth_deg != 0.0,
+            "drift_azimuth_deg (--drift-azimuth)",
+            sideways,
+        ),
+        (
+            s.mu.is_some(),
+            "mu (--mu)",
+            "the 1-DOF leg has no friction: nothing slides",
+        ),
+        (
+            s.tilt_azimuth_deg != 0.0,
+            "tilt_azimuth_deg (--tilt-azimuth)",
+            "the 1-DOF leg has no direction of tilt (the tilt only sets v0 = v cos(tilt))",
+        ),
+        (
+            s.slope_azimuth_deg != 0.0,
+            "slope_azimuth_deg (--slope-azimuth)",
+            "the 1-DOF leg stands on flat ground: no slope to turn",
+        ),
+        (
+            s.ground_model == Some(GroundModel::Contact),
+            "ground_model = \"contact\" (--ground-model)",
+            "the 1-DOF leg has no foot: its ground is the spring in series with it (`series`)",
+        ),
+        (
+            given("engine"),
+            "--engine",
+            "the 1-DOF model runs on no 3D engine",
+        ),
+    ];
+    match unused.into_iter().find(|(set, ..)| *set) {
+        None => Ok(()),
+        Some((_, what, why)) => Err(Error::Usage(format!(
+            "{what}: {why}; land with --model 3d, or leave it out"
+        ))),
+    }
+}
+
+/// The soil's unloading ratio means something only on soil: given for any
+/// other ground, it is refused.
+fn soil_ratio_on_soil(s: &Scenario, v: &Vehicle, changed: &[String]) -> Result<(), Error> {
+    let ground = s.ground_model.unwrap_or(v.ground.model);
+    let given = changed
+        .iter()
+        .any(|c| c == named(&vehicle::SOIL_UNLOADING_RATIO));
+    if !given || ground == GroundModel::Soil {
+        return Ok(());
+    }
+    Err(Error::Usage(format!(
+        "--soil-unloading-ratio: the ground is `{}`, which does not unload; it is soil's \
+         (add --ground-model soil), or leave it out",
+        ground.name()
+    )))
 }
 
 /// The 1-DOF leg stands on the study's flat spring ground: a slope,

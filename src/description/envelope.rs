@@ -7,7 +7,7 @@ use super::scenario::{
     DRIFT, DRIFT_AZIMUTH, GROUND_STIFFNESS, MU, SLOPE, SLOPE_AZIMUTH, TILT, TILT_AZIMUTH, VELOCITY,
 };
 use super::vehicle::{COM_HEIGHT, HIP_RADIUS, LEG_STIFFNESS, MASS, SOIL_UNLOADING_RATIO, SPLAY};
-use super::{EngineKind, Scenario, Shipped, Vehicle, parse_toml};
+use super::{EngineKind, GroundModel, Scenario, Shipped, Vehicle, parse_toml};
 use crate::damper::DamperKind;
 use crate::error::{Error, Origin};
 use crate::field::{Bound, Field, conflict};
@@ -262,6 +262,7 @@ impl Envelope {
         if let Some(engine) = envelope.engine {
             scenario.sim.engine = engine;
         }
+        envelope.check_inputs_used(&vehicle, &scenario, &origin)?;
         // A grid over the gear must stay a gear (its feet apart) all along
         // each axis.
         for axis in [&envelope.x, &envelope.y] {
@@ -282,6 +283,46 @@ impl Envelope {
             vehicle,
             scenario,
         })
+    }
+
+    /// An axis over an input no landing of the grid uses is refused, not
+    /// drawn as a map of identical cells: a direction (of tilt, drift or
+    /// slope) whose magnitude is zero in every cell, the soil's unloading
+    /// ratio on a ground that is not soil.
+    fn check_inputs_used(&self, v: &Vehicle, s: &Scenario, origin: &Origin) -> Result<(), Error> {
+        for (name, axis, other) in [("x", &self.x, &self.y), ("y", &self.y, &self.x)] {
+            // Somewhere nonzero: in the base scenario, or along the other axis.
+            let somewhere = |magnitude: Input, base: f64| {
+                base != 0.0
+                    || (other.input == magnitude && other.values().iter().any(|&x| x != 0.0))
+            };
+            let unused = match axis.input {
+                Input::TiltAzimuthDeg => (!somewhere(Input::TiltDeg, s.tilt_deg))
+                    .then_some("the tilt is 0 in every cell"),
+                Input::DriftAzimuthDeg => (!somewhere(Input::DriftMps, s.drift_mps))
+                    .then_some("the drift is 0 in every cell"),
+                Input::SlopeAzimuthDeg => (!somewhere(Input::SlopeDeg, s.slope_deg))
+                    .then_some("the slope is 0 in every cell"),
+                Input::SoilUnloadingRatio => (s.ground_model.unwrap_or(v.ground.model)
+                    != GroundModel::Soil)
+                    .then_some("the ground is not soil"),
+                _ => None,
+            };
+            if let Some(why) = unused {
+                return Err(conflict(
+                    origin,
+                    &format!("{name}.input"),
+                    &format!(
+                        "is {}, which no landing of the grid uses: {why}",
+                        axis.input.key()
+                    ),
+                    "an input the landings use (give its magnitude a value, in the scenario \
+                     or on the other axis, or choose the soil ground)",
+                )
+                .into());
+            }
+        }
+        Ok(())
     }
 
     pub fn validate(&self, origin: &Origin) -> Result<(), Error> {

@@ -319,9 +319,13 @@ impl Scenario {
         self.surface.map_or("custom", Surface::name)
     }
 
-    /// Vertical touchdown speed (m/s): in 1-DOF, tilt only reduces it.
+    /// Vertical touchdown speed (m/s), the 1-DOF leg's: along a tilted
+    /// body axis, v cos(tilt), as in the study; straight down, v.
     pub fn vertical_velocity_mps(&self) -> f64 {
-        self.velocity_mps * self.tilt_deg.to_radians().cos()
+        match self.velocity_frame {
+            VelocityFrame::Body => self.velocity_mps * self.tilt_deg.to_radians().cos(),
+            VelocityFrame::Vertical => self.velocity_mps,
+        }
     }
 
     pub fn shipped_ids() -> impl Iterator<Item = &'static str> {
