@@ -300,7 +300,7 @@ fn a_wider_stance_stands_where_the_shipped_one_tips() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
-        err.contains("hip_radius_m = 0 on the grid") && err.contains("feet overlap"),
+        err.contains("hip_radius_m = 0, mu = 0.6 on the grid") && err.contains("feet overlap"),
         "{err}"
     );
 }

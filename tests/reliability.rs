@@ -723,3 +723,34 @@ fn an_envelope_axis_no_landing_uses_is_refused() {
     }
     Envelope::load(&file("drift.toml", "drift_azimuth_deg", "drift_mps")).unwrap();
 }
+
+/// An envelope lands no cell `land` would refuse (issue 25, item 5): splay
+/// 0 alone and hip radius 0 alone each make a gear, the corner of the two
+/// puts every foot at one point, and the file is refused, exit 2, naming
+/// the cell; the same grid without that corner loads.
+#[test]
+fn an_envelope_cell_land_would_refuse_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = |hip_from: f64| {
+        let path = dir.path().join(format!("stance-{hip_from}.toml"));
+        std::fs::write(
+            &path,
+            format!(
+                "name = \"stance\"\nvehicle = \"booster\"\ndampers = [\"mr\"]\n\
+                 [x]\ninput = \"splay_deg\"\nfrom = 0.0\nto = 30.0\nsteps = 2\n\
+                 [y]\ninput = \"hip_radius_m\"\nfrom = {hip_from:?}\nto = 2.0\nsteps = 2\n"
+            ),
+        )
+        .unwrap();
+        path.to_string_lossy().into_owned()
+    };
+    let out = touchdown(&["envelope", "--envelope", &file(0.0), "-q"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("splay_deg = 0, hip_radius_m = 0") && err.contains("feet overlap"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+    touchdown::description::envelope::Envelope::load(&file(1.0)).unwrap();
+}

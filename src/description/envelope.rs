@@ -263,26 +263,13 @@ impl Envelope {
             scenario.sim.engine = engine;
         }
         envelope.check_inputs_used(&vehicle, &scenario, &origin)?;
-        // A grid over the gear must stay a gear (its feet apart) all along
-        // each axis.
-        for axis in [&envelope.x, &envelope.y] {
-            for value in axis.values() {
-                let (mut v, mut s) = (vehicle.clone(), scenario.clone());
-                axis.input.apply(&mut v, &mut s, value);
-                v.validate(&origin).map_err(|e| {
-                    Error::Usage(format!(
-                        "{origin}: {} = {value} on the grid makes vehicle {} impossible: {e}",
-                        axis.input.key(),
-                        v.name
-                    ))
-                })?;
-            }
-        }
-        Ok(LoadedEnvelope {
+        let loaded = LoadedEnvelope {
             envelope,
             vehicle,
             scenario,
-        })
+        };
+        loaded.check_cells(&origin)?;
+        Ok(loaded)
     }
 
     /// An axis over an input no landing of the grid uses is refused, not
@@ -377,6 +364,28 @@ impl Envelope {
 }
 
 impl LoadedEnvelope {
+    /// Every cell's vehicle is checked as `land` checks one: each axis'
+    /// values alone may make a gear (splay 0, or hip radius 0) while a
+    /// corner of the two does not (every foot at one point).
+    fn check_cells(&self, origin: &Origin) -> Result<(), Error> {
+        let (x, y) = (&self.envelope.x, &self.envelope.y);
+        for a in x.values() {
+            for b in y.values() {
+                let (v, _) = self.at(a, b);
+                v.validate(origin).map_err(|e| {
+                    Error::Usage(format!(
+                        "{origin}: the cell {} = {a}, {} = {b} on the grid makes vehicle {} \
+                         impossible: {e}",
+                        x.input.key(),
+                        y.input.key(),
+                        v.name
+                    ))
+                })?;
+            }
+        }
+        Ok(())
+    }
+
     /// The vehicle and scenario of the landing at (x, y).
     pub fn at(&self, x: f64, y: f64) -> (Vehicle, Scenario) {
         let (mut v, mut s) = (self.vehicle.clone(), self.scenario.clone());
