@@ -754,3 +754,67 @@ fn an_envelope_cell_land_would_refuse_is_refused() {
     assert!(out.stdout.is_empty());
     touchdown::description::envelope::Envelope::load(&file(1.0)).unwrap();
 }
+
+/// Grids that say what they land (issue 25, item 7): one step with `to`
+/// apart from `from`, and `from = to` over several steps, are refused
+/// naming the axis; `envelope --csv` with no edge prints its header; a
+/// heightfield's origin of three numbers is refused, not cut to two.
+#[test]
+fn grids_say_what_they_land() {
+    let dir = tempfile::tempdir().unwrap();
+    let envelope = |name: &str, x: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(
+            &path,
+            format!(
+                "name = \"grid\"\nvehicle = \"booster\"\nengine = \"reduced\"\n\
+                 dampers = [\"mr\"]\nduration_s = 0.2\n\
+                 [x]\ninput = \"tilt_deg\"\n{x}\n\
+                 [y]\ninput = \"mu\"\nfrom = 0.5\nto = 0.6\nsteps = 2\n"
+            ),
+        )
+        .unwrap();
+        path.to_string_lossy().into_owned()
+    };
+    for (name, x, says) in [
+        (
+            "one.toml",
+            "from = 0.0\nto = 2.0\nsteps = 1",
+            "lands x.from alone",
+        ),
+        (
+            "flat.toml",
+            "from = 2.0\nto = 2.0\nsteps = 3",
+            "3 times (from = to)",
+        ),
+    ] {
+        let out = touchdown(&["envelope", "--envelope", &envelope(name, x), "-q"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains("x.steps") && err.contains(says),
+            "{name}: {err}"
+        );
+    }
+    let upright = envelope("upright.toml", "from = 0.0\nto = 2.0\nsteps = 2");
+    let out = common::ok(&["envelope", "--envelope", &upright, "-q", "--csv"]);
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout),
+        "damper,line,across,from,to,at,upright_below\n"
+    );
+    std::fs::write(
+        dir.path().join("grid.toml"),
+        "spacing_m = 1.0\norigin_m = [0.0, 0.0, 5.0]\nheights_m = [[0.0, 0.0], [0.0, 0.0]]\n",
+    )
+    .unwrap();
+    let scenario = dir.path().join("on-grid.toml");
+    std::fs::write(
+        &scenario,
+        "id = \"g\"\nvelocity_mps = 3.0\nsurface = \"medium\"\n[terrain]\nheightfield = \"grid.toml\"\n",
+    )
+    .unwrap();
+    let out = touchdown(&["land", "--scenario", scenario.to_str().unwrap(), "--no-rrd"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("origin_m has 3 numbers"), "{err}");
+}

@@ -331,6 +331,31 @@ impl Envelope {
                 )
                 .into());
             }
+            // One point is `from` alone; two or more span a width.
+            let (single, flat) = (axis.steps == 1, axis.from == axis.to);
+            if single != flat {
+                let problem = if single {
+                    format!(
+                        "= 1 lands {name}.from alone, but {name}.to = {} differs",
+                        axis.to
+                    )
+                } else {
+                    format!(
+                        "= {} lands the same {} = {} {} times (from = to)",
+                        axis.steps,
+                        axis.input.key(),
+                        axis.from,
+                        axis.steps
+                    )
+                };
+                return Err(conflict(
+                    origin,
+                    &format!("{name}.steps"),
+                    &problem,
+                    &format!("{name}.steps = 1 with from = to, or steps >= 2 with from != to"),
+                )
+                .into());
+            }
         }
         if self.x.input == self.y.input {
             return Err(conflict(

@@ -24,6 +24,18 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::Arc;
 
+/// An (x, y) pair, exactly two numbers: serde's fixed-size array would take
+/// the first two of three and drop the rest unsaid.
+fn two_numbers<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
+    let v: Vec<f64> = Vec::deserialize(d)?;
+    <[f64; 2]>::try_from(v.as_slice()).map(Some).map_err(|_| {
+        serde::de::Error::custom(format!(
+            "origin_m has {} numbers; allowed: two, the (x, y) of heights_m[0][0] (m)",
+            v.len()
+        ))
+    })
+}
+
 pub const ROCK_X: Field = Field::new("terrain.rock.x_m", "", "m")
     .min(Bound::Closed(-1e4))
     .max(Bound::Closed(1e4));
@@ -134,7 +146,11 @@ impl Terrain {
 #[serde(deny_unknown_fields)]
 pub struct Heightfield {
     pub spacing_m: f64,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "two_numbers"
+    )]
     pub origin_m: Option<[f64; 2]>,
     pub heights_m: Vec<Vec<f64>>,
 }

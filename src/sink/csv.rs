@@ -292,5 +292,24 @@ pub fn envelope_rows(rows: &[crate::study::envelope::EnvelopeRow]) -> String {
 
 /// An envelope's edge, one row per bracket.
 pub fn envelope_edge(r: &crate::study::envelope::EnvelopeReport) -> String {
-    to_csv(&r.edge)
+    if !r.edge.is_empty() {
+        return to_csv(&r.edge);
+    }
+    // No bracket (every landing upright, or none): the header alone, so a
+    // script reads an empty table, not an empty file.
+    let none = crate::study::envelope::EdgePoint {
+        damper: crate::damper::DamperKind::Mr,
+        line: 0,
+        across: 0.0,
+        from: 0.0,
+        to: 0.0,
+        at: 0.0,
+        upright_below: false,
+    };
+    let table = to_csv([none]);
+    table
+        .lines()
+        .next()
+        .map(|h| format!("{h}\n"))
+        .unwrap_or_default()
 }
