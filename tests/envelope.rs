@@ -21,11 +21,8 @@ fn azimuth_envelope(dir: &Path, legs: usize, engine: &str) -> String {
     .unwrap()
     .replace("legs = 4 ", &format!("legs = {legs} "));
     std::fs::write(dir.join("vehicle.toml"), booster).unwrap();
-    let path = dir.join(format!("azimuth-{legs}-{engine}.toml"));
-    std::fs::write(
-        &path,
-        format!(
-            r#"name = "azimuth"
+    let text = format!(
+        r#"name = "azimuth"
 vehicle = "vehicle.toml"
 engine = "{engine}"
 dampers = ["mr"]
@@ -43,10 +40,8 @@ steps = 2
 along = "y"
 iterations = 0
 "#
-        ),
-    )
-    .unwrap();
-    path.to_string_lossy().into_owned()
+    );
+    common::write_file(dir, &format!("azimuth-{legs}-{engine}.toml"), &text)
 }
 
 /// Every 360/N degrees of tilt azimuth the booster on N legs lands the
@@ -314,11 +309,8 @@ fn a_wider_stance_stands_where_the_shipped_one_tips() {
 fn a_merge_joins_only_the_shards_of_one_setup() {
     let dir = tempfile::tempdir().unwrap();
     let write = |name: &str, x_to: f64, y_input: &str, iterations: usize, scenario: &str| {
-        let path = dir.path().join(name);
-        std::fs::write(
-            &path,
-            format!(
-                r#"name = "small"
+        let text = format!(
+            r#"name = "small"
 scenario = "{scenario}"
 vehicle = "booster"
 engine = "reduced"
@@ -338,10 +330,8 @@ steps = 2
 along = "x"
 iterations = {iterations}
 "#
-            ),
-        )
-        .unwrap();
-        path.to_string_lossy().into_owned()
+        );
+        common::write_file(dir.path(), name, &text)
     };
     let base = write("base.toml", 10.0, "drift_mps", 1, "S2");
     let rows = |file: &str, shard: &str| {

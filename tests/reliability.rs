@@ -693,17 +693,12 @@ fn the_1dof_leg_lands_straight_down_in_the_vertical_frame() {
 fn an_envelope_axis_no_landing_uses_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let file = |name: &str, x: &str, y: &str| {
-        let path = dir.path().join(name);
-        std::fs::write(
-            &path,
-            format!(
-                "name = \"unused\"\nvehicle = \"booster\"\ndampers = [\"mr\"]\n\
-                 [x]\ninput = \"{x}\"\nfrom = 0.0\nto = 60.0\nsteps = 2\n\
-                 [y]\ninput = \"{y}\"\nfrom = 1.0\nto = 2.0\nsteps = 2\n"
-            ),
-        )
-        .unwrap();
-        path.to_string_lossy().into_owned()
+        let text = format!(
+            "name = \"unused\"\nvehicle = \"booster\"\ndampers = [\"mr\"]\n\
+             [x]\ninput = \"{x}\"\nfrom = 0.0\nto = 60.0\nsteps = 2\n\
+             [y]\ninput = \"{y}\"\nfrom = 1.0\nto = 2.0\nsteps = 2\n"
+        );
+        common::write_file(dir.path(), name, &text)
     };
     use touchdown::description::envelope::Envelope;
     for (x, y, why) in [
@@ -732,17 +727,12 @@ fn an_envelope_axis_no_landing_uses_is_refused() {
 fn an_envelope_cell_land_would_refuse_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let file = |hip_from: f64| {
-        let path = dir.path().join(format!("stance-{hip_from}.toml"));
-        std::fs::write(
-            &path,
-            format!(
-                "name = \"stance\"\nvehicle = \"booster\"\ndampers = [\"mr\"]\n\
-                 [x]\ninput = \"splay_deg\"\nfrom = 0.0\nto = 30.0\nsteps = 2\n\
-                 [y]\ninput = \"hip_radius_m\"\nfrom = {hip_from:?}\nto = 2.0\nsteps = 2\n"
-            ),
-        )
-        .unwrap();
-        path.to_string_lossy().into_owned()
+        let text = format!(
+            "name = \"stance\"\nvehicle = \"booster\"\ndampers = [\"mr\"]\n\
+             [x]\ninput = \"splay_deg\"\nfrom = 0.0\nto = 30.0\nsteps = 2\n\
+             [y]\ninput = \"hip_radius_m\"\nfrom = {hip_from:?}\nto = 2.0\nsteps = 2\n"
+        );
+        common::write_file(dir.path(), &format!("stance-{hip_from}.toml"), &text)
     };
     let out = touchdown(&["envelope", "--envelope", &file(0.0), "-q"]);
     let err = String::from_utf8_lossy(&out.stderr);
@@ -763,18 +753,13 @@ fn an_envelope_cell_land_would_refuse_is_refused() {
 fn grids_say_what_they_land() {
     let dir = tempfile::tempdir().unwrap();
     let envelope = |name: &str, x: &str| {
-        let path = dir.path().join(name);
-        std::fs::write(
-            &path,
-            format!(
-                "name = \"grid\"\nvehicle = \"booster\"\nengine = \"reduced\"\n\
-                 dampers = [\"mr\"]\nduration_s = 0.2\n\
-                 [x]\ninput = \"tilt_deg\"\n{x}\n\
-                 [y]\ninput = \"mu\"\nfrom = 0.5\nto = 0.6\nsteps = 2\n"
-            ),
-        )
-        .unwrap();
-        path.to_string_lossy().into_owned()
+        let text = format!(
+            "name = \"grid\"\nvehicle = \"booster\"\nengine = \"reduced\"\n\
+             dampers = [\"mr\"]\nduration_s = 0.2\n\
+             [x]\ninput = \"tilt_deg\"\n{x}\n\
+             [y]\ninput = \"mu\"\nfrom = 0.5\nto = 0.6\nsteps = 2\n"
+        );
+        common::write_file(dir.path(), name, &text)
     };
     for (name, x, says) in [
         (
@@ -802,18 +787,13 @@ fn grids_say_what_they_land() {
         String::from_utf8_lossy(&out.stdout),
         "damper,line,across,from,to,at,upright_below\n"
     );
-    std::fs::write(
-        dir.path().join("grid.toml"),
-        "spacing_m = 1.0\norigin_m = [0.0, 0.0, 5.0]\nheights_m = [[0.0, 0.0], [0.0, 0.0]]\n",
-    )
-    .unwrap();
-    let scenario = dir.path().join("on-grid.toml");
-    std::fs::write(
-        &scenario,
-        "id = \"g\"\nvelocity_mps = 3.0\nsurface = \"medium\"\n[terrain]\nheightfield = \"grid.toml\"\n",
-    )
-    .unwrap();
-    let out = touchdown(&["land", "--scenario", scenario.to_str().unwrap(), "--no-rrd"]);
+    let grid =
+        "spacing_m = 1.0\norigin_m = [0.0, 0.0, 5.0]\nheights_m = [[0.0, 0.0], [0.0, 0.0]]\n";
+    common::write_file(dir.path(), "grid.toml", grid);
+    let on_grid = "id = \"g\"\nvelocity_mps = 3.0\nsurface = \"medium\"\n\
+                   [terrain]\nheightfield = \"grid.toml\"\n";
+    let scenario = common::write_file(dir.path(), "on-grid.toml", on_grid);
+    let out = touchdown(&["land", "--scenario", &scenario, "--no-rrd"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("origin_m has 3 numbers"), "{err}");

@@ -27,6 +27,13 @@ pub fn laws(
         .collect()
 }
 
+/// Write `text` to file `name` in `dir`: its path, for a flag.
+pub fn write_file(dir: &Path, name: &str, text: &str) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
 /// Run the `touchdown` binary.
 pub fn touchdown(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_touchdown"))
