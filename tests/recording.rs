@@ -374,3 +374,22 @@ fn the_recording_shows_the_hull_on_the_ground() {
         }
     }
 }
+
+/// The same command records the same landing (issue 25, item 11): two
+/// `land --rrd` runs hold the same entities, rows, series and statics, and
+/// the same views, read back with Rerun's own decoder, under one recording
+/// id and with no wall-clock `log_time`. Their bytes still differ: Rerun's
+/// chunk and row ids are time-based (TUIDs) and its blueprint's view and
+/// container ids random, which its API does not let a writer fix (the
+/// guide says so).
+#[test]
+fn the_same_command_records_the_same_landing() {
+    let (_, a) = land_recorded(&["--legs", "3", "--duration", "0.3"]);
+    let (_, b) = land_recorded(&["--legs", "3", "--duration", "0.3"]);
+    assert!(a.rows("/world/mr/booster") > 0);
+    assert_eq!(a.entities, b.entities);
+    assert_eq!(a.rows, b.rows);
+    assert_eq!(a.series, b.series);
+    assert_eq!(a.statics, b.statics);
+    assert_eq!(a.views(), b.views());
+}

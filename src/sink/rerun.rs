@@ -61,10 +61,11 @@ fn write_error(path: &Path, message: impl Into<String>) -> Error {
 
 impl Recording {
     pub fn create(target: &RecordingTarget, name: &str) -> Result<Self, Error> {
-        let builder = RecordingStreamBuilder::new("touchdown").recording_name(name);
+        let builder = RecordingStreamBuilder::new("touchdown");
         match target {
             RecordingTarget::Spawn => {
-                let stream = builder.spawn().map_err(|e| {
+                // A live viewer keeps each run apart: a fresh id each time.
+                let stream = builder.recording_name(name).spawn().map_err(|e| {
                     Error::Usage(format!(
                         "--spawn: cannot start or reach a Rerun viewer ({e}); install it with `pip install rerun-sdk==0.36.3`, or write a file with --rrd PATH"
                     ))
@@ -78,8 +79,17 @@ impl Recording {
                 // Fails now, with the path, if the folder cannot take a file.
                 let (tmp, file) = super::Temporary::beside(path)?;
                 drop(file);
+                // The same command, the same recording: its id from its
+                // name, no wall-clock start time or `log_time` timeline.
+                // Rerun's own chunk and row ids are time-based (TUIDs), so
+                // the file's bytes still differ run to run.
                 let stream = builder
+                    .recording_id(format!("touchdown {name}"))
                     .save(tmp.path())
+                    .map_err(|e| write_error(path, e.to_string()))?;
+                stream.set_log_time_enabled(false);
+                stream
+                    .send_recording_name(name)
                     .map_err(|e| write_error(path, e.to_string()))?;
                 Ok(Recording {
                     stream: Some(stream),
