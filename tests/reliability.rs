@@ -82,6 +82,16 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         &["land", "--model", "1dof", "--slope", "5", "--no-rrd"],
         &["--slope", "--model 3d"],
     ),
+    // A negative number for a number flag: was "unexpected argument '-1'"
+    // (only `--slope=-1` got the range).
+    (
+        &["land", "--slope", "-1", "--no-rrd"],
+        &["--slope = -1 is out of range", "0 <= --slope <= 45"],
+    ),
+    (
+        &["land", "--drift-azimuth", "-400", "--no-rrd"],
+        &["--drift-azimuth = -400"],
+    ),
     // Inputs the 1-DOF leg has no place for: were listed as changed and
     // ignored, exit 0.
     (

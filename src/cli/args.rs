@@ -152,6 +152,7 @@ pub struct ScenarioArgs {
     pub ground_stiffness: Option<f64>,
     /// Azimuth of the tilt from leg 0 (deg); 0 puts leg 0 down first.
     #[arg(
+        allow_negative_numbers = true,
         long,
         value_name = "DEG",
         allow_negative_numbers = true,
@@ -163,6 +164,7 @@ pub struct ScenarioArgs {
     pub velocity_frame: Option<VelocityFrame>,
     /// Horizontal drift speed at touchdown (m/s).
     #[arg(
+        allow_negative_numbers = true,
         long,
         value_name = "M_PER_S",
         allow_negative_numbers = true,
@@ -171,6 +173,7 @@ pub struct ScenarioArgs {
     pub drift: Option<f64>,
     /// Direction of the drift from leg 0 (deg).
     #[arg(
+        allow_negative_numbers = true,
         long,
         value_name = "DEG",
         allow_negative_numbers = true,
@@ -178,10 +181,16 @@ pub struct ScenarioArgs {
     )]
     pub drift_azimuth: Option<f64>,
     /// Slope of the ground, 0 to 45 deg [default: 0, flat].
-    #[arg(long, value_name = "DEG", help_heading = "3D")]
+    #[arg(
+        allow_negative_numbers = true,
+        long,
+        value_name = "DEG",
+        help_heading = "3D"
+    )]
     pub slope: Option<f64>,
     /// Which way the ground slopes down, from leg 0 (deg) [default: 0].
     #[arg(
+        allow_negative_numbers = true,
         long,
         value_name = "DEG",
         allow_negative_numbers = true,
@@ -240,6 +249,7 @@ pub struct VehicleArgs {
     /// `soil` ground: unloading over loading stiffness, 1 to 100 [default:
     /// the vehicle's, 4].
     #[arg(
+        allow_negative_numbers = true,
         long,
         value_name = "RATIO",
         allow_negative_numbers = true,
@@ -248,6 +258,7 @@ pub struct VehicleArgs {
     pub soil_unloading_ratio: Option<f64>,
     /// Passive damping coefficient (N s/m).
     #[arg(
+        allow_negative_numbers = true,
         long,
         value_name = "NS_PER_M",
         allow_negative_numbers = true,
@@ -256,6 +267,7 @@ pub struct VehicleArgs {
     pub c_passive: Option<f64>,
     /// MR field-off coefficient (N s/m).
     #[arg(
+        allow_negative_numbers = true,
         long,
         value_name = "NS_PER_M",
         allow_negative_numbers = true,
@@ -267,6 +279,7 @@ pub struct VehicleArgs {
     pub zeta: Option<f64>,
     /// MR field-on coefficient (N s/m); overrides --zeta and --cmax-basis.
     #[arg(
+        allow_negative_numbers = true,
         long,
         value_name = "NS_PER_M",
         allow_negative_numbers = true,
@@ -278,6 +291,7 @@ pub struct VehicleArgs {
     pub cmax_basis: Option<CmaxBasis>,
     /// MR actuation lag: first-order time constant from commanded to delivered coefficient (ms; 0 = the study's instantaneous switching).
     #[arg(
+        allow_negative_numbers = true,
         long,
         value_name = "MS",
         allow_negative_numbers = true,
@@ -292,6 +306,7 @@ pub struct VehicleArgs {
     pub zeta_sky: Option<f64>,
     /// Force-limiting law: the strut force to stay under (N).
     #[arg(
+        allow_negative_numbers = true,
         long,
         value_name = "N",
         allow_negative_numbers = true,
