@@ -363,12 +363,21 @@ iterations = {iterations}
             &mine,
         ])
     };
-    let own = merge(&rows(&base, "0/2"));
+    let own_rows = rows(&base, "0/2");
+    let own = merge(&own_rows);
     assert!(
         own.status.success(),
         "{}",
         String::from_utf8_lossy(&own.stderr)
     );
+    // A shard's rows given twice are named so, not a cut-short file.
+    let text = std::fs::read_to_string(&own_rows).unwrap();
+    let body: String = text.lines().skip(1).map(|l| format!("{l}\n")).collect();
+    let doubled = common::write_file(dir.path(), "doubled.csv", &(text + &body));
+    let out = merge(&doubled);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("rows given twice"), "{err}");
     for (name, x_to, y_input, iterations, scenario) in [
         ("wider.toml", 14.0, "drift_mps", 1, "S2"),
         ("other-y.toml", 10.0, "mu", 1, "S2"),

@@ -73,6 +73,11 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         &["--threads", "whole number >= 0"],
     ),
     (&["batch", "--shard", "-1/4"], &["--shard", "0 <= I < N"]),
+    // Past u64: was "not a whole number".
+    (
+        &["batch", "--seed", "18446744073709551616"],
+        &["--seed", "is too large"],
+    ),
     // Slopes: up to 45 degrees, and only where there are feet to stand on.
     (
         &["land", "--slope", "50", "--no-rrd"],

@@ -661,10 +661,10 @@ impl SimArgs {
 /// would otherwise take `-1` for a flag and name neither).
 pub(crate) fn whole_number_u64(s: &str) -> Result<u64, String> {
     s.trim().parse::<u64>().map_err(|_| {
-        let what = if s.trim().parse::<i128>().is_ok() {
-            "is negative"
-        } else {
-            "is not a whole number"
+        let what = match s.trim().parse::<i128>() {
+            Ok(n) if n < 0 => "is negative".to_string(),
+            Ok(_) => format!("is too large (the most is {})", u64::MAX),
+            Err(_) => "is not a whole number".to_string(),
         };
         format!("`{s}` {what}; allowed: a whole number >= 0")
     })

@@ -469,9 +469,13 @@ pub fn merge(
                     .filter(|r| r.line == line && r.damper == kind && !r.probe)
                     .count();
                 if cells != along_axis.steps {
+                    let why = if cells > along_axis.steps {
+                        "rows given twice: an edited file, or one shard's rows appended twice"
+                    } else {
+                        "a cut-short file"
+                    };
                     return Err(Error::Usage(format!(
-                        "{file}: line {line} has {cells} of its {} cells with {}: a cut-short \
-                         file",
+                        "{file}: line {line} has {cells} of its {} cells with {}: {why}",
                         along_axis.steps,
                         kind.name()
                     )));
