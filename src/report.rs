@@ -77,8 +77,13 @@ pub struct VehicleReport {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hull_peak_force_kn: Option<f64>,
     pub hull_modelled: bool,
+    /// The leg whose foot left the terrain's heightfield, where one did
+    /// (the run stopped there).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub left_terrain_leg: Option<usize>,
     pub energy: EnergyAudit,
-    /// The audit's residual over the initial energy (%).
+    /// The audit's residual over the energy that moved
+    /// ([`EnergyAudit::turnover_j`]) (%).
     pub energy_residual_pct: f64,
 }
 
@@ -98,6 +103,7 @@ impl From<&VehicleMetrics> for VehicleReport {
             final_stability_margin_m: v.final_stability_margin_m,
             min_base_clearance_m: v.min_base_clearance_m,
             hull_contact_s: v.hull_contact_s,
+            left_terrain_leg: v.left_terrain_leg,
             hull_peak_force_kn: v.hull_peak_force_n.map(|n| n / 1e3),
             hull_modelled: v.hull_modelled,
             energy: v.energy,

@@ -241,6 +241,13 @@ fn a_foot_off_the_grid_is_named_never_nan() {
     let (run, frames) = booster_landing(&s, DamperKind::Passive);
     let v = run.vehicle.as_ref().unwrap();
     assert_eq!(v.left_terrain_leg, Some(0));
+    // The JSON says so, as the guide has it.
+    let json = serde_json::to_value(touchdown::report::RunReport::from(&run)).unwrap();
+    assert_eq!(
+        json["vehicle"]["left_terrain_leg"], 0,
+        "{}",
+        json["vehicle"]
+    );
     assert!(v.end_s < 1.0 && frames.last().unwrap().legs[0].foot.x > 4.4);
     assert!(frames.iter().all(|f| f.com.is_finite()));
     let p = run.problems();
