@@ -928,7 +928,7 @@ impl<'m> RapierLanding<'m> {
                 end_stop_n: stop,
             };
             self.strut_start_rates[i] = kin.strut.stroke_rate;
-            let push = kin.axis * (st.spring + damping + stop);
+            let push = kin.axis * self.legs[i].force.axial_n();
             self.world.bodies[self.body].add_force_at_point(-push, kin.hip, false);
             let foot = self.feet[i];
             self.world.bodies[foot].add_force(push, false);
