@@ -374,8 +374,13 @@ pub struct Frame {
     /// The ground's normal force on the body's hull (N): none on an engine
     /// whose body does not meet the ground.
     pub hull_normal_n: f64,
-    pub legs: Vec<LegFrame>,
+    /// Each leg's, in leg order; held in the sample up to four legs, so a
+    /// landing's thousands of samples are one allocation.
+    pub legs: Legs,
 }
+
+/// A sample's legs.
+pub type Legs = smallvec::SmallVec<[LegFrame; 4]>;
 
 impl Frame {
     /// Angle of the body axis from the vertical (deg).
