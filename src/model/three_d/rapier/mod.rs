@@ -478,14 +478,15 @@ impl<'m> RapierLanding<'m> {
     }
 
     /// The body's centre of mass, and its inverse inertia in the world frame
-    /// (R I^-1 R^T, applied to a vector).
+    /// (R I^-1 R^T, applied to a vector): formed once, as stage 3 applies
+    /// it some thirty times a step.
     fn body_inertia(&self) -> (Vector, impl Fn(Vector) -> Vector + use<>) {
+        use rapier3d_f64::math::Matrix;
         let body = self.body();
         let (com, rotation) = (body.center_of_mass(), body.position().rotation);
-        let principal = self.model.body_inertia;
-        (com, move |x: Vector| {
-            rotation * ((rotation.inverse() * x) / principal)
-        })
+        let r = Matrix::from_quat(rotation);
+        let inverse = r * Matrix::from_diagonal(self.model.body_inertia.recip()) * r.transpose();
+        (com, move |x: Vector| inverse * x)
     }
 
     /// Stage 1: each strut's stroke and rates, from the bodies' poses: the
