@@ -60,10 +60,13 @@ fn on(engine: EngineKind, mut s: Scenario) -> Scenario {
     s
 }
 
-/// Median CPU ms of one `land --legs 4 --tilt 10 --damper mr` landing.
-fn touchdown_landing_ms(engine: EngineKind, reps: usize) -> f64 {
+/// Median CPU ms of one `land --legs 4 --tilt 10 --damper mr` landing, on
+/// the booster's own ground or on `ground`.
+fn touchdown_landing_ms(engine: EngineKind, ground: Option<GroundModel>, reps: usize) -> f64 {
     let booster = Vehicle::load("booster").unwrap();
-    let model = ThreeDModel::resolved(&booster, &on(engine, tilted())).unwrap();
+    let mut scenario = on(engine, tilted());
+    scenario.ground_model = ground;
+    let model = ThreeDModel::resolved(&booster, &scenario).unwrap();
     median(
         (0..reps)
             .map(|_| {
@@ -101,12 +104,25 @@ fn touchdown_campaign_ms(engine: EngineKind, samples: usize, reps: usize) -> f64
     )
 }
 
-/// Median CPU ms of Rapier's own floor under the booster: its body and
-/// four feet on four prismatic joints (the engine's settings, 1 ms, 3,000
-/// steps), stepped with nothing else, and with one force written on each
-/// body every step (as the engine writes the struts' and the ground's):
-/// what a landing in Rapier cannot go under.
-fn rapier_floor_ms(write_forces: bool, reps: usize) -> f64 {
+/// How a floor row builds the booster in Rapier.
+#[derive(Clone, Copy)]
+enum Floor {
+    /// The engine's way: the feet on impulse prismatic joints.
+    Impulse,
+    /// The legs as links of one multibody rooted at the body (reduced
+    /// coordinates: no joint constraints to assemble).
+    Multibody,
+}
+
+/// Median CPU ms per landing of Rapier's own floor under the booster: its
+/// body and four feet on four prismatic joints (the engine's settings, 1
+/// ms, 3,000 steps), stepped with nothing else, or with one force written
+/// on each body every step (as the engine writes the struts' and the
+/// ground's; a jointed body written to re-assembles the joints): what a
+/// landing in Rapier cannot go under. `landings` boosters share one world,
+/// 20 m apart (a campaign's lever: the joints of several landings solved
+/// side by side).
+fn rapier_floor_ms(floor: Floor, landings: usize, write_forces: bool, reps: usize) -> f64 {
     use rapier3d_f64::prelude::*;
     let booster = Vehicle::load("booster").unwrap();
     let model = ThreeDModel::resolved(&booster, &tilted()).unwrap();
@@ -119,44 +135,58 @@ fn rapier_floor_ms(write_forces: bool, reps: usize) -> f64 {
                 ip.dt = 1e-3;
                 ip.num_solver_iterations = 1;
                 ip.max_ccd_substeps = 0;
-                let pose = model.initial_pose;
-                let body = world.bodies.insert(
-                    RigidBodyBuilder::dynamic()
-                        .pose(pose)
-                        .additional_mass_properties(MassProperties::new(
-                            model.body_com,
-                            model.body_mass_kg,
-                            model.body_inertia,
-                        ))
-                        .can_sleep(false),
-                );
-                let mut feet = vec![];
-                for s in &model.struts {
-                    let foot = world.bodies.insert(
+                let mut handles = vec![];
+                for l in 0..landings {
+                    let mut pose = model.initial_pose;
+                    pose.translation.x += 20.0 * l as f64;
+                    let body = world.bodies.insert(
                         RigidBodyBuilder::dynamic()
-                            .pose(Pose::from_parts(
-                                pose.transform_point(s.extended_foot),
-                                pose.rotation,
-                            ))
+                            .pose(pose)
                             .additional_mass_properties(MassProperties::new(
-                                Vector::ZERO,
-                                model.foot_mass_kg,
-                                Vector::splat(1.8),
+                                model.body_com,
+                                model.body_mass_kg,
+                                model.body_inertia,
                             ))
                             .can_sleep(false),
                     );
-                    let joint = PrismaticJointBuilder::new(s.axis)
-                        .local_anchor1(s.extended_foot)
-                        .local_anchor2(Vector::ZERO)
-                        .limits([-model.stroke_limit_m, 0.0]);
-                    world.impulse_joints.insert(body, foot, joint, true);
-                    feet.push(foot);
+                    handles.push(body);
+                    for s in &model.struts {
+                        let foot = world.bodies.insert(
+                            RigidBodyBuilder::dynamic()
+                                .pose(Pose::from_parts(
+                                    pose.transform_point(s.extended_foot),
+                                    pose.rotation,
+                                ))
+                                .additional_mass_properties(MassProperties::new(
+                                    Vector::ZERO,
+                                    model.foot_mass_kg,
+                                    Vector::splat(1.8),
+                                ))
+                                .can_sleep(false),
+                        );
+                        let joint = PrismaticJointBuilder::new(s.axis)
+                            .local_anchor1(s.extended_foot)
+                            .local_anchor2(Vector::ZERO)
+                            .limits([-model.stroke_limit_m, 0.0]);
+                        match floor {
+                            Floor::Impulse => {
+                                world.impulse_joints.insert(body, foot, joint, true);
+                            }
+                            Floor::Multibody => {
+                                world
+                                    .multibody_joints
+                                    .insert(body, foot, joint, true)
+                                    .expect("a tree of joints");
+                            }
+                        }
+                        handles.push(foot);
+                    }
                 }
                 let t0 = thread_cpu_s();
                 for _ in 0..3000 {
                     if write_forces {
-                        for h in std::iter::once(body).chain(feet.iter().copied()) {
-                            let b = &mut world.bodies[h];
+                        for h in &handles {
+                            let b = &mut world.bodies[*h];
                             b.reset_forces(false);
                             b.add_force(Vector::new(0.0, 0.0, 1.0), false);
                         }
@@ -164,7 +194,7 @@ fn rapier_floor_ms(write_forces: bool, reps: usize) -> f64 {
                     world.step();
                 }
                 black_box(&world);
-                (thread_cpu_s() - t0) * 1e3
+                (thread_cpu_s() - t0) * 1e3 / landings as f64
             })
             .collect(),
     )
@@ -217,7 +247,38 @@ fn versus_mujoco() {
         (EngineKind::Reduced, 0.5, 0.5),
     ];
     let mut ours = vec![(vec![], vec![]); engines.len()];
-    let (mut bare, mut forced) = (vec![], vec![]);
+    // Rapier's floors, the designs beside the engine (guide, speed page).
+    let floors = [
+        (
+            "Rapier's floor: body, 4 feet, 4 joints",
+            Floor::Impulse,
+            1,
+            false,
+        ),
+        (
+            "  the same, a force written per body",
+            Floor::Impulse,
+            1,
+            true,
+        ),
+        (
+            "  the same, 16 landings in one world",
+            Floor::Impulse,
+            16,
+            true,
+        ),
+        (
+            "  the legs as multibody links, forces",
+            Floor::Multibody,
+            1,
+            true,
+        ),
+    ];
+    let mut floor_ms = vec![vec![]; floors.len()];
+    // Rapier's own contact holding the feet (the series ground: a rigid
+    // support, the compliance in the strut), against the compliant
+    // ground's law and friction written as forces.
+    let mut native = vec![];
     let mut theirs = vec![];
     let mut version = String::new();
     for _ in 0..5 {
@@ -231,11 +292,17 @@ fn versus_mujoco() {
             }
         }
         for ((engine, _, _), (land, camp)) in engines.iter().zip(ours.iter_mut()) {
-            land.push(touchdown_landing_ms(*engine, 15));
+            land.push(touchdown_landing_ms(*engine, None, 15));
             camp.push(touchdown_campaign_ms(*engine, 16, 3));
         }
-        bare.push(rapier_floor_ms(false, 5));
-        forced.push(rapier_floor_ms(true, 5));
+        native.push(touchdown_landing_ms(
+            EngineKind::Rapier,
+            Some(GroundModel::Series),
+            15,
+        ));
+        for ((_, floor, landings, forces), ms) in floors.iter().zip(floor_ms.iter_mut()) {
+            ms.push(rapier_floor_ms(*floor, *landings, *forces, 5));
+        }
     }
     let mj = (!theirs.is_empty()).then(|| median(theirs));
     match mj {
@@ -256,10 +323,13 @@ fn versus_mujoco() {
             println!("   {engine:8} {what:38} {ms:6.2} ms{ratio}");
         }
     }
-    for (what, ms) in [
-        ("Rapier's floor: body, 4 feet, 4 joints", median(bare)),
-        ("  the same, a force written per body", median(forced)),
-    ] {
+    let native = ("Rapier, series ground (Rapier's contact)", median(native));
+    for (what, ms) in std::iter::once(native).chain(
+        floors
+            .iter()
+            .zip(floor_ms)
+            .map(|((what, ..), ms)| (*what, median(ms))),
+    ) {
         let ratio = mj.map_or(String::new(), |mj| format!(" = {:.2}x MuJoCo", ms / mj));
         println!("   {what:47} {ms:6.2} ms{ratio}");
     }
