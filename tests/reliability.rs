@@ -97,6 +97,26 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         &["land", "--drift-azimuth", "-400", "--no-rrd"],
         &["--drift-azimuth = -400"],
     ),
+    // A command with no 3D model says so: was "land with --model 3d", a
+    // flag it has not got.
+    (
+        &["sweep", "--drift", "1"],
+        &[
+            "drift_mps (--drift)",
+            "`touchdown sweep` lands the 1-DOF leg only: leave it out",
+        ],
+    ),
+    (
+        &["plot", "--slope", "3", "--out", "never-made"],
+        &[
+            "--slope",
+            "`touchdown plot` lands the 1-DOF leg only: leave the slope out",
+        ],
+    ),
+    (
+        &["sensitivity", "--ground-model", "soil"],
+        &["soil", "`touchdown sensitivity` lands the 1-DOF leg only"],
+    ),
     // Inputs the 1-DOF leg has no place for: were listed as changed and
     // ignored, exit 0.
     (
@@ -175,6 +195,13 @@ fn hostile_inputs_are_refused_naming_what_to_change() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         for n in *named {
             assert!(err.contains(n), "{args:?}: {err:?} does not name {n}");
+        }
+        // Commands that land the 1-DOF leg only have no --model to advise.
+        if ["sweep", "plot", "sensitivity"].contains(&args[0]) {
+            assert!(
+                !err.contains("--model"),
+                "{args:?}: {err:?} advises a missing flag"
+            );
         }
         assert!(out.stdout.is_empty(), "{args:?}: printed a report");
     }

@@ -682,20 +682,66 @@ pub(crate) fn landing(
     vehicle: &VehicleArgs,
     model: ModelKind,
 ) -> Result<(Scenario, Vehicle, Vec<String>), Error> {
+    landing_by(scenario, vehicle, model, ThreeDWay::ModelFlag)
+}
+
+/// The same for a command that lands the 1-DOF leg only (`sweep`, `plot`,
+/// `sensitivity`): what it refuses says so, not to add a `--model` it has
+/// not got.
+pub(crate) fn one_dof_landing(
+    scenario: &ScenarioArgs,
+    vehicle: &VehicleArgs,
+    command: &'static str,
+) -> Result<(Scenario, Vehicle, Vec<String>), Error> {
+    landing_by(
+        scenario,
+        vehicle,
+        ModelKind::OneDof,
+        ThreeDWay::None(command),
+    )
+}
+
+fn landing_by(
+    scenario: &ScenarioArgs,
+    vehicle: &VehicleArgs,
+    model: ModelKind,
+    way: ThreeDWay,
+) -> Result<(Scenario, Vehicle, Vec<String>), Error> {
     let (scenario, mut changed) = scenario.resolve()?;
     let vehicle = vehicle.resolve(model.default_vehicle(), &mut changed)?;
     if model == ModelKind::OneDof {
-        flat_for_1dof(&scenario, &vehicle)?;
-        only_1dof_inputs(&scenario, &changed)?;
+        flat_for_1dof(&scenario, &vehicle, way)?;
+        only_1dof_inputs(&scenario, &changed, way)?;
     }
     soil_ratio_on_soil(&scenario, &vehicle, &changed)?;
     Ok((scenario, vehicle, changed))
 }
 
+/// Where a refused 1-DOF input can go instead: to the 3D model through the
+/// command's `--model 3d` (or a campaign's `model = "3d"`), or, on a
+/// command that has no 3D model, nowhere.
+#[derive(Clone, Copy)]
+pub(crate) enum ThreeDWay {
+    ModelFlag,
+    None(&'static str),
+}
+
+impl ThreeDWay {
+    /// "`with` with --model 3d, or `otherwise`", or only `otherwise`.
+    fn remedy(self, with: &str, otherwise: &str) -> String {
+        match self {
+            ThreeDWay::ModelFlag => format!("{with} with --model 3d, or {otherwise}"),
+            ThreeDWay::None(command) => {
+                format!("`touchdown {command}` lands the 1-DOF leg only: {otherwise}")
+            }
+        }
+    }
+}
+
 /// The 1-DOF leg moves along its own axis only: an input it has no place
 /// for (sideways motion, friction, directions about the vertical, the 3D
 /// engine) is refused, not listed as changed and ignored.
-fn only_1dof_inputs(s: &Scenario, changed: &[String]) -> Result<(), Error> {
+fn only_1dof_inputs(s: &Scenario, changed: &[String], way: ThreeDWay) -> Result<(), Error> {
     let given = |name: &str| changed.iter().any(|c| c == name);
     let sideways = "the 1-DOF leg moves only along its axis, not sideways";
     let unused: [(bool, &str, &str); 7] = [
@@ -734,7 +780,8 @@ fn only_1dof_inputs(s: &Scenario, changed: &[String]) -> Result<(), Error> {
     match unused.into_iter().find(|(set, ..)| *set) {
         None => Ok(()),
         Some((_, what, why)) => Err(Error::Usage(format!(
-            "{what}: {why}; land with --model 3d, or leave it out"
+            "{what}: {why}; {}",
+            way.remedy("land", "leave it out")
         ))),
     }
 }
@@ -758,28 +805,26 @@ fn soil_ratio_on_soil(s: &Scenario, v: &Vehicle, changed: &[String]) -> Result<(
 
 /// The 1-DOF leg stands on the study's flat spring ground: a slope,
 /// terrain or soil is refused, not ignored.
-pub(crate) fn flat_for_1dof(s: &Scenario, v: &Vehicle) -> Result<(), Error> {
+pub(crate) fn flat_for_1dof(s: &Scenario, v: &Vehicle, way: ThreeDWay) -> Result<(), Error> {
     if s.ground_model.unwrap_or(v.ground.model) == GroundModel::Soil {
-        return Err(Error::Usage(
-            "the soil ground model: the 1-DOF leg stands on the study's spring ground; land on \
-             soil with --model 3d, or choose --ground-model contact or series"
-                .into(),
-        ));
+        return Err(Error::Usage(format!(
+            "the soil ground model: the 1-DOF leg stands on the study's spring ground; {}",
+            way.remedy("land on soil", "choose --ground-model series")
+        )));
     }
     if !s.terrain.is_empty() {
-        return Err(Error::Usage(
-            "[terrain] (a heightfield or rocks): the 1-DOF leg stands on flat ground; land on \
-             terrain with --model 3d, or leave [terrain] out"
-                .into(),
-        ));
+        return Err(Error::Usage(format!(
+            "[terrain] (a heightfield or rocks): the 1-DOF leg stands on flat ground; {}",
+            way.remedy("land on terrain", "leave [terrain] out")
+        )));
     }
     if s.slope_deg == 0.0 {
         return Ok(());
     }
     Err(Error::Usage(format!(
-        "slope_deg = {} (--slope): the 1-DOF leg stands on flat ground; land on a slope with \
-         --model 3d, or leave the slope out",
-        s.slope_deg
+        "slope_deg = {} (--slope): the 1-DOF leg stands on flat ground; {}",
+        s.slope_deg,
+        way.remedy("land on a slope", "leave the slope out")
     )))
 }
 

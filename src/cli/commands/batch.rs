@@ -6,7 +6,7 @@ use crate::error::Error;
 use crate::model::ModelKind;
 use crate::sink;
 
-use crate::cli::args::{BatchArgs, CLI};
+use crate::cli::args::{BatchArgs, CLI, ThreeDWay};
 use crate::cli::progress_bar;
 
 pub fn run(args: &BatchArgs) -> Result<bool, Error> {
@@ -37,7 +37,7 @@ pub fn run(args: &BatchArgs) -> Result<bool, Error> {
             _ => e.into(),
         })?;
     if c.campaign.model == ModelKind::OneDof {
-        crate::cli::args::flat_for_1dof(&c.scenario, &c.vehicle)?;
+        crate::cli::args::flat_for_1dof(&c.scenario, &c.vehicle, ThreeDWay::ModelFlag)?;
         if c.campaign.dispersions.slope_deg.is_some() {
             return Err(Error::Usage(
                 "dispersions.slope_deg: the 1-DOF leg stands on flat ground; disperse the \

@@ -2,14 +2,13 @@
 
 use crate::campaign;
 use crate::error::Error;
-use crate::model::ModelKind;
 use crate::sink;
 
 use crate::cli::args::PlotArgs;
 
 pub fn run(args: &PlotArgs) -> Result<(), Error> {
     let (scenario, vehicle, _) =
-        crate::cli::args::landing(&args.scenario, &args.vehicle, ModelKind::OneDof)?;
+        crate::cli::args::one_dof_landing(&args.scenario, &args.vehicle, "plot")?;
     let rows = args
         .rows
         .as_ref()

@@ -1,7 +1,6 @@
 //! `touchdown sensitivity`: the reductions over carried mass and leg stiffness.
 
 use crate::error::Error;
-use crate::model::ModelKind;
 use crate::report::{ScenarioReport, SensitivityReport};
 use crate::sink;
 use crate::study::{self};
@@ -20,7 +19,7 @@ pub fn run(args: &SensitivityArgs) -> Result<(), Error> {
     check_list(&masses, &MASSES)?;
     check_list(&stiffnesses, &STIFFNESSES)?;
     let (scenario, vehicle, changed) =
-        crate::cli::args::landing(&args.scenario, &args.vehicle, ModelKind::OneDof)?;
+        crate::cli::args::one_dof_landing(&args.scenario, &args.vehicle, "sensitivity")?;
     let s = study::sensitivity::sensitivity(&vehicle, &scenario, &masses, &stiffnesses);
     let report = SensitivityReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &s);
     args.output

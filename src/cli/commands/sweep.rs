@@ -2,7 +2,6 @@
 
 use crate::damper::DamperKind;
 use crate::error::Error;
-use crate::model::ModelKind;
 use crate::model::one_dof::OneDofLanding;
 use crate::report::{ScenarioReport, SweepReport};
 use crate::sink;
@@ -21,7 +20,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
         .unwrap_or_else(|| study::sweep::STUDY_COEFFICIENTS.to_vec());
     check_list(&coefficients, &COEFFICIENTS)?;
     let (scenario, vehicle, changed) =
-        crate::cli::args::landing(&args.scenario, &args.vehicle, ModelKind::OneDof)?;
+        crate::cli::args::one_dof_landing(&args.scenario, &args.vehicle, "sweep")?;
     let landing = OneDofLanding::new(&vehicle, &scenario);
     landing.check_stable(&vehicle.damper, DamperKind::Mr)?;
     for &c in &coefficients {
