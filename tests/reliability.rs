@@ -97,6 +97,16 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         &["land", "--drift-azimuth", "-400", "--no-rrd"],
         &["--drift-azimuth = -400"],
     ),
+    // A missing heightfield named by the flag is the working directory's:
+    // was explained as relative to a scenario file.
+    (
+        &["land", "--heightfield", "nothere.heights.toml", "--no-rrd"],
+        &[
+            "--heightfield nothere.heights.toml: no such file",
+            "working directory",
+            "nothere.heights.toml)",
+        ],
+    ),
     // A command with no 3D model says so: was "land with --model 3d", a
     // flag it has not got.
     (

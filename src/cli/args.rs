@@ -902,6 +902,16 @@ impl ScenarioArgs {
             ],
             &mut changed,
         );
+        if let Some(path) = &self.heightfield {
+            // The flag's path is the working directory's, not a scenario's.
+            if !std::path::Path::new(path).exists() {
+                return Err(Error::Usage(format!(
+                    "--heightfield {path}: no such file (a relative path is taken from the \
+                     working directory: looked for at {})",
+                    crate::description::terrain::looked_for(path)
+                )));
+            }
+        }
         if self.heightfield.is_some() && self.heightfield != s.terrain.heightfield {
             s.terrain.grid = None;
         }

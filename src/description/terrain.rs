@@ -141,6 +141,11 @@ impl Terrain {
     }
 }
 
+/// Where a path is looked for: its absolute form, for a message.
+pub(crate) fn looked_for(path: &str) -> String {
+    std::path::absolute(path).map_or_else(|_| path.to_string(), |p| p.display().to_string())
+}
+
 /// A heightfield file, read and checked.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -160,8 +165,9 @@ impl Heightfield {
         let text = std::fs::read_to_string(path).map_err(|source| {
             if source.kind() == std::io::ErrorKind::NotFound {
                 Error::Usage(format!(
-                    "terrain.heightfield = \"{path}\": no such file (a relative path is taken \
-                     from the scenario file's folder)"
+                    "terrain.heightfield = \"{path}\": no such file (looked for at {}; a \
+                     scenario file's relative path is taken from its folder)",
+                    looked_for(path)
                 ))
             } else {
                 Error::Read {
