@@ -771,6 +771,49 @@ fn an_envelope_axis_no_landing_uses_is_refused() {
     Envelope::load(&file("drift.toml", "drift_azimuth_deg", "drift_mps")).unwrap();
 }
 
+/// An unknown envelope input is answered with every name it could be (was
+/// cut off at 160 characters, the names past `g...` lost); a long unknown
+/// name is still cut.
+#[test]
+fn an_unknown_envelope_input_lists_every_allowed_name() {
+    let every = [
+        "velocity_mps",
+        "tilt_deg",
+        "tilt_azimuth_deg",
+        "drift_mps",
+        "drift_azimuth_deg",
+        "slope_deg",
+        "slope_azimuth_deg",
+        "ground_stiffness_n_per_m",
+        "mu",
+        "mass_kg",
+        "soil_unloading_ratio",
+        "leg_stiffness_n_per_m",
+        "hip_radius_m",
+        "splay_deg",
+        "com_height_m",
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (wrong, quoted) in [
+        ("slopee", "`slopee`"),
+        (&*"s".repeat(5000), "more characters"),
+    ] {
+        let text = format!(
+            "name = \"typo\"\nvehicle = \"booster\"\ndampers = [\"mr\"]\n\
+             [x]\ninput = \"{wrong}\"\nfrom = 0.0\nto = 6.0\nsteps = 2\n\
+             [y]\ninput = \"mu\"\nfrom = 0.2\nto = 0.6\nsteps = 2\n"
+        );
+        let path = common::write_file(dir.path(), "typo.toml", &text);
+        let out = touchdown(&["envelope", "--envelope", &path, "-q"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains(quoted) && err.len() < 2000, "{err}");
+        for input in every {
+            assert!(err.contains(&format!("`{input}`")), "{err} lacks {input}");
+        }
+    }
+}
+
 /// An envelope lands no cell `land` would refuse (issue 25, item 5): splay
 /// 0 alone and hip radius 0 alone each make a gear, the corner of the two
 /// puts every foot at one point, and the file is refused, exit 2, naming

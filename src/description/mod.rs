@@ -45,7 +45,7 @@ fn parse_message(text: &str, e: &toml::de::Error) -> String {
     if full.lines().all(|l| l.chars().count() <= QUOTE_LIMIT) {
         return full.trim_end().replace('\n', "\n  ");
     }
-    let what = shorten(e.message().trim_end(), QUOTE_LIMIT);
+    let what = shorten_quotes(e.message().trim_end(), QUOTE_LIMIT / 4);
     let Some(span) = e.span().filter(|s| s.start <= text.len()) else {
         return what;
     };
@@ -77,19 +77,40 @@ fn parse_message(text: &str, e: &toml::de::Error) -> String {
     )
 }
 
-/// `s` whole if it is at most `limit` characters, else its start and a count
-/// of what was left out.
-fn shorten(s: &str, limit: usize) -> String {
-    let n = s.chars().count();
-    if n <= limit {
-        return s.replace('\n', "\n  ");
+/// The parser's message with each quoted piece of the input (between
+/// backticks or double quotes) longer than `limit` characters cut to its
+/// start and a count of what was left out: the parser's own words, and
+/// the list of names it expected, are kept whole.
+fn shorten_quotes(s: &str, limit: usize) -> String {
+    let mut out = String::with_capacity(s.len().min(4 * limit));
+    let mut rest = s;
+    while let Some(open) = rest.find(['`', '"']) {
+        let quote = rest[open..].chars().next().expect("found a quote");
+        out.push_str(&rest[..=open]);
+        let inside = &rest[open + 1..];
+        let Some(close) = inside.find(quote) else {
+            rest = inside;
+            break;
+        };
+        let quoted = &inside[..close];
+        let n = quoted.chars().count();
+        if n > limit {
+            let head: String = quoted.chars().take(limit).collect();
+            out.push_str(&format!("{head}... ({} more characters)", n - limit));
+        } else {
+            out.push_str(quoted);
+        }
+        out.push(quote);
+        rest = &inside[close + 1..];
     }
-    let head: String = s.chars().take(limit).collect();
-    format!(
-        "{}... ({} more characters)",
-        head.replace('\n', "\n  "),
-        n - limit
-    )
+    let n = rest.chars().count();
+    if n > 4 * limit {
+        let head: String = rest.chars().take(4 * limit).collect();
+        out.push_str(&format!("{head}... ({} more characters)", n - 4 * limit));
+    } else {
+        out.push_str(rest);
+    }
+    out.replace('\n', "\n  ")
 }
 
 /// The largest char boundary of `s` at or below `i`.
