@@ -107,6 +107,70 @@ fn check_row(r: &LandingRow, origin: &Origin) -> Result<(), Error> {
     Ok(())
 }
 
+/// The shard count N under which each file's samples are exactly one shard
+/// of N (shard I of N lands [I S / N, (I + 1) S / N)), the smallest if
+/// several are: how the run was split, read back from what it left.
+fn shard_count(ranges: &[Range<usize>], samples: usize) -> Option<usize> {
+    let is_a_shard = |r: &Range<usize>, count: usize| {
+        let index = (r.start as u128 * count as u128).div_ceil(samples.max(1) as u128) as usize;
+        index < count && Shard { index, count }.samples(samples) == *r
+    };
+    (1..=samples.min(1 << 16)).find(|&n| ranges.iter().all(|r| is_a_shard(r, n)))
+}
+
+/// Samples `gap` of a campaign of `samples` are in no file: named as the
+/// shards of the run's split that hold them, where the files show it.
+fn missing(gap: Range<usize>, samples: usize, ranges: &[Range<usize>]) -> Error {
+    let what = if gap.len() == 1 {
+        format!("sample {} of {samples} is missing", gap.start)
+    } else {
+        format!(
+            "samples {} to {} of {samples} are missing",
+            gap.start,
+            gap.end - 1
+        )
+    };
+    let shards = shard_count(ranges, samples).and_then(|count| {
+        let holding: Vec<usize> = (0..count)
+            .filter(|&index| {
+                let r = Shard { index, count }.samples(samples);
+                !r.is_empty() && r.start < gap.end && gap.start < r.end
+            })
+            .collect();
+        // Only when the gap is exactly those shards' samples.
+        let covered = holding
+            .iter()
+            .map(|&index| Shard { index, count }.samples(samples).len())
+            .sum::<usize>();
+        (covered == gap.len()).then(|| {
+            let named: Vec<String> = holding.iter().map(|i| format!("{i}/{count}")).collect();
+            let (s, was, it) = if named.len() == 1 {
+                ("", "was", "it")
+            } else {
+                ("s", "were", "them")
+            };
+            let indices: Vec<String> = holding.iter().map(usize::to_string).collect();
+            format!(
+                "shard{s} {} (--shard {}) did not finish or {was} left out; rerun {it} and \
+                 merge again",
+                indices.join(", "),
+                named.join(", --shard ")
+            )
+        })
+    });
+    let next = if gap.end < samples {
+        format!(" (the next present is {})", gap.end)
+    } else {
+        String::new()
+    };
+    Error::Usage(format!(
+        "{what}{next}: {}",
+        shards.unwrap_or_else(
+            || "a shard is missing or did not finish; rerun it and merge again".into()
+        )
+    ))
+}
+
 /// Put shards' rows back together in sample order, checking that they are
 /// the parts of one campaign (same name, seed, size and model), that no
 /// sample comes twice and that none is missing.
@@ -141,6 +205,15 @@ pub fn merge(parts: Vec<(String, Vec<LandingRow>)>) -> Result<Vec<LandingRow>, E
             )));
         }
     }
+    // Each file's samples [first, last + 1), to name a missing shard by.
+    let ranges: Vec<Range<usize>> = parts
+        .iter()
+        .filter_map(|(_, rows)| {
+            let lo = rows.iter().map(|r| r.sample).min()?;
+            let hi = rows.iter().map(|r| r.sample).max()?;
+            Some(lo..hi + 1)
+        })
+        .collect();
     let mut rows: Vec<(usize, LandingRow)> = parts
         .into_iter()
         .flat_map(|(_, rows)| rows)
@@ -167,11 +240,7 @@ pub fn merge(parts: Vec<(String, Vec<LandingRow>)>) -> Result<Vec<LandingRow>, E
             )));
         }
         if sample != expected {
-            return Err(Error::Usage(format!(
-                "sample {expected} of {} is missing (the next present is {sample}): \
-                 a shard is missing or did not finish; rerun it and merge again",
-                first.samples
-            )));
+            return Err(missing(expected..sample, first.samples, &ranges));
         }
         let laws: Vec<_> = group.iter().map(|r| r.damper).collect();
         let repeated = (1..laws.len()).any(|i| laws[..i].contains(&laws[i]));
@@ -205,11 +274,7 @@ pub fn merge(parts: Vec<(String, Vec<LandingRow>)>) -> Result<Vec<LandingRow>, E
         expected += 1;
     }
     if expected != first.samples {
-        return Err(Error::Usage(format!(
-            "samples {expected}..{} of {} are missing: a shard is missing or did not finish; \
-             rerun it and merge again",
-            first.samples, first.samples
-        )));
+        return Err(missing(expected..first.samples, first.samples, &ranges));
     }
     Ok(rows)
 }
@@ -232,6 +297,18 @@ mod tests {
             }
         }
         assert_eq!("2/4".parse::<Shard>(), Ok(Shard { index: 2, count: 4 }));
+        // The split read back from the files present: shards 0, 1 and 3 of
+        // 4 over 8 samples are no split into fewer.
+        assert_eq!(shard_count(&[0..2, 2..4, 6..8], 8), Some(4));
+        assert_eq!(shard_count(&[0..3, 3..7], 7), Some(2));
+        assert_eq!(shard_count(&[0..3, 4..7], 7), None);
+        let said = missing(4..6, 8, &[0..2, 2..4, 6..8]).to_string();
+        assert!(said.contains("shard 2 (--shard 2/4)"), "{said}");
+        let said = missing(2..6, 8, &[0..2, 6..8]).to_string();
+        assert!(
+            said.contains("shards 1, 2 (--shard 1/4, --shard 2/4)"),
+            "{said}"
+        );
         for bad in ["4/4", "1", "a/2", "0/0", "-1/3"] {
             assert!(bad.parse::<Shard>().is_err(), "{bad}");
         }
