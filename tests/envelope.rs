@@ -188,6 +188,11 @@ fn same_bytes_for_one_and_two_threads_and_for_merged_shards() {
         report["edge"].as_array().unwrap().len(),
     );
     assert_eq!(cells, 13 * 5 * 2);
+    // Each cell's problems are a list, as `land`'s JSON has them (was null
+    // for a landing, a joined string for the rest): empty here.
+    for cell in report["cells"].as_array().unwrap() {
+        assert_eq!(cell["problems"], serde_json::json!([]), "{cell}");
+    }
     for figure in ["tilt", "spring", "total", "decel"] {
         let name = format!("envelope-slope-drift-{figure}.svg");
         let svg = read(&format!("plots1/{name}"));

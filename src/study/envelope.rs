@@ -61,7 +61,8 @@ pub struct EnvelopeRow {
     pub peak_total_n: f64,
     /// Peak upward acceleration of the centre of mass (g).
     pub peak_decel_g: f64,
-    /// Why this is not a landing, joined by "; "; empty when it is one.
+    /// Why this is not a landing, joined by "; " (a CSV column holds no
+    /// list; the JSON lists them); empty when it is one.
     #[serde(default)]
     pub problems: Option<String>,
 }
@@ -219,7 +220,7 @@ fn land_at(
         .vehicle
         .as_ref()
         .expect("a 3D landing has vehicle figures");
-    let problems = Some(run.problems().join("; ")).filter(|p| !p.is_empty());
+    let problems = Some(run.problems().join(PROBLEMS_JOINED_BY)).filter(|p| !p.is_empty());
     Ok(EnvelopeRow {
         envelope: e.envelope.name.clone(),
         engine: model.engine,
@@ -319,11 +320,92 @@ pub struct EnvelopeReport {
     pub edge: Vec<EdgePoint>,
     /// Bisection landings, beside the grid's.
     pub probes: usize,
+    /// Every landing, as the rows file has it but for `problems`: a list,
+    /// as `land`'s JSON has it (empty for a landing).
+    #[serde(serialize_with = "cells_listing_problems")]
     pub cells: Vec<EnvelopeRow>,
     /// Where each (law, x index, y index) cell is in `cells`.
     #[serde(skip)]
     index: HashMap<(DamperKind, usize, usize), usize>,
 }
+
+/// A cell in the JSON: an [`EnvelopeRow`] with its problems listed.
+#[derive(Serialize)]
+struct JsonCell<'a> {
+    envelope: &'a str,
+    engine: EngineKind,
+    setup: &'a str,
+    damper: DamperKind,
+    probe: bool,
+    line: usize,
+    x: f64,
+    y: f64,
+    upright: bool,
+    tipped_over: bool,
+    bottomed_out: bool,
+    outcome: Option<Outcome>,
+    max_tilt_deg: f64,
+    peak_spring_n: f64,
+    peak_total_n: f64,
+    peak_decel_g: f64,
+    problems: Vec<&'a str>,
+}
+
+impl<'a> From<&'a EnvelopeRow> for JsonCell<'a> {
+    fn from(row: &'a EnvelopeRow) -> Self {
+        // Every field named: a new one must be placed here too.
+        let EnvelopeRow {
+            envelope,
+            engine,
+            setup,
+            damper,
+            probe,
+            line,
+            x,
+            y,
+            upright,
+            tipped_over,
+            bottomed_out,
+            outcome,
+            max_tilt_deg,
+            peak_spring_n,
+            peak_total_n,
+            peak_decel_g,
+            problems,
+        } = row;
+        JsonCell {
+            envelope,
+            engine: *engine,
+            setup,
+            damper: *damper,
+            probe: *probe,
+            line: *line,
+            x: *x,
+            y: *y,
+            upright: *upright,
+            tipped_over: *tipped_over,
+            bottomed_out: *bottomed_out,
+            outcome: *outcome,
+            max_tilt_deg: *max_tilt_deg,
+            peak_spring_n: *peak_spring_n,
+            peak_total_n: *peak_total_n,
+            peak_decel_g: *peak_decel_g,
+            problems: problems
+                .as_deref()
+                .map_or_else(Vec::new, |p| p.split(PROBLEMS_JOINED_BY).collect()),
+        }
+    }
+}
+
+fn cells_listing_problems<S: serde::Serializer>(
+    cells: &[EnvelopeRow],
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    s.collect_seq(cells.iter().map(JsonCell::from))
+}
+
+/// How a row's problems are joined in its one column.
+const PROBLEMS_JOINED_BY: &str = "; ";
 
 impl EnvelopeReport {
     /// The report of `rows`: every line's, from one run or merged shards.
@@ -501,4 +583,48 @@ pub fn merge(
             .then(a.along(along).total_cmp(&b.along(along)))
     });
     Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The JSON lists a cell's problems, one string each, where the rows
+    /// file joins them in one column.
+    #[test]
+    fn a_cells_problems_are_a_list_in_the_json() {
+        let mut row = EnvelopeRow {
+            envelope: "e".into(),
+            engine: EngineKind::Rapier,
+            setup: String::new(),
+            damper: DamperKind::Mr,
+            probe: false,
+            line: 0,
+            x: 1.0,
+            y: 2.0,
+            upright: false,
+            tipped_over: false,
+            bottomed_out: false,
+            outcome: None,
+            max_tilt_deg: 0.0,
+            peak_spring_n: 0.0,
+            peak_total_n: 0.0,
+            peak_decel_g: 0.0,
+            problems: Some(
+                ["leg 0: stroke is NaN: the landing diverged", "the books"]
+                    .join(PROBLEMS_JOINED_BY),
+            ),
+        };
+        let json = |r: &EnvelopeRow| serde_json::to_value(JsonCell::from(r)).unwrap();
+        assert_eq!(
+            json(&row)["problems"],
+            serde_json::json!(["leg 0: stroke is NaN: the landing diverged", "the books"])
+        );
+        row.problems = None;
+        assert_eq!(json(&row)["problems"], serde_json::json!([]));
+        // Every other field as the row's own serialisation has it.
+        let (mut listed, plain) = (json(&row), serde_json::to_value(&row).unwrap());
+        listed["problems"] = serde_json::Value::Null;
+        assert_eq!(listed, plain);
+    }
 }
