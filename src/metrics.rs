@@ -72,7 +72,9 @@ pub struct VehicleMetrics {
     pub min_stability_margin_m: Option<f64>,
     pub final_stability_margin_m: Option<f64>,
     /// The least height of the body's base above the ground under it over
-    /// the landing (m).
+    /// the landing, and clear of the rocks (m): negative where the base
+    /// went into the ground or a rock, which only an engine that models
+    /// the hull (`hull_modelled`) stops.
     pub min_base_clearance_m: f64,
     /// When the body's hull first met the ground (s), and the most the
     /// ground pushed on it (N): None where it did not, or on an engine

@@ -356,3 +356,48 @@ fn raising_or_lowering_the_ground_changes_no_figure() {
         }
     }
 }
+
+/// A rock taller than the body's base under its centre (issue 25, item 6:
+/// the landing was bit-identical to flat ground, the rock 1.2 m into the
+/// body, said nowhere). The base's clearance counts the rocks on both
+/// engines: the reduced step, which has no hull, lets the base into the
+/// rock and reports the clearance below -1.2 m (the rock's top 5 m up, the
+/// base 3.76 m at touchdown, lower as the struts give); Rapier's hull
+/// meets the rock.
+#[test]
+fn a_rock_under_the_body_shows_in_its_clearance() {
+    let booster = Vehicle::load("booster").unwrap();
+    let mut s = Scenario::nominal();
+    s.sim.duration_s = Some(3.0);
+    let flat = s.clone();
+    s.terrain.rocks.push(Rock {
+        x_m: 0.0,
+        y_m: 0.0,
+        radius_m: 2.0,
+        height_m: 5.0,
+    });
+    for engine in [EngineKind::Reduced, EngineKind::Rapier] {
+        let figures = |s: &Scenario| {
+            let mut s = s.clone();
+            s.sim.engine = engine;
+            let model = ThreeDModel::resolved(&booster, &s).unwrap();
+            land(&model, &booster.damper, DamperKind::Mr)
+                .0
+                .vehicle
+                .unwrap()
+        };
+        let (on_flat, on_rock) = (figures(&flat), figures(&s));
+        assert!(on_flat.min_base_clearance_m > 2.0, "{engine}: {on_flat:?}");
+        match engine {
+            EngineKind::Reduced => {
+                assert!(on_rock.min_base_clearance_m < -1.2, "{on_rock:?}");
+                assert!(on_rock.hull_contact_s.is_none() && !on_rock.hull_modelled);
+            }
+            EngineKind::Rapier => {
+                // From its first step (the rock is in it at touchdown).
+                assert!(on_rock.hull_contact_s.unwrap() <= 0.002, "{on_rock:?}");
+                assert!(on_rock.hull_peak_force_n.unwrap() > 0.0);
+            }
+        }
+    }
+}

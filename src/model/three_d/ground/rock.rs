@@ -52,11 +52,45 @@ impl Rock {
             depth: radius + self.sphere_radius_m - dist,
         }
     }
+
+    /// How far a flat disc (centre, unit normal `axis`, `radius`: the
+    /// body's base) is clear of the rock's sphere, negative inside it: the
+    /// distance from the sphere's centre to the disc's nearest point, less
+    /// the sphere's radius. Where that point is under the ground, the
+    /// ground's clearance is the lesser.
+    pub fn disc_clearance(&self, centre: Vector, axis: Vector, radius: f64) -> f64 {
+        let d = self.centre - centre;
+        let radial = d - axis * d.dot(axis);
+        let nearest = centre + radial.clamp_length_max(radius);
+        (self.centre - nearest).length() - self.sphere_radius_m
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A 5 m-high rock of 2 m base radius under a level disc 3.8 m up: the
+    /// disc is 1.2 m into it at its top; moved off sideways, clear of it by
+    /// the closed form.
+    #[test]
+    fn a_disc_over_a_rock_is_as_far_from_it_as_its_top() {
+        let rock = Rock::new(
+            &terrain::Rock {
+                x_m: 0.0,
+                y_m: 0.0,
+                radius_m: 2.0,
+                height_m: 5.0,
+            },
+            0.0,
+        );
+        let level = rock.disc_clearance(Vector::new(0.0, 0.0, 3.8), Vector::Z, 1.83);
+        assert!((level + 1.2).abs() < 1e-12, "{level}");
+        // Far off to the side, the rim's nearest point: the sphere (radius
+        // 2.9, centre 2.1 m up) is 10 - 1 - 2.9 from a rim 10 m out.
+        let side = rock.disc_clearance(Vector::new(11.0, 0.0, 2.1), Vector::Z, 1.0);
+        assert!((side - (10.0 - 2.9)).abs() < 1e-12, "{side}");
+    }
 
     /// A cap 1 m across and 0.25 m high: a foot right above it touches its
     /// top, b above the ground; one beside its base edge touches nothing.

@@ -94,8 +94,9 @@ impl Terrain {
 
     /// How far the lowest point of a disc (the body's base: `centre`, its
     /// `axis`, `radius`) is above the ground (m), along the plane's normal
-    /// or, on a heightfield, straight up from the grid's height under it;
-    /// None off the grid. Rocks are left out: the base clears the ground.
+    /// or, on a heightfield, straight up from the grid's height under it,
+    /// and clear of every rock (negative: into the ground or a rock); None
+    /// off the grid.
     pub fn disc_clearance(&self, centre: Vector, axis: Vector, radius: f64) -> Option<f64> {
         let up = match &self.base {
             Base::Plane(p) => p.normal,
@@ -108,10 +109,16 @@ impl Terrain {
             Some(d) => centre + d * radius,
             None => centre,
         };
-        match &self.base {
+        let ground = match &self.base {
             Base::Plane(p) => Some(lowest.dot(p.normal)),
             Base::Heightfield(h) => h.height_at(lowest.x, lowest.y).map(|z| lowest.z - z),
-        }
+        };
+        let rocks = self
+            .rocks
+            .iter()
+            .map(|r| r.disc_clearance(centre, axis, radius))
+            .fold(f64::INFINITY, f64::min);
+        ground.map(|g| g.min(rocks))
     }
 
     /// The ground's parts as colliders' shapes and where each sits, for an
