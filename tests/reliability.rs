@@ -553,6 +553,94 @@ fn an_interrupted_run_leaves_nothing_behind() {
     assert!(left.is_empty(), "left {left:?}");
 }
 
+/// A run's outputs land together or not at all (issue 25, item 8): a plot
+/// that cannot be written took the rows file and the first SVG with it
+/// before; and the plot folder is made only when its plots are ready, so an
+/// interrupted envelope leaves no empty folder.
+#[test]
+fn a_failing_or_interrupted_plot_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let envelope = common::write_file(
+        dir.path(),
+        "small.toml",
+        "name = \"small\"\nvehicle = \"booster\"\nscenario = \"S2\"\ndampers = [\"mr\"]\n\
+         duration_s = 1.0\nengine = \"reduced\"\n\
+         [x]\ninput = \"slope_deg\"\nfrom = 0.0\nto = 10.0\nsteps = 2\n\
+         [y]\ninput = \"drift_mps\"\nfrom = 0.0\nto = 1.0\nsteps = 2\n\
+         [boundary]\nalong = \"x\"\niterations = 1\n",
+    );
+    // The second of the four maps cannot be written: a folder has its name.
+    let plots = dir.path().join("plots");
+    std::fs::create_dir_all(plots.join("envelope-small-spring.svg")).unwrap();
+    let rows = dir.path().join("rows.csv");
+    let out = touchdown(&[
+        "envelope",
+        "--envelope",
+        &envelope,
+        "--rows",
+        rows.to_str().unwrap(),
+        "--plot",
+        plots.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!rows.exists(), "the rows file was left");
+    let left: Vec<_> = std::fs::read_dir(&plots)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(left, ["envelope-small-spring.svg"], "plots left");
+    // A campaign's rows and Arrow file: both or neither.
+    std::fs::create_dir(dir.path().join("taken.arrow")).unwrap();
+    let out = touchdown(&[
+        "batch",
+        "--campaign",
+        "dispersed-s2",
+        "--samples",
+        "4",
+        "-q",
+        "--rows",
+        rows.to_str().unwrap(),
+        "--arrow",
+        dir.path().join("taken.arrow").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!rows.exists(), "the rows file was left");
+
+    // Interrupted while landing: no plot folder made yet, nothing left.
+    let work = tempfile::tempdir().unwrap();
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(["envelope", "--envelope", "slope-drift", "--threads", "1"])
+        .args(["--plot", "maps/today", "--rows", "rows.csv", "-q"])
+        .current_dir(work.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the envelope finished in 1.5 s"
+    );
+    assert!(
+        !work.path().join("maps").exists(),
+        "the plot folder was made before its plots"
+    );
+    std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert_eq!(child.wait().unwrap().code(), Some(130));
+    let left: Vec<_> = std::fs::read_dir(work.path()).unwrap().flatten().collect();
+    assert!(left.is_empty(), "left {left:?}");
+}
+
 /// A disk that fills while an output is written (a 64 KiB tmpfs; mounting
 /// one needs root, which CI has): the error says so, and nothing is left.
 #[cfg(target_os = "linux")]

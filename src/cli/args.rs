@@ -580,13 +580,15 @@ impl RowFiles {
     }
 
     pub(crate) fn write(&self, rows: &[campaign::LandingRow]) -> Result<(), Error> {
+        // Both files or neither.
+        let mut staged = sink::Staged::default();
         if let Some(path) = &self.rows {
-            sink::write_atomic(path, sink::csv::campaign_rows(rows).as_bytes())?;
+            staged.add(path, sink::csv::campaign_rows(rows).as_bytes())?;
         }
         if let Some(path) = &self.arrow {
-            sink::write_atomic(path, &sink::arrow::campaign_rows(rows)?)?;
+            staged.add(path, &sink::arrow::campaign_rows(rows)?)?;
         }
-        Ok(())
+        staged.commit().map(drop)
     }
 }
 

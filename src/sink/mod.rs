@@ -35,6 +35,81 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
     tmp.persist()
 }
 
+/// A run's outputs, each written whole into a temporary beside it and all
+/// put in place together by [`Staged::commit`]: an error on the way (a file
+/// that cannot be written, a plot that fails) or an interrupt leaves none
+/// of them, not the first few. A folder made for them is removed again if
+/// nothing was put into it.
+#[derive(Debug, Default)]
+pub struct Staged {
+    files: Vec<Temporary>,
+    made: Vec<PathBuf>,
+}
+
+impl Staged {
+    /// Make folder `dir` for outputs to come (kept only if one lands in it).
+    pub fn folder(&mut self, dir: &Path) -> Result<(), Error> {
+        // The folders made here, outermost first.
+        let missing: Vec<PathBuf> = dir
+            .ancestors()
+            .take_while(|a| !a.as_os_str().is_empty() && !a.is_dir())
+            .map(Path::to_path_buf)
+            .collect();
+        std::fs::create_dir_all(dir).map_err(|source| Error::Write {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        self.made.extend(missing.into_iter().rev());
+        Ok(())
+    }
+
+    /// Write `contents` for `path`, not yet in place.
+    pub fn add(&mut self, path: &Path, contents: &[u8]) -> Result<(), Error> {
+        let (tmp, mut file) = Temporary::beside(path)?;
+        file.write_all(contents).map_err(|source| Error::Write {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        tmp.sync(&file)?;
+        self.files.push(tmp);
+        Ok(())
+    }
+
+    /// Put every output in place, in the order added: their paths.
+    pub fn commit(mut self) -> Result<Vec<PathBuf>, Error> {
+        let mut placed = Vec::with_capacity(self.files.len());
+        for tmp in std::mem::take(&mut self.files) {
+            placed.push(tmp.target().to_path_buf());
+            tmp.persist()?;
+        }
+        self.made.clear();
+        Ok(placed)
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        // The temporaries remove themselves; then the folders made for
+        // them, if empty (remove_dir refuses a folder with anything in it).
+        self.files.clear();
+        for dir in self.made.iter().rev() {
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
+}
+
+/// Fail early, before long work, if folder `dir` (made later, when its
+/// outputs are ready) cannot be one: something else already has its name.
+pub fn check_folder(dir: &Path, flag: &str) -> Result<(), Error> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(Error::Usage(format!(
+            "{flag} {}: a file has that name; {flag} takes a folder (made if missing)",
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
 /// The folder `path` goes into (`.` for a bare file name).
 pub(crate) fn folder(path: &Path) -> PathBuf {
     match path.parent() {

@@ -368,10 +368,9 @@ fn land_3d(r: &LandReport) -> String {
                 .map_or("-".into(), |v| match v.hull_contact_s {
                     Some(t) => format!("{t}"),
                     None if v.hull_modelled => "no".into(),
-                    None if v.min_base_clearance_m < 0.0 => format!(
-                        "not modelled; base {:.2} m in",
-                        -v.min_base_clearance_m
-                    ),
+                    None if v.min_base_clearance_m < 0.0 => {
+                        format!("not modelled; base {:.2} m in", -v.min_base_clearance_m)
+                    }
                     None => "not modelled".into(),
                 })
         }),

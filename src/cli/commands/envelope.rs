@@ -21,10 +21,7 @@ pub fn run(args: &EnvelopeArgs) -> Result<bool, Error> {
         sink::check_writable(path)?;
     }
     if let Some(dir) = &args.plot {
-        std::fs::create_dir_all(dir).map_err(|source| Error::Write {
-            path: dir.clone(),
-            source,
-        })?;
+        sink::check_folder(dir, "--plot")?;
     }
     let rows = if args.merge.is_empty() {
         let lines = e.envelope.axes().1.steps;
@@ -62,14 +59,20 @@ pub fn run(args: &EnvelopeArgs) -> Result<bool, Error> {
             .collect::<Result<Vec<_>, Error>>()?;
         envelope::merge(&e, parts)?
     };
+    // The rows and the plots land together or not at all.
+    let mut staged = sink::Staged::default();
     if let Some(path) = &args.rows {
-        sink::write_atomic(path, sink::csv::envelope_rows(&rows).as_bytes())?;
+        staged.add(path, sink::csv::envelope_rows(&rows).as_bytes())?;
     }
     let report = EnvelopeReport::new(&e, &rows);
     if let Some(dir) = &args.plot {
+        staged.folder(dir)?;
         for (name, svg) in sink::plot::envelope_maps(&report)? {
-            let path = dir.join(name);
-            sink::write_atomic(&path, svg.as_bytes())?;
+            staged.add(&dir.join(name), svg.as_bytes())?;
+        }
+    }
+    for path in staged.commit()? {
+        if args.plot.as_ref().is_some_and(|dir| path.starts_with(dir)) {
             eprintln!("{}", path.display());
         }
     }

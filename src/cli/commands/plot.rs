@@ -14,14 +14,15 @@ pub fn run(args: &PlotArgs) -> Result<(), Error> {
         .as_ref()
         .map(|p| campaign::shard::read_rows(p))
         .transpose()?;
-    std::fs::create_dir_all(&args.out).map_err(|source| Error::Write {
-        path: args.out.clone(),
-        source,
-    })?;
+    sink::check_folder(&args.out, "--out")?;
     let figures = sink::plot::figures(&vehicle, &scenario, rows.as_deref())?;
+    // Every figure or none.
+    let mut staged = sink::Staged::default();
+    staged.folder(&args.out)?;
     for (name, svg) in &figures {
-        let path = args.out.join(name);
-        sink::write_atomic(&path, svg.as_bytes())?;
+        staged.add(&args.out.join(name), svg.as_bytes())?;
+    }
+    for path in staged.commit()? {
         println!("{}", path.display());
     }
     Ok(())
