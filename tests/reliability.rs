@@ -553,6 +553,38 @@ fn an_interrupted_run_leaves_nothing_behind() {
     assert!(left.is_empty(), "left {left:?}");
 }
 
+/// Under an address-space limit (`ulimit -v`, 1 GiB) a long landing is
+/// refused before it starts, naming the limit (issue 25, item 8: it passed
+/// the check, which read only free memory, and aborted an allocation with
+/// exit 134); a short one still lands.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_landing_past_the_address_space_limit_is_refused() {
+    let bin = env!("CARGO_BIN_EXE_touchdown");
+    let limited = |duration: &str| {
+        std::process::Command::new("sh")
+            .arg("-c")
+            .arg(format!(
+                "ulimit -v 1048576 && exec {bin} land --duration {duration} --no-rrd"
+            ))
+            .output()
+            .unwrap()
+    };
+    let long = limited("600");
+    let err = String::from_utf8_lossy(&long.stderr);
+    assert_eq!(long.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("address-space limit, ulimit -v") && err.contains("--duration"),
+        "{err}"
+    );
+    let short = limited("3");
+    assert!(
+        short.status.success(),
+        "{}",
+        String::from_utf8_lossy(&short.stderr)
+    );
+}
+
 /// A run's outputs land together or not at all (issue 25, item 8): a plot
 /// that cannot be written took the rows file and the first SVG with it
 /// before; and the plot folder is made only when its plots are ready, so an

@@ -20,16 +20,49 @@ pub const OVERHEAD_1DOF: f64 = 6.5;
 /// machine says: Linux's `MemAvailable`; elsewhere nothing is refused).
 pub fn check_fits(samples: usize, bytes_per_sample: usize, overhead: f64) -> Result<(), Error> {
     let needed = samples as f64 * bytes_per_sample as f64 * overhead;
-    match available_bytes() {
-        Some(free) if needed > free as f64 => Err(Error::Usage(format!(
+    let refuse = |what: String| {
+        Err(Error::Usage(format!(
             "--duration / sim.duration_s over --dt / sim.dt_s is {samples} samples, which \
-             would need about {} of memory, and this machine has {} free: shorten the \
-             duration (a landing settles in seconds) or coarsen the step",
-            bytes(needed),
-            bytes(free as f64)
-        ))),
-        _ => Ok(()),
+             would need about {} of memory, and {what}: shorten the duration (a landing \
+             settles in seconds) or coarsen the step",
+            bytes(needed)
+        )))
+    };
+    if let Some(free) = available_bytes().filter(|&free| needed > free as f64) {
+        return refuse(format!("this machine has {} free", bytes(free as f64)));
     }
+    // An address-space limit (`ulimit -v`) fails an allocation long before
+    // the machine runs out: the process would abort (exit 134) mid-run.
+    if let Some(left) = address_space_left().filter(|&left| needed > left as f64) {
+        return refuse(format!(
+            "this process may map only {} more (its address-space limit, ulimit -v)",
+            bytes(left as f64)
+        ));
+    }
+    Ok(())
+}
+
+/// What the address-space limit (RLIMIT_AS, `ulimit -v`) leaves this
+/// process to map (bytes): the soft limit less what it has mapped now;
+/// None without a limit or off Linux.
+fn address_space_left() -> Option<u64> {
+    let limits = std::fs::read_to_string("/proc/self/limits").ok()?;
+    let soft = limits
+        .lines()
+        .find_map(|l| l.strip_prefix("Max address space"))?
+        .split_whitespace()
+        .next()?
+        .parse::<u64>()
+        .ok()?; // "unlimited" does not parse
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let mapped_kib: u64 = status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmSize:"))?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()?;
+    Some(soft.saturating_sub(mapped_kib * 1024))
 }
 
 /// A size in GB or MB, as `free` prints it.

@@ -398,7 +398,9 @@ impl ThreeDModel {
     /// Refuse `landings` landings of this model if their frames would not
     /// fit in the memory free now.
     pub fn check_memory(&self, landings: usize) -> Result<(), Error> {
-        let frame = std::mem::size_of::<Frame>() + self.legs() * std::mem::size_of::<LegFrame>();
+        // Up to four legs live in the sample; more go on the heap, all.
+        let spilled = if self.legs() > 4 { self.legs() } else { 0 };
+        let frame = std::mem::size_of::<Frame>() + spilled * std::mem::size_of::<LegFrame>();
         use crate::model::memory::{OVERHEAD_3D, check_fits};
         check_fits(self.steps + 1, landings * frame, OVERHEAD_3D)
     }
