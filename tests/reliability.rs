@@ -585,6 +585,54 @@ fn a_landing_past_the_address_space_limit_is_refused() {
     );
 }
 
+/// Long work says how long before it starts, on stderr even with -q
+/// (issue 25, item 9: a 10^8-sample batch started silently); short work
+/// says nothing.
+#[test]
+fn long_work_says_how_long_first() {
+    use std::io::BufRead;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args([
+            "batch",
+            "--campaign",
+            "dispersed-s2",
+            "--samples",
+            "100000000",
+            "-q",
+        ])
+        .args(["--rows", "/dev/null", "--threads", "2"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufReader::new(child.stderr.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    // 2 x 10^8 landings of 3,000 steps at ~10 ns: about 50 min on 2.
+    assert!(
+        line.starts_with("batch dispersed-s2: 200000000 landings, about ")
+            && line.contains("on 2 threads")
+            && line.contains("--shard"),
+        "{line}"
+    );
+    let short = touchdown(&[
+        "batch",
+        "--campaign",
+        "dispersed-s2",
+        "--samples",
+        "50",
+        "-q",
+    ]);
+    assert!(
+        short.status.success() && short.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&short.stderr)
+    );
+}
+
 /// A run's outputs land together or not at all (issue 25, item 8): a plot
 /// that cannot be written took the rows file and the first SVG with it
 /// before; and the plot folder is made only when its plots are ready, so an

@@ -5,6 +5,7 @@
 //! - [`three_d`]: a rigid booster on N prismatic legs, reduced coordinates,
 //!   implicit contact and friction.
 
+pub mod estimate;
 pub mod memory;
 pub mod one_dof;
 pub mod three_d;

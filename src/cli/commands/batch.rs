@@ -4,6 +4,8 @@ use crate::campaign::{self, shard::Shard, summary};
 use crate::description::Campaign;
 use crate::error::Error;
 use crate::model::ModelKind;
+use crate::model::one_dof::OneDofLanding;
+use crate::model::three_d::ThreeDModel;
 use crate::sink;
 
 use crate::cli::args::{BatchArgs, CLI, ThreeDWay};
@@ -56,6 +58,21 @@ pub fn run(args: &BatchArgs) -> Result<bool, Error> {
     }
     args.outputs.check(&args.output)?;
     let landings = samples.len() * c.campaign.dampers.len();
+    let each = match c.campaign.model {
+        ModelKind::OneDof => {
+            crate::model::estimate::one_dof(OneDofLanding::new(&c.vehicle, &c.scenario).model.steps)
+        }
+        ModelKind::ThreeD => {
+            crate::model::estimate::three_d(&ThreeDModel::resolved(&c.vehicle, &c.scenario)?)
+        }
+    };
+    crate::model::estimate::say(
+        &format!("batch {}", c.campaign.name),
+        landings,
+        each,
+        crate::model::estimate::threads(args.workers.threads),
+        "fewer --samples, or --shard over several machines",
+    );
     let bar = progress_bar(samples.len() as u64, args.workers.quiet);
     let started = std::time::Instant::now();
     let tick = |n: usize| bar.inc(n as u64);

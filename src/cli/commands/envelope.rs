@@ -4,6 +4,7 @@
 use crate::campaign::shard::Shard;
 use crate::description::envelope::Envelope;
 use crate::error::Error;
+use crate::model::three_d::ThreeDModel;
 use crate::sink;
 use crate::study::envelope::{self, EnvelopeReport};
 
@@ -34,6 +35,19 @@ pub fn run(args: &EnvelopeArgs) -> Result<bool, Error> {
             )));
         }
         let tasks = envelope::task_count(&e, mine.clone());
+        // Each line lands its cells and its bisections' probes.
+        let (along, _) = e.envelope.axes();
+        let landings = tasks * (along.steps + e.envelope.boundary.iterations);
+        crate::model::estimate::say(
+            &format!("envelope {}", e.envelope.name),
+            landings,
+            {
+                let (vehicle, scenario) = e.at(e.envelope.x.from, e.envelope.y.from);
+                crate::model::estimate::three_d(&ThreeDModel::resolved(&vehicle, &scenario)?)
+            },
+            crate::model::estimate::threads(args.workers.threads),
+            "fewer steps or iterations, a shorter duration_s, or --shard over several machines",
+        );
         let bar = progress_bar_of(tasks as u64, "lines x laws", args.workers.quiet);
         let started = std::time::Instant::now();
         let tick = |n: usize| bar.inc(n as u64);

@@ -1,6 +1,7 @@
 //! `touchdown land`: one scenario, one or more laws, 1-DOF or 3D.
 
 use crate::error::Error;
+use crate::model::estimate;
 use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::{self, Frame, ThreeDModel};
 use crate::model::{LandingRun, ModelKind};
@@ -25,6 +26,13 @@ pub fn run(args: &LandArgs) -> Result<bool, Error> {
                 landing.check_stable(&vehicle.damper, kind)?;
             }
             landing.check_memory(kinds.len())?;
+            estimate::say(
+                "land",
+                kinds.len(),
+                estimate::one_dof(landing.model.steps),
+                1,
+                "a shorter --duration or a coarser --dt",
+            );
             let (runs, traces): (Vec<LandingRun>, Vec<Trace>) = kinds
                 .iter()
                 .map(|&kind| landing.run_traced(&vehicle.damper, kind))
@@ -60,6 +68,13 @@ pub fn run(args: &LandArgs) -> Result<bool, Error> {
         ModelKind::ThreeD => {
             let model = ThreeDModel::resolved(&vehicle, &scenario)?;
             model.check_memory(kinds.len())?;
+            estimate::say(
+                "land",
+                kinds.len(),
+                estimate::three_d(&model),
+                1,
+                "a shorter --duration, a coarser --dt or heightfield spacing_m",
+            );
             let (runs, frames): (Vec<LandingRun>, Vec<Vec<Frame>>) = kinds
                 .iter()
                 .map(|&kind| three_d::land(&model, &vehicle.damper, kind))

@@ -1,0 +1,153 @@
+//! How long a landing takes to compute, from its step count and what a
+//! step costs on the model and engine it runs on: said on stderr (even with
+//! `--quiet`) before work that will take more than ten seconds starts, so
+//! that a run of hours is not begun by mistake.
+//!
+//! The costs are this project's measurements on a 2-core VM
+//! (docs/guide/speed.md): an estimate, good to a factor of two on another
+//! machine, and an upper bound for a 3D landing run until decided (it stops
+//! once upright or tipped, most within seconds).
+
+use super::three_d::ThreeDModel;
+use super::three_d::ground::Base;
+use crate::description::EngineKind;
+
+/// One 1-DOF step: the step map's 7 ns (the study's laws); the laws
+/// without a map run the stages, 48 ns, and a yielding device more.
+const ONE_DOF_STEP_S: f64 = 1e-8;
+/// One physics step of a four-legged vehicle, the rest scaling with the
+/// legs: the reduced step's 8 ms and Rapier's 23 ms a 3 s landing.
+const REDUCED_STEP_S: f64 = 3e-6;
+const RAPIER_STEP_S: f64 = 8e-6;
+/// A foot's heightfield query, per triangle it looks through (1.5 us for
+/// 18 to 32 of them).
+const TRIANGLE_S: f64 = 6e-8;
+/// Under this a run is not worth a word.
+const SAY_PAST_S: f64 = 10.0;
+
+/// The CPU time of one landing (s), and whether it is an upper bound.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    pub cpu_s: f64,
+    pub at_most: bool,
+}
+
+/// A 1-DOF landing of `steps` steps.
+pub fn one_dof(steps: usize) -> Estimate {
+    Estimate {
+        cpu_s: steps as f64 * ONE_DOF_STEP_S,
+        at_most: false,
+    }
+}
+
+/// A 3D landing of `model`, its heightfield's queries included.
+pub fn three_d(model: &ThreeDModel) -> Estimate {
+    let legs = model.legs() as f64;
+    let step = match model.engine {
+        EngineKind::Reduced => REDUCED_STEP_S,
+        EngineKind::Rapier => RAPIER_STEP_S,
+    } * legs
+        / 4.0;
+    // The triangles under a foot's reach: the cost grows as (foot radius
+    // / grid spacing)^2.
+    let triangles = match &model.terrain.base {
+        Base::Heightfield(grid) => {
+            let reach = model.foot_radius_m + model.reach_m(0.0);
+            2.0 * std::f64::consts::PI * (reach / grid.source.spacing_m).powi(2)
+        }
+        Base::Plane(_) => 0.0,
+    };
+    let physics_steps = model.steps as f64 * model.substeps as f64;
+    Estimate {
+        cpu_s: physics_steps * (step + legs * triangles * TRIANGLE_S),
+        at_most: model.until_decided,
+    }
+}
+
+/// Say on stderr how long `landings` landings of `each` will take on
+/// `threads` threads, when it is more than ten seconds: the line names
+/// `what` and the way to shorten it.
+pub fn say(what: &str, landings: usize, each: Estimate, threads: usize, shorten: &str) {
+    let threads = threads.clamp(1, landings.max(1));
+    let wall = each.cpu_s * landings as f64 / threads as f64;
+    if wall < SAY_PAST_S {
+        return;
+    }
+    let about = if each.at_most {
+        "at most about"
+    } else {
+        "about"
+    };
+    let landings = if landings == 1 {
+        "one landing".to_string()
+    } else {
+        format!("{landings} landings")
+    };
+    eprintln!(
+        "{what}: {landings}, {about} {} on {threads} thread{} (estimated from the steps; {shorten} to shorten it)",
+        duration(wall),
+        if threads == 1 { "" } else { "s" }
+    );
+}
+
+/// Threads a run uses: `--threads`, else one per core.
+pub fn threads(flag: Option<usize>) -> usize {
+    flag.unwrap_or_else(rayon::current_num_threads)
+}
+
+/// A duration as a person says it: 40 s, 12 min, 3.5 h, 9 days.
+pub fn duration(s: f64) -> String {
+    if s < 90.0 {
+        format!("{s:.0} s")
+    } else if s < 5400.0 {
+        format!("{:.0} min", s / 60.0)
+    } else if s < 172_800.0 {
+        format!("{:.1} h", s / 3600.0)
+    } else {
+        format!("{:.0} days", s / 86_400.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A heightfield's share grows as (foot reach / spacing)^2: halving
+    /// the spacing quadruples it.
+    #[test]
+    fn a_finer_heightfield_costs_the_square() {
+        use crate::description::terrain::Heightfield;
+        use crate::description::{Scenario, Vehicle};
+        use std::sync::Arc;
+        let booster = Vehicle::load("booster").unwrap();
+        let cost = |spacing: f64| {
+            let mut s = Scenario::nominal();
+            s.sim.duration_s = Some(3.0);
+            let n = (12.0 / spacing) as usize;
+            s.terrain.heightfield = Some("flat".into());
+            s.terrain.grid = Some(Arc::new(Heightfield {
+                spacing_m: spacing,
+                origin_m: Some([-6.0, -6.0]),
+                heights_m: vec![vec![0.0; n]; n],
+            }));
+            three_d(&ThreeDModel::resolved(&booster, &s).unwrap()).cpu_s
+        };
+        let plane = {
+            let mut s = Scenario::nominal();
+            s.sim.duration_s = Some(3.0);
+            three_d(&ThreeDModel::resolved(&booster, &s).unwrap()).cpu_s
+        };
+        let (coarse, fine) = (cost(0.1) - plane, cost(0.05) - plane);
+        assert!((fine / coarse - 4.0).abs() < 1e-9, "{coarse} {fine}");
+        // The booster's 3 s landing on the plane: 3,000 steps at 8 us.
+        assert!((plane - 0.024).abs() < 1e-9, "{plane}");
+    }
+
+    #[test]
+    fn durations_read_as_people_say_them() {
+        assert_eq!(duration(40.2), "40 s");
+        assert_eq!(duration(720.0), "12 min");
+        assert_eq!(duration(12_600.0), "3.5 h");
+        assert_eq!(duration(9.0 * 86_400.0), "9 days");
+    }
+}
