@@ -390,12 +390,15 @@ impl RecordingArgs {
         }
         let mut name = format!("{}-{model}", scenario.id);
         if !scenario.overrides.is_empty() {
-            use std::hash::{Hash, Hasher};
-            let mut h = std::collections::hash_map::DefaultHasher::new();
-            serde_json::to_string(scenario)
-                .expect("reports serialise")
-                .hash(&mut h);
-            name.push_str(&format!("-{:08x}", h.finish() as u32));
+            // A fixed algorithm (std's DefaultHasher may change between
+            // releases): the same flags name the same file on any build.
+            use sha2::{Digest, Sha256};
+            let json = serde_json::to_string(scenario).expect("reports serialise");
+            let digest = Sha256::digest(json.as_bytes());
+            name.push('-');
+            for byte in &digest[..4] {
+                name.push_str(&format!("{byte:02x}"));
+            }
         }
         let dir = PathBuf::from("out");
         if dir.exists() && !dir.is_dir() {
