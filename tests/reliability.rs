@@ -307,7 +307,8 @@ proptest::proptest! {
     /// Random vehicles, dampers and scenarios inside the documented
     /// ranges, at the default step or finer: each landing is refused with
     /// a reason (a step limit) or is a landing, every figure finite and the
-    /// 3D books within 1% (`LandingRun::problems` empty). Masses,
+    /// 3D books within 1% (`LandingRun::problems` empty), and in 3D the
+    /// same figures on flat ground raised by any height. Masses,
     /// stiffnesses and coefficients are drawn log-uniform; 0.5 s of landing
     /// keeps a case short (400 cases measured, 64 run). Left out: bodies
     /// lighter than their feet (under 10 kg a leg against 50 kg feet),
@@ -332,6 +333,7 @@ proptest::proptest! {
         tilt in 0.0f64..60.0,
         mu in 0.0f64..2.0,
         log_dt in -4.0f64..-3.0,
+        raise in -100.0f64..1e4,
     ) {
         use touchdown::damper::DamperKind;
         use touchdown::description::{EngineKind, GroundModel, Scenario, Vehicle};
@@ -364,6 +366,61 @@ proptest::proptest! {
                 if let Ok(model) = ThreeDModel::new(&v, &s, GroundModel::Contact, mu) {
                     let (run, _) = land(&model, &v.damper, kind);
                     proptest::prop_assert!(run.problems().is_empty(), "3D {engine} {kind:?}: {:?}", run.problems());
+                }
+                // The same ground raised by any height moves no figure (the
+                // books' datum: issue 25, item 1): a flat grid at 0 and at
+                // `raise`, wide enough for 0.5 s at 100 m/s, under the MR law.
+                if kind == DamperKind::Mr {
+                    let on_flat = |z: f64| {
+                        let mut at = s.clone();
+                        at.terrain.heightfield = Some(format!("flat at {z} m"));
+                        at.terrain.grid = Some(std::sync::Arc::new(
+                            touchdown::description::terrain::Heightfield {
+                                spacing_m: 5.0,
+                                origin_m: Some([-100.0, -100.0]),
+                                heights_m: vec![vec![z; 41]; 41],
+                            },
+                        ));
+                        ThreeDModel::new(&v, &at, GroundModel::Contact, mu)
+                            .map(|m| land(&m, &v.damper, kind).0)
+                    };
+                    if let (Ok(low), Ok(high)) = (on_flat(0.0), on_flat(raise)) {
+                        proptest::prop_assert!(high.problems().is_empty(), "3D {engine} at {raise} m: {:?}", high.problems());
+                        // Rounding is not translation-invariant: at 1e4 m a
+                        // position carries 2e-12 m, which friction's stick and
+                        // slip can grow to 6e-9 m (the reduced step) or move a
+                        // switch a step (Rapier, 1.5e-4 measured); a datum in
+                        // the physics shows at the percent level (1325% was
+                        // the books' before).
+                        let tolerance = if engine == EngineKind::Rapier { 1e-2 } else { 1e-5 };
+                        // Each figure against the landing's largest (a leg
+                        // barely loaded is judged on the landing's scale),
+                        // and under the leg's weight or a millimetre, rounding.
+                        let weight = v.leg.mass_kg * 9.81;
+                        let largest = |f: fn(&touchdown::metrics::LegMetrics) -> f64| {
+                            high.legs.iter().chain(&low.legs).map(|l| f(l).abs()).fold(0.0, f64::max)
+                        };
+                        let scales = [
+                            largest(|l| l.peak_spring_n).max(weight),
+                            largest(|l| l.peak_total_n).max(weight),
+                            largest(|l| l.max_stroke_m).max(1e-3),
+                        ];
+                        for (i, (a, b)) in high.legs.iter().zip(&low.legs).enumerate() {
+                            for ((what, x, y), scale) in [
+                                ("peak spring", a.peak_spring_n, b.peak_spring_n),
+                                ("peak total", a.peak_total_n, b.peak_total_n),
+                                ("stroke", a.max_stroke_m, b.max_stroke_m),
+                            ]
+                            .into_iter()
+                            .zip(scales)
+                            {
+                                proptest::prop_assert!(
+                                    (x - y).abs() <= tolerance * scale,
+                                    "3D {engine}, ground at {raise} m, leg {i}: {what} {x} against {y}"
+                                );
+                            }
+                        }
+                    }
                 }
             }
         }
