@@ -19,9 +19,13 @@ const ONE_DOF_STEP_S: f64 = 1e-8;
 /// legs: the reduced step's 8 ms and Rapier's 23 ms a 3 s landing.
 const REDUCED_STEP_S: f64 = 3e-6;
 const RAPIER_STEP_S: f64 = 8e-6;
-/// A foot's heightfield query, per triangle it looks through (1.5 us for
-/// 18 to 32 of them).
-const TRIANGLE_S: f64 = 6e-8;
+/// A foot's heightfield query on the reduced step, per cell it looks into
+/// (the pyramid's: a few on flat ground at any spacing, 0.6 / spacing on a
+/// 12 deg slope), and on Rapier, whose narrow phase meets every triangle
+/// within the foot's reach, per triangle (3 min for a 3 s landing of both
+/// laws on a 1 cm grid: 0.9 us each).
+const REDUCED_CELL_S: f64 = 1.2e-7;
+const RAPIER_TRIANGLE_S: f64 = 9e-7;
 /// Under this a run is not worth a word.
 const SAY_PAST_S: f64 = 10.0;
 
@@ -48,18 +52,25 @@ pub fn three_d(model: &ThreeDModel) -> Estimate {
         EngineKind::Rapier => RAPIER_STEP_S,
     } * legs
         / 4.0;
-    // The triangles under a foot's reach: the cost grows as (foot radius
-    // / grid spacing)^2.
-    let triangles = match &model.terrain.base {
+    // A foot's query on a heightfield: on Rapier every triangle under its
+    // reach, growing as (foot radius / spacing)^2; on the reduced step the
+    // cells its pyramid descends to, as 1 / spacing at most.
+    let query = match &model.terrain.base {
         Base::Heightfield(grid) => {
+            let spacing = grid.source.spacing_m;
             let reach = model.foot_radius_m + model.reach_m(0.0);
-            2.0 * std::f64::consts::PI * (reach / grid.source.spacing_m).powi(2)
+            match model.engine {
+                EngineKind::Rapier => {
+                    2.0 * std::f64::consts::PI * (reach / spacing).powi(2) * RAPIER_TRIANGLE_S
+                }
+                EngineKind::Reduced => (4.0 + 2.0 * reach / spacing) * REDUCED_CELL_S,
+            }
         }
         Base::Plane(_) => 0.0,
     };
     let physics_steps = model.steps as f64 * model.substeps as f64;
     Estimate {
-        cpu_s: physics_steps * (step + legs * triangles * TRIANGLE_S),
+        cpu_s: physics_steps * (step + legs * query),
         at_most: model.until_decided,
     }
 }
@@ -112,8 +123,8 @@ pub fn duration(s: f64) -> String {
 mod tests {
     use super::*;
 
-    /// A heightfield's share grows as (foot reach / spacing)^2: halving
-    /// the spacing quadruples it.
+    /// On Rapier a heightfield's share grows as (foot reach / spacing)^2:
+    /// halving the spacing quadruples it.
     #[test]
     fn a_finer_heightfield_costs_the_square() {
         use crate::description::terrain::Heightfield;

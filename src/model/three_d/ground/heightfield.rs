@@ -3,12 +3,14 @@
 //! foot's centre. That nearest point gives the foot's contact point, its
 //! depth and its normal in one query, and the normal turns smoothly as a
 //! foot rolls over a ridge or an edge between cells (the set of points at
-//! a foot's radius from the ground is smooth where the ground is not).
+//! a foot's radius from the ground is smooth where the ground is not). The
+//! query descends a pyramid of block heights rather than visiting every
+//! cell under the foot, so a finer grid costs a foot little more.
 
 use super::Touch;
 use crate::description::terrain;
 use parry3d_f64::math::{Pose, Rotation, Vector};
-use parry3d_f64::query::PointQuery;
+use parry3d_f64::query::{PointProjection, PointQuery};
 use parry3d_f64::shape::{HeightField, SharedShape};
 use parry3d_f64::utils::Array2;
 use std::sync::Arc;
@@ -25,6 +27,59 @@ pub struct HeightMap {
     pub extent: [f64; 4],
     /// The file it was built from.
     pub source: Arc<terrain::Heightfield>,
+    /// The grid's heights, least and most, over blocks of 2^k cells: what
+    /// lets a foot's query skip every block out of its reach.
+    pyramid: Arc<Pyramid>,
+}
+
+/// Least and most height over blocks of cells, level k's blocks 2^k cells
+/// on a side; the top level is one block.
+#[derive(Debug)]
+struct Pyramid {
+    levels: Vec<Level>,
+}
+
+#[derive(Debug)]
+struct Level {
+    /// Blocks along parry's i (rows, its z) and j (columns, its x).
+    rows: usize,
+    cols: usize,
+    /// Per block, row-major.
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl Pyramid {
+    fn new(field: &HeightField) -> Pyramid {
+        let h = field.heights();
+        let (rows, cols) = (h.nrows() - 1, h.ncols() - 1);
+        let mut lo = Vec::with_capacity(rows * cols);
+        let mut hi = Vec::with_capacity(rows * cols);
+        for i in 0..rows {
+            for j in 0..cols {
+                let corners = [h[(i, j)], h[(i + 1, j)], h[(i, j + 1)], h[(i + 1, j + 1)]];
+                lo.push(corners.into_iter().fold(f64::INFINITY, f64::min));
+                hi.push(corners.into_iter().fold(f64::NEG_INFINITY, f64::max));
+            }
+        }
+        let mut levels = vec![Level { rows, cols, lo, hi }];
+        while let Some(below) = levels.last().filter(|l| l.rows > 1 || l.cols > 1) {
+            let (rows, cols) = (below.rows.div_ceil(2), below.cols.div_ceil(2));
+            let (mut lo, mut hi) = (
+                vec![f64::INFINITY; rows * cols],
+                vec![f64::NEG_INFINITY; rows * cols],
+            );
+            for i in 0..below.rows {
+                for j in 0..below.cols {
+                    let (from, to) = (i * below.cols + j, (i / 2) * cols + j / 2);
+                    lo[to] = lo[to].min(below.lo[from]);
+                    hi[to] = hi[to].max(below.hi[from]);
+                }
+            }
+            levels.push(Level { rows, cols, lo, hi });
+        }
+        Pyramid { levels }
+    }
 }
 
 impl PartialEq for HeightMap {
@@ -42,12 +97,77 @@ impl HeightMap {
         // (world y), column-major: exactly the file's rows laid end to end.
         let heights = Array2::new(nx, ny, source.heights_m.concat());
         let scale = Vector::new(extent[3] - extent[2], 1.0, extent[1] - extent[0]);
+        let field = HeightField::new(heights, scale);
         HeightMap {
-            field: Arc::new(HeightField::new(heights, scale)),
+            pyramid: Arc::new(Pyramid::new(&field)),
+            field: Arc::new(field),
             centre,
             extent,
             source,
         }
+    }
+
+    /// The point of the grid nearest local point `c` within `max_dist`, and
+    /// how many cells were looked into. parry's own query looks into every
+    /// cell within `max_dist` of `c` across, (2 max_dist / spacing)^2 of
+    /// them; this one descends the pyramid nearest block first and skips
+    /// every block farther than the nearest point found so far, so that on
+    /// smooth ground its cost does not grow as the grid gets finer. Each
+    /// cell's two triangles are parry's, and so is the projection on them.
+    fn nearest(&self, c: Vector, max_dist: f64) -> (Option<PointProjection>, usize) {
+        let f = &*self.field;
+        let (width, depth) = (f.cell_width(), f.cell_height());
+        let (x0, z0) = (f.x_at(0), f.z_at(0));
+        let top = self.pyramid.levels.len() - 1;
+        // Squared distance from c to block (level, i, j)'s box.
+        let bound = |level: usize, i: usize, j: usize| {
+            let l = &self.pyramid.levels[level];
+            let k = l.cols * i + j;
+            let size = (1usize << level) as f64;
+            let gap = |v: f64, from: f64, to: f64| (from - v).max(v - to).max(0.0);
+            let dx = gap(
+                c.x,
+                x0 + j as f64 * size * width,
+                x0 + (j + 1) as f64 * size * width,
+            );
+            let dz = gap(
+                c.z,
+                z0 + i as f64 * size * depth,
+                z0 + (i + 1) as f64 * size * depth,
+            );
+            let dy = gap(c.y, l.lo[k], l.hi[k]);
+            dx * dx + dy * dy + dz * dz
+        };
+        let mut best = (max_dist * max_dist, None);
+        let mut cells = 0;
+        let mut stack = vec![(top, 0, 0)];
+        while let Some((level, i, j)) = stack.pop() {
+            if bound(level, i, j) > best.0 {
+                continue;
+            }
+            if level == 0 {
+                cells += 1;
+                let (a, b) = f.triangles_at(i, j);
+                for t in [a, b].into_iter().flatten() {
+                    let p = t.project_local_point(c, false);
+                    let d2 = (c - p.point).length_squared();
+                    // As parry's: the first of equals, and one at max_dist.
+                    if d2 < best.0 || (best.1.is_none() && d2 == best.0) {
+                        best = (d2, Some(p));
+                    }
+                }
+                continue;
+            }
+            // The children nearest c last on the stack: visited first.
+            let below = &self.pyramid.levels[level - 1];
+            let mut children: Vec<(f64, usize, usize)> = (2 * i..(2 * i + 2).min(below.rows))
+                .flat_map(|ci| (2 * j..(2 * j + 2).min(below.cols)).map(move |cj| (ci, cj)))
+                .map(|(ci, cj)| (bound(level - 1, ci, cj), ci, cj))
+                .collect();
+            children.sort_by(|a, b| b.0.total_cmp(&a.0));
+            stack.extend(children.into_iter().map(|(_, ci, cj)| (level - 1, ci, cj)));
+        }
+        (best.1, cells)
     }
 
     /// The grid as a collider's shape, and where it sits: parry's frame in
@@ -104,10 +224,7 @@ impl HeightMap {
     /// The foot's centre must be over the grid ([`covers`](Self::covers)).
     pub fn touch(&self, centre: Vector, radius: f64, reach: f64) -> Touch {
         let c = self.local(centre);
-        let near = |max_dist: f64| {
-            self.field
-                .project_local_point_with_max_dist(c, false, max_dist)
-        };
+        let near = |max_dist: f64| self.nearest(c, max_dist).0;
         // Nothing within the foot's radius and reach: clear by more than the
         // reach, or sunk further than that below the ground (a soft ground
         // under a heavy foot), where the ground straight above is at most
@@ -166,6 +283,85 @@ pub(super) fn tangents(n: Vector) -> [Vector; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A grid `side` m square centred on the origin at `spacing`.
+    fn square(side: f64, spacing: f64, f: impl Fn(f64, f64) -> f64) -> HeightMap {
+        let n = (side / spacing).round() as usize + 1;
+        let at = |k: usize| -0.5 * side + k as f64 * spacing;
+        HeightMap::new(Arc::new(terrain::Heightfield {
+            spacing_m: spacing,
+            origin_m: Some([-0.5 * side, -0.5 * side]),
+            heights_m: (0..n)
+                .map(|j| (0..n).map(|i| f(at(i), at(j))).collect())
+                .collect(),
+        }))
+    }
+
+    /// The pyramid's nearest point is parry's own query's, over rough
+    /// ground, points above and below it and reaches short and long.
+    #[test]
+    fn the_pyramid_finds_what_parry_finds() {
+        let map = square(6.0, 0.25, |x, y| {
+            0.3 * (1.7 * x).sin() * (1.1 * y).cos() + 0.05 * ((13.0 * x * y).sin())
+        });
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut found = 0;
+        for _ in 0..3000 {
+            let p = Vector::new(6.4 * next() - 3.2, 6.4 * next() - 3.2, 1.6 * next() - 0.6);
+            let c = map.local(p);
+            for max_dist in [0.05, 0.35, 2.0] {
+                let ours = map.nearest(c, max_dist).0;
+                let theirs = map
+                    .field
+                    .project_local_point_with_max_dist(c, false, max_dist);
+                match (ours, theirs) {
+                    (None, None) => {}
+                    (Some(a), Some(b)) => {
+                        found += 1;
+                        let (da, db) = ((c - a.point).length(), (c - b.point).length());
+                        assert!((da - db).abs() <= 1e-12, "{p:?} {max_dist}: {da} vs {db}");
+                        assert!((a.point - b.point).length() <= 1e-9, "{p:?} {max_dist}");
+                    }
+                    (a, b) => panic!("{p:?} {max_dist}: {a:?} vs {b:?}"),
+                }
+            }
+        }
+        assert!(found > 3000, "{found}");
+    }
+
+    /// A foot resting on flat ground looks into the same few cells at any
+    /// spacing (parry's query: (2 x 0.35 / spacing)^2, 8 at 0.25 m and
+    /// 122,500 at 2 mm); on a 12 deg slope the cells grow as 1 / spacing,
+    /// not its square.
+    #[test]
+    fn a_finer_grid_costs_a_foot_no_more() {
+        let foot = |map: &HeightMap, ground: f64| {
+            map.nearest(map.local(Vector::new(0.013, -0.021, ground + 0.29)), 0.35)
+                .1
+        };
+        let slope = 12f64.to_radians().tan();
+        let mut counts = vec![];
+        for spacing in [0.25, 0.05, 0.01, 0.002] {
+            let flat = foot(&square(2.0, spacing, |_, _| 0.0), 0.0);
+            let ramp = foot(&square(2.0, spacing, |x, _| slope * x), 0.013 * slope);
+            counts.push((spacing, flat, ramp));
+        }
+        // Measured: flat 1, 1, 1, 1 cells; the ramp 2, 14, 52, 242 (parry's
+        // own query: 8, 196, 4,900, 122,500).
+        for &(spacing, flat, ramp) in &counts {
+            assert!(flat <= 4, "{counts:?}");
+            assert!(
+                (ramp as f64) <= 4.0 + 0.6 / spacing,
+                "{spacing}: {counts:?}"
+            );
+        }
+    }
 
     fn grid(nx: usize, ny: usize, spacing: f64, f: impl Fn(f64, f64) -> f64) -> HeightMap {
         let origin = [-0.5 * (nx - 1) as f64 * spacing, -2.0];
