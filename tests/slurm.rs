@@ -216,6 +216,30 @@ impl Cluster {
         text(&out).split(';').next().expect("an id").to_string()
     }
 
+    /// Submit an array (`array`: its sbatch arguments) from `dir`, and
+    /// `merge` to run after it with `--dependency=afterok`, as the
+    /// examples' headers say; wait for both: all `tasks` tasks and the
+    /// merge completed.
+    fn array_then_merge(
+        &self,
+        dir: &Path,
+        what: &str,
+        array: &[&str],
+        tasks: usize,
+        merge: &str,
+        limit: Duration,
+    ) {
+        let id = self.submit(dir, array);
+        let after = format!("--dependency=afterok:{id}");
+        let merge = self.submit(dir, &[&after, "--output=merge-%j.log", "--wrap", merge]);
+        let states = self.wait(&id, limit);
+        let done = states.iter().filter(|(_, s)| s == "COMPLETED").count();
+        println!("{what}: array job {id}, {done} of {tasks} tasks completed");
+        assert_eq!(done, tasks, "{states:?}");
+        let merged = self.wait(&merge, limit);
+        assert_eq!(merged[0].1, "COMPLETED", "the merge job: {merged:?}");
+    }
+
     /// Each task of job `id` and its final state, once none is left
     /// pending or running (at most `limit`).
     fn wait(&self, id: &str, limit: Duration) -> Vec<(String, String)> {
@@ -347,24 +371,14 @@ fn the_examples_job_arrays_run_on_slurm() {
         let export = format!(
             "--export=ALL,TOUCHDOWN={BIN},CAMPAIGN=dispersed-s2,MODEL={model},SAMPLES={samples}"
         );
-        let array = cluster.submit(&dir, &["--array=0-3", &export, script]);
-        let merge = cluster.submit(
+        cluster.array_then_merge(
             &dir,
-            &[
-                &format!("--dependency=afterok:{array}"),
-                "--output=merge-%j.log",
-                "--wrap",
-                &format!(
-                    "{BIN} merge out/shards/*.csv --rows out/rows.csv --json -o out/summary.json"
-                ),
-            ],
+            model,
+            &["--array=0-3", &export, script],
+            4,
+            &format!("{BIN} merge out/shards/*.csv --rows out/rows.csv --json -o out/summary.json"),
+            limit,
         );
-        let tasks = cluster.wait(&array, limit);
-        let done = tasks.iter().filter(|(_, s)| s == "COMPLETED").count();
-        println!("{model}: array job {array}, {done} of 4 tasks completed");
-        assert_eq!(done, 4, "{tasks:?}");
-        let merged = cluster.wait(&merge, limit);
-        assert_eq!(merged[0].1, "COMPLETED", "the merge job: {merged:?}");
         assert!(
             std::fs::read(dir.join("out/rows.csv")).unwrap()
                 == unsharded(&dir, model, &samples.to_string()),
@@ -448,23 +462,16 @@ fn the_examples_job_arrays_run_on_slurm() {
     );
     let export = format!("--export=ALL,TOUCHDOWN={BIN},ENVELOPE={envelope}");
     let script = example("slurm-envelope.sbatch");
-    let array = cluster.submit(&dir, &["--array=0-2", &export, script.to_str().unwrap()]);
-    let merge = cluster.submit(
+    cluster.array_then_merge(
         &dir,
-        &[
-            &format!("--dependency=afterok:{array}"),
-            "--output=merge-%j.log",
-            "--wrap",
-            &format!(
-                "{BIN} envelope --envelope {envelope} --merge out/envelope/lines-*.csv --json -o out/envelope.json"
-            ),
-        ],
+        "envelope",
+        &["--array=0-2", &export, script.to_str().unwrap()],
+        3,
+        &format!(
+            "{BIN} envelope --envelope {envelope} --merge out/envelope/lines-*.csv --json -o out/envelope.json"
+        ),
+        limit,
     );
-    let tasks = cluster.wait(&array, limit);
-    let done = tasks.iter().filter(|(_, s)| s == "COMPLETED").count();
-    println!("envelope: array job {array}, {done} of 3 tasks completed");
-    assert_eq!(done, 3, "{tasks:?}");
-    assert_eq!(cluster.wait(&merge, limit)[0].1, "COMPLETED");
     let whole = common::touchdown(&["envelope", "--envelope", &envelope, "--quiet", "--json"]);
     assert!(
         whole.status.success(),

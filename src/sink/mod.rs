@@ -25,14 +25,9 @@ pub fn json<T: Serialize>(report: &T) -> String {
 /// Write `contents` to `path` atomically: into a temporary file beside it,
 /// then renamed over it, so that a failure leaves no partial file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
-    let (tmp, mut file) = Temporary::beside(path)?;
-    file.write_all(contents).map_err(|source| Error::Write {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    tmp.sync(&file)?;
-    drop(file);
-    tmp.persist()
+    let mut one = Staged::default();
+    one.add(path, contents)?;
+    one.commit().map(drop)
 }
 
 /// A run's outputs, each written whole into a temporary beside it and all
