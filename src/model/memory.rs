@@ -17,7 +17,7 @@ pub const OVERHEAD_1DOF: f64 = 6.5;
 
 /// Refuse a run of `samples` samples of `bytes_per_sample` each (times
 /// `overhead`) when it would not fit in the memory available now (where the
-/// machine says: Linux's `MemAvailable`; elsewhere nothing is refused).
+/// system says, through sysinfo; elsewhere nothing is refused).
 pub fn check_fits(samples: usize, bytes_per_sample: usize, overhead: f64) -> Result<(), Error> {
     let needed = samples as f64 * bytes_per_sample as f64 * overhead;
     let refuse = |what: String| {
@@ -74,10 +74,13 @@ fn bytes(b: f64) -> String {
     }
 }
 
-/// `MemAvailable` from /proc/meminfo (bytes), where there is one.
+/// The memory available now (bytes), as sysinfo reads it from the system
+/// (Linux's `MemAvailable`); None where it cannot.
 fn available_bytes() -> Option<u64> {
-    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024)
+    if !sysinfo::IS_SUPPORTED_SYSTEM {
+        return None;
+    }
+    let mut system = sysinfo::System::new();
+    system.refresh_memory();
+    Some(system.available_memory()).filter(|&b| b > 0)
 }
