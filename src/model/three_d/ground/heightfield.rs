@@ -33,15 +33,20 @@ pub struct HeightMap {
 }
 
 /// Least and most height over blocks of cells, level k's blocks 2^k cells
-/// on a side; the top level is one block.
+/// on a side; the top level is one block. Level 0, the cells themselves,
+/// is read from the heights when needed rather than stored (a 4096 x 4096
+/// grid's cells would take 256 MB more).
 #[derive(Debug)]
 struct Pyramid {
+    /// Cells along parry's i (rows, its z) and j (columns, its x).
+    cells: (usize, usize),
+    /// Levels 1 and up.
     levels: Vec<Level>,
 }
 
 #[derive(Debug)]
 struct Level {
-    /// Blocks along parry's i (rows, its z) and j (columns, its x).
+    /// Blocks along i and j.
     rows: usize,
     cols: usize,
     /// Per block, row-major.
@@ -52,14 +57,23 @@ struct Level {
 impl Pyramid {
     fn new(field: &HeightField) -> Pyramid {
         let h = field.heights();
-        let (rows, cols) = (h.nrows() - 1, h.ncols() - 1);
-        let mut lo = Vec::with_capacity(rows * cols);
-        let mut hi = Vec::with_capacity(rows * cols);
-        for i in 0..rows {
-            for j in 0..cols {
-                let corners = [h[(i, j)], h[(i + 1, j)], h[(i, j + 1)], h[(i + 1, j + 1)]];
-                lo.push(corners.into_iter().fold(f64::INFINITY, f64::min));
-                hi.push(corners.into_iter().fold(f64::NEG_INFINITY, f64::max));
+        let cells = (h.nrows() - 1, h.ncols() - 1);
+        let (rows, cols) = (cells.0.div_ceil(2), cells.1.div_ceil(2));
+        let (mut lo, mut hi) = (
+            Vec::with_capacity(rows * cols),
+            Vec::with_capacity(rows * cols),
+        );
+        for bi in 0..rows {
+            for bj in 0..cols {
+                let (mut l, mut u) = (f64::INFINITY, f64::NEG_INFINITY);
+                for i in 2 * bi..=(2 * bi + 2).min(cells.0) {
+                    for j in 2 * bj..=(2 * bj + 2).min(cells.1) {
+                        l = l.min(h[(i, j)]);
+                        u = u.max(h[(i, j)]);
+                    }
+                }
+                lo.push(l);
+                hi.push(u);
             }
         }
         let mut levels = vec![Level { rows, cols, lo, hi }];
@@ -78,7 +92,39 @@ impl Pyramid {
             }
             levels.push(Level { rows, cols, lo, hi });
         }
-        Pyramid { levels }
+        Pyramid { cells, levels }
+    }
+
+    /// The top level: one block.
+    fn top(&self) -> usize {
+        self.levels.len()
+    }
+
+    /// Blocks along i and j at `level`.
+    fn size(&self, level: usize) -> (usize, usize) {
+        match level {
+            0 => self.cells,
+            _ => (self.levels[level - 1].rows, self.levels[level - 1].cols),
+        }
+    }
+
+    /// Least and most height of block (i, j) at `level`.
+    fn range(&self, heights: &Array2<f64>, level: usize, i: usize, j: usize) -> (f64, f64) {
+        if level == 0 {
+            let corners = [
+                heights[(i, j)],
+                heights[(i + 1, j)],
+                heights[(i, j + 1)],
+                heights[(i + 1, j + 1)],
+            ];
+            return (
+                corners.into_iter().fold(f64::INFINITY, f64::min),
+                corners.into_iter().fold(f64::NEG_INFINITY, f64::max),
+            );
+        }
+        let l = &self.levels[level - 1];
+        let k = l.cols * i + j;
+        (l.lo[k], l.hi[k])
     }
 }
 
@@ -118,11 +164,11 @@ impl HeightMap {
         let f = &*self.field;
         let (width, depth) = (f.cell_width(), f.cell_height());
         let (x0, z0) = (f.x_at(0), f.z_at(0));
-        let top = self.pyramid.levels.len() - 1;
+        let (pyramid, heights) = (&*self.pyramid, f.heights());
+        let top = pyramid.top();
         // Squared distance from c to block (level, i, j)'s box.
         let bound = |level: usize, i: usize, j: usize| {
-            let l = &self.pyramid.levels[level];
-            let k = l.cols * i + j;
+            let (lo, hi) = pyramid.range(heights, level, i, j);
             let size = (1usize << level) as f64;
             let gap = |v: f64, from: f64, to: f64| (from - v).max(v - to).max(0.0);
             let dx = gap(
@@ -135,7 +181,7 @@ impl HeightMap {
                 z0 + i as f64 * size * depth,
                 z0 + (i + 1) as f64 * size * depth,
             );
-            let dy = gap(c.y, l.lo[k], l.hi[k]);
+            let dy = gap(c.y, lo, hi);
             dx * dx + dy * dy + dz * dz
         };
         let mut best = (max_dist * max_dist, None);
@@ -159,9 +205,9 @@ impl HeightMap {
                 continue;
             }
             // The children nearest c last on the stack: visited first.
-            let below = &self.pyramid.levels[level - 1];
-            let mut children: Vec<(f64, usize, usize)> = (2 * i..(2 * i + 2).min(below.rows))
-                .flat_map(|ci| (2 * j..(2 * j + 2).min(below.cols)).map(move |cj| (ci, cj)))
+            let (rows, cols) = pyramid.size(level - 1);
+            let mut children: Vec<(f64, usize, usize)> = (2 * i..(2 * i + 2).min(rows))
+                .flat_map(|ci| (2 * j..(2 * j + 2).min(cols)).map(move |cj| (ci, cj)))
                 .map(|(ci, cj)| (bound(level - 1, ci, cj), ci, cj))
                 .collect();
             children.sort_by(|a, b| b.0.total_cmp(&a.0));
