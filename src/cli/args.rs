@@ -394,11 +394,12 @@ impl RecordingArgs {
             // releases): the same flags name the same file on any build.
             use sha2::{Digest, Sha256};
             let json = serde_json::to_string(scenario).expect("reports serialise");
-            let digest = Sha256::digest(json.as_bytes());
             name.push('-');
-            for byte in &digest[..4] {
-                name.push_str(&format!("{byte:02x}"));
-            }
+            name.extend(
+                Sha256::digest(json.as_bytes())[..4]
+                    .iter()
+                    .map(|b| format!("{b:02x}")),
+            );
         }
         let dir = PathBuf::from("out");
         if dir.exists() && !dir.is_dir() {

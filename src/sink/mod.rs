@@ -44,7 +44,8 @@ pub struct Staged {
 impl Staged {
     /// Make folder `dir` for outputs to come (kept only if one lands in it).
     pub fn folder(&mut self, dir: &Path) -> Result<(), Error> {
-        // The folders made here, outermost first.
+        // The folders made here, innermost first (kept outermost first, so
+        // that Drop removes them innermost first).
         let missing: Vec<PathBuf> = dir
             .ancestors()
             .take_while(|a| !a.as_os_str().is_empty() && !a.is_dir())

@@ -118,6 +118,14 @@ pub fn task_count(e: &LoadedEnvelope, lines: Range<usize>) -> usize {
     lines.len() * e.envelope.dampers.len()
 }
 
+/// About how many landings [`run`] lands for `lines`: each task's cells
+/// along the line and one edge's bisection probes (a line with several
+/// edges lands more); for saying how long before it starts.
+pub fn landing_count(e: &LoadedEnvelope, lines: Range<usize>) -> usize {
+    let (along, _) = e.envelope.axes();
+    task_count(e, lines) * (along.steps + e.envelope.boundary.iterations)
+}
+
 /// Land the lines in `lines` (a shard's share, or all), calling
 /// `progress(1)` as each (line, law) finishes.
 pub fn run(

@@ -35,12 +35,9 @@ pub fn run(args: &EnvelopeArgs) -> Result<bool, Error> {
             )));
         }
         let tasks = envelope::task_count(&e, mine.clone());
-        // Each line lands its cells and its bisections' probes.
-        let (along, _) = e.envelope.axes();
-        let landings = tasks * (along.steps + e.envelope.boundary.iterations);
         crate::model::estimate::say(
             &format!("envelope {}", e.envelope.name),
-            landings,
+            envelope::landing_count(&e, mine.clone()),
             {
                 let (vehicle, scenario) = e.at(e.envelope.x.from, e.envelope.y.from);
                 crate::model::estimate::three_d(&ThreeDModel::resolved(&vehicle, &scenario)?)
