@@ -221,6 +221,8 @@ pub struct ScenarioReport {
     pub vertical_velocity_mps: f64,
     pub ground: &'static str,
     pub ground_stiffness_n_per_m: f64,
+    /// Gravity where it lands (m/s^2).
+    pub gravity_m_per_s2: f64,
     pub vehicle: String,
     pub mass_kg: f64,
     pub leg_stiffness_n_per_m: f64,
@@ -323,6 +325,7 @@ impl ScenarioReport {
             vertical_velocity_mps: scenario.vertical_velocity_mps(),
             ground: scenario.ground_name(),
             ground_stiffness_n_per_m: scenario.ground_stiffness_n_per_m(),
+            gravity_m_per_s2: scenario.gravity_m_per_s2(),
             vehicle: vehicle.name.clone(),
             mass_kg: vehicle.leg.mass_kg,
             leg_stiffness_n_per_m: vehicle.leg.stiffness_n_per_m,

@@ -21,6 +21,7 @@ fn sizing(mass: f64, k: f64, kg: f64) -> StrutSizing {
         effective_stiffness_n_per_m: k_eff,
         spring_n_per_m: k_eff,
         dt_s: 1e-3,
+        gravity_m_per_s2: 9.81,
     }
 }
 
@@ -185,6 +186,7 @@ fn force_limit_feasibility_is_the_flat_top_bound() {
         let landing = OneDofLanding::new(&v, &s);
         let f_star = PeakMinSettings::default().flat_top(
             landing.model.mass_kg,
+            landing.model.gravity,
             landing.model.stiffness_n_per_m,
             0.0,
             landing.initial.v,

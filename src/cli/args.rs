@@ -150,6 +150,15 @@ pub struct ScenarioArgs {
     /// Ground stiffness (N/m), instead of a preset.
     #[arg(long, value_name = "N_PER_M", allow_negative_numbers = true)]
     pub ground_stiffness: Option<f64>,
+    /// Gravity (m/s^2), or where: moon (1.62), mars (3.71), earth (9.81)
+    /// [default: the scenario's, Earth's].
+    #[arg(
+        long,
+        value_name = "M_PER_S2|BODY",
+        value_parser = scenario::parse_gravity,
+        allow_negative_numbers = true
+    )]
+    pub gravity: Option<f64>,
     /// Azimuth of the tilt from leg 0 (deg); 0 puts leg 0 down first.
     #[arg(
         allow_negative_numbers = true,
@@ -937,6 +946,12 @@ impl ScenarioArgs {
             &mut s.mu,
             self.mu.map(Some),
             named(&scenario::MU),
+            &mut changed,
+        );
+        set(
+            &mut s.gravity_m_per_s2,
+            self.gravity.map(Some),
+            named(&scenario::GRAVITY),
             &mut changed,
         );
         // A preset and a stiffness are one setting: either replaces both.

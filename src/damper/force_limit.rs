@@ -19,7 +19,6 @@ use super::{
 };
 use crate::error::{InputError, Origin};
 use crate::field::{Bound, Field};
-use crate::units::GRAVITY;
 use serde::{Deserialize, Serialize};
 
 pub const TARGET: Field = Field::new("damper.force_limit.target_n", "--force-target", "N")
@@ -65,6 +64,7 @@ pub struct ForceLimit {
     c_min: f64,
     c_max: f64,
     mass: f64,
+    gravity: f64,
     spring: f64,
     h: f64,
     /// Steps in which even c_min would pass the target.
@@ -91,6 +91,7 @@ impl ForceLimit {
             c_min,
             c_max,
             mass: strut.mass_kg,
+            gravity: strut.gravity_m_per_s2,
             spring: strut.spring_n_per_m,
             h: strut.dt_s,
             saturated_steps: 0,
@@ -115,7 +116,7 @@ impl ForceLimit {
         let force = |c: f64, v: f64| b.force(c, v, &()).0;
         let holds = |c: f64| {
             let now = k * x + force(c, v);
-            let v_end = v + h * (GRAVITY - now / m);
+            let v_end = v + h * (self.gravity - now / m);
             now <= limit && k * (x + h * v) + force(c, v_end) <= limit
         };
         if holds(self.c_max) {
@@ -145,7 +146,7 @@ impl ForceLimit {
     /// The predicted strut force at the end of a step under `c`.
     fn predicted(&self, s: &StrutState, c: f64) -> f64 {
         let (x, v, h) = (s.stroke, s.stroke_rate, self.h);
-        let a = GRAVITY - (self.spring * x + c * v) / self.mass;
+        let a = self.gravity - (self.spring * x + c * v) / self.mass;
         self.spring * (x + h * v) + c * (v + h * a)
     }
 }
@@ -176,7 +177,7 @@ impl DamperLaw for ForceLimit {
         // root of F = limit is where F first reaches it as c grows.
         let (x, v, h, m, k) = (s.stroke, s.stroke_rate, self.h, self.mass, self.spring);
         let a0 = k * (x + h * v);
-        let b = v + h * (GRAVITY - k * x / m);
+        let b = v + h * (self.gravity - k * x / m);
         let c2 = h * v / m;
         let disc = (b * b - 4.0 * c2 * (limit - a0)).max(0.0);
         let c = (b - disc.sqrt()) / (2.0 * c2);

@@ -67,6 +67,9 @@ pub struct StrutSizing {
     pub spring_n_per_m: f64,
     /// The model's time step: a law's coefficient holds for this long (s).
     pub dt_s: f64,
+    /// Gravity where it lands (m/s^2): the laws that predict the stroke
+    /// ahead weigh the mass with it.
+    pub gravity_m_per_s2: f64,
 }
 
 /// A damper control law.

@@ -21,7 +21,6 @@ use super::{
 };
 use crate::error::{InputError, Origin};
 use crate::field::{Bound, Field};
-use crate::units::GRAVITY;
 use serde::{Deserialize, Serialize};
 
 pub const STROKE_LIMIT: Field = Field::new("damper.peak_min.stroke_limit_m", "", "m")
@@ -59,10 +58,11 @@ impl PeakMinSettings {
     }
 
     /// The flat-top optimum F* (N) for a leg of mass `m` on spring `k`
-    /// at stroke `x` and rate `v`, within this stroke limit: the root x*
-    /// of (k x* - m g)(x* - x) = m v^2 / 2 above x, F* = k x*.
-    pub fn flat_top(&self, m: f64, k: f64, x: f64, v: f64) -> f64 {
-        let w = m * GRAVITY;
+    /// at stroke `x` and rate `v` under gravity `g`, within this stroke
+    /// limit: the root x* of (k x* - m g)(x* - x) = m v^2 / 2 above x,
+    /// F* = k x*.
+    pub fn flat_top(&self, m: f64, g: f64, k: f64, x: f64, v: f64) -> f64 {
+        let w = m * g;
         let b = k * x + w;
         let end = (b
             + (b * b - 4.0 * k * (w * x - 0.5 * m * v * v))
@@ -116,6 +116,7 @@ impl DamperLaw for PeakMin {
             let target = HEADROOM
                 * self.settings.flat_top(
                     self.strut.mass_kg,
+                    self.strut.gravity_m_per_s2,
                     self.strut.spring_n_per_m,
                     s.stroke.max(0.0),
                     s.stroke_rate,

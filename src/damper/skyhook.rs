@@ -164,6 +164,7 @@ mod tests {
             effective_stiffness_n_per_m: 126_315.8,
             spring_n_per_m: 126_315.8,
             dt_s: 1e-3,
+            gravity_m_per_s2: 9.81,
         };
         // The study prints 46,556 N s/m = 0.85 * 2 sqrt(5000 * 150000).
         assert!((study().c_max(&strut) - 46_556.0).abs() < 0.5);

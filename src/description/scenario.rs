@@ -34,6 +34,9 @@ pub const GROUND_STIFFNESS: Field =
     Field::new("ground_stiffness_n_per_m", "--ground-stiffness", "N/m")
         .min(Bound::Open(0.0))
         .max(Bound::Closed(1e12));
+pub const GRAVITY: Field = Field::new("gravity_m_per_s2", "--gravity", "m/s^2")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(100.0));
 pub const DT: Field = Field::new("sim.dt_s", "--dt", "s")
     .min(Bound::Open(0.0))
     .max(Bound::Closed(0.1));
@@ -43,6 +46,61 @@ pub const DURATION: Field = Field::new("sim.duration_s", "--duration", "s")
 
 /// More steps than this would not fit a trace in memory comfortably.
 pub const MAX_STEPS: usize = 50_000_000;
+
+/// Gravity where the vehicle lands, by name (m/s^2): the study's Earth
+/// figure and the two other bodies landers are built for.
+pub const NAMED_GRAVITY: [(&str, f64); 3] = [
+    ("earth", crate::units::GRAVITY),
+    ("moon", 1.62),
+    ("mars", 3.71),
+];
+
+/// Gravity written as a number (m/s^2) or a body's name: `moon`, `mars`,
+/// `earth`; the number is range-checked with the scenario.
+pub fn parse_gravity(text: &str) -> Result<f64, String> {
+    let name = text.trim().to_ascii_lowercase();
+    if let Some((_, g)) = NAMED_GRAVITY.iter().find(|(n, _)| *n == name) {
+        return Ok(*g);
+    }
+    text.trim().parse::<f64>().map_err(|_| {
+        format!(
+            "`{text}` is neither a number in m/s^2 nor one of {}",
+            gravity_names()
+        )
+    })
+}
+
+fn gravity_names() -> String {
+    NAMED_GRAVITY
+        .iter()
+        .map(|(n, g)| format!("{n} ({g})"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Serde's reading of `gravity_m_per_s2`: a number or a name.
+fn gravity<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    struct Gravity;
+    impl serde::de::Visitor<'_> for Gravity {
+        type Value = f64;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            write!(f, "a number in m/s^2 or one of {}", gravity_names())
+        }
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<f64, E> {
+            Ok(v)
+        }
+        fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<f64, E> {
+            Ok(v as f64)
+        }
+        fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<f64, E> {
+            Ok(v as f64)
+        }
+        fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<f64, E> {
+            parse_gravity(v).map_err(E::custom)
+        }
+    }
+    d.deserialize_any(Gravity).map(Some)
+}
 
 /// The study's run length (s): a 1-DOF landing's when none is given.
 pub const STUDY_DURATION_S: f64 = 3.0;
@@ -227,6 +285,14 @@ pub struct Scenario {
     /// Friction coefficient; the vehicle's `[ground]` when absent (3D model).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mu: Option<f64>,
+    /// Gravity (m/s^2, or `moon`, `mars`, `earth`); Earth's 9.81, the
+    /// study's, when absent. Both models and every law use it.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "gravity"
+    )]
+    pub gravity_m_per_s2: Option<f64>,
     #[serde(default)]
     pub sim: SimSettings,
 }
@@ -268,6 +334,7 @@ impl Scenario {
         DRIFT.check(self.drift_mps, origin)?;
         DRIFT_AZIMUTH.check(self.drift_azimuth_deg, origin)?;
         MU.check_opt(self.mu, origin)?;
+        GRAVITY.check_opt(self.gravity_m_per_s2, origin)?;
         GROUND_STIFFNESS.check_opt(self.ground_stiffness_n_per_m, origin)?;
         self.terrain.validate(origin)?;
         if self.terrain.heightfield.is_some() && self.slope_deg != 0.0 {
@@ -305,6 +372,11 @@ impl Scenario {
             _ => {}
         }
         self.sim.validate(origin)
+    }
+
+    /// Gravity where it lands (m/s^2): the scenario's, or Earth's.
+    pub fn gravity_m_per_s2(&self) -> f64 {
+        self.gravity_m_per_s2.unwrap_or(crate::units::GRAVITY)
     }
 
     /// Ground stiffness (N/m), from the preset or the explicit value.

@@ -29,6 +29,8 @@ pub struct LandingRun {
     /// The mass one leg carries (kg): the 1-DOF leg's; in 3D the body's
     /// share.
     pub carried_mass_kg: f64,
+    /// Gravity where it landed (m/s^2).
+    pub gravity_m_per_s2: f64,
     /// 3D only: the vehicle as a whole.
     pub vehicle: Option<VehicleMetrics>,
     /// Force-limiting law only: its target, and the steps (over all legs)
@@ -138,7 +140,10 @@ impl LandingRun {
     pub fn peak_decel_g(&self) -> f64 {
         match &self.vehicle {
             Some(v) => v.peak_decel_g,
-            None => self.peak_total_n() / (self.carried_mass_kg * crate::units::GRAVITY) - 1.0,
+            None => {
+                (self.peak_total_n() / self.carried_mass_kg - self.gravity_m_per_s2)
+                    / crate::units::GRAVITY
+            }
         }
     }
 
@@ -171,7 +176,7 @@ impl Lander for three_d::ThreeDModel {
         three_d::land(self, dampers, kind).0
     }
     fn leg_weight_n(&self) -> f64 {
-        self.body_mass_kg * crate::units::GRAVITY / self.legs() as f64
+        self.body_mass_kg * self.gravity_m_per_s2 / self.legs() as f64
     }
 }
 

@@ -21,7 +21,7 @@ use crate::field::number;
 use crate::metrics::LegMetricsAccumulator;
 use crate::model::LandingRun;
 use crate::trace::{LegSample, Observer, Trace};
-use crate::units::{GRAVITY, series_stiffness};
+use crate::units::series_stiffness;
 
 /// The state the 1-DOF model steps: leg displacement and rate.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -441,7 +441,7 @@ impl OneDofLanding {
             model: OneDof {
                 mass_kg: vehicle.leg.mass_kg,
                 stiffness_n_per_m: k_eff,
-                gravity: GRAVITY,
+                gravity: scenario.gravity_m_per_s2(),
                 contact_clamp: true,
                 dt_s: scenario.sim.dt_s,
                 steps: scenario.sim.steps_or(STUDY_DURATION_S),
@@ -457,6 +457,7 @@ impl OneDofLanding {
                 effective_stiffness_n_per_m: k_eff,
                 spring_n_per_m: k_eff,
                 dt_s: scenario.sim.dt_s,
+                gravity_m_per_s2: scenario.gravity_m_per_s2(),
             },
             stroke_limit_m: vehicle.gear.as_ref().map(|g| g.stroke_limit_m),
         }
@@ -483,6 +484,7 @@ impl OneDofLanding {
             c_max_ns_per_m: c_max,
             legs: vec![metrics.finish()],
             carried_mass_kg: self.model.mass_kg,
+            gravity_m_per_s2: self.model.gravity,
             vehicle: None,
             force_limit: law.force_limit(),
         }
@@ -513,6 +515,7 @@ impl OneDofLanding {
                 c_max_ns_per_m: c_max,
                 legs: vec![metrics[j].finish()],
                 carried_mass_kg: jobs[j].0.model.mass_kg,
+                gravity_m_per_s2: jobs[j].0.model.gravity,
                 vehicle: None,
                 force_limit: laws[j].force_limit(),
             }

@@ -101,7 +101,7 @@ fn scenario_line(s: &ScenarioReport) -> String {
     };
     let device = mr_device(s.mr_device, s.mr_lag_ms);
     format!(
-        "scenario {}{}{overrides}: v = {} m/s at tilt {} deg (v0 = {:.3} m/s), ground {} {:.0} kN/m\n\
+        "scenario {}{}{overrides}: v = {} m/s at tilt {} deg (v0 = {:.3} m/s), ground {} {:.0} kN/m{}\n\
          vehicle {}: m = {} kg per leg, k = {:.1} kN/m, k_eff = {:.1} kN/m, c_max basis {}{device}; dt {} ms, {} s\n",
         s.id,
         if s.name.is_empty() {
@@ -114,6 +114,7 @@ fn scenario_line(s: &ScenarioReport) -> String {
         s.vertical_velocity_mps,
         s.ground,
         s.ground_stiffness_n_per_m / 1e3,
+        gravity_note(s.gravity_m_per_s2),
         s.vehicle,
         s.mass_kg,
         s.leg_stiffness_n_per_m / 1e3,
@@ -122,6 +123,18 @@ fn scenario_line(s: &ScenarioReport) -> String {
         s.dt_s * 1e3,
         s.duration_s,
     )
+}
+
+/// ", gravity 1.62 m/s^2 (moon)" off Earth; nothing at the study's 9.81.
+fn gravity_note(g: f64) -> String {
+    if g == crate::units::GRAVITY {
+        return String::new();
+    }
+    let name = crate::description::scenario::NAMED_GRAVITY
+        .iter()
+        .find(|(_, named)| *named == g)
+        .map_or(String::new(), |(n, _)| format!(" ({n})"));
+    format!(", gravity {g} m/s^2{name}")
 }
 
 /// "; MR device bouc-wen, MR lag 15 ms", or nothing for the study's
@@ -399,7 +412,7 @@ fn land_3d(r: &LandReport) -> String {
     }
     let s = &r.scenario;
     format!(
-        "3D landing on {}: vehicle {}, {} legs ({} feet), {} ground {:.0} kN/m{}, mu {}\n\
+        "3D landing on {}: vehicle {}, {} legs ({} feet), {} ground {:.0} kN/m{}, mu {}{}\n\
          scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0{}; dt {} ms ({} physics step{} per sample), {}\n\n{}\n{}{}",
         d.engine,
         s.vehicle,
@@ -412,6 +425,7 @@ fn land_3d(r: &LandReport) -> String {
             None => String::new(),
         },
         d.mu,
+        gravity_note(s.gravity_m_per_s2),
         s.id,
         if s.overrides.is_empty() {
             String::new()

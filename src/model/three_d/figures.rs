@@ -107,6 +107,7 @@ pub fn figures(
         c_max_ns_per_m: c_max,
         legs,
         carried_mass_kg: model.body_mass_kg / model.legs() as f64,
+        gravity_m_per_s2: model.gravity_m_per_s2,
         vehicle: Some(vehicle),
         force_limit: None,
     }

@@ -75,6 +75,8 @@ pub struct ThreeDModel {
     /// A steady push on the body's centre of mass besides gravity: a gust,
     /// or a test of friction; none unless a study sets one.
     pub push: Option<Push>,
+    /// Gravity where it lands (m/s^2), straight down the world's z.
+    pub gravity_m_per_s2: f64,
     pub dt_s: f64,
     /// The engine that steps it.
     pub engine: EngineKind,
@@ -261,6 +263,7 @@ impl ThreeDModel {
             initial_pose: Pose::from_parts(origin, rotation),
             initial_velocity,
             push: None,
+            gravity_m_per_s2: scenario.gravity_m_per_s2(),
             dt_s: scenario.sim.dt_s,
             engine,
             substeps,
@@ -272,12 +275,18 @@ impl ThreeDModel {
                 effective_stiffness_n_per_m: k_eff,
                 spring_n_per_m: strut_k,
                 dt_s: scenario.sim.dt_s / substeps as f64,
+                gravity_m_per_s2: scenario.gravity_m_per_s2(),
             },
         })
     }
 
     pub fn legs(&self) -> usize {
         self.struts.len()
+    }
+
+    /// Gravity's pull, as a vector (m/s^2).
+    pub fn gravity(&self) -> Vector {
+        Vector::new(0.0, 0.0, -self.gravity_m_per_s2)
     }
 
     /// The body's kinetic energy at a sample (J): its centre of mass's

@@ -33,7 +33,6 @@ use crate::damper::{Damper, DamperLaw, Device, StrutState};
 use crate::description::{Footpad, GroundModel};
 use crate::error::Error;
 use crate::metrics::EnergyAudit;
-use crate::units::GRAVITY;
 use contact::{GroundPoint, PointKey, PointMemory, coulomb};
 use rapier3d_f64::prelude::*;
 
@@ -302,7 +301,7 @@ pub struct RapierLanding<'m> {
 impl<'m> RapierLanding<'m> {
     pub fn new(model: &'m ThreeDModel) -> Self {
         let mut world = PhysicsWorld::new();
-        world.gravity = Vector::new(0.0, 0.0, -GRAVITY);
+        world.gravity = model.gravity();
         let ip = &mut world.integration_parameters;
         ip.dt = model.dt_s / model.substeps as f64;
         ip.num_solver_iterations = 1;
@@ -442,7 +441,7 @@ impl<'m> RapierLanding<'m> {
             hull_normal_n: 0.0,
             audit: EnergyAudit::default(),
             strut_start_rates: vec![0.0; n],
-            body_accel: vec![Vector::new(0.0, 0.0, -GRAVITY); n],
+            body_accel: vec![model.gravity(); n],
             strut_steps: Vec::with_capacity(n),
             changes: Vec::with_capacity(n),
             foot_start_velocity: vec![Vector::ZERO; n],
@@ -829,7 +828,7 @@ impl<'m> RapierLanding<'m> {
                     p.friction + p.normal * normal
                 })
                 .sum::<Vector>()
-                + Vector::new(0.0, 0.0, -GRAVITY * m.foot_mass_kg);
+                + m.gravity() * m.foot_mass_kg;
             let c = law.coefficient(&kin.strut);
             let u = kin.strut.stroke_rate;
             let damper = match self.devices[i] {
@@ -1056,7 +1055,7 @@ impl<'m> RapierLanding<'m> {
         // the rest friction's.
         let m = self.model;
         let body_rotation = self.world.bodies[self.body].position().rotation;
-        let weight = Vector::new(0.0, 0.0, -GRAVITY * m.foot_mass_kg);
+        let weight = m.gravity() * m.foot_mass_kg;
         for i in 0..self.kin.len() {
             let Some(n) = self.legs[i]
                 .ground_normal
@@ -1095,7 +1094,7 @@ impl<'m> RapierLanding<'m> {
         let mut e = 0.0;
         for h in std::iter::once(&self.body).chain(&self.feet) {
             let b = &self.world.bodies[*h];
-            e += b.kinetic_energy() + b.mass() * GRAVITY * b.center_of_mass().z;
+            e += b.kinetic_energy() + b.mass() * self.model.gravity_m_per_s2 * b.center_of_mass().z;
         }
         e + self
             .kin

@@ -43,7 +43,6 @@ use crate::damper::{Damper, DamperLaw, Device, StrutState};
 use crate::description::Footpad;
 use crate::error::Error;
 use crate::metrics::EnergyAudit;
-use crate::units::GRAVITY;
 use friction::{FrictionProblem, FrictionSolver};
 use linalg::{ArrowSystem, Projected, Row};
 use parry3d_f64::math::{Matrix, Pose, Rotation, Vector};
@@ -405,7 +404,7 @@ impl<'m> ReducedLanding<'m> {
     /// slopes), and h times the generalised forces.
     fn assemble(&mut self, h: f64) {
         let m = self.model;
-        let gravity = Vector::new(0.0, 0.0, -GRAVITY);
+        let gravity = m.gravity();
         let inertia = world_inertia(&self.rotation_matrix, m.body_inertia);
         let w = self.angvel;
         self.base.clear();
@@ -645,7 +644,7 @@ impl<'m> ReducedLanding<'m> {
     /// Stage 5: what each leg felt over the step, and the work books.
     fn book(&mut self, h: f64) {
         let m = self.model;
-        let gravity = Vector::new(0.0, 0.0, -GRAVITY);
+        let gravity = m.gravity();
         for i in 0..m.legs() {
             let kin = self.kin[i];
             let rate_end = self.u_end[6 + i];
@@ -732,12 +731,12 @@ impl<'m> ReducedLanding<'m> {
         let w = self.angvel;
         let mut e = 0.5 * m.body_mass_kg * self.linvel.length_squared()
             + 0.5 * w.dot(inertia * w)
-            + m.body_mass_kg * GRAVITY * self.com.z;
+            + m.body_mass_kg * m.gravity_m_per_s2 * self.com.z;
         for kin in &self.kin {
             let v = self.linvel + w.cross(kin.lever) - kin.axis * kin.strut.stroke_rate;
             e += 0.5 * m.foot_mass_kg * v.length_squared()
                 + 0.5 * m.foot_spin_inertia() * w.length_squared()
-                + m.foot_mass_kg * GRAVITY * kin.foot.z
+                + m.foot_mass_kg * m.gravity_m_per_s2 * kin.foot.z
                 + 0.5 * m.strut_stiffness_n_per_m * kin.strut.stroke.powi(2);
         }
         e
