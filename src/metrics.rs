@@ -31,6 +31,12 @@ pub struct LegMetrics {
     /// Whether the strut reached its end stop ([`reached_end_stop`]); none
     /// when the leg has no stroke limit (the study's 1-DOF leg).
     pub bottomed_out: Option<bool>,
+    /// A crushable strut's: the compression crushed by the end (m), and
+    /// what of its stages is left for the next landing (m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crushed_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crush_left_m: Option<f64>,
 }
 
 /// How near its stroke limit a strut must come to have bottomed out: the 3D
@@ -194,6 +200,8 @@ impl LegMetricsAccumulator {
             bottomed_out: self
                 .stroke_limit
                 .map(|l| reached_end_stop(self.max_stroke, l)),
+            crushed_m: None,
+            crush_left_m: None,
         }
     }
 }

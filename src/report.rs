@@ -33,6 +33,11 @@ pub struct LegReport {
     pub peak_ground_normal_kn: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bottomed_out: Option<bool>,
+    /// A crushable strut's crush by the end, and its stages' stroke left.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crushed_cm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crush_left_cm: Option<f64>,
 }
 
 impl LegReport {
@@ -47,6 +52,8 @@ impl LegReport {
             peak_side_load_kn: m.peak_side_load_n.map(kn),
             peak_ground_normal_kn: m.peak_ground_normal_n.map(kn),
             bottomed_out: m.bottomed_out,
+            crushed_cm: m.crushed_m.map(cm),
+            crush_left_cm: m.crush_left_m.map(cm),
         }
     }
 }

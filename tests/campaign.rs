@@ -387,22 +387,25 @@ fn arrow_rows_are_the_csv_rows() {
     }
 }
 
-/// Every law (and a lagged, hysteretic MR device) runs in a campaign, each
+/// Every law on the leg's spring (and a lagged, hysteretic MR device) runs in a campaign, each
 /// sample once per law, in the campaign's order.
 #[test]
 fn campaigns_take_every_law() {
     let mut c = shipped();
-    c.campaign.dampers = DamperKind::ALL.to_vec();
+    c.campaign.dampers = DamperKind::ON_SPRING.to_vec();
     c.vehicle.damper.mr.lag_ms = 15.0;
     c.vehicle.damper.device.model = touchdown::damper::DeviceKind::BoucWen;
     let rows = campaign::run(&c, 0..6, &|_| {}).unwrap();
-    assert_eq!(rows.len(), 6 * DamperKind::ALL.len());
+    assert_eq!(rows.len(), 6 * DamperKind::ON_SPRING.len());
     for (i, r) in rows.iter().enumerate() {
-        assert_eq!(r.damper, DamperKind::ALL[i % DamperKind::ALL.len()]);
+        assert_eq!(
+            r.damper,
+            DamperKind::ON_SPRING[i % DamperKind::ON_SPRING.len()]
+        );
         assert!(r.peak_total_n > 0.0 && r.max_stroke_m > 0.0, "{r:?}");
     }
     let s = summary::summarise(&rows).unwrap();
-    assert_eq!(s.dampers.len(), DamperKind::ALL.len());
+    assert_eq!(s.dampers.len(), DamperKind::ON_SPRING.len());
 }
 
 /// A 3D campaign can disperse the ground's slope: its draws land on the

@@ -97,7 +97,7 @@ fn yielding_devices_do_not_create_energy() {
                 landing.model.stiffness_n_per_m,
                 landing.model.gravity,
             );
-            for kind in DamperKind::ALL {
+            for kind in DamperKind::ON_SPRING {
                 let (_, trace): (_, Trace) = landing.run_traced(&v.damper, kind);
                 let energy = |x: f64, rate: f64| {
                     0.5 * m * rate * rate - m * g * x + if x > 0.0 { 0.5 * k * x * x } else { 0.0 }

@@ -69,7 +69,7 @@ proptest! {
         settings.force_limit.target_n = target;
         let strut = sizing(mass, 150_000.0, 8e5);
         let state = StrutState { stroke, stroke_rate, body_rate };
-        for kind in DamperKind::ALL {
+        for kind in DamperKind::ON_SPRING {
             let mut law: Damper = settings.build(kind, &strut);
             let (lo, hi) = law.bounds();
             let c = law.coefficient(&state);
@@ -91,7 +91,7 @@ proptest! {
         s.surface = None;
         s.ground_stiffness_n_per_m = Some(kg);
         let landing = OneDofLanding::new(&v, &s);
-        for kind in DamperKind::ALL {
+        for kind in DamperKind::ON_SPRING {
             let (lo, hi) = v.damper.build(kind, &landing.sizing).bounds();
             let mut watch = Bounds { lo, hi, seen: 0 };
             landing.run_observed(&v.damper, kind, &mut watch);

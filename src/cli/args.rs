@@ -72,7 +72,7 @@ pub enum DamperChoice {
     Law(DamperKind),
     /// mr and passive, the study's pair.
     Both,
-    /// Every law.
+    /// Every law on the leg's spring (all but crush).
     All,
 }
 
@@ -101,7 +101,9 @@ impl ValueEnum for DamperChoice {
             DamperChoice::Both => {
                 Some(PossibleValue::new("both").help("mr and passive, the study's pair"))
             }
-            DamperChoice::All => Some(PossibleValue::new("all").help("Every law")),
+            DamperChoice::All => Some(
+                PossibleValue::new("all").help("Every law on the leg's spring (all but crush)"),
+            ),
         }
     }
 }
@@ -115,7 +117,7 @@ impl DamperChoice {
                 &DamperKind::ALL[i..=i]
             }
             DamperChoice::Both => &[DamperKind::Mr, DamperKind::Passive],
-            DamperChoice::All => &DamperKind::ALL,
+            DamperChoice::All => &DamperKind::ON_SPRING,
         }
     }
 

@@ -11,6 +11,7 @@
 //! look in `sink::style::law` (legend, column name, colour, shared by the
 //! viewer, the SVG plots and the terminal).
 
+pub mod crush;
 pub mod device;
 mod force_limit;
 mod lag;
@@ -129,6 +130,9 @@ pub enum DamperKind {
     ForceLimit,
     /// The force limit at the lowest target the leg allows: a flat-topped force.
     PeakMin,
+    /// Crushable honeycomb in place of the leg's spring and damper: absorbs
+    /// once, stays crushed (3D; the vehicle's `[damper.crush]`).
+    Crush,
 }
 
 /// Its name, as on the command line and in JSON.
@@ -146,11 +150,29 @@ impl DamperKind {
             DamperKind::SkyhookContinuous => "skyhook-continuous",
             DamperKind::ForceLimit => "force-limit",
             DamperKind::PeakMin => "peak-min",
+            DamperKind::Crush => "crush",
         }
     }
 
+    /// Whether the law rides on the leg's spring, as the study's 1-DOF leg
+    /// has it (every law but the crushable absorber, which is its own).
+    pub fn on_spring(self) -> bool {
+        self != DamperKind::Crush
+    }
+
     /// Every law, in the order reports list them.
-    pub const ALL: [DamperKind; 5] = [
+    pub const ALL: [DamperKind; 6] = [
+        DamperKind::Mr,
+        DamperKind::Passive,
+        DamperKind::SkyhookContinuous,
+        DamperKind::ForceLimit,
+        DamperKind::PeakMin,
+        DamperKind::Crush,
+    ];
+
+    /// The laws on the leg's spring: `--damper all`, and every law the
+    /// 1-DOF leg lands.
+    pub const ON_SPRING: [DamperKind; 5] = [
         DamperKind::Mr,
         DamperKind::Passive,
         DamperKind::SkyhookContinuous,
@@ -172,6 +194,10 @@ pub struct DamperSettings {
     pub force_limit: ForceLimitSettings,
     #[serde(default)]
     pub peak_min: PeakMinSettings,
+    /// The crushable absorber, for the `crush` law; none: the vehicle has
+    /// no honeycomb to land on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crush: Option<crush::CrushSettings>,
     /// How the MR laws' coefficient becomes a force: viscous (the study's),
     /// Bingham or Bouc-Wen.
     #[serde(default)]
@@ -185,7 +211,24 @@ impl DamperSettings {
         self.skyhook_continuous.validate(origin)?;
         self.force_limit.validate(origin)?;
         self.peak_min.validate(origin)?;
+        if let Some(c) = &self.crush {
+            c.validate(origin)?;
+        }
         self.device.validate(origin)
+    }
+
+    /// Whether these settings can build the law of `kind`: the crush law
+    /// needs the vehicle's `[damper.crush]`.
+    pub fn offers(&self, kind: DamperKind) -> Result<(), crate::error::Error> {
+        if kind == DamperKind::Crush && self.crush.is_none() {
+            return Err(crate::error::Error::Usage(
+                "the crush law lands on the vehicle's crushable absorber, and this vehicle has \
+                 none: add a [damper.crush] table (compression = [[stroke_m, load_n], ...]; see \
+                 docs/guide/laws-and-devices.md) or choose another --damper"
+                    .into(),
+            ));
+        }
+        Ok(())
     }
 
     /// The law of `kind`, sized for `strut`, with the MR device's actuation
@@ -193,8 +236,9 @@ impl DamperSettings {
     pub fn build(&self, kind: DamperKind, strut: &StrutSizing) -> Damper {
         let law = self.law(kind, strut);
         let (c_min, c_max) = law.bounds();
-        let (lag, device) = match kind {
-            DamperKind::Passive => (None, Device::Viscous),
+        let (lag, device) = match law {
+            Law::Passive(_) => (None, Device::Viscous),
+            Law::Crush(c) => (None, c.device()),
             _ => (
                 ActuationLag::new(self.mr.lag_ms * 1e-3, strut.dt_s, c_min),
                 self.device.build(c_min, c_max),
@@ -222,6 +266,13 @@ impl DamperSettings {
                 Law::ForceLimit(ForceLimit::new(&self.force_limit, &self.mr, strut))
             }
             DamperKind::PeakMin => Law::PeakMin(PeakMin::new(&self.peak_min, &self.mr, strut)),
+            DamperKind::Crush => Law::Crush(crush::CrushLaw {
+                crush: crush::Crush::new(
+                    self.crush
+                        .as_ref()
+                        .expect("the crush law is chosen only for a vehicle with [damper.crush]"),
+                ),
+            }),
         }
     }
 }
@@ -245,6 +296,7 @@ pub enum Law {
     SkyhookContinuous(ContinuousSkyhook),
     ForceLimit(ForceLimit),
     PeakMin(PeakMin),
+    Crush(crush::CrushLaw),
 }
 
 /// `$body` with `$d` bound to whichever law `$damper` holds.
@@ -256,6 +308,7 @@ macro_rules! each_law {
             Law::SkyhookContinuous($d) => $body,
             Law::ForceLimit($d) => $body,
             Law::PeakMin($d) => $body,
+            Law::Crush($d) => $body,
         }
     };
 }

@@ -315,6 +315,12 @@ impl Campaign {
         if campaign.model == ModelKind::ThreeD {
             vehicle.three_d()?;
         }
+        super::check_dampers_on(
+            &campaign.dampers,
+            &vehicle,
+            campaign.model == ModelKind::ThreeD,
+            &origin,
+        )?;
         if campaign.dispersions.slope_deg.is_some() && scenario.terrain.heightfield.is_some() {
             return Err(conflict(
                 &origin,

@@ -242,6 +242,7 @@ impl Envelope {
         let (vehicle, mut scenario) =
             super::load_beside(spec, shipped, &envelope.vehicle, &envelope.scenario)?;
         vehicle.three_d()?;
+        super::check_dampers_on(&envelope.dampers, &vehicle, true, &origin)?;
         let slopes = [envelope.x.input, envelope.y.input].contains(&Input::SlopeDeg);
         if slopes && scenario.terrain.heightfield.is_some() {
             return Err(conflict(

@@ -187,6 +187,39 @@ pub(crate) fn default_dampers() -> Vec<crate::damper::DamperKind> {
     ]
 }
 
+/// A study's `dampers` against its vehicle and model: the crush law needs
+/// the vehicle's `[damper.crush]` and the 3D model.
+pub(crate) fn check_dampers_on(
+    dampers: &[crate::damper::DamperKind],
+    vehicle: &Vehicle,
+    three_d: bool,
+    origin: &Origin,
+) -> Result<(), crate::error::InputError> {
+    use crate::field::conflict;
+    for d in dampers.iter().filter(|d| !d.on_spring()) {
+        if !three_d {
+            return Err(conflict(
+                origin,
+                "dampers",
+                &format!("has \"{d}\", which replaces the leg's spring: 3D only"),
+                "model = \"3d\", or the laws on the leg's spring",
+            ));
+        }
+        if vehicle.damper.crush.is_none() {
+            return Err(conflict(
+                origin,
+                "dampers",
+                &format!(
+                    "has \"{d}\", and vehicle {} has no [damper.crush]",
+                    vehicle.name
+                ),
+                "a vehicle with a [damper.crush] table, or the laws on the leg's spring",
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// A study's `dampers`: one or more laws, each once.
 pub(crate) fn check_dampers(
     dampers: &[crate::damper::DamperKind],

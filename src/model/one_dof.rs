@@ -118,6 +118,9 @@ impl OneDof {
                 (s, DeviceState { z, ..d })
             }
             Device::Spencer(p) => self.rk4_on(p, s, d, c, n),
+            Device::Crush(_) => {
+                unreachable!("the crush law replaces the leg's spring: check_stable refuses it")
+            }
         }
     }
 
@@ -531,6 +534,14 @@ impl OneDofLanding {
     /// coefficient, must stay under [`RK4_STEP_LIMIT`]. Past it the run
     /// blows up silently (a 1e8 N s/m passive damper printed 2.9e302 kN).
     pub fn check_stable(&self, dampers: &DamperSettings, kind: DamperKind) -> Result<(), Error> {
+        if !kind.on_spring() {
+            return Err(Error::Usage(format!(
+                "the {} law replaces the leg's spring and damper with a crushable absorber: it \
+                 lands on the 3D model (--model 3d); the 1-DOF leg is the study's spring-damper",
+                kind.name()
+            )));
+        }
+        dampers.offers(kind)?;
         let (_, c) = dampers.build(kind, &self.sizing).bounds();
         let (m, k, h) = (
             self.model.mass_kg,

@@ -650,13 +650,14 @@ fn send_with_legends_top_right(rec: &RecordingStream, blueprint: &Blueprint) -> 
 
 /// Record 3D landings side by side, one per law (its frames), each with
 /// the 1-DOF reference of the same scenario under the same law on the same
-/// plots (`reference(kind)`: its trace), in the per-law layout.
+/// plots (`reference(kind)`: its trace; none for a law the 1-DOF leg has
+/// not got), in the per-law layout.
 pub fn record_3d(
     target: &RecordingTarget,
     name: &str,
     model: &ThreeDModel,
     landings: &[(DamperKind, &Vec<Frame>)],
-    reference: impl Fn(DamperKind) -> Trace,
+    reference: impl Fn(DamperKind) -> Option<Trace>,
 ) -> Result<(), Error> {
     let rec = Recording::create(target, name)?;
     let flat = model.terrain.as_plane() == Some(&Plane::FLAT);
@@ -668,7 +669,9 @@ pub fn record_3d(
         if !flat {
             log_terrain(rec.stream(), &format!("/world/{}", kind.name()), model)?;
         }
-        log_1dof(rec.stream(), *kind, &reference(*kind))?;
+        if let Some(trace) = reference(*kind) {
+            log_1dof(rec.stream(), *kind, &trace)?;
+        }
     }
     let dampers: Vec<&str> = landings.iter().map(|(k, _)| k.name()).collect();
     send_blueprint(rec.stream(), Layout::Landing3d { dampers: &dampers })?;

@@ -62,6 +62,11 @@ pub const fn law(kind: DamperKind) -> Style {
             short: "pmin",
             rgb: [40, 40, 40],
         },
+        DamperKind::Crush => Style {
+            legend: "crushable honeycomb",
+            short: "crush",
+            rgb: [188, 150, 40],
+        },
     }
 }
 

@@ -283,7 +283,7 @@ fn short_name(damper: DamperKind) -> &'static str {
 /// figure), then the vehicle's.
 fn land_3d(r: &LandReport) -> String {
     let names: Vec<&str> = r.runs.iter().map(|run| short_name(run.damper)).collect();
-    let figures: [LegFigure; 7] = [
+    let mut figures: Vec<LegFigure> = vec![
         ("touchdown", "ms", |l| {
             l.touchdown_s.map_or("-".into(), |t| f0(t * 1e3))
         }),
@@ -296,6 +296,15 @@ fn land_3d(r: &LandReport) -> String {
         ("stroke", "cm", |l| f1(l.max_stroke_cm)),
         ("bottomed", "", |l| yes_no(l.bottomed_out)),
     ];
+    if r.runs
+        .iter()
+        .any(|run| run.legs.iter().any(|l| l.crushed_cm.is_some()))
+    {
+        figures.push(("crushed", "cm", |l| l.crushed_cm.map_or("-".into(), f1)));
+        figures.push(("crush left", "cm", |l| {
+            l.crush_left_cm.map_or("-".into(), f1)
+        }));
+    }
     // Each figure gets one column per run: its name over the first, the
     // run's name and the unit below.
     let headers: Vec<(String, String)> = std::iter::once(("leg".to_string(), String::new()))

@@ -67,6 +67,9 @@ pub fn run(args: &LandArgs) -> Result<bool, Error> {
         }
         ModelKind::ThreeD => {
             let model = ThreeDModel::resolved(&vehicle, &scenario)?;
+            for &kind in kinds {
+                vehicle.damper.offers(kind)?;
+            }
             model.check_memory(kinds.len())?;
             estimate::say(
                 "land",
@@ -97,7 +100,10 @@ pub fn run(args: &LandArgs) -> Result<bool, Error> {
                     &format!("{} 3D ({})", scenario.id, model.engine),
                     &model,
                     &landings,
-                    |kind| reference.run_traced(&vehicle.damper, kind).1,
+                    |kind| {
+                        kind.on_spring()
+                            .then(|| reference.run_traced(&vehicle.damper, kind).1)
+                    },
                 )?;
             }
             args.output.emit(&report, sink::terminal::land, |_| {

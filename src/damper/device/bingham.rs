@@ -21,6 +21,20 @@ pub struct Bingham {
 }
 
 impl Bingham {
+    /// A yield force `f_y` and nothing else: Coulomb friction, smoothed
+    /// within `v_eps` (a crushable strut's bearings).
+    pub fn yielding(f_y: f64, v_eps: f64) -> Self {
+        Bingham {
+            command: Command {
+                c_min: 0.0,
+                c_max: 1.0,
+            },
+            c0: 0.0,
+            f_y,
+            v_eps,
+        }
+    }
+
     /// The yield force u f_y under coefficient `c` (N).
     #[inline]
     pub fn yield_force(&self, c: f64) -> f64 {

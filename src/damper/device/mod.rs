@@ -245,16 +245,22 @@ pub enum Device {
     Bingham(Bingham),
     BoucWen(BoucWen),
     Spencer(Spencer),
+    /// The crush law's honeycomb: its force is the strut's elastic-plastic
+    /// one (the engines take it in place of the leg's spring) plus its
+    /// bearings' friction.
+    Crush(crate::damper::crush::Crush),
 }
 
 impl Device {
-    /// Which model this device is.
-    pub fn kind(&self) -> DeviceKind {
+    /// Physics steps per sample step the 3D model takes with this device,
+    /// against the viscous one's ([`DeviceKind::physics_steps_3d`]; the
+    /// honeycomb's elastic rate asks for its own, [`crate::model::three_d::ThreeDModel::substeps_with`]).
+    pub fn physics_steps_3d(&self) -> usize {
         match self {
-            Device::Viscous => DeviceKind::Viscous,
-            Device::Bingham(_) => DeviceKind::Bingham,
-            Device::BoucWen(_) => DeviceKind::BoucWen,
-            Device::Spencer(_) => DeviceKind::Spencer,
+            Device::Viscous | Device::Crush(_) => 1,
+            Device::Bingham(_) => DeviceKind::Bingham.physics_steps_3d(),
+            Device::BoucWen(_) => DeviceKind::BoucWen.physics_steps_3d(),
+            Device::Spencer(_) => DeviceKind::Spencer.physics_steps_3d(),
         }
     }
 
@@ -282,6 +288,8 @@ impl Device {
                 )
             }
             Device::Spencer(p) => DeviceModel::force(p, c, v, s),
+            // Its force is the strut's, which the engine holds.
+            Device::Crush(_) => (0.0, *s),
         }
     }
 
@@ -327,6 +335,7 @@ impl Device {
             Device::Bingham(b) => b.rate(m),
             Device::BoucWen(w) => w.rate(m, v),
             Device::Spencer(p) => p.rate(m, v),
+            Device::Crush(_) => 0.0,
         }
     }
 }
@@ -378,6 +387,9 @@ impl Device {
                 s,
             ),
             Device::Bingham(b) => (b.implicit(c, v, guess), s),
+            // The engine solves the bearings' friction with the strut's
+            // force it knows ([`crate::damper::crush::Crush::bearing`]).
+            Device::Crush(_) => (ImplicitForce::default(), s),
             Device::BoucWen(_) | Device::Spencer(_) => {
                 let mid = self.advance(c, v, s, 0.5 * h);
                 (
@@ -397,6 +409,7 @@ impl Device {
     pub fn holds_at(&self, guess: f64, end: f64) -> bool {
         match self {
             Device::Bingham(b) => b.piece(guess) == b.piece(end),
+            Device::Crush(c) => c.bearing(1.0).piece(guess) == c.bearing(1.0).piece(end),
             _ => true,
         }
     }

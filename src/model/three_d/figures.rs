@@ -54,6 +54,9 @@ pub fn figures(
                     frames.iter().any(|f| leg(f).force.on_compression_stop())
                         || reached_end_stop(max_stroke, model.stroke_limit_m),
                 ),
+                crushed_m: last.legs[i].crushed_m,
+                // The engine's law knows its table: [`super::land`] fills it.
+                crush_left_m: None,
             }
         })
         .collect();

@@ -310,14 +310,26 @@ impl ThreeDModel {
     }
 
     /// Physics steps per sample for struts on `devices`: the most any of
-    /// them asks for.
+    /// them asks for. A honeycomb's elastic rate takes the leg spring's
+    /// place in the foot's mode, and as many steps as that mode needs.
     pub fn substeps_with(&self, devices: &[Device]) -> usize {
-        self.substeps
-            * devices
-                .iter()
-                .map(|d| d.kind().physics_steps_3d())
-                .max()
-                .unwrap_or(1)
+        devices
+            .iter()
+            .map(|d| match d {
+                Device::Crush(_) => {
+                    let k = match strut::StrutSpring::new(self, d) {
+                        strut::StrutSpring::Crush(c, _) => c.elastic_n_per_m,
+                        strut::StrutSpring::Linear(k) => k,
+                    };
+                    let omega = (k / self.foot_mass_kg).sqrt();
+                    mode_steps(self.dt_s, omega)
+                        .unwrap_or(MAX_PHYSICS_STEPS)
+                        .max(self.substeps)
+                }
+                d => self.substeps * d.physics_steps_3d(),
+            })
+            .max()
+            .unwrap_or(self.substeps)
     }
 
     /// The spin inertia a foot adds to the body's (kg m^2): a rigid sphere
@@ -369,6 +381,9 @@ pub struct LegFrame {
     /// Constraint force of the joint across the strut axis (N).
     pub side_load_n: f64,
     pub in_contact: bool,
+    /// A crushable strut's compression crushed so far (m); none on a
+    /// strut with a spring.
+    pub crushed_m: Option<f64>,
 }
 
 /// The whole vehicle at one sample.
@@ -442,11 +457,16 @@ pub fn land(
             RapierLanding::HULL_CONTACT,
         ),
     };
-    (
-        LandingRun {
-            force_limit: ForceLimitOutcome::sum(laws.iter().map(DamperLaw::force_limit)),
-            ..figures::figures(model, &frames, audit, kind, bounds, hull)
-        },
-        frames,
-    )
+    let mut run = LandingRun {
+        force_limit: ForceLimitOutcome::sum(laws.iter().map(DamperLaw::force_limit)),
+        ..figures::figures(model, &frames, audit, kind, bounds, hull)
+    };
+    if let Device::Crush(c) = device {
+        for leg in &mut run.legs {
+            leg.crush_left_m = leg
+                .crushed_m
+                .map(|crushed| (c.compression_stroke_m() - crushed).max(0.0));
+        }
+    }
+    (run, frames)
 }

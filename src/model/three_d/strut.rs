@@ -3,6 +3,10 @@
 //! the spring, then the damping the law commands. The force acts along the
 //! strut axis, equal and opposite on the body (at the hip) and the foot.
 
+use super::ThreeDModel;
+use crate::damper::Device;
+use crate::damper::crush::{Crush, CrushState};
+use crate::description::GroundModel;
 use parry3d_f64::math::Vector;
 
 /// Where a leg's strut sits on the body, in the body frame.
@@ -49,5 +53,88 @@ impl StrutForce {
     /// Whether the strut is on its compression stop: bottomed.
     pub fn on_compression_stop(&self) -> bool {
         self.end_stop_n > 0.0
+    }
+}
+
+/// Step 2's spring: what pushes a strut's ends apart for its stroke, the
+/// leg's linear spring or a crushable absorber's elastic-plastic element.
+/// Both engines hold one per strut and ask it the same three things.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StrutSpring {
+    /// k s (N/m).
+    Linear(f64),
+    /// The honeycomb and how far it has crushed.
+    Crush(Crush, CrushState),
+}
+
+impl StrutSpring {
+    /// The spring of a strut of `model` on `device`: the honeycomb's, its
+    /// elastic rate in series with the series ground's as the leg's spring
+    /// is, or the model's leg spring.
+    pub fn new(model: &ThreeDModel, device: &Device) -> Self {
+        match device {
+            Device::Crush(c) => {
+                let c = match model.ground_model {
+                    GroundModel::Series => c.in_series(model.ground_stiffness_n_per_m),
+                    GroundModel::Contact | GroundModel::Soil => *c,
+                };
+                StrutSpring::Crush(c, c.initial)
+            }
+            _ => StrutSpring::Linear(model.strut_stiffness_n_per_m),
+        }
+    }
+
+    /// The force at `stroke` (N), positive pushing the ends apart.
+    #[inline]
+    pub fn force_n(&self, stroke: f64) -> f64 {
+        match self {
+            StrutSpring::Linear(k) => k * stroke,
+            StrutSpring::Crush(c, s) => c.force_n(s, stroke),
+        }
+    }
+
+    /// The energy it stores at `stroke` (J).
+    #[inline]
+    pub fn stored_j(&self, stroke: f64) -> f64 {
+        match self {
+            StrutSpring::Linear(k) => 0.5 * k * stroke.powi(2),
+            StrutSpring::Crush(c, s) => c.stored_j(s, stroke),
+        }
+    }
+
+    /// Crush what the strut at `stroke` cannot hold, at the start of a
+    /// step: the energy absorbed (J), none for a linear spring.
+    #[inline]
+    pub fn settle(&mut self, stroke: f64) -> f64 {
+        match self {
+            StrutSpring::Linear(_) => 0.0,
+            StrutSpring::Crush(c, s) => c.settle(s, stroke),
+        }
+    }
+
+    /// The spring as the next step takes it at `stroke`: a honeycomb with
+    /// what the last step pushed past its load crushed (what a sample
+    /// shows: its force, never over the stage's load, and its crush).
+    pub fn settled(mut self, stroke: f64) -> Self {
+        self.settle(stroke);
+        self
+    }
+
+    /// How far the honeycomb has crushed in compression (m); none for a
+    /// linear spring.
+    pub fn crushed_m(&self) -> Option<f64> {
+        match self {
+            StrutSpring::Linear(_) => None,
+            StrutSpring::Crush(_, s) => Some(s.compressed_m),
+        }
+    }
+
+    /// The bearings' friction under the strut's present force, for a
+    /// crushable strut.
+    pub fn bearing(&self, stroke: f64) -> Option<crate::damper::device::Bingham> {
+        match self {
+            StrutSpring::Linear(_) => None,
+            StrutSpring::Crush(c, _) => Some(c.bearing(self.force_n(stroke))),
+        }
     }
 }

@@ -26,7 +26,7 @@
 mod contact;
 
 use super::engine::Engine;
-use super::strut::StrutForce;
+use super::strut::{StrutForce, StrutSpring};
 use super::{Frame, LegFrame, MAX_PHYSICS_STEPS, ThreeDModel, mode_steps};
 use crate::damper::device::DeviceState;
 use crate::damper::{Damper, DamperLaw, Device, StrutState};
@@ -270,6 +270,8 @@ pub struct RapierLanding<'m> {
     /// Rapier's contacts.
     own_ground: bool,
     devices: Vec<Device>,
+    /// Each strut's spring: the leg's, or its honeycomb (from its device).
+    strut_springs: Vec<StrutSpring>,
     device_states: Vec<DeviceState>,
     kin: Vec<LegKinematics>,
     legs: Vec<LegStep>,
@@ -432,6 +434,7 @@ impl<'m> RapierLanding<'m> {
             struts,
             own_ground,
             devices: vec![Device::Viscous; n],
+            strut_springs: vec![StrutSpring::Linear(model.strut_stiffness_n_per_m); n],
             device_states: vec![DeviceState::default(); n],
             kin: Vec::with_capacity(n),
             legs: vec![LegStep::default(); n],
@@ -793,7 +796,6 @@ impl<'m> RapierLanding<'m> {
     /// held (as in the reduced step).
     fn strut_forces(&mut self, laws: &mut [Damper], h: f64) {
         let m = self.model;
-        let k = m.strut_stiffness_n_per_m;
         let mu = m.ground.mu();
         let (com, inverse_inertia) = self.body_inertia();
         let mut struts = std::mem::take(&mut self.strut_steps);
@@ -831,7 +833,17 @@ impl<'m> RapierLanding<'m> {
                 + m.gravity() * m.foot_mass_kg;
             let c = law.coefficient(&kin.strut);
             let u = kin.strut.stroke_rate;
+            self.audit.damper_j += self.strut_springs[i].settle(kin.strut.stroke);
+            let spring = self.strut_springs[i];
             let damper = match self.devices[i] {
+                Device::Crush(_) => {
+                    let bearing = spring.bearing(kin.strut.stroke).expect("a crushable strut");
+                    StrutDamper::Bingham {
+                        c0: 0.0,
+                        yield_n: bearing.yield_force(1.0),
+                        v_eps: bearing.v_eps,
+                    }
+                }
                 Device::Viscous => StrutDamper::Linear(0.0, c),
                 Device::Bingham(b) => StrutDamper::Bingham {
                     c0: b.c0,
@@ -849,7 +861,7 @@ impl<'m> RapierLanding<'m> {
             struts.push(StrutStep {
                 leg: i,
                 c,
-                spring: k * kin.strut.stroke,
+                spring: spring.force_n(kin.strut.stroke),
                 before: self.legs[i].force.axial_n(),
                 foot_mobility: if stopped.is_some() {
                     0.0
@@ -1090,23 +1102,23 @@ impl<'m> RapierLanding<'m> {
     /// struts' springs store (J). The ground's and friction's whole work is
     /// in their books, what they still hold included.
     fn energy(&self) -> f64 {
-        let m = self.model;
+        let g = self.model.gravity_m_per_s2;
         let mut e = 0.0;
         for h in std::iter::once(&self.body).chain(&self.feet) {
             let b = &self.world.bodies[*h];
-            e += b.kinetic_energy() + b.mass() * self.model.gravity_m_per_s2 * b.center_of_mass().z;
+            e += b.kinetic_energy() + b.mass() * g * b.center_of_mass().z;
         }
         e + self
             .kin
             .iter()
-            .map(|k| 0.5 * m.strut_stiffness_n_per_m * k.strut.stroke.powi(2))
+            .zip(&self.strut_springs)
+            .map(|(k, s)| s.stored_j(k.strut.stroke))
             .sum::<f64>()
     }
 
     fn frame(&self, t: f64) -> Frame {
         let m = self.model;
         let body = self.body();
-        let k = m.strut_stiffness_n_per_m;
         Frame {
             t_s: t,
             pose: *body.position(),
@@ -1126,6 +1138,7 @@ impl<'m> RapierLanding<'m> {
                         .filter(|p| p.leg == Some(i))
                         .map(|p| p.depth)
                         .fold(f64::NEG_INFINITY, f64::max);
+                    let spring = self.strut_springs[i].settled(kin.strut.stroke);
                     let ground_normal = leg.ground_normal.unwrap_or_else(|| {
                         m.terrain
                             .touch(kin.foot, m.foot_radius_m, m.reach_m(0.0))
@@ -1134,9 +1147,10 @@ impl<'m> RapierLanding<'m> {
                     LegFrame {
                         state: kin.strut,
                         force: StrutForce {
-                            spring_n: k * kin.strut.stroke,
+                            spring_n: spring.force_n(kin.strut.stroke),
                             ..leg.force
                         },
+                        crushed_m: spring.crushed_m(),
                         hip: kin.hip,
                         foot: kin.foot,
                         ground_normal_n: leg.normal_n,
@@ -1160,6 +1174,10 @@ impl Engine for RapierLanding<'_> {
 
     fn start(&mut self, devices: &[Device]) {
         self.devices = devices.to_vec();
+        self.strut_springs = devices
+            .iter()
+            .map(|d| StrutSpring::new(self.model, d))
+            .collect();
     }
 
     fn step(&mut self, laws: &mut [Damper], h: f64) {

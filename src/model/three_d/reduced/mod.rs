@@ -36,7 +36,7 @@ mod linalg;
 
 use super::engine::Engine;
 use super::ground::{NormalLaw, RigidGround, Touch};
-use super::strut::StrutForce;
+use super::strut::{StrutForce, StrutSpring};
 use super::{Frame, LegFrame, MAX_PHYSICS_STEPS, MODE_STEP, ThreeDModel, mode_steps};
 use crate::damper::device::{DeviceState, ImplicitForce};
 use crate::damper::{Damper, DamperLaw, Device, StrutState};
@@ -179,6 +179,8 @@ pub struct ReducedLanding<'m> {
     stroke: Vec<f64>,
     stroke_rate: Vec<f64>,
     devices: Vec<Device>,
+    /// Each strut's spring: the leg's, or its honeycomb (from its device).
+    strut_springs: Vec<StrutSpring>,
     device_states: Vec<DeviceState>,
     next_device_states: Vec<DeviceState>,
     /// The stroke rates the step is expected to end with.
@@ -256,6 +258,7 @@ impl<'m> ReducedLanding<'m> {
             stroke: vec![0.0; n],
             stroke_rate: vec![0.0; n],
             devices: vec![Device::Viscous; n],
+            strut_springs: vec![StrutSpring::Linear(model.strut_stiffness_n_per_m); n],
             device_states: vec![DeviceState::default(); n],
             next_device_states: vec![DeviceState::default(); n],
             guess: vec![0.0; n],
@@ -314,6 +317,9 @@ impl<'m> ReducedLanding<'m> {
     pub fn step(&mut self, laws: &mut [Damper], h: f64) {
         self.pack_velocity();
         self.choose_coefficients(laws);
+        for (spring, kin) in self.strut_springs.iter_mut().zip(&self.kin) {
+            self.audit.damper_j += spring.settle(kin.strut.stroke);
+        }
         self.guess.copy_from_slice(&self.stroke_rate);
         // A device whose force is piecewise linear in the rate (Bingham) is
         // solved on the piece the step ends on: at most one pass per piece.
@@ -392,9 +398,15 @@ impl<'m> ReducedLanding<'m> {
     fn strut_forces(&mut self, h: f64) {
         for i in 0..self.devices.len() {
             let c = self.legs[i].force.c_ns_per_m;
-            let v = self.kin[i].strut.stroke_rate;
-            let (force, next) =
-                self.devices[i].step_force(c, v, self.device_states[i], h, self.guess[i]);
+            let kin = &self.kin[i];
+            let v = kin.strut.stroke_rate;
+            let (force, next) = match self.strut_springs[i].bearing(kin.strut.stroke) {
+                Some(bearing) => (
+                    bearing.implicit(1.0, v, self.guess[i]),
+                    self.device_states[i],
+                ),
+                None => self.devices[i].step_force(c, v, self.device_states[i], h, self.guess[i]),
+            };
             self.next_device_states[i] = next;
             self.damper[i] = force;
         }
@@ -428,7 +440,6 @@ impl<'m> ReducedLanding<'m> {
         {
             *x += h * f;
         }
-        let k = m.strut_stiffness_n_per_m;
         let mf = m.foot_mass_kg;
         for (i, kin) in self.kin.iter().enumerate() {
             // The foot's mass, m J^T J for its velocity v + w x r - s' a:
@@ -477,7 +488,8 @@ impl<'m> ReducedLanding<'m> {
             // damper is implicit: c / m_foot is ~1,000/s.
             let d = &self.damper[i];
             self.base.add_stroke(i, h * d.slope_ns_per_m);
-            self.base_rhs[6 + i] -= h * (k * kin.strut.stroke + d.force_n);
+            self.base_rhs[6 + i] -=
+                h * (self.strut_springs[i].force_n(kin.strut.stroke) + d.force_n);
         }
     }
 
@@ -732,19 +744,18 @@ impl<'m> ReducedLanding<'m> {
         let mut e = 0.5 * m.body_mass_kg * self.linvel.length_squared()
             + 0.5 * w.dot(inertia * w)
             + m.body_mass_kg * m.gravity_m_per_s2 * self.com.z;
-        for kin in &self.kin {
+        for (kin, spring) in self.kin.iter().zip(&self.strut_springs) {
             let v = self.linvel + w.cross(kin.lever) - kin.axis * kin.strut.stroke_rate;
             e += 0.5 * m.foot_mass_kg * v.length_squared()
                 + 0.5 * m.foot_spin_inertia() * w.length_squared()
                 + m.foot_mass_kg * m.gravity_m_per_s2 * kin.foot.z
-                + 0.5 * m.strut_stiffness_n_per_m * kin.strut.stroke.powi(2);
+                + spring.stored_j(kin.strut.stroke);
         }
         e
     }
 
     /// The sample the landing is at, at time `t`.
     fn frame(&self, t: f64) -> Frame {
-        let k = self.model.strut_stiffness_n_per_m;
         Frame {
             t_s: t,
             pose: self.pose(),
@@ -756,14 +767,17 @@ impl<'m> ReducedLanding<'m> {
                 .kin
                 .iter()
                 .zip(&self.legs)
-                .map(|(kin, leg)| LegFrame {
+                .zip(&self.strut_springs)
+                .map(|((kin, leg), spring)| (kin, leg, spring.settled(kin.strut.stroke)))
+                .map(|(kin, leg, spring)| LegFrame {
                     state: kin.strut,
                     // The spring at the sample, with the damper force the
                     // step that ended there applied.
                     force: StrutForce {
-                        spring_n: k * kin.strut.stroke,
+                        spring_n: spring.force_n(kin.strut.stroke),
                         ..leg.force
                     },
+                    crushed_m: spring.crushed_m(),
                     hip: kin.hip,
                     foot: kin.foot,
                     ground_normal_n: leg.normal_n,
@@ -788,6 +802,10 @@ impl Engine for ReducedLanding<'_> {
 
     fn start(&mut self, devices: &[Device]) {
         self.devices = devices.to_vec();
+        self.strut_springs = devices
+            .iter()
+            .map(|d| StrutSpring::new(self.model, d))
+            .collect();
     }
 
     fn step(&mut self, laws: &mut [Damper], h: f64) {
