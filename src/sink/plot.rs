@@ -710,25 +710,16 @@ pub fn figures(
     Ok(figures)
 }
 
-/// A colour of a sequential scale (viridis' ends and middle), t in [0, 1].
+/// A colour of viridis, plotters' sequential scale, t in [0, 1] (a
+/// figure that is not a number takes its low end).
 fn heat(t: f64) -> RGBColor {
-    const STOPS: [(f64, [f64; 3]); 5] = [
-        (0.0, [68.0, 1.0, 84.0]),
-        (0.25, [59.0, 82.0, 139.0]),
-        (0.5, [33.0, 145.0, 140.0]),
-        (0.75, [94.0, 201.0, 98.0]),
-        (1.0, [253.0, 231.0, 37.0]),
-    ];
+    use plotters::style::colors::colormaps::{ColorMap, ViridisRGB};
     let t = if t.is_finite() {
         t.clamp(0.0, 1.0)
     } else {
         0.0
     };
-    let k = STOPS.iter().position(|s| s.0 >= t).unwrap_or(4).max(1);
-    let ((t0, a), (t1, b)) = (STOPS[k - 1], STOPS[k]);
-    let f = (t - t0) / (t1 - t0);
-    let c = |i: usize| (a[i] + f * (b[i] - a[i])).round() as u8;
-    RGBColor(c(0), c(1), c(2))
+    ViridisRGB.get_color(t)
 }
 
 /// The envelope's heat maps, by file name: for each figure (largest tilt,

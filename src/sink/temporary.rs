@@ -1,9 +1,12 @@
 //! The temporary file an output is written into before it is renamed into
 //! place, and what becomes of it when a run stops early.
 //!
-//! An output `NAME` is written as `.NAME.PID.N.tmp` in its own folder (PID
-//! the process, N a count within it), then renamed over `NAME` once whole.
-//! A temporary that does not become its output is removed:
+//! An output `NAME` is written as `.NAME.PID.XXXXXX.tmp` in its own folder
+//! (PID the process, XXXXXX tempfile's random name part), then renamed over
+//! `NAME` once whole: tempfile's `NamedTempFile` creates it (exclusively)
+//! and renames or removes it; this room keeps the list the signal handler
+//! empties and the clean-up after a killed run. A temporary that does not
+//! become its output is removed:
 //!
 //! - on an error on the way (a full disk, a failed landing): when dropped;
 //! - on SIGINT, SIGTERM or SIGHUP: by the handler that
@@ -21,14 +24,12 @@ use crate::error::Error;
 use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicU64, Ordering};
+use tempfile::TempPath;
 
 /// Every temporary of this process not yet renamed or removed. The signal
 /// handler empties it; a rename holds the lock, so a file is either whole
 /// in place or gone, never half-written under its name.
 static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
-/// Tells apart two temporaries of one output in one process.
-static COUNT: AtomicU64 = AtomicU64::new(0);
 
 /// A file being written beside its output. Dropped without
 /// [`Temporary::persist`], it is removed.
@@ -36,9 +37,9 @@ static COUNT: AtomicU64 = AtomicU64::new(0);
 pub struct Temporary {
     path: PathBuf,
     target: PathBuf,
-    /// Renamed into place, or written in place (a device): nothing to
-    /// remove.
-    persisted: bool,
+    /// The temporary tempfile removes when dropped; none once renamed
+    /// into place, or for an output written in place (a device).
+    temp: Option<TempPath>,
 }
 
 fn write_error(path: &Path, source: std::io::Error) -> Error {
@@ -61,29 +62,24 @@ impl Temporary {
             let in_place = Temporary {
                 path: target.to_path_buf(),
                 target: target.to_path_buf(),
-                persisted: true,
+                temp: None,
             };
             return Ok((in_place, file));
         }
         remove_stale(target);
-        let n = COUNT.fetch_add(1, Ordering::Relaxed);
-        let path = super::folder(target).join(format!(
-            ".{}.{}.{n}.tmp",
-            file_name(target),
-            std::process::id()
-        ));
         let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
-        let file = File::options()
-            .write(true)
-            .create_new(true)
-            .open(&path)
-            .map_err(|e| write_error(target, e))?;
-        live.push(path.clone());
+        let (file, temp) = tempfile::Builder::new()
+            .prefix(&format!(".{}.{}.", file_name(target), std::process::id()))
+            .suffix(".tmp")
+            .tempfile_in(super::folder(target))
+            .map_err(|e| write_error(target, e))?
+            .into_parts();
+        live.push(temp.to_path_buf());
         Ok((
             Temporary {
-                path,
+                path: temp.to_path_buf(),
                 target: target.to_path_buf(),
-                persisted: false,
+                temp: Some(temp),
             },
             file,
         ))
@@ -103,7 +99,7 @@ impl Temporary {
     /// power cut leaves the old output or the new, whole. A device written
     /// in place has no disk to sync (and fsync refuses it).
     pub fn sync(&self, file: &File) -> Result<(), Error> {
-        if self.persisted {
+        if self.temp.is_none() {
             return Ok(());
         }
         file.sync_all().map_err(|e| write_error(&self.target, e))
@@ -111,27 +107,26 @@ impl Temporary {
 
     /// Rename the temporary over its output.
     pub fn persist(mut self) -> Result<(), Error> {
-        if self.persisted {
+        let Some(temp) = self.temp.take() else {
             return Ok(()); // written in place
-        }
+        };
         let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
         live.retain(|p| p != &self.path);
-        self.persisted = true;
-        std::fs::rename(&self.path, &self.target).map_err(|e| {
-            let _ = std::fs::remove_file(&self.path);
-            write_error(&self.target, e)
-        })
+        // A failed rename hands the path back; dropping it removes the file.
+        temp.persist(&self.target)
+            .map(drop)
+            .map_err(|e| write_error(&self.target, e.error))
     }
 }
 
 impl Drop for Temporary {
     fn drop(&mut self) {
-        if self.persisted {
-            return;
+        if self.temp.is_some() {
+            let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
+            live.retain(|p| p != &self.path);
+            // The TempPath removes the file as it drops, under the lock.
+            self.temp = None;
         }
-        let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
-        live.retain(|p| p != &self.path);
-        let _ = std::fs::remove_file(&self.path);
     }
 }
 
@@ -148,7 +143,8 @@ fn file_name(path: &Path) -> String {
 }
 
 /// The process that left `name`, if it is a temporary of `output`:
-/// `.OUTPUT.PID.N.tmp` (or `.OUTPUT.PID.tmp`, as earlier versions named a
+/// `.OUTPUT.PID.X.tmp`, X tempfile's letters and digits or, as earlier
+/// versions named them, a count (or `.OUTPUT.PID.tmp`, as they named a
 /// recording's).
 fn left_by(name: &str, output: &str) -> Option<u32> {
     let rest = name
@@ -157,7 +153,7 @@ fn left_by(name: &str, output: &str) -> Option<u32> {
         .strip_prefix('.')?
         .strip_suffix(".tmp")?;
     let pid = match rest.split_once('.') {
-        Some((pid, n)) if n.bytes().all(|b| b.is_ascii_digit()) && !n.is_empty() => pid,
+        Some((pid, n)) if n.bytes().all(|b| b.is_ascii_alphanumeric()) && !n.is_empty() => pid,
         Some(_) => return None,
         None => rest,
     };
@@ -235,6 +231,7 @@ mod tests {
         assert_eq!(left_by(".a.rrd.123.0.tmp", "a.rrd"), Some(123));
         assert_eq!(left_by(".a.rrd.123.tmp", "a.rrd"), Some(123));
         assert_eq!(left_by(".a.rrd.123.tmp", "b.rrd"), None);
+        assert_eq!(left_by(".a.rrd.123.Xy7q0Z.tmp", "a.rrd"), Some(123));
         assert_eq!(left_by(".a.rrd.x.0.tmp", "a.rrd"), None);
         assert_eq!(left_by(".a.rrd.1.2.3.tmp", "a.rrd"), None);
         assert_eq!(left_by("a.rrd.123.tmp", "a.rrd"), None);
