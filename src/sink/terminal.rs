@@ -9,7 +9,6 @@ use crate::report::{
     LandReport, LegReport, ParetoReport, RunReport, ScenarioReport, SensitivityReport, SweepReport,
     TableReport, ValidateReport,
 };
-use std::fmt::Write;
 
 /// An aligned text table: a header row, a units row (left out when no
 /// column has a unit), then data rows. The first column and those marked
@@ -46,36 +45,42 @@ impl TextTable {
         self.rows.push(cells);
     }
 
+    /// Laid out by comfy-table: names over units in one header cell, a
+    /// rule of dashes under it, two spaces between columns, no borders,
+    /// no line ending in spaces.
     pub fn render(&self) -> String {
+        use comfy_table::{Cell, CellAlignment, ContentArrangement, Table};
+        // Only the header's rule: its lines and where they cross columns.
+        const RULE_ONLY: &str = "     --            ";
         let has_units = self.units.iter().any(|u| !u.is_empty());
-        let head = if has_units { 2 } else { 1 };
-        let all = || {
-            std::iter::once(&self.header)
-                .chain(has_units.then_some(&self.units))
-                .chain(&self.rows)
-        };
-        let widths: Vec<usize> = (0..self.header.len())
-            .map(|i| all().map(|r| r[i].chars().count()).max().unwrap_or(0))
-            .collect();
-        let mut out = String::new();
-        for (n, row) in all().enumerate() {
-            let mut line = String::new();
-            for (i, cell) in row.iter().enumerate() {
-                let w = widths[i];
-                let sep = if i == 0 { "" } else { "  " };
-                if self.left[i] {
-                    let _ = write!(line, "{sep}{cell:<w$}");
+        let mut t = Table::new();
+        t.load_preset(RULE_ONLY)
+            .set_content_arrangement(ContentArrangement::Disabled)
+            .set_header(self.header.iter().zip(&self.units).map(|(name, unit)| {
+                Cell::new(if has_units {
+                    format!("{name}\n{unit}")
                 } else {
-                    let _ = write!(line, "{sep}{cell:>w$}");
-                }
-            }
+                    name.clone()
+                })
+            }));
+        for row in &self.rows {
+            t.add_row(row);
+        }
+        // Between two columns: the first's one space of padding, and the
+        // blank comfy-table leaves where a vertical line would be.
+        let last = self.header.len() - 1;
+        for (i, column) in t.column_iter_mut().enumerate() {
+            column.set_padding((0, u16::from(i < last)));
+            column.set_cell_alignment(if self.left[i] {
+                CellAlignment::Left
+            } else {
+                CellAlignment::Right
+            });
+        }
+        let mut out = String::new();
+        for line in t.lines() {
             out.push_str(line.trim_end());
             out.push('\n');
-            if n + 1 == head {
-                let total = widths.iter().sum::<usize>() + 2 * (widths.len() - 1);
-                out.push_str(&"-".repeat(total));
-                out.push('\n');
-            }
         }
         out
     }
