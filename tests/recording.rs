@@ -76,6 +76,38 @@ fn a_3d_recording_reads_back() {
     }
 }
 
+/// Each leg is drawn in its own shade of its law's colour, the same on its
+/// strut, its foot and its curves, and each foot is labelled: a reader
+/// tells leg 0 from leg 2 and matches a curve to its foot. The shades are
+/// the style table's (`leg_shade`), the middle leg of five the law's own.
+#[test]
+fn the_recording_tells_the_legs_apart() {
+    use touchdown::damper::DamperKind;
+    use touchdown::sink::style::{law, leg_shade};
+    let (_, back) = land_recorded(&["--legs", "5", "--tilt", "10", "--duration", "0.2"]);
+    for kind in [DamperKind::Mr, DamperKind::Passive] {
+        let damper = kind.name();
+        let mut seen = Vec::new();
+        for leg in 0..5 {
+            let [r, g, b] = leg_shade(law(kind).rgb, leg, 5);
+            let want = u32::from_be_bytes([r, g, b, 255]);
+            for path in [
+                format!("/world/{damper}/leg{leg}/strut"),
+                format!("/world/{damper}/leg{leg}/foot"),
+                format!("/plots/spring_force_kN/{damper}/leg{leg}"),
+            ] {
+                assert_eq!(back.colors.get(&path), Some(&vec![want]), "{path}");
+            }
+            let foot = format!("/world/{damper}/leg{leg}/foot");
+            assert_eq!(back.labels.get(&foot), Some(&vec![format!("leg {leg}")]));
+            assert!(!seen.contains(&want), "{damper} leg {leg}: a shade twice");
+            seen.push(want);
+        }
+        let [r, g, b] = law(kind).rgb;
+        assert!(seen.contains(&u32::from_be_bytes([r, g, b, 255])));
+    }
+}
+
 /// A landing on terrain records the ground it stood on, under each law's
 /// landing: the heightfield as a mesh of its grid points, the rocks as
 /// caps, a slope as its plane; flat ground stays the one shared plane.

@@ -296,6 +296,10 @@ pub fn log_3d(
 
     let foot_radius = model.foot_radius_m;
     for i in 0..model.legs() {
+        // The leg's own shade of its law's colour: on its strut, its foot
+        // and its curves.
+        let [r, g, b] = crate::sink::style::leg_shade(rgb(look), i, model.legs());
+        let shade = rerun::Color::from_rgb(r, g, b);
         let leg = format!("{root}/leg{i}");
         let strut = format!("{leg}/strut");
         let ends = frames
@@ -308,7 +312,7 @@ pub fn log_3d(
             &strut,
             &rerun::LineStrips3D::update_fields()
                 .with_radii([0.08])
-                .with_colors([rerun::Color::from_rgb(60, 60, 60)]),
+                .with_colors([shade]),
         )?;
 
         let foot = format!("{leg}/foot");
@@ -320,7 +324,9 @@ pub fn log_3d(
             &foot,
             &rerun::Points3D::update_fields()
                 .with_radii([foot_radius as f32])
-                .with_colors([rerun::Color::from_rgb(40, 40, 40)]),
+                .with_colors([shade])
+                .with_labels([format!("leg {i}")])
+                .with_show_labels(true),
         )?;
 
         let force = format!("{leg}/ground_force");
@@ -347,7 +353,13 @@ pub fn log_3d(
         for (quantity, value) in LEG_QUANTITIES {
             let path = format!("/plots/{quantity}/{damper}/leg{i}");
             series(rec, &path, &times, frames.iter().map(|f| value(&f.legs[i])))?;
-            label(rec, &path, &name, look)?;
+            send_static(
+                rec,
+                &path,
+                &rerun::SeriesLines::new()
+                    .with_names([name.as_str()])
+                    .with_colors([shade]),
+            )?;
         }
     }
     for (quantity, value) in VEHICLE_QUANTITIES {

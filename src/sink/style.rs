@@ -70,9 +70,51 @@ pub const fn law(kind: DamperKind) -> Style {
     }
 }
 
+/// Leg `leg` of `legs`' shade of a colour: from darker (leg 0) to lighter
+/// (the last), so that a reader tells one leg's curve from another's and
+/// matches it to its strut and foot, each drawn in the same shade.
+pub fn leg_shade([r, g, b]: [u8; 3], leg: usize, legs: usize) -> [u8; 3] {
+    let t = if legs <= 1 {
+        0.0
+    } else {
+        2.0 * leg as f64 / (legs - 1) as f64 - 1.0
+    };
+    // Up to 45% toward black or white: the extremes stay the law's hue.
+    let amount = 0.45 * t;
+    let shade = |c: u8| {
+        let c = f64::from(c);
+        let c = if amount < 0.0 {
+            c * (1.0 + amount)
+        } else {
+            c + (255.0 - c) * amount
+        };
+        c.round() as u8
+    };
+    [shade(r), shade(g), shade(b)]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Each leg of a law has its own shade, the middle one near the law's
+    /// own colour, none the same as another's for up to sixteen legs.
+    #[test]
+    fn every_leg_has_its_own_shade() {
+        for kind in DamperKind::ALL {
+            let rgb = law(kind).rgb;
+            for legs in 3..=16 {
+                let shades: Vec<[u8; 3]> = (0..legs).map(|i| leg_shade(rgb, i, legs)).collect();
+                for (i, a) in shades.iter().enumerate() {
+                    assert!(
+                        !shades[..i].contains(a),
+                        "{kind:?}, {legs} legs: {shades:?}"
+                    );
+                }
+            }
+            assert_eq!(leg_shade(rgb, 2, 5), rgb);
+        }
+    }
 
     /// Every law can be told apart from every other, and from the
     /// reference, in a legend, a column and a colour.

@@ -22,6 +22,9 @@ pub struct Recorded {
     /// Static data: per entity, each component's number of values (a
     /// mesh's vertices, a set of ellipsoids' centres).
     pub statics: BTreeMap<String, BTreeMap<String, usize>>,
+    /// Static colours (RGBA as Rerun packs them) and labels, per entity.
+    pub colors: BTreeMap<String, Vec<u32>>,
+    pub labels: BTreeMap<String, Vec<String>>,
 }
 
 /// A view of the recording's blueprint.
@@ -155,6 +158,20 @@ pub fn read_rrd(path: &Path) -> Recorded {
                     && lists.is_valid(0)
                 {
                     parts.insert(field.name().clone(), lists.value(0).len());
+                    let values = lists.value(0);
+                    if field.name().ends_with(":colors") {
+                        let c =
+                            values.as_primitive::<rerun::external::arrow::datatypes::UInt32Type>();
+                        back.colors
+                            .entry(entity.clone())
+                            .or_default()
+                            .extend(c.values().iter().copied());
+                    } else if field.name().ends_with(":labels") {
+                        back.labels
+                            .entry(entity.clone())
+                            .or_default()
+                            .extend(strings(values.as_ref()));
+                    }
                 }
             }
             continue;
