@@ -22,6 +22,7 @@ pub mod field;
 pub mod metrics;
 pub mod model;
 pub mod report;
+pub mod rows;
 pub mod sink;
 pub mod study;
 pub mod trace;

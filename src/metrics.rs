@@ -2,7 +2,7 @@
 //! the samples of a run.
 
 use crate::trace::{LegSample, Observer};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Settled when the stroke rate is below this (m/s)...
 pub const SETTLE_RATE_MPS: f64 = 0.01;
@@ -71,7 +71,7 @@ pub struct VehicleMetrics {
     /// tip-over, or when a foot left the terrain's heightfield.
     pub end_s: f64,
     /// How the landing ended: upright, tipping, tipped or moving.
-    pub outcome: crate::model::three_d::stability::Outcome,
+    pub outcome: Outcome,
     /// The static stability margin (m): the centre of mass's projection to
     /// the nearest edge of the feet's support polygon, negative outside;
     /// its least over the samples with a foot down, and at the end.
@@ -265,5 +265,31 @@ mod tests {
         let m = acc.finish();
         assert_eq!(m.peak_total_n, 90.0);
         assert_eq!(m.settle_s, None);
+    }
+}
+
+/// How a landing ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Outcome {
+    /// Standing: the margin positive, the body's tilt rate and sink rate
+    /// decayed (a slow creep of the feet is still upright).
+    Upright,
+    /// The centre of mass outside the feet and the tilt growing.
+    Tipping,
+    /// Past the tip-over angle.
+    Tipped,
+    /// Neither decided at the end.
+    Moving,
+}
+
+impl Outcome {
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::Upright => "upright",
+            Outcome::Tipping => "tipping",
+            Outcome::Tipped => "tipped",
+            Outcome::Moving => "moving",
+        }
     }
 }

@@ -53,7 +53,7 @@ impl FromStr for Shard {
 
 /// Read the rows a `batch --rows` run wrote.
 pub fn read_rows(path: &Path) -> Result<Vec<LandingRow>, Error> {
-    crate::sink::csv::read_rows(path, "touchdown batch --rows", |i, row| {
+    crate::rows::read_rows(path, "touchdown batch --rows", |i, row| {
         check_row(
             row,
             &Origin::File(format!("{} row {}", path.display(), i + 1)),

@@ -473,7 +473,7 @@ impl EnvelopeReport {
 
 /// Read the rows an `envelope --rows` run wrote.
 pub fn read_rows(path: &std::path::Path) -> Result<Vec<EnvelopeRow>, Error> {
-    crate::sink::csv::read_rows(path, "touchdown envelope --rows", |i, row: &EnvelopeRow| {
+    crate::rows::read_rows(path, "touchdown envelope --rows", |i, row: &EnvelopeRow| {
         let finite = [row.x, row.y, row.max_tilt_deg, row.peak_spring_n]
             .into_iter()
             .chain([row.peak_total_n, row.peak_decel_g])

@@ -254,7 +254,7 @@ pub enum Device {
 impl Device {
     /// Physics steps per sample step the 3D model takes with this device,
     /// against the viscous one's ([`DeviceKind::physics_steps_3d`]; the
-    /// honeycomb's elastic rate asks for its own, [`crate::model::three_d::ThreeDModel::substeps_with`]).
+    /// honeycomb's elastic rate asks the 3D model for steps of its own).
     pub fn physics_steps_3d(&self) -> usize {
         match self {
             Device::Viscous | Device::Crush(_) => 1,

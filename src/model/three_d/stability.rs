@@ -9,33 +9,9 @@
 
 use super::figures::TIP_OVER_DEG;
 use super::{Frame, ThreeDModel};
-use serde::{Deserialize, Serialize};
 
-/// How a landing ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Outcome {
-    /// Standing: the margin positive, the body's tilt rate and sink rate
-    /// decayed (a slow creep of the feet is still upright).
-    Upright,
-    /// The centre of mass outside the feet and the tilt growing.
-    Tipping,
-    /// Past the tip-over angle.
-    Tipped,
-    /// Neither decided at the end.
-    Moving,
-}
-
-impl Outcome {
-    pub fn name(self) -> &'static str {
-        match self {
-            Outcome::Upright => "upright",
-            Outcome::Tipping => "tipping",
-            Outcome::Tipped => "tipped",
-            Outcome::Moving => "moving",
-        }
-    }
-}
+// The outcome is a figure of the landing: it lives with the metrics.
+pub use crate::metrics::Outcome;
 
 /// Tilt rate under which the body has stopped turning (deg/s).
 pub const UPRIGHT_TILT_RATE_DEG_S: f64 = 0.5;
