@@ -83,15 +83,27 @@ pub struct VehicleMetrics {
     /// the hull (`hull_modelled`) stops.
     pub min_base_clearance_m: f64,
     /// When the body's hull first met the ground (s), and the most the
-    /// ground pushed on it (N): None where it did not, or on an engine
-    /// whose body does not meet the ground (`hull_modelled`).
+    /// ground pushed on it (N; kN as a report prints it): None, and left
+    /// out of a report, where it did not, or on an engine whose body does
+    /// not meet the ground (`hull_modelled`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub hull_contact_s: Option<f64>,
+    #[serde(
+        rename = "hull_peak_force_kn",
+        serialize_with = "newtons_as_kn",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub hull_peak_force_n: Option<f64>,
     pub hull_modelled: bool,
     /// The leg whose foot left the heightfield's grid, stopping the run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub left_terrain_leg: Option<usize>,
     pub energy: EnergyAudit,
+}
+
+/// A force in N written in kN, as the reports print forces.
+fn newtons_as_kn<S: serde::Serializer>(n: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+    n.map(crate::units::kn).serialize(s)
 }
 
 /// Energy bookkeeping of a 3D run (J).

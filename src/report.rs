@@ -5,7 +5,7 @@
 use crate::damper::DamperKind;
 use crate::description::scenario::STUDY_DURATION_S;
 use crate::description::{Scenario, Vehicle};
-use crate::metrics::{EnergyAudit, LegMetrics, VehicleMetrics};
+use crate::metrics::{LegMetrics, VehicleMetrics};
 use crate::model::LandingRun;
 use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::ThreeDModel;
@@ -58,62 +58,28 @@ impl LegReport {
     }
 }
 
-/// The vehicle's figures of a 3D run.
+/// The vehicle's figures of a 3D run, as the metrics hold them (forces
+/// in kN), and the energy books' residual as a share.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct VehicleReport {
-    pub peak_decel_g: f64,
-    pub final_tilt_deg: f64,
-    pub max_tilt_deg: f64,
-    pub tipped_over: bool,
-    pub tip_over_s: Option<f64>,
-    pub settle_s: Option<f64>,
-    pub slide_m: f64,
-    pub end_s: f64,
-    /// How it ended: `upright`, `tipping`, `tipped` or `moving`.
-    pub outcome: crate::model::three_d::stability::Outcome,
-    /// The static stability margin, its least and at the end (m).
-    pub min_stability_margin_m: Option<f64>,
-    pub final_stability_margin_m: Option<f64>,
-    /// The least height of the body's base above the ground (m).
-    pub min_base_clearance_m: f64,
-    /// When the hull first met the ground (s) and the most it was pushed
-    /// (kN); left out where it did not, or where the engine does not model
-    /// it (`hull_modelled`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub hull_contact_s: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub hull_peak_force_kn: Option<f64>,
-    pub hull_modelled: bool,
-    /// The leg whose foot left the terrain's heightfield, where one did
-    /// (the run stopped there).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub left_terrain_leg: Option<usize>,
-    pub energy: EnergyAudit,
+    #[serde(flatten)]
+    pub figures: VehicleMetrics,
     /// The audit's residual over the energy that moved
-    /// ([`EnergyAudit::turnover_j`]) (%).
+    /// ([`crate::metrics::EnergyAudit::turnover_j`]) (%).
     pub energy_residual_pct: f64,
+}
+
+impl std::ops::Deref for VehicleReport {
+    type Target = VehicleMetrics;
+    fn deref(&self) -> &VehicleMetrics {
+        &self.figures
+    }
 }
 
 impl From<&VehicleMetrics> for VehicleReport {
     fn from(v: &VehicleMetrics) -> Self {
         VehicleReport {
-            peak_decel_g: v.peak_decel_g,
-            final_tilt_deg: v.final_tilt_deg,
-            max_tilt_deg: v.max_tilt_deg,
-            tipped_over: v.tipped_over,
-            tip_over_s: v.tip_over_s,
-            settle_s: v.settle_s,
-            slide_m: v.slide_m,
-            end_s: v.end_s,
-            outcome: v.outcome,
-            min_stability_margin_m: v.min_stability_margin_m,
-            final_stability_margin_m: v.final_stability_margin_m,
-            min_base_clearance_m: v.min_base_clearance_m,
-            hull_contact_s: v.hull_contact_s,
-            left_terrain_leg: v.left_terrain_leg,
-            hull_peak_force_kn: v.hull_peak_force_n.map(|n| n / 1e3),
-            hull_modelled: v.hull_modelled,
-            energy: v.energy,
+            figures: *v,
             energy_residual_pct: v.energy.relative_residual() * 100.0,
         }
     }

@@ -16,45 +16,8 @@ fn to_csv<R: Serialize>(rows: impl IntoIterator<Item = R>) -> String {
     String::from_utf8(w.into_inner().expect("in-memory writer")).expect("csv is UTF-8")
 }
 
-#[derive(Serialize)]
-struct TableCsvRow<'a> {
-    id: &'a str,
-    velocity_mps: f64,
-    tilt_deg: f64,
-    ground_stiffness_n_per_m: f64,
-    mr_c_max_ns_per_m: f64,
-    mr_peak_spring_kn: f64,
-    passive_peak_spring_kn: f64,
-    spring_reduction_pct: f64,
-    mr_peak_total_kn: f64,
-    passive_peak_total_kn: f64,
-    total_reduction_pct: f64,
-    mr_max_disp_cm: f64,
-    passive_max_disp_cm: f64,
-    disp_reduction_pct: f64,
-    mr_settle_s: Option<f64>,
-    passive_settle_s: Option<f64>,
-}
-
 pub fn table(report: &TableReport) -> String {
-    to_csv(report.scenarios.iter().map(|s| TableCsvRow {
-        id: &s.id,
-        velocity_mps: s.velocity_mps,
-        tilt_deg: s.tilt_deg,
-        ground_stiffness_n_per_m: s.ground_stiffness_n_per_m,
-        mr_c_max_ns_per_m: s.mr.c_max_ns_per_m,
-        mr_peak_spring_kn: s.mr.peak_spring_kn,
-        passive_peak_spring_kn: s.passive.peak_spring_kn,
-        spring_reduction_pct: s.reductions.spring_reduction_pct,
-        mr_peak_total_kn: s.mr.peak_total_kn,
-        passive_peak_total_kn: s.passive.peak_total_kn,
-        total_reduction_pct: s.reductions.total_reduction_pct,
-        mr_max_disp_cm: s.mr.max_disp_cm,
-        passive_max_disp_cm: s.passive.max_disp_cm,
-        disp_reduction_pct: s.reductions.disp_reduction_pct,
-        mr_settle_s: s.mr.settle_s,
-        passive_settle_s: s.passive.settle_s,
-    }))
+    super::columns::csv(&super::columns::TABLE_2, &report.scenarios)
 }
 
 pub fn sweep(report: &SweepReport) -> String {

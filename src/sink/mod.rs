@@ -2,6 +2,7 @@
 //! there without leaving half a file behind.
 
 pub mod arrow;
+pub mod columns;
 pub mod csv;
 pub mod plot;
 pub mod rerun;

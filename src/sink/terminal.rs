@@ -497,41 +497,7 @@ fn terrain_note(d: &crate::report::ThreeDSetupReport) -> String {
 }
 
 pub fn table(r: &TableReport) -> String {
-    let mut t = TextTable::new(&[
-        ("id", ""),
-        ("v", "m/s"),
-        ("tilt", "deg"),
-        ("ground", "kN/m"),
-        ("spring MR", "kN"),
-        ("spring pas", "kN"),
-        ("red", "%"),
-        ("total MR", "kN"),
-        ("total pas", "kN"),
-        ("red", "%"),
-        ("disp MR", "cm"),
-        ("disp pas", "cm"),
-        ("red", "%"),
-        ("vs study", "max |d|"),
-    ]);
-    for s in &r.scenarios {
-        t.row(vec![
-            s.id.clone(),
-            f1(s.velocity_mps),
-            f0(s.tilt_deg),
-            f0(s.ground_stiffness_n_per_m / 1e3),
-            f1(s.mr.peak_spring_kn),
-            f1(s.passive.peak_spring_kn),
-            f1(s.reductions.spring_reduction_pct),
-            f1(s.mr.peak_total_kn),
-            f1(s.passive.peak_total_kn),
-            f1(s.reductions.total_reduction_pct),
-            f1(s.mr.max_disp_cm),
-            f1(s.passive.max_disp_cm),
-            f1(s.reductions.disp_reduction_pct),
-            s.study_max_deviation
-                .map_or_else(|| "-".into(), |d| format!("{d:.2}")),
-        ]);
-    }
+    let t = super::columns::terminal(&super::columns::TABLE_2, &r.scenarios);
     format!(
         "Table 2, 1-DOF RK4: skyhook MR vs passive (vehicle {}, c_max basis {}{})\n\
          red = reduction by MR; vs study = largest difference from the printed table\n\n{}",
