@@ -159,7 +159,7 @@ fn the_command_line_lands_on_honeycomb_and_refuses_it_where_it_cannot() {
              bearing_friction = 0.15\n"
         ),
     );
-    let out = common::touchdown(&[
+    let out = common::ok(&[
         "land",
         "--vehicle",
         &file,
@@ -168,11 +168,6 @@ fn the_command_line_lands_on_honeycomb_and_refuses_it_where_it_cannot() {
         "--json",
         "--no-rrd",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let crush = &v["runs"][0];
     assert_eq!(crush["damper"], "crush");
