@@ -82,6 +82,13 @@ pub struct VehicleMetrics {
     /// went into the ground or a rock, which only an engine that models
     /// the hull (`hull_modelled`) stops.
     pub min_base_clearance_m: f64,
+    /// With a nozzle under the base: its exit's least clearance over the
+    /// landing, like the base's (m), and when it first met the ground or
+    /// a rock (s).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_nozzle_clearance_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nozzle_contact_s: Option<f64>,
     /// When the body's hull first met the ground (s), and the most the
     /// ground pushed on it (N; kN as a report prints it): None, and left
     /// out of a report, where it did not, or on an engine whose body does

@@ -964,3 +964,72 @@ fn a_strut_on_its_end_stop_has_bottomed_out() {
         "no strut stopped short of the old 1 mm reach"
     );
 }
+
+/// The nozzle's clearance, against the geometry sampled independently: the
+/// least over the landing of the lowest of 720 points on the exit's rim
+/// (flat ground at z = 0), for an upright and a tilted landing on both
+/// engines, to the sampling's 1e-4 m; upright it is the base's clearance
+/// less the exit's depth (to 1e-5 m: Rapier tilts an upright booster by a
+/// few microradians). A nozzle longer than the legs hold the base up
+/// meets the ground, at the first sample its rim is in.
+#[test]
+fn the_nozzle_clearance_is_its_rims_lowest_point() {
+    use touchdown::description::vehicle::Nozzle;
+    use touchdown::model::three_d::Vector;
+    for engine in EngineKind::ALL {
+        for (tilt, below, meets) in [(0.0, 1.0, false), (10.0, 1.5, false), (10.0, 3.3, true)] {
+            let mut v = vehicle("booster", 4);
+            let (radius, height) = (1.2, below);
+            v.body.as_mut().unwrap().nozzle = Some(Nozzle {
+                exit_radius_m: radius,
+                exit_below_m: height,
+            });
+            let mut s = on(engine, &Scenario::nominal());
+            s.tilt_deg = tilt;
+            s.sim.duration_s = Some(1.5);
+            let model = ThreeDModel::resolved(&v, &s).unwrap();
+            let (run, frames) = land(&model, &v.damper, DamperKind::Mr);
+            let rim_lowest = |f: &Frame| {
+                let axis = f.pose.rotation * Vector::Z;
+                let centre = f.pose.translation - axis * height;
+                let (a, b) = (f.pose.rotation * Vector::X, f.pose.rotation * Vector::Y);
+                (0..720)
+                    .map(|k| {
+                        let t = k as f64 * std::f64::consts::TAU / 720.0;
+                        (centre + (a * t.cos() + b * t.sin()) * radius).z
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let want = frames.iter().map(rim_lowest).fold(f64::INFINITY, f64::min);
+            let veh = run.vehicle.as_ref().unwrap();
+            let got = veh.min_nozzle_clearance_m.unwrap();
+            assert!(
+                (got - want).abs() < 1e-4,
+                "{engine} tilt {tilt}: {got} vs {want}"
+            );
+            if tilt == 0.0 {
+                // To Rapier's few microradians of tilt off an upright
+                // landing, times the two discs' difference in radius.
+                let base = veh.min_base_clearance_m - height;
+                assert!((got - base).abs() < 1e-5, "{engine}: {got} vs {base}");
+            }
+            let first = frames.iter().find(|f| rim_lowest(f) <= 0.0).map(|f| f.t_s);
+            assert_eq!(
+                veh.nozzle_contact_s.is_some(),
+                want <= 0.0,
+                "{engine} {below}"
+            );
+            assert_eq!(
+                veh.nozzle_contact_s.is_some(),
+                meets,
+                "{engine} {below}: {want} m"
+            );
+            if let (Some(got), Some(want)) = (veh.nozzle_contact_s, first) {
+                assert!(
+                    (got - want).abs() <= model.dt_s,
+                    "{engine}: {got} vs {want}"
+                );
+            }
+        }
+    }
+}

@@ -22,6 +22,12 @@ pub const BODY_RADIUS: Field = Field::new("body.radius_m", "", "m")
 pub const BODY_HEIGHT: Field = Field::new("body.height_m", "", "m")
     .min(Bound::Closed(0.01))
     .max(Bound::Closed(1000.0));
+pub const NOZZLE_RADIUS: Field = Field::new("body.nozzle.exit_radius_m", "", "m")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(100.0));
+pub const NOZZLE_BELOW: Field = Field::new("body.nozzle.exit_below_m", "", "m")
+    .min(Bound::Closed(0.0))
+    .max(Bound::Closed(100.0));
 pub const COM_HEIGHT: Field = Field::new("body.com_height_m", "", "m")
     .min(Bound::Closed(-1000.0))
     .max(Bound::Closed(1000.0));
@@ -107,6 +113,21 @@ pub struct Body {
     pub height_m: f64,
     /// Centre of mass above the hip plane, on the axis (m).
     pub com_height_m: f64,
+    /// An engine nozzle under the base whose clearance the landing must
+    /// keep (Apollo 15's buckled against a crater rim); none: none is
+    /// looked at. Reported, not a collider.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nozzle: Option<Nozzle>,
+}
+
+/// `[body.nozzle]`: the nozzle's exit, a disc on the body axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Nozzle {
+    /// The exit's radius (m).
+    pub exit_radius_m: f64,
+    /// How far the exit is below the hip plane, along the axis (m).
+    pub exit_below_m: f64,
 }
 
 /// The landing gear: N legs equally spaced in azimuth, leg 0 on body +x,
@@ -286,6 +307,10 @@ impl Body {
         BODY_RADIUS.check(self.radius_m, origin)?;
         BODY_HEIGHT.check(self.height_m, origin)?;
         COM_HEIGHT.check(self.com_height_m, origin)?;
+        if let Some(n) = &self.nozzle {
+            NOZZLE_RADIUS.check(n.exit_radius_m, origin)?;
+            NOZZLE_BELOW.check(n.exit_below_m, origin)?;
+        }
         Ok(())
     }
 }

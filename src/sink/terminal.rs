@@ -419,6 +419,21 @@ fn land_3d(r: &LandReport) -> String {
                 .map_or("-".into(), |v| format!("{:.1}", v.energy.soil_j / 1e3))
         }));
     }
+    let nozzle = |run: &RunReport| run.vehicle.as_ref().and_then(|v| v.min_nozzle_clearance_m);
+    if r.runs.iter().any(|run| nozzle(run).is_some()) {
+        vehicle_rows.push(("least nozzle clearance (m)", |run| {
+            run.vehicle
+                .as_ref()
+                .and_then(|v| v.min_nozzle_clearance_m)
+                .map_or("-".into(), |c| format!("{c:.3}"))
+        }));
+        vehicle_rows.push(("nozzle meets the ground (s)", |run| {
+            run.vehicle.as_ref().map_or("-".into(), |v| {
+                v.nozzle_contact_s
+                    .map_or("no".into(), |t| format!("yes, at {t:.3}"))
+            })
+        }));
+    }
     for (name, f) in vehicle_rows {
         let mut row = vec![name.to_string()];
         row.extend(r.runs.iter().map(f));

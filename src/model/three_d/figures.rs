@@ -75,6 +75,20 @@ pub fn figures(
             .disc_clearance(f.pose.translation, axis, model.body_radius_m)
             .unwrap_or(f64::INFINITY)
     };
+    // The nozzle's exit: a disc on the axis, below the hip plane.
+    let nozzle_clearance = model.nozzle.map(|n| {
+        move |f: &Frame| {
+            let axis = f.pose.rotation * crate::model::three_d::Vector::Z;
+            model
+                .terrain
+                .disc_clearance(
+                    f.pose.translation - axis * n.exit_below_m,
+                    axis,
+                    n.exit_radius_m,
+                )
+                .unwrap_or(f64::INFINITY)
+        }
+    });
     let hull = frames.iter().find(|f| f.hull_normal_n > 0.0);
     let final_margin = stability::margin(model, last);
     let start = frames[0].pose.translation;
@@ -98,6 +112,13 @@ pub fn figures(
             .reduce(f64::min),
         final_stability_margin_m: final_margin,
         min_base_clearance_m: frames.iter().map(clearance).fold(f64::INFINITY, f64::min),
+        min_nozzle_clearance_m: nozzle_clearance
+            .as_ref()
+            .map(|c| frames.iter().map(c).fold(f64::INFINITY, f64::min)),
+        nozzle_contact_s: nozzle_clearance
+            .as_ref()
+            .and_then(|c| frames.iter().find(|f| c(f) <= 0.0))
+            .map(|f| f.t_s),
         hull_contact_s: hull.map(|f| f.t_s),
         hull_peak_force_n: hull.map(|_| max(frames.iter().map(|f| f.hull_normal_n))),
         hull_modelled,

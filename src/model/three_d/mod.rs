@@ -53,6 +53,8 @@ pub struct ThreeDModel {
     pub body_com: Vector,
     pub body_radius_m: f64,
     pub body_height_m: f64,
+    /// The engine nozzle under the base whose clearance is reported.
+    pub nozzle: Option<crate::description::vehicle::Nozzle>,
     pub foot_mass_kg: f64,
     pub foot_radius_m: f64,
     pub footpad: Footpad,
@@ -247,6 +249,7 @@ impl ThreeDModel {
             body_com: Vector::new(0.0, 0.0, body.com_height_m),
             body_radius_m: r,
             body_height_m: h,
+            nozzle: body.nozzle,
             foot_mass_kg: gear.foot_mass_kg,
             foot_radius_m: gear.foot_radius_m,
             footpad: gear.footpad,
