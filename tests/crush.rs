@@ -187,6 +187,33 @@ fn the_command_line_lands_on_honeycomb_and_refuses_it_where_it_cannot() {
         );
     }
     assert!(v["runs"][1]["legs"][0].get("crushed_cm").is_none());
+    // The recording plots each crushable strut's crush, ending where the
+    // JSON says; the passive legs have no such curve.
+    let rrd = dir.path().join("honeycomb.rrd");
+    common::ok(&[
+        "land",
+        "--vehicle",
+        &file,
+        "--damper",
+        "crush,passive",
+        "--rrd",
+        rrd.to_str().unwrap(),
+    ]);
+    let back = common::rrd::read_rrd(&rrd);
+    for leg in 0..4 {
+        let curve = &back.series[&format!("/plots/crushed_m/crush/leg{leg}")];
+        let last = 100.0 * curve.last().unwrap();
+        let reported = crush["legs"][leg]["crushed_cm"].as_f64().unwrap();
+        assert!(
+            (last - reported).abs() < 1e-9,
+            "leg {leg}: {last} vs {reported} cm"
+        );
+        assert!(
+            !back
+                .entities
+                .contains(&format!("/plots/crushed_m/passive/leg{leg}"))
+        );
+    }
     for (args, says) in [
         (
             vec!["land", "--damper", "crush", "--no-rrd"],

@@ -350,7 +350,11 @@ pub fn log_3d(
         )?;
 
         let name = format!("{damper} leg {i}");
-        for (quantity, value) in LEG_QUANTITIES {
+        // A crushable strut's crush, beside its other curves.
+        const CRUSHED: Quantity<LegFrame> = ("crushed_m", |l| l.crushed_m.unwrap_or(0.0));
+        let crushable = frames[0].legs[i].crushed_m.is_some();
+        let quantities = LEG_QUANTITIES.iter().chain(crushable.then_some(&CRUSHED));
+        for &(quantity, value) in quantities {
             let path = format!("/plots/{quantity}/{damper}/leg{i}");
             series(rec, &path, &times, frames.iter().map(|f| value(&f.legs[i])))?;
             send_static(
