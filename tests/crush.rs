@@ -238,3 +238,42 @@ fn the_command_line_lands_on_honeycomb_and_refuses_it_where_it_cannot() {
         assert!(err.contains(says), "{args:?}: {err}");
     }
 }
+
+/// A 3D campaign lands the crush law beside the passive one: each crush
+/// row carries the most any strut crushed (within its stroke), the passive
+/// rows leave it empty; with a nozzle on the body every row carries its
+/// least clearance, under the base's. The rows read back (merge, plot)
+/// take both columns.
+#[test]
+fn campaign_rows_carry_the_crush() {
+    use touchdown::campaign;
+    use touchdown::description::Campaign;
+    use touchdown::model::ModelKind;
+    let mut c = Campaign::load("dispersed-s2").unwrap();
+    c.campaign.model = ModelKind::ThreeD;
+    c.campaign.dampers = vec![DamperKind::Crush, DamperKind::Passive];
+    c.vehicle.damper.crush = Some(honeycomb(&[[0.3, 60e3], [1.0, 90e3]], 0.15, 0.0));
+    c.vehicle.body.as_mut().unwrap().nozzle = Some(touchdown::description::vehicle::Nozzle {
+        exit_radius_m: 1.2,
+        exit_below_m: 1.0,
+    });
+    let rows = campaign::run(&c, 0..3, &|_| {}).unwrap();
+    assert_eq!(rows.len(), 6);
+    for r in &rows {
+        match r.damper {
+            DamperKind::Crush => {
+                let crushed = r.max_crushed_m.unwrap();
+                assert!(crushed > 0.0 && crushed <= r.max_stroke_m, "{r:?}");
+            }
+            _ => assert_eq!(r.max_crushed_m, None),
+        }
+        assert!(r.is_landing(), "{r:?}");
+        let nozzle = r.min_nozzle_clearance_m.unwrap();
+        assert!(nozzle > 0.0 && nozzle < 3.2, "{r:?}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("rows.csv");
+    std::fs::write(&file, touchdown::sink::csv::campaign_rows(&rows)).unwrap();
+    let back = touchdown::campaign::shard::read_rows(&file).unwrap();
+    assert_eq!(back, rows);
+}

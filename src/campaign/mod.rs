@@ -86,6 +86,14 @@ pub struct LandingRow {
     /// summary. (Absent from rows written before the column was added.)
     #[serde(default)]
     pub problems: Option<String>,
+    /// The crush law: the most a strut's honeycomb crushed (m); empty under
+    /// the other laws, and in rows written before the column.
+    #[serde(default)]
+    pub max_crushed_m: Option<f64>,
+    /// A body with a nozzle: its exit's least clearance (m), negative where
+    /// it went into the ground; empty otherwise.
+    #[serde(default)]
+    pub min_nozzle_clearance_m: Option<f64>,
 }
 
 impl LandingRow {
@@ -183,5 +191,7 @@ fn row(c: &LoadedCampaign, index: usize, draw: &Draw, run: LandingRun) -> Landin
         outcome: run.vehicle.as_ref().map(|v| v.outcome),
         settle_s: run.settle_s(),
         problems,
+        max_crushed_m: run.max_crushed_m(),
+        min_nozzle_clearance_m: run.min_nozzle_clearance_m(),
     }
 }

@@ -108,6 +108,19 @@ impl LandingRun {
         self.max_over_legs(|l| l.max_stroke_m)
     }
 
+    /// Under the crush law, the most any strut's honeycomb crushed (m).
+    pub fn max_crushed_m(&self) -> Option<f64> {
+        self.legs
+            .iter()
+            .filter_map(|l| l.crushed_m)
+            .reduce(f64::max)
+    }
+
+    /// A 3D body with a nozzle: its exit's least clearance (m).
+    pub fn min_nozzle_clearance_m(&self) -> Option<f64> {
+        self.vehicle.as_ref().and_then(|v| v.min_nozzle_clearance_m)
+    }
+
     // The landing's figures below are defined once, here, and every
     // command (land, batch, pareto) reports them from here.
 

@@ -75,6 +75,22 @@ pub fn campaign_rows(rows: &[LandingRow]) -> Result<Vec<u8>, Error> {
                     .collect::<StringArray>(),
             ),
         ),
+        (
+            "max_crushed_m",
+            Arc::new(
+                rows.iter()
+                    .map(|r| r.max_crushed_m)
+                    .collect::<Float64Array>(),
+            ),
+        ),
+        (
+            "min_nozzle_clearance_m",
+            Arc::new(
+                rows.iter()
+                    .map(|r| r.min_nozzle_clearance_m)
+                    .collect::<Float64Array>(),
+            ),
+        ),
     ];
     let schema = Arc::new(Schema::new(
         columns
@@ -98,6 +114,11 @@ pub fn campaign_rows(rows: &[LandingRow]) -> Result<Vec<u8>, Error> {
 fn nullable(name: &str) -> bool {
     matches!(
         name,
-        "bottomed_out" | "tipped_over" | "settle_s" | "problems"
+        "bottomed_out"
+            | "tipped_over"
+            | "settle_s"
+            | "problems"
+            | "max_crushed_m"
+            | "min_nozzle_clearance_m"
     )
 }
