@@ -143,22 +143,16 @@ fn a_second_landing_starts_from_the_crushed_stroke() {
 }
 
 /// From the command line: a vehicle file with a `[damper.crush]` table
-/// lands under `--damper crush` beside the passive law; the JSON carries
+/// (examples/booster-honeycomb.toml) lands under `--damper crush` beside
+/// the passive law; the JSON carries
 /// each strut's crush and what is left of its stages (the table's stroke
 /// less the crush), the books close. Without the table, or on the 1-DOF
 /// leg, the law is refused (exit 2) saying why and what to do.
 #[test]
 fn the_command_line_lands_on_honeycomb_and_refuses_it_where_it_cannot() {
     let dir = tempfile::tempdir().unwrap();
-    let booster = std::fs::read_to_string("vehicles/booster.toml").unwrap();
-    let file = common::write_file(
-        dir.path(),
-        "honeycomb.toml",
-        &format!(
-            "{booster}\n[damper.crush]\ncompression = [[0.3, 60.0e3], [1.0, 90.0e3]]\n\
-             bearing_friction = 0.15\n"
-        ),
-    );
+    // The README's example vehicle: the booster with a two-stage table.
+    let file = "examples/booster-honeycomb.toml".to_string();
     let out = common::ok(&[
         "land",
         "--vehicle",
