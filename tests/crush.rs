@@ -270,4 +270,33 @@ fn campaign_rows_carry_the_crush() {
     std::fs::write(&file, touchdown::sink::csv::campaign_rows(&rows)).unwrap();
     let back = touchdown::campaign::shard::read_rows(&file).unwrap();
     assert_eq!(back, rows);
+    // The summary spreads them where a law's landings have them: the crush
+    // law's most crushed is its rows' most, the passive law has none; the
+    // nozzle's least clearance and how often it met the ground, for both.
+    let summary = touchdown::campaign::summary::summarise(&rows).unwrap();
+    for d in &summary.dampers {
+        let of = |f: fn(&touchdown::campaign::LandingRow) -> Option<f64>| -> Vec<f64> {
+            rows.iter()
+                .filter(|r| r.damper == d.damper)
+                .filter_map(f)
+                .collect()
+        };
+        let crushed = of(|r| r.max_crushed_m);
+        match d.damper {
+            DamperKind::Crush => {
+                let most = crushed.iter().copied().fold(0.0, f64::max);
+                assert_eq!(d.max_crushed_m.unwrap().max, most);
+            }
+            _ => assert!(d.max_crushed_m.is_none() && crushed.is_empty()),
+        }
+        let clearances = of(|r| r.min_nozzle_clearance_m);
+        let spread = d.min_nozzle_clearance_m.unwrap();
+        let mean = clearances.iter().sum::<f64>() / clearances.len() as f64;
+        assert_eq!(
+            spread.max,
+            clearances.iter().copied().fold(f64::MIN, f64::max)
+        );
+        assert!((spread.mean - mean).abs() < 1e-12, "{spread:?} vs {mean}");
+        assert_eq!(d.p_nozzle_contact, Some(0.0));
+    }
 }

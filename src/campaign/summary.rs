@@ -66,27 +66,57 @@ pub struct DamperSummary {
     pub p_upright: Option<f64>,
     /// Share of landings that settled within the run.
     pub p_settled: f64,
+    /// The crush law: the spread of the most a strut crushed (m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_crushed_m: Option<Spread>,
+    /// A body with a nozzle: the spread of its least clearance (m), and
+    /// the share of landings in which it met the ground.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_nozzle_clearance_m: Option<Spread>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p_nozzle_contact: Option<f64>,
 }
 
 impl DamperSummary {
-    /// The spreads with their names (SI units, as in the rows).
-    pub fn figures(&self) -> [(&'static str, &Spread); 4] {
-        [
+    /// The spreads with their names (SI units, as in the rows): the four
+    /// every landing has, then those its law or body has.
+    pub fn figures(&self) -> Vec<(&'static str, &Spread)> {
+        let mut figures = vec![
             ("peak_spring_n", &self.peak_spring_n),
             ("peak_total_n", &self.peak_total_n),
             ("max_stroke_m", &self.max_stroke_m),
             ("peak_decel_g", &self.peak_decel_g),
-        ]
+        ];
+        figures.extend(self.max_crushed_m.as_ref().map(|s| ("max_crushed_m", s)));
+        figures.extend(
+            self.min_nozzle_clearance_m
+                .as_ref()
+                .map(|s| ("min_nozzle_clearance_m", s)),
+        );
+        figures
     }
 
-    /// The probabilities with their names.
-    pub fn shares(&self) -> [(&'static str, Option<f64>); 4] {
-        [
+    /// The figure named `name`, if this law's landings have it.
+    pub fn figure(&self, name: &str) -> Option<&Spread> {
+        self.figures()
+            .into_iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, s)| s)
+    }
+
+    /// The probabilities with their names: the four every campaign has
+    /// (empty where the model cannot tell), then the nozzle's.
+    pub fn shares(&self) -> Vec<(&'static str, Option<f64>)> {
+        let mut shares = vec![
             ("bottomed_out", self.p_bottomed_out),
             ("tipped_over", self.p_tipped_over),
             ("upright", self.p_upright),
             ("settled", Some(self.p_settled)),
-        ]
+        ];
+        if self.p_nozzle_contact.is_some() {
+            shares.push(("nozzle_contact", self.p_nozzle_contact));
+        }
+        shares
     }
 }
 
@@ -135,6 +165,11 @@ pub fn summarise(rows: &[LandingRow]) -> Option<CampaignSummary> {
             // of the failed ones, which `not_landings` then lists in full.
             let of = if landed.is_empty() { &all } else { &landed };
             let spread = |f: fn(&LandingRow) -> f64| Spread::of(of.iter().map(|r| f(r)).collect());
+            // A figure only some landings have: its spread where all do.
+            let some = |f: fn(&LandingRow) -> Option<f64>| {
+                let values: Option<Vec<f64>> = of.iter().map(|r| f(r)).collect();
+                values.filter(|v| !v.is_empty()).map(Spread::of)
+            };
             DamperSummary {
                 damper: kind,
                 landings: landed.len(),
@@ -147,6 +182,9 @@ pub fn summarise(rows: &[LandingRow]) -> Option<CampaignSummary> {
                 p_tipped_over: share(of, |r| r.tipped_over),
                 p_upright: share(of, |r| r.outcome.map(|o| o == Outcome::Upright)),
                 p_settled: share(of, |r| Some(r.settle_s.is_some())).unwrap_or(0.0),
+                max_crushed_m: some(|r| r.max_crushed_m),
+                min_nozzle_clearance_m: some(|r| r.min_nozzle_clearance_m),
+                p_nozzle_contact: share(of, |r| r.min_nozzle_clearance_m.map(|c| c <= 0.0)),
             }
         })
         .collect();

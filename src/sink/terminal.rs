@@ -686,47 +686,71 @@ pub fn campaign_summary(s: &CampaignSummary) -> String {
         ("max", ""),
     ])
     .left(&[1]);
+    // Each figure as the terminal reads it; one a law's landings have not
+    // got (the crush, the nozzle) is a row only where some law has it.
     let shown = [
-        ("peak spring force (kN)", 1e-3, 1),
-        ("peak total force (kN)", 1e-3, 1),
-        ("max stroke (cm)", 1e2, 1),
-        ("peak deceleration (g)", 1.0, 2),
+        ("peak_spring_n", "peak spring force (kN)", 1e-3, 1),
+        ("peak_total_n", "peak total force (kN)", 1e-3, 1),
+        ("max_stroke_m", "max stroke (cm)", 1e2, 1),
+        ("peak_decel_g", "peak deceleration (g)", 1.0, 2),
+        ("max_crushed_m", "max crush (cm)", 1e2, 1),
+        (
+            "min_nozzle_clearance_m",
+            "least nozzle clearance (m)",
+            1.0,
+            3,
+        ),
     ];
-    for (i, (name, scale, digits)) in shown.iter().enumerate() {
+    for (key, name, scale, digits) in shown {
+        if s.dampers.iter().all(|d| d.figure(key).is_none()) {
+            continue;
+        }
         for (j, d) in s.dampers.iter().enumerate() {
-            let (_, spread) = d.figures()[i];
             let v = |x: f64| format!("{:.*}", digits, x * scale);
-            t.row(vec![
+            let mut row = vec![
                 if j == 0 {
                     name.to_string()
                 } else {
                     String::new()
                 },
                 d.damper.name().to_string(),
-                v(spread.mean),
-                v(spread.p50),
-                v(spread.p90),
-                v(spread.p99),
-                v(spread.max),
-            ]);
+            ];
+            match d.figure(key) {
+                Some(spread) => {
+                    row.extend([spread.mean, spread.p50, spread.p90, spread.p99, spread.max].map(v))
+                }
+                None => row.extend(std::iter::repeat_n("-".to_string(), 5)),
+            }
+            t.row(row);
         }
     }
     let mut columns = vec![("probability (%)", "")];
     columns.extend(s.dampers.iter().map(|d| (d.damper.name(), "")));
     let mut p = TextTable::new(&columns);
     let names = [
-        "bottomed out",
-        "tipped over",
-        "upright at the end",
-        "settled in the run",
+        ("bottomed_out", "bottomed out"),
+        ("tipped_over", "tipped over"),
+        ("upright", "upright at the end"),
+        ("settled", "settled in the run"),
+        ("nozzle_contact", "nozzle met the ground"),
     ];
-    for (i, name) in names.iter().enumerate() {
+    for (key, name) in names {
+        let share = |d: &crate::campaign::summary::DamperSummary| {
+            d.shares()
+                .into_iter()
+                .find(|(k, _)| *k == key)
+                .and_then(|(_, p)| p)
+        };
+        // The nozzle's row only for a body that has one.
+        if key == "nozzle_contact" && s.dampers.iter().all(|d| share(d).is_none()) {
+            continue;
+        }
         let mut row = vec![name.to_string()];
-        row.extend(s.dampers.iter().map(|d| {
-            d.shares()[i]
-                .1
-                .map_or("n/a".into(), |p| format!("{:.2}", 100.0 * p))
-        }));
+        row.extend(
+            s.dampers
+                .iter()
+                .map(|d| share(d).map_or("n/a".into(), |p| format!("{:.2}", 100.0 * p))),
+        );
         p.row(row);
     }
     let landings = s.dampers.first().map_or(0, |d| d.landings);
