@@ -175,11 +175,6 @@ impl Crush {
         self.compression.total_m()
     }
 
-    /// The first compression stage's load (N).
-    pub fn first_load_n(&self) -> f64 {
-        self.compression.loads[0]
-    }
-
     /// Deflection of the elastic element at `stroke` (m): positive
     /// compressed, negative stretched; zero where the strut is free.
     fn deflection(&self, s: &CrushState, stroke: f64) -> f64 {

@@ -212,13 +212,13 @@ fn color(series: Series) -> rerun::Color {
 }
 
 /// The name of the series a 1-DOF or 3D run contributes to a plot.
-fn label(rec: &RecordingStream, path: &str, name: &str, series: Series) -> Result<(), Error> {
+fn label(rec: &RecordingStream, path: &str, name: &str, color: rerun::Color) -> Result<(), Error> {
     send_static(
         rec,
         path,
         &rerun::SeriesLines::new()
             .with_names([name])
-            .with_colors([color(series)]),
+            .with_colors([color]),
     )
 }
 
@@ -357,19 +357,13 @@ pub fn log_3d(
         for &(quantity, value) in quantities {
             let path = format!("/plots/{quantity}/{damper}/leg{i}");
             series(rec, &path, &times, frames.iter().map(|f| value(&f.legs[i])))?;
-            send_static(
-                rec,
-                &path,
-                &rerun::SeriesLines::new()
-                    .with_names([name.as_str()])
-                    .with_colors([shade]),
-            )?;
+            label(rec, &path, &name, shade)?;
         }
     }
     for (quantity, value) in VEHICLE_QUANTITIES {
         let path = format!("/plots/vehicle/{quantity}/{damper}");
         series(rec, &path, &times, frames.iter().map(value))?;
-        label(rec, &path, damper, look)?;
+        label(rec, &path, damper, color(look))?;
     }
     Ok(())
 }
@@ -507,7 +501,7 @@ pub fn log_1dof_series(
     for (quantity, value) in ONE_DOF_QUANTITIES {
         let path = format!("/plots/{quantity}/{group}");
         series(rec, &path, &times, trace.samples.iter().map(value))?;
-        label(rec, &path, name, look)?;
+        label(rec, &path, name, color(look))?;
     }
     Ok(())
 }

@@ -409,7 +409,10 @@ impl Device {
     pub fn holds_at(&self, guess: f64, end: f64) -> bool {
         match self {
             Device::Bingham(b) => b.piece(guess) == b.piece(end),
-            Device::Crush(c) => c.bearing(1.0).piece(guess) == c.bearing(1.0).piece(end),
+            Device::Crush(c) => {
+                let bearing = c.bearing(1.0);
+                bearing.piece(guess) == bearing.piece(end)
+            }
             _ => true,
         }
     }

@@ -320,10 +320,7 @@ impl ThreeDModel {
             .iter()
             .map(|d| match d {
                 Device::Crush(_) => {
-                    let k = match strut::StrutSpring::new(self, d) {
-                        strut::StrutSpring::Crush(c, _) => c.elastic_n_per_m,
-                        strut::StrutSpring::Linear(k) => k,
-                    };
+                    let k = strut::StrutSpring::new(self, d).stiffness_n_per_m();
                     let omega = (k / self.foot_mass_kg).sqrt();
                     mode_steps(self.dt_s, omega)
                         .unwrap_or(MAX_PHYSICS_STEPS)

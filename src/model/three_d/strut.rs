@@ -120,6 +120,14 @@ impl StrutSpring {
         self
     }
 
+    /// Its stiffness while elastic (N/m): what the foot's mode feels.
+    pub fn stiffness_n_per_m(&self) -> f64 {
+        match self {
+            StrutSpring::Linear(k) => *k,
+            StrutSpring::Crush(c, _) => c.elastic_n_per_m,
+        }
+    }
+
     /// How far the honeycomb has crushed in compression (m); none for a
     /// linear spring.
     pub fn crushed_m(&self) -> Option<f64> {

@@ -836,8 +836,8 @@ impl<'m> RapierLanding<'m> {
             self.audit.damper_j += self.strut_springs[i].settle(kin.strut.stroke);
             let spring = self.strut_springs[i];
             let damper = match self.devices[i] {
-                Device::Crush(_) => {
-                    let bearing = spring.bearing(kin.strut.stroke).expect("a crushable strut");
+                Device::Crush(c) => {
+                    let bearing = c.bearing(spring.force_n(kin.strut.stroke));
                     StrutDamper::Bingham {
                         c0: 0.0,
                         yield_n: bearing.yield_force(1.0),
