@@ -9,6 +9,28 @@ pub const SETTLE_RATE_MPS: f64 = 0.01;
 /// ...and the stroke is within this of static equilibrium (m).
 pub const SETTLE_STROKE_M: f64 = 0.001;
 
+/// One strut of a mechanism gear's leg, for one run, SI: the primary and
+/// each secondary of a cantilever, a tripod's strut.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MemberMetrics {
+    pub leg: usize,
+    pub member: crate::description::linkage::Member,
+    /// The most its spring and damper pushed (N): positive in compression,
+    /// the larger of that and the most they pulled.
+    pub peak_force_n: f64,
+    /// The most it closed, and the most it stretched (m, both positive).
+    pub max_stroke_m: f64,
+    pub max_stretch_m: f64,
+    /// A honeycomb's crush by the end, in compression and in tension (m).
+    pub crushed_m: Option<[f64; 2]>,
+    /// The stroke left before it bottoms, in compression (m).
+    pub stroke_left_m: f64,
+    /// What it absorbed: its damper's work and the honeycomb's (J).
+    pub absorbed_j: f64,
+    /// On a stop, or crushed through, at any sample.
+    pub bottomed: bool,
+}
+
 /// One leg's figures for one run, SI.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LegMetrics {

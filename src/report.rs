@@ -5,7 +5,7 @@
 use crate::damper::DamperKind;
 use crate::description::scenario::STUDY_DURATION_S;
 use crate::description::{Scenario, Vehicle};
-use crate::metrics::{LegMetrics, VehicleMetrics};
+use crate::metrics::{LegMetrics, MemberMetrics, VehicleMetrics};
 use crate::model::LandingRun;
 use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::ThreeDModel;
@@ -58,6 +58,41 @@ impl LegReport {
     }
 }
 
+/// One strut of a mechanism gear's leg (kN, cm, kJ).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MemberReport {
+    pub leg: usize,
+    pub strut: &'static str,
+    /// Positive pushing (compression), negative pulling.
+    pub peak_force_kn: f64,
+    pub max_stroke_cm: f64,
+    pub max_stretch_cm: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crushed_cm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crushed_in_tension_cm: Option<f64>,
+    pub stroke_left_cm: f64,
+    pub absorbed_kj: f64,
+    pub bottomed_out: bool,
+}
+
+impl From<&MemberMetrics> for MemberReport {
+    fn from(m: &MemberMetrics) -> Self {
+        MemberReport {
+            leg: m.leg,
+            strut: m.member.name(),
+            peak_force_kn: kn(m.peak_force_n),
+            max_stroke_cm: cm(m.max_stroke_m),
+            max_stretch_cm: cm(m.max_stretch_m),
+            crushed_cm: m.crushed_m.map(|[c, _]| cm(c)),
+            crushed_in_tension_cm: m.crushed_m.map(|[_, t]| cm(t)),
+            stroke_left_cm: cm(m.stroke_left_m),
+            absorbed_kj: m.absorbed_j / 1e3,
+            bottomed_out: m.bottomed,
+        }
+    }
+}
+
 /// The vehicle's figures of a 3D run, as the metrics hold them (forces
 /// in kN), and the energy books' residual as a share.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -105,6 +140,9 @@ pub struct RunReport {
     pub bottomed_out: Option<bool>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub vehicle: Option<VehicleReport>,
+    /// A mechanism gear's every strut, leg by leg.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub struts: Vec<MemberReport>,
     /// Force-limiting law only: its target, and the steps in which even
     /// c_min passed it (0: every step could hold it).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -141,6 +179,7 @@ impl From<&LandingRun> for RunReport {
                 .map(|_| kn(max_of(&run.legs, |l| l.peak_ground_normal_n))),
             bottomed_out: run.bottomed_out(),
             vehicle: run.vehicle.as_ref().map(VehicleReport::from),
+            struts: run.members.iter().map(MemberReport::from).collect(),
             legs: run
                 .legs
                 .iter()
@@ -220,6 +259,10 @@ pub struct ThreeDSetupReport {
     /// Run until the outcome is upright or tipped (no duration given).
     pub until_decided: bool,
     pub legs: usize,
+    /// A gear whose legs are mechanisms: `cantilever` or
+    /// `inverted-tripod` (left out for single struts).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gear: Option<&'static str>,
     /// How the feet meet the struts: `rigid` or `ball`.
     pub footpad: &'static str,
     pub ground_model: &'static str,
@@ -261,6 +304,7 @@ impl ThreeDSetupReport {
             engine: model.engine,
             until_decided: model.until_decided,
             legs: model.legs(),
+            gear: model.linkage.as_ref().map(|l| l.kind()),
             footpad: model.footpad.name(),
             ground_model: model.ground_model.name(),
             mu: model.mu,

@@ -61,7 +61,7 @@ fn a_symmetric_envelope_repeats_every_360_over_n_degrees() {
         ("rapier", 1e-4, 4),
     ] {
         let e = Envelope::load(&azimuth_envelope(dir.path(), legs, engine)).unwrap();
-        assert_eq!(e.vehicle.gear.as_ref().unwrap().legs, legs);
+        assert_eq!(e.vehicle.gear.as_ref().unwrap().legs(), legs);
         let lines = e.envelope.axes().1.steps;
         let rows = envelope::run(&e, 0..lines, &|_| {}).unwrap();
         let r = EnvelopeReport::new(&e, &rows);

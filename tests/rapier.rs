@@ -20,7 +20,7 @@ fn rapier(mut s: Scenario) -> Scenario {
 
 fn booster(legs: usize) -> Vehicle {
     let mut v = Vehicle::load("booster").unwrap();
-    v.gear.as_mut().unwrap().legs = legs;
+    v.gear.as_mut().unwrap().as_strut_mut().unwrap().legs = legs;
     v
 }
 
@@ -178,7 +178,7 @@ fn a_foot_at_rest_sinks_its_load_over_the_ground_stiffness() {
         .flat_map(|e| [(e, 4, 8e5), (e, 3, 8e5), (e, 4, 2e5)])
     {
         let mut v = Vehicle::load("paper-leg").unwrap();
-        v.gear.as_mut().unwrap().legs = legs;
+        v.gear.as_mut().unwrap().as_strut_mut().unwrap().legs = legs;
         let mut s = Scenario::nominal();
         s.sim.engine = engine;
         s.surface = None;

@@ -189,6 +189,8 @@ fn a_rock_under_leg_2_loads_leg_2_first_and_most() {
         .unwrap()
         .gear
         .unwrap()
+        .as_strut()
+        .unwrap()
         .foot_circle_radius_m();
     rocky.terrain.rocks.push(Rock {
         x_m: -foot_circle,

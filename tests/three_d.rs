@@ -35,7 +35,7 @@ fn on(engine: EngineKind, s: &Scenario) -> Scenario {
 
 fn vehicle(name: &str, legs: usize) -> Vehicle {
     let mut v = Vehicle::load(name).unwrap();
-    v.gear.as_mut().unwrap().legs = legs;
+    v.gear.as_mut().unwrap().as_strut_mut().unwrap().legs = legs;
     v
 }
 
@@ -254,7 +254,7 @@ fn energy_books_close() {
         ("paper-leg", 0.0, Footpad::Rigid),
     ] {
         let mut v = vehicle(name, 4);
-        v.gear.as_mut().unwrap().footpad = pad;
+        v.gear.as_mut().unwrap().as_strut_mut().unwrap().footpad = pad;
         for engine in EngineKind::ALL {
             let mut s = on(engine, &Scenario::nominal());
             s.tilt_deg = tilt;
@@ -410,7 +410,12 @@ fn yielding_devices_reduce_to_the_1dof_leg() {
 fn bingham_s1_gap_is_the_foot() {
     let mut v = vehicle("paper-leg", 4);
     v.damper.device.model = touchdown::damper::DeviceKind::Bingham;
-    v.gear.as_mut().unwrap().foot_mass_kg = 10.0;
+    v.gear
+        .as_mut()
+        .unwrap()
+        .as_strut_mut()
+        .unwrap()
+        .foot_mass_kg = 10.0;
     for engine in EngineKind::ALL {
         let s = study_on(engine, "S1");
         let r1 = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::Mr);
@@ -534,7 +539,8 @@ fn mirror_legs_are_exact() {
                     bound,
                     &format!("{engine} tilt 10 dt {dt} {kind:?}"),
                 );
-                v.gear.as_mut().unwrap().footpad = touchdown::description::Footpad::Ball;
+                v.gear.as_mut().unwrap().as_strut_mut().unwrap().footpad =
+                    touchdown::description::Footpad::Ball;
                 let (r, _) = run(&v, &s, GroundModel::Contact, kind);
                 assert_legs_close(
                     &r,
@@ -931,7 +937,7 @@ fn a_landing_given_no_duration_stops_once_upright() {
 fn a_strut_on_its_end_stop_has_bottomed_out() {
     use touchdown::metrics::END_STOP_REACH_M;
     let v = vehicle("booster", 4);
-    let limit = v.gear.as_ref().unwrap().stroke_limit_m;
+    let limit = v.gear.as_ref().unwrap().stroke_limit_m();
     let mut short_of_reach = false;
     for engine in EngineKind::ALL {
         for (speed, bottoms) in [(30.0, true), (3.0, false)] {

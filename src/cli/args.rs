@@ -988,7 +988,11 @@ impl VehicleArgs {
         let before = changed.len();
         if let Some(n) = self.legs {
             match v.gear.as_mut() {
-                Some(g) => set(&mut g.legs, Some(n), named(&vehicle::LEG_COUNT), changed),
+                Some(g) => {
+                    let mut legs = g.legs();
+                    set(&mut legs, Some(n), named(&vehicle::LEG_COUNT), changed);
+                    g.set_legs(legs);
+                }
                 None => {
                     return Err(Error::Usage(format!(
                         "--legs needs a 3D vehicle; `{}` is a 1-DOF leg (try --vehicle booster)",

@@ -121,7 +121,10 @@ impl Input {
 }
 
 fn gear(vehicle: &mut Vehicle) -> &mut super::Gear {
-    vehicle.gear.as_mut().expect("an envelope's vehicle is 3D")
+    match vehicle.gear.as_mut() {
+        Some(super::GearSpec::Strut(g)) => g,
+        _ => unreachable!("an envelope over the hips or the splay is checked for a strut gear"),
+    }
 }
 
 /// One axis of the grid: `steps` values from `from` to `to`, both ends in.
@@ -241,8 +244,23 @@ impl Envelope {
         let shipped = SHIPPED.iter().any(|s| s.name.eq_ignore_ascii_case(spec));
         let (vehicle, mut scenario) =
             super::load_beside(spec, shipped, &envelope.vehicle, &envelope.scenario)?;
-        vehicle.three_d()?;
+        let (_, gear) = vehicle.three_d()?;
         super::check_dampers_on(&envelope.dampers, &vehicle, true, &origin)?;
+        for axis in [envelope.x.input, envelope.y.input] {
+            if matches!(axis, Input::HipRadiusM | Input::SplayDeg) && gear.as_strut().is_none() {
+                return Err(conflict(
+                    &origin,
+                    "x.input or y.input",
+                    &format!(
+                        "is {}, which a {} gear does not have",
+                        axis.field().key,
+                        gear.kind()
+                    ),
+                    "an input of the landing, or a vehicle with a strut gear",
+                )
+                .into());
+            }
+        }
         let slopes = [envelope.x.input, envelope.y.input].contains(&Input::SlopeDeg);
         if slopes && scenario.terrain.heightfield.is_some() {
             return Err(conflict(

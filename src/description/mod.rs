@@ -3,6 +3,7 @@
 
 pub mod campaign;
 pub mod envelope;
+pub mod linkage;
 pub mod scenario;
 pub mod terrain;
 pub mod vehicle;
@@ -10,7 +11,7 @@ pub mod vehicle;
 pub use campaign::{Campaign, Distribution, Draw, LoadedCampaign};
 pub use scenario::{Scenario, SimSettings, Surface, VelocityFrame};
 
-pub use vehicle::{Body, Footpad, Gear, GroundModel, GroundSettings, Leg, Vehicle};
+pub use vehicle::{Body, Footpad, Gear, GearSpec, GroundModel, GroundSettings, Leg, Vehicle};
 
 use crate::error::{Error, Origin};
 use serde::de::DeserializeOwned;

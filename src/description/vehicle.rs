@@ -3,6 +3,7 @@
 //! the body, the landing gear's geometry and the ground it expects
 //! (`[body]`, `[gear]`, `[ground]`).
 
+use super::linkage::{Cantilever, Tripod};
 use super::{Shipped, parse_toml, resolve};
 use crate::damper::DamperSettings;
 use crate::error::{Error, Origin};
@@ -31,6 +32,9 @@ pub const NOZZLE_BELOW: Field = Field::new("body.nozzle.exit_below_m", "", "m")
 pub const COM_HEIGHT: Field = Field::new("body.com_height_m", "", "m")
     .min(Bound::Closed(-1000.0))
     .max(Bound::Closed(1000.0));
+pub const INERTIA: Field = Field::new("body.inertia_kg_m2", "", "kg m^2")
+    .min(Bound::Open(0.0))
+    .max(Bound::Closed(1e12));
 pub const LEG_COUNT: Field = Field::new("gear.legs", "--legs", "")
     .min(Bound::Closed(3.0))
     .max(Bound::Closed(16.0));
@@ -73,9 +77,19 @@ const SHIPPED: &[Shipped] = &[
         text: include_str!("../../vehicles/booster.toml"),
     },
     Shipped {
+        name: "lm",
+        file: "vehicles/lm.toml",
+        text: include_str!("../../vehicles/lm.toml"),
+    },
+    Shipped {
         name: "paper-leg",
         file: "vehicles/paper-leg.toml",
         text: include_str!("../../vehicles/paper-leg.toml"),
+    },
+    Shipped {
+        name: "retalt1",
+        file: "vehicles/retalt1.toml",
+        text: include_str!("../../vehicles/retalt1.toml"),
     },
     Shipped {
         name: "study-leg",
@@ -98,7 +112,7 @@ pub struct Vehicle {
     pub body: Option<Body>,
     /// The landing gear's layout (3D model only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gear: Option<Gear>,
+    pub gear: Option<GearSpec>,
     /// The ground this vehicle is meant for (3D model only).
     #[serde(default)]
     pub ground: GroundSettings,
@@ -113,6 +127,10 @@ pub struct Body {
     pub height_m: f64,
     /// Centre of mass above the hip plane, on the axis (m).
     pub com_height_m: f64,
+    /// Principal moments of inertia about the centre of mass, `[x, y, z]`
+    /// with z the axis (kg m^2); none: a solid uniform cylinder's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia_kg_m2: Option<[f64; 3]>,
     /// An engine nozzle under the base whose clearance the landing must
     /// keep (Apollo 15's buckled against a crater rim); none: none is
     /// looked at. Reported, not a collider.
@@ -128,6 +146,125 @@ pub struct Nozzle {
     pub exit_radius_m: f64,
     /// How far the exit is below the hip plane, along the axis (m).
     pub exit_below_m: f64,
+}
+
+/// `[gear]`: the landing gear, of the kind its `kind` names (`strut`
+/// when it names none).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(try_from = "toml::Table")]
+pub enum GearSpec {
+    /// Each leg one strut, its foot on the strut's end.
+    Strut(Gear),
+    /// The Apollo LM's: a primary braced by two secondaries.
+    Cantilever(Cantilever),
+    /// A leg on a hinge held by a strut from the stage.
+    InvertedTripod(Tripod),
+}
+
+/// The gear kinds, by their name in `[gear] kind`.
+pub const GEAR_KINDS: &str = "strut, cantilever, inverted-tripod";
+
+impl TryFrom<toml::Table> for GearSpec {
+    type Error = String;
+    fn try_from(mut table: toml::Table) -> Result<Self, String> {
+        let kind = match table.remove("kind") {
+            None => "strut".to_string(),
+            Some(toml::Value::String(k)) => k,
+            Some(v) => {
+                return Err(format!(
+                    "gear.kind = {v} is not a name: one of {GEAR_KINDS}"
+                ));
+            }
+        };
+        let value = toml::Value::Table(table);
+        let read = |e: toml::de::Error| format!("in [gear] of kind `{kind}`: {}", e.message());
+        match kind.as_str() {
+            "strut" => value.try_into().map(GearSpec::Strut).map_err(read),
+            "cantilever" => value.try_into().map(GearSpec::Cantilever).map_err(read),
+            "inverted-tripod" => value.try_into().map(GearSpec::InvertedTripod).map_err(read),
+            other => Err(format!(
+                "gear.kind = \"{other}\" is not a gear touchdown knows: one of {GEAR_KINDS}"
+            )),
+        }
+    }
+}
+
+/// A strut gear writes itself as before (no `kind`); the others say theirs.
+impl Serialize for GearSpec {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        #[serde(tag = "kind", rename_all = "kebab-case")]
+        enum Tagged<'a> {
+            Cantilever(&'a Cantilever),
+            InvertedTripod(&'a Tripod),
+        }
+        match self {
+            GearSpec::Strut(g) => g.serialize(s),
+            GearSpec::Cantilever(c) => Tagged::Cantilever(c).serialize(s),
+            GearSpec::InvertedTripod(t) => Tagged::InvertedTripod(t).serialize(s),
+        }
+    }
+}
+
+impl GearSpec {
+    /// Its kind's name in `[gear] kind`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            GearSpec::Strut(_) => "strut",
+            GearSpec::Cantilever(_) => "cantilever",
+            GearSpec::InvertedTripod(_) => "inverted-tripod",
+        }
+    }
+
+    pub fn legs(&self) -> usize {
+        match self {
+            GearSpec::Strut(g) => g.legs,
+            GearSpec::Cantilever(c) => c.legs,
+            GearSpec::InvertedTripod(t) => t.legs,
+        }
+    }
+
+    pub fn set_legs(&mut self, legs: usize) {
+        match self {
+            GearSpec::Strut(g) => g.legs = legs,
+            GearSpec::Cantilever(c) => c.legs = legs,
+            GearSpec::InvertedTripod(t) => t.legs = legs,
+        }
+    }
+
+    /// The stroke of the strut a leg's landing is read on: the strut's,
+    /// the primary's, the tripod's strut's (m).
+    pub fn stroke_limit_m(&self) -> f64 {
+        match self {
+            GearSpec::Strut(g) => g.stroke_limit_m,
+            GearSpec::Cantilever(c) => c.primary_stroke_m,
+            GearSpec::InvertedTripod(t) => t.strut_stroke_m,
+        }
+    }
+
+    /// The single-strut gear, if it is one, to change.
+    pub fn as_strut_mut(&mut self) -> Option<&mut Gear> {
+        match self {
+            GearSpec::Strut(g) => Some(g),
+            _ => None,
+        }
+    }
+
+    /// The single-strut gear, if it is one.
+    pub fn as_strut(&self) -> Option<&Gear> {
+        match self {
+            GearSpec::Strut(g) => Some(g),
+            _ => None,
+        }
+    }
+
+    pub fn validate(&self, origin: &Origin) -> Result<(), Error> {
+        match self {
+            GearSpec::Strut(g) => g.validate(origin),
+            GearSpec::Cantilever(c) => Ok(c.validate(origin)?),
+            GearSpec::InvertedTripod(t) => Ok(t.validate(origin)?),
+        }
+    }
 }
 
 /// The landing gear: N legs equally spaced in azimuth, leg 0 on body +x,
@@ -307,6 +444,9 @@ impl Body {
         BODY_RADIUS.check(self.radius_m, origin)?;
         BODY_HEIGHT.check(self.height_m, origin)?;
         COM_HEIGHT.check(self.com_height_m, origin)?;
+        for i in self.inertia_kg_m2.iter().flatten() {
+            INERTIA.check(*i, origin)?;
+        }
         if let Some(n) = &self.nozzle {
             NOZZLE_RADIUS.check(n.exit_radius_m, origin)?;
             NOZZLE_BELOW.check(n.exit_below_m, origin)?;
@@ -370,7 +510,7 @@ impl Vehicle {
 
     /// The body and gear of a 3D vehicle, or an error that says this one is
     /// a 1-DOF leg.
-    pub fn three_d(&self) -> Result<(&Body, &Gear), Error> {
+    pub fn three_d(&self) -> Result<(&Body, &GearSpec), Error> {
         match (&self.body, &self.gear) {
             (Some(b), Some(g)) => Ok((b, g)),
             _ => Err(Error::Usage(format!(

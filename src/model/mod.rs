@@ -36,6 +36,9 @@ pub struct LandingRun {
     /// Force-limiting law only: its target, and the steps (over all legs)
     /// in which even c_min passed it.
     pub force_limit: Option<ForceLimitOutcome>,
+    /// A mechanism gear's every strut, leg by leg (empty for single
+    /// struts).
+    pub members: Vec<crate::metrics::MemberMetrics>,
 }
 
 /// The most a 3D landing's energy books may be off, as a share of the

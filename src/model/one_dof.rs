@@ -462,7 +462,7 @@ impl OneDofLanding {
                 dt_s: scenario.sim.dt_s,
                 gravity_m_per_s2: scenario.gravity_m_per_s2(),
             },
-            stroke_limit_m: vehicle.gear.as_ref().map(|g| g.stroke_limit_m),
+            stroke_limit_m: vehicle.gear.as_ref().map(|g| g.stroke_limit_m()),
         }
     }
 
@@ -490,6 +490,7 @@ impl OneDofLanding {
             gravity_m_per_s2: self.model.gravity,
             vehicle: None,
             force_limit: law.force_limit(),
+            members: Vec::new(),
         }
     }
 
@@ -521,6 +522,7 @@ impl OneDofLanding {
                 gravity_m_per_s2: jobs[j].0.model.gravity,
                 vehicle: None,
                 force_limit: laws[j].force_limit(),
+                members: Vec::new(),
             }
         })
     }

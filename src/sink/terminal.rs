@@ -6,8 +6,8 @@ use crate::damper::DamperKind;
 use crate::description::LoadedCampaign;
 use crate::description::ModelKind;
 use crate::report::{
-    LandReport, LegReport, ParetoReport, RunReport, ScenarioReport, SensitivityReport, SweepReport,
-    TableReport, ValidateReport,
+    LandReport, LegReport, MemberReport, ParetoReport, RunReport, ScenarioReport,
+    SensitivityReport, SweepReport, TableReport, ValidateReport,
 };
 
 /// An aligned text table: a header row, a units row (left out when no
@@ -284,6 +284,75 @@ fn short_name(damper: DamperKind) -> &'static str {
     super::style::law(damper).short
 }
 
+/// A table of figures with the runs side by side: one column per run for
+/// each figure, its name over the first, the run's name and the unit
+/// below; `first` heads the rows' own column.
+fn side_by_side<T>(
+    first: &str,
+    figures: &[(&'static str, &'static str, fn(&T) -> String)],
+    names: &[&str],
+) -> TextTable {
+    let headers: Vec<(String, String)> = std::iter::once((first.to_string(), String::new()))
+        .chain(figures.iter().flat_map(|(name, unit, _)| {
+            names.iter().enumerate().map(move |(j, d)| {
+                let head = if j == 0 {
+                    name.to_string()
+                } else {
+                    String::new()
+                };
+                (head, format!("{d} {unit}").trim_end().to_string())
+            })
+        }))
+        .collect();
+    let cols: Vec<(&str, &str)> = headers
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect();
+    TextTable::new(&cols)
+}
+
+/// A strut's column: name, unit, how to print it.
+type StrutFigure = (&'static str, &'static str, fn(&MemberReport) -> String);
+
+/// A mechanism gear's every strut, leg by leg, with the runs side by side;
+/// empty for single struts.
+fn struts_3d(r: &LandReport, names: &[&str]) -> String {
+    let Some(first) = r.runs.first().filter(|run| !run.struts.is_empty()) else {
+        return String::new();
+    };
+    let mut figures: Vec<StrutFigure> = vec![
+        ("peak", "kN", |m| f1(m.peak_force_kn)),
+        ("stroke", "cm", |m| f1(m.max_stroke_cm)),
+        ("stretch", "cm", |m| f1(m.max_stretch_cm)),
+    ];
+    if first.struts.iter().any(|m| m.crushed_cm.is_some()) {
+        figures.push(("crushed", "cm", |m| m.crushed_cm.map_or("-".into(), f1)));
+    }
+    if first
+        .struts
+        .iter()
+        .any(|m| m.crushed_in_tension_cm.is_some_and(|t| t > 0.0))
+    {
+        figures.push(("pulled", "cm", |m| {
+            m.crushed_in_tension_cm.map_or("-".into(), f1)
+        }));
+    }
+    figures.extend::<[StrutFigure; 3]>([
+        ("left", "cm", |m| f1(m.stroke_left_cm)),
+        ("absorbed", "kJ", |m| format!("{:.2}", m.absorbed_kj)),
+        ("bottomed", "", |m| yes_no(Some(m.bottomed_out))),
+    ]);
+    let mut t = side_by_side("leg strut", &figures, names);
+    for (j, m) in first.struts.iter().enumerate() {
+        let mut row = vec![format!("{} {}", m.leg, m.strut)];
+        for (_, _, f) in &figures {
+            row.extend(r.runs.iter().map(|run| f(&run.struts[j])));
+        }
+        t.row(row);
+    }
+    format!("{}\n", t.render())
+}
+
 /// Per-leg figures with the runs side by side (one column per run for each
 /// figure), then the vehicle's.
 fn land_3d(r: &LandReport) -> String {
@@ -310,25 +379,7 @@ fn land_3d(r: &LandReport) -> String {
             l.crush_left_cm.map_or("-".into(), f1)
         }));
     }
-    // Each figure gets one column per run: its name over the first, the
-    // run's name and the unit below.
-    let headers: Vec<(String, String)> = std::iter::once(("leg".to_string(), String::new()))
-        .chain(figures.iter().flat_map(|(name, unit, _)| {
-            names.iter().enumerate().map(move |(j, d)| {
-                let head = if j == 0 {
-                    name.to_string()
-                } else {
-                    String::new()
-                };
-                (head, format!("{d} {unit}").trim_end().to_string())
-            })
-        }))
-        .collect();
-    let cols: Vec<(&str, &str)> = headers
-        .iter()
-        .map(|(a, b)| (a.as_str(), b.as_str()))
-        .collect();
-    let mut t = TextTable::new(&cols);
+    let mut t = side_by_side("leg", &figures, &names);
     let legs = r.runs.first().map_or(0, |run| run.legs.len());
     for i in 0..legs {
         let mut row = vec![i.to_string()];
@@ -337,6 +388,7 @@ fn land_3d(r: &LandReport) -> String {
         }
         t.row(row);
     }
+    let struts = struts_3d(r, &names);
     let mut columns = vec![("vehicle", "")];
     columns.extend(r.runs.iter().map(|run| (run.damper.name(), "")));
     let mut v = TextTable::new(&columns);
@@ -441,12 +493,14 @@ fn land_3d(r: &LandReport) -> String {
     }
     let s = &r.scenario;
     format!(
-        "3D landing on {}: vehicle {}, {} legs ({} feet), {} ground {:.0} kN/m{}, mu {}{}\n\
+        "3D landing on {}: vehicle {}, {} {}legs ({} {}), {} ground {:.0} kN/m{}, mu {}{}\n\
          scenario {}{}: v = {} m/s ({} frame), tilt {} deg toward azimuth {} deg from leg 0{}; dt {} ms ({} physics step{} per sample), {}\n\n{}\n{}{}",
         d.engine,
         s.vehicle,
         d.legs,
+        d.gear.map_or(String::new(), |g| format!("{g} ")),
         d.footpad,
+        if d.gear.is_some() { "pads" } else { "feet" },
         d.ground_model,
         s.ground_stiffness_n_per_m / 1e3,
         match d.soil_unloading_ratio {
@@ -491,7 +545,7 @@ fn land_3d(r: &LandReport) -> String {
             format!("{} s", s.duration_s)
         },
         t.render(),
-        v.render(),
+        struts + &v.render(),
         law_notes(&r.runs)
     )
 }

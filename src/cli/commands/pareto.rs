@@ -16,7 +16,7 @@ pub fn run(args: &ParetoArgs) -> Result<(), Error> {
         crate::cli::args::landing(&args.scenario, &args.vehicle, args.model)?;
     let stroke_limit = match args.stroke_limit {
         Some(s) => STROKE_LIMIT.check(s, &CLI)?,
-        None => vehicle.gear.as_ref().map_or(1.5, |g| g.stroke_limit_m),
+        None => vehicle.gear.as_ref().map_or(1.5, |g| g.stroke_limit_m()),
     };
     let svg_path = args
         .svg

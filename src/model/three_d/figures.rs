@@ -1,10 +1,12 @@
 //! The figures of a 3D landing, from its frames: per leg and for the
 //! vehicle as a whole.
 
+use super::linkage::Member;
 use super::{Frame, ThreeDModel, stability};
 use crate::damper::DamperKind;
 use crate::metrics::{
-    EnergyAudit, LegMetrics, SETTLE_RATE_MPS, SETTLE_STROKE_M, VehicleMetrics, reached_end_stop,
+    EnergyAudit, LegMetrics, MemberMetrics, SETTLE_RATE_MPS, SETTLE_STROKE_M, VehicleMetrics,
+    reached_end_stop,
 };
 use crate::model::LandingRun;
 use crate::units::GRAVITY;
@@ -47,7 +49,12 @@ pub fn figures(
                 max_stroke_m: max_stroke,
                 settle_s: rest_from(frames, |f| leg_at_rest(f, i, final_strokes[i])),
                 touchdown_s: frames.iter().find(|f| leg(f).in_contact).map(|f| f.t_s),
-                peak_side_load_n: Some(max(frames.iter().map(|f| leg(f).side_load_n))),
+                // A mechanism's legs carry side loads through their joints,
+                // which they do not report.
+                peak_side_load_n: model
+                    .linkage
+                    .is_none()
+                    .then(|| max(frames.iter().map(|f| leg(f).side_load_n))),
                 peak_ground_normal_n: Some(max(frames.iter().map(|f| leg(f).ground_normal_n))),
                 // On its stop at any sample, or at the limit between two.
                 bottomed_out: Some(
@@ -134,5 +141,38 @@ pub fn figures(
         gravity_m_per_s2: model.gravity_m_per_s2,
         vehicle: Some(vehicle),
         force_limit: None,
+        members: members(model, frames),
     }
+}
+
+/// Each strut of a mechanism gear: its peak force, its stroke each way,
+/// what it crushed and absorbed, and the stroke it has left.
+fn members(model: &ThreeDModel, frames: &[Frame]) -> Vec<MemberMetrics> {
+    let (Some(linkage), Some(last)) = (&model.linkage, frames.last()) else {
+        return Vec::new();
+    };
+    (0..last.members.len())
+        .map(|j| {
+            let at = |f: &Frame| f.members[j];
+            let end = at(last);
+            let limit = match end.member {
+                Member::Secondary(_) => linkage.secondary.map_or(0.0, |s| s.compression_m),
+                Member::Primary | Member::Strut => model.stroke_limit_m,
+            };
+            let push = max(frames.iter().map(|f| at(f).force.total_n()));
+            let pull = max(frames.iter().map(|f| -at(f).force.total_n()));
+            let max_stroke = max(frames.iter().map(|f| at(f).stroke_m)).max(0.0);
+            MemberMetrics {
+                leg: end.leg,
+                member: end.member,
+                peak_force_n: if push >= pull { push } else { -pull },
+                max_stroke_m: max_stroke,
+                max_stretch_m: max(frames.iter().map(|f| -at(f).stroke_m)).max(0.0),
+                crushed_m: end.crushed_m,
+                stroke_left_m: limit - end.crushed_m.map_or(max_stroke, |[c, _]| c),
+                absorbed_j: end.absorbed_j,
+                bottomed: end.bottomed,
+            }
+        })
+        .collect()
 }

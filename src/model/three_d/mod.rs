@@ -21,6 +21,7 @@
 pub mod engine;
 pub mod figures;
 pub mod ground;
+pub mod linkage;
 pub mod rapier;
 pub mod reduced;
 pub mod stability;
@@ -30,7 +31,9 @@ use crate::damper::{
     Damper, DamperKind, DamperLaw, DamperSettings, Device, ForceLimitOutcome, StrutSizing,
 };
 use crate::description::scenario::DECIDE_BOUND_S;
-use crate::description::{EngineKind, Footpad, GroundModel, Scenario, Vehicle, VelocityFrame};
+use crate::description::{
+    EngineKind, Footpad, Gear, GearSpec, GroundModel, Scenario, Vehicle, VelocityFrame,
+};
 use crate::error::Error;
 pub use crate::metrics::EnergyAudit;
 use crate::model::LandingRun;
@@ -55,10 +58,19 @@ pub struct ThreeDModel {
     pub body_height_m: f64,
     /// The engine nozzle under the base whose clearance is reported.
     pub nozzle: Option<crate::description::vehicle::Nozzle>,
+    /// The mass at a leg's foot (kg): a strut's foot, a mechanism's pad
+    /// with its piston.
     pub foot_mass_kg: f64,
+    /// How far the foot's centre (a mechanism's pad joint) stands above
+    /// the ground it rests on (m).
     pub foot_radius_m: f64,
     pub footpad: Footpad,
+    /// The reported strut's stroke to its stop (m).
     pub stroke_limit_m: f64,
+    /// A gear whose legs are mechanisms (cantilever, inverted tripod):
+    /// `struts` then holds each leg's reported strut (the primary, the
+    /// tripod's strut) with its pad as the foot.
+    pub linkage: Option<linkage::Linkage>,
     /// The strut's spring: k, or k_eff on the series ground (N/m).
     pub strut_stiffness_n_per_m: f64,
     pub ground_model: GroundModel,
@@ -91,6 +103,83 @@ pub struct ThreeDModel {
     pub until_decided: bool,
     /// How each strut's damper law is sized: the 1-DOF leg it stands for.
     pub sizing: StrutSizing,
+}
+
+/// What the 3D model reads of a gear of any kind: each leg as a strut
+/// (the strut, the primary, the tripod's strut) with its foot (the pad),
+/// and for a mechanism its parts.
+struct GearView {
+    legs: usize,
+    struts: Vec<StrutGeometry>,
+    foot_radius_m: f64,
+    foot_mass_kg: f64,
+    footpad: Footpad,
+    stroke_limit_m: f64,
+    linkage: Option<linkage::Linkage>,
+}
+
+impl GearView {
+    fn of(gear: &GearSpec, engine: EngineKind) -> Result<Self, Error> {
+        let linkage = match gear {
+            GearSpec::Strut(g) => return Ok(Self::strut(g)),
+            GearSpec::Cantilever(c) => linkage::Linkage::cantilever(c),
+            GearSpec::InvertedTripod(t) => linkage::Linkage::tripod(t),
+        };
+        if engine == EngineKind::Reduced {
+            return Err(Error::Usage(format!(
+                "a {} gear is a mechanism of several bodies and joints per leg; the reduced \
+                 step's legs are one stroke each and cannot land it: land it with --engine \
+                 rapier (the default)",
+                gear.kind()
+            )));
+        }
+        let struts = linkage
+            .legs
+            .iter()
+            .map(|l| {
+                let (hip, axis) = l.reported();
+                StrutGeometry {
+                    hip,
+                    axis,
+                    extended_foot: l.pad(),
+                }
+            })
+            .collect();
+        Ok(GearView {
+            legs: linkage.legs.len(),
+            struts,
+            foot_radius_m: linkage.pad.standoff_m(),
+            foot_mass_kg: linkage.pad_mass_kg,
+            footpad: linkage.pad.footpad,
+            stroke_limit_m: gear.stroke_limit_m(),
+            linkage: Some(linkage),
+        })
+    }
+
+    fn strut(gear: &Gear) -> Self {
+        let splay = gear.splay_deg.to_radians();
+        let struts = (0..gear.legs)
+            .map(|i| {
+                let (s, c) = gear.azimuth_rad(i).sin_cos();
+                let hip = Vector::new(gear.hip_radius_m * c, gear.hip_radius_m * s, 0.0);
+                let axis = Vector::new(splay.sin() * c, splay.sin() * s, -splay.cos());
+                StrutGeometry {
+                    hip,
+                    axis,
+                    extended_foot: hip + axis * gear.extended_length_m,
+                }
+            })
+            .collect();
+        GearView {
+            legs: gear.legs,
+            struts,
+            foot_radius_m: gear.foot_radius_m,
+            foot_mass_kg: gear.foot_mass_kg,
+            footpad: gear.footpad,
+            stroke_limit_m: gear.stroke_limit_m,
+            linkage: None,
+        }
+    }
 }
 
 /// The most h w a physics step may span of a mode an engine steps
@@ -170,26 +259,28 @@ impl ThreeDModel {
         mu: f64,
     ) -> Result<Self, Error> {
         let (body, gear) = vehicle.three_d()?;
-        let n = gear.legs;
+        let view = GearView::of(gear, scenario.sim.engine)?;
+        let n = view.legs;
         let k = vehicle.leg.stiffness_n_per_m;
         let kg = scenario.ground_stiffness_n_per_m();
         let k_eff = series_stiffness(k, kg);
-        let body_mass = n as f64 * vehicle.leg.mass_kg;
+        let on_stage = view.linkage.as_ref().map_or(0.0, |l| l.on_stage_kg);
+        let body_mass = n as f64 * vehicle.leg.mass_kg + on_stage;
         let (r, h) = (body.radius_m, body.height_m);
         let lateral = body_mass * (3.0 * r * r + h * h) / 12.0;
-        let splay = gear.splay_deg.to_radians();
-        let struts: Vec<StrutGeometry> = (0..n)
-            .map(|i| {
-                let (s, c) = gear.azimuth_rad(i).sin_cos();
-                let hip = Vector::new(gear.hip_radius_m * c, gear.hip_radius_m * s, 0.0);
-                let axis = Vector::new(splay.sin() * c, splay.sin() * s, -splay.cos());
-                StrutGeometry {
-                    hip,
-                    axis,
-                    extended_foot: hip + axis * gear.extended_length_m,
-                }
-            })
-            .collect();
+        let body_inertia = match body.inertia_kg_m2 {
+            Some([x, y, z]) => Vector::new(x, y, z),
+            None => Vector::new(lateral, lateral, body_mass * r * r / 2.0),
+        };
+        if view.linkage.is_some() && ground_model == GroundModel::Series {
+            return Err(Error::Usage(format!(
+                "a {} gear's pads land on the contact or soil ground, which push back on each \
+                 pad; the series ground folds the ground into a single strut's spring: pass \
+                 --ground-model contact or soil",
+                gear.kind()
+            )));
+        }
+        let struts = view.struts;
 
         // Attitude: tilt about the horizontal axis z x d, d the azimuth the
         // tilt lowers (0 = toward leg 0), so that side goes down first.
@@ -200,7 +291,7 @@ impl ThreeDModel {
         let plane = Plane::sloped(scenario.slope_deg, scenario.slope_azimuth_deg);
         let terrain = Terrain::new(plane, &scenario.terrain)?;
         let feet: Vec<Vector> = struts.iter().map(|s| rotation * s.extended_foot).collect();
-        let origin = touching_origin(&terrain, &feet, gear.foot_radius_m)?;
+        let origin = touching_origin(&terrain, &feet, view.foot_radius_m)?;
         let axis_world = rotation * Vector::Z;
         let drift = scenario.drift_azimuth_deg.to_radians();
         let initial_velocity = match scenario.velocity_frame {
@@ -215,7 +306,7 @@ impl ThreeDModel {
                 Ground::Contact(SpringGround::new(
                     kg,
                     vehicle.ground.damping_ratio,
-                    gear.foot_mass_kg,
+                    view.foot_mass_kg,
                     mu,
                 )),
             ),
@@ -225,7 +316,7 @@ impl ThreeDModel {
                     kg,
                     vehicle.ground.soil_unloading_ratio,
                     vehicle.ground.damping_ratio,
-                    gear.foot_mass_kg,
+                    view.foot_mass_kg,
                     mu,
                 )),
             ),
@@ -233,27 +324,28 @@ impl ThreeDModel {
         let engine = scenario.sim.engine;
         let substeps = match engine {
             EngineKind::Reduced => {
-                reduced::physics_steps(scenario.sim.dt_s, strut_k, gear.foot_mass_kg, body_mass)?
+                reduced::physics_steps(scenario.sim.dt_s, strut_k, view.foot_mass_kg, body_mass)?
             }
             EngineKind::Rapier => rapier::physics_steps(
                 scenario.sim.dt_s,
                 strut_k,
                 ground.stiffest_n_per_m(),
-                gear.foot_mass_kg,
+                view.foot_mass_kg,
             )?,
         };
         Ok(ThreeDModel {
             struts,
             body_mass_kg: body_mass,
-            body_inertia: Vector::new(lateral, lateral, body_mass * r * r / 2.0),
+            body_inertia,
             body_com: Vector::new(0.0, 0.0, body.com_height_m),
             body_radius_m: r,
             body_height_m: h,
             nozzle: body.nozzle,
-            foot_mass_kg: gear.foot_mass_kg,
-            foot_radius_m: gear.foot_radius_m,
-            footpad: gear.footpad,
-            stroke_limit_m: gear.stroke_limit_m,
+            foot_mass_kg: view.foot_mass_kg,
+            foot_radius_m: view.foot_radius_m,
+            footpad: view.footpad,
+            stroke_limit_m: view.stroke_limit_m,
+            linkage: view.linkage,
             strut_stiffness_n_per_m: strut_k,
             ground_model,
             ground,
@@ -261,7 +353,7 @@ impl ThreeDModel {
             ground_stiffness_n_per_m: kg,
             ground_damping_ns_per_m: vehicle.ground.damping_ratio
                 * 2.0
-                * (kg * gear.foot_mass_kg).sqrt(),
+                * (kg * view.foot_mass_kg).sqrt(),
             mu,
             initial_pose: Pose::from_parts(origin, rotation),
             initial_velocity,
@@ -401,6 +493,9 @@ pub struct Frame {
     /// Each leg's, in leg order; held in the sample up to four legs, so a
     /// landing's thousands of samples are one allocation.
     pub legs: Legs,
+    /// A mechanism gear's every strut (empty, and unallocated, for a gear
+    /// of single struts).
+    pub members: Vec<linkage::MemberFrame>,
 }
 
 /// A sample's legs.
@@ -448,6 +543,10 @@ pub fn land(
     let bounds = laws[0].bounds();
     use engine::Engine;
     let ((frames, audit), hull) = match model.engine {
+        EngineKind::Rapier if model.linkage.is_some() => (
+            engine::run(rapier::linkage::LinkageLanding::new(model), &mut laws),
+            rapier::linkage::LinkageLanding::HULL_CONTACT,
+        ),
         EngineKind::Reduced => (
             engine::run(ReducedLanding::new(model), &mut laws),
             ReducedLanding::HULL_CONTACT,

@@ -137,6 +137,15 @@ impl StrutSpring {
         }
     }
 
+    /// How far the honeycomb has crushed each way (m): in compression, in
+    /// tension; none for a linear spring.
+    pub fn crushed_both_m(&self) -> Option<[f64; 2]> {
+        match self {
+            StrutSpring::Linear(_) => None,
+            StrutSpring::Crush(_, s) => Some([s.compressed_m, s.extended_m]),
+        }
+    }
+
     /// The bearings' friction under the strut's present force, for a
     /// crushable strut.
     pub fn bearing(&self, stroke: f64) -> Option<crate::damper::device::Bingham> {

@@ -24,6 +24,7 @@
 //!    work over the step.
 
 mod contact;
+pub mod linkage;
 
 use super::engine::Engine;
 use super::strut::{StrutForce, StrutSpring};
@@ -39,7 +40,7 @@ use rapier3d_f64::prelude::*;
 /// The friction element's stiffness as h^2 k / m on the lightest mass it
 /// moves: its mode at h w = sqrt(2), stable (below 2) and stiff enough that
 /// a foot sticking creeps by under a millimetre.
-const FRICTION_MODE: f64 = 2.0;
+pub(super) const FRICTION_MODE: f64 = 2.0;
 
 /// How far ahead of a touch Rapier reports a contact (m): more than a foot
 /// moves in a step at 40 m/s.
@@ -1126,6 +1127,7 @@ impl<'m> RapierLanding<'m> {
             com_velocity: body.linvel(),
             angvel: body.angvel(),
             hull_normal_n: self.hull_normal_n,
+            members: Vec::new(),
             legs: self
                 .kin
                 .iter()

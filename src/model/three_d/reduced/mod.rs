@@ -763,6 +763,7 @@ impl<'m> ReducedLanding<'m> {
             com_velocity: self.linvel,
             angvel: self.angvel,
             hull_normal_n: 0.0,
+            members: Vec::new(),
             legs: self
                 .kin
                 .iter()
