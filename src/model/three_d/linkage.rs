@@ -190,9 +190,10 @@ impl Linkage {
         }
     }
 
-    /// The whole gear's mass (kg).
-    pub fn mass_kg(&self) -> f64 {
-        self.legs.len() as f64 * (self.upper_mass_kg + self.pad_mass_kg) + self.on_stage_kg
+    /// The mass of the parts that move on the stage's joints (kg): the
+    /// gear's but what the stage carries of it ([`Self::on_stage_kg`]).
+    pub fn parts_mass_kg(&self) -> f64 {
+        self.legs.len() as f64 * (self.upper_mass_kg + self.pad_mass_kg)
     }
 }
 
