@@ -80,7 +80,10 @@ fn the_lm_at_rest_holds_its_truss_statics() {
         // ground's, the piston's weight; the prismatic joint takes none.
         let want = -(up * pad).dot(a) + m_piston * g * up.dot(a);
         let got = primary.force.axial_n();
-        assert!(rel(got, want) < 0.01, "leg {i} primary: {got} N vs {want} N");
+        assert!(
+            rel(got, want) < 0.01,
+            "leg {i} primary: {got} N vs {want} N"
+        );
         eprintln!("leg {i}: pad {n:.1} N of {pad:.1}; primary {got:.1} N of {want:.1}");
         // About the upper fitting, the cylinder and piston as one: the
         // pad's push and the piston's weight at the joint, the cylinder's
@@ -172,4 +175,101 @@ fn the_reduced_step_and_the_series_ground_refuse_a_mechanism() {
         let e = ThreeDModel::resolved(&v, &s).unwrap_err().to_string();
         assert!(e.contains("--ground-model contact or soil"), "{e}");
     }
+}
+
+fn lm_lands(scenario: &str, mu: f64) -> touchdown::model::LandingRun {
+    let v = Vehicle::load("lm").unwrap();
+    let mut s = Scenario::load(scenario).unwrap();
+    s.mu = Some(mu);
+    let model = ThreeDModel::resolved(&v, &s).unwrap();
+    land(&model, &v.damper, DamperKind::Crush).0
+}
+
+/// The LM's design cases (3.05 m/s down; 2.13 down with 1.22 across; the
+/// same downhill on 6 and 12 deg), at the design's friction bounds 0.4
+/// and 1.0, on honeycomb: upright, no strut out of stroke, every primary
+/// with more than half its stroke to spare, the books closed.
+#[test]
+fn the_lm_lands_its_design_cases_upright_with_stroke_to_spare() {
+    for scenario in ["LM-V", "LM-VH", "LM-S6", "LM-S12"] {
+        for mu in [0.4, 1.0] {
+            let run = lm_lands(scenario, mu);
+            let case = format!("{scenario} at mu {mu}");
+            assert!(run.problems().is_empty(), "{case}: {:?}", run.problems());
+            let v = run.vehicle.unwrap();
+            assert_eq!(v.outcome.name(), "upright", "{case}");
+            assert!(!v.tipped_over, "{case}");
+            assert_eq!(run.members.len(), 12, "{case}");
+            for m in &run.members {
+                assert!(!m.bottomed, "{case}: {:?}", m);
+                if m.member == Member::Primary {
+                    assert!(m.stroke_left_m > 0.4, "{case}: {:?}", m);
+                    // The honeycomb took what it crushed at its load.
+                    let crushed = m.crushed_m.unwrap()[0];
+                    assert!(m.absorbed_j >= 20.0e3 * crushed * 0.999, "{case}: {:?}", m);
+                }
+            }
+            assert!(v.energy.relative_residual().abs() < 0.01, "{case}");
+        }
+    }
+}
+
+/// Past the design (5 m/s down, 2 across, downhill on 12 deg) the landing
+/// is reported for what it is: at mu 1.0 a primary runs out of stroke, and
+/// at either friction the descent engine's nozzle meets the ground.
+#[test]
+fn past_the_design_the_lm_bottoms_and_meets_the_ground() {
+    for mu in [0.4, 1.0] {
+        let run = lm_lands("LM-PAST", mu);
+        let v = run.vehicle.unwrap();
+        assert!(v.nozzle_contact_s.is_some(), "mu {mu}: {v:?}");
+        assert!(v.min_nozzle_clearance_m.unwrap() < 0.0, "mu {mu}");
+    }
+    let run = lm_lands("LM-PAST", 1.0);
+    assert!(run.members.iter().any(|m| m.bottomed), "{:?}", run.members);
+    assert_eq!(run.bottomed_out(), Some(true));
+}
+
+/// Apollo 11 (0.52 m/s down, 0.64 across, 4.5 deg): the flown primaries
+/// barely stroked; here none strokes 5 cm, against the 3.05 m/s design
+/// case's 22 cm.
+#[test]
+fn apollo_11s_primaries_barely_stroke() {
+    let run = lm_lands("AP11", 0.4);
+    let design = lm_lands("LM-V", 0.4);
+    for (m, d) in run.members.iter().zip(&design.members) {
+        if m.member == Member::Primary {
+            assert!(m.max_stroke_m < 0.05, "{m:?}");
+            assert!(d.max_stroke_m > 0.2, "{d:?}");
+        }
+    }
+    assert_eq!(run.vehicle.unwrap().outcome.name(), "upright");
+}
+
+/// The vehicle file's geometry is checked at load: a primary whose stroke
+/// would drive the piston through the collar, a tripod's pad above its
+/// hinge, an unknown gear kind; each error names the field.
+#[test]
+fn a_gear_that_does_not_close_is_refused_by_its_field() {
+    let origin = touchdown::error::Origin::File("v.toml".into());
+    let lm = include_str!("../vehicles/lm.toml");
+    let bad = lm.replace("primary_stroke_m = 0.812", "primary_stroke_m = 1.2");
+    let e = Vehicle::from_toml(&bad, &origin).unwrap_err().to_string();
+    assert!(
+        e.contains("gear.primary_stroke_m") && e.contains("collar"),
+        "{e}"
+    );
+    let bad = lm.replace("kind = \"cantilever\"", "kind = \"tripod\"");
+    let e = Vehicle::from_toml(&bad, &origin).unwrap_err().to_string();
+    assert!(e.contains("inverted-tripod"), "{e}");
+    let retalt = include_str!("../vehicles/retalt1.toml");
+    let bad = retalt.replace("leg_angle_deg = 33.0", "leg_angle_deg = -5.0");
+    let e = Vehicle::from_toml(&bad, &origin).unwrap_err().to_string();
+    assert!(
+        e.contains("gear.leg_angle_deg") && e.contains("hinge"),
+        "{e}"
+    );
+    let bad = retalt.replace("strut_stroke_m = 0.6", "strut_stroke_m = 8.0");
+    let e = Vehicle::from_toml(&bad, &origin).unwrap_err().to_string();
+    assert!(e.contains("gear.strut_stroke_m"), "{e}");
 }

@@ -119,8 +119,16 @@ macro_rules! shipped {
     };
 }
 
+/// Every shipped scenario: the nine of the study's Table 1, then the
+/// flown gears' cases (the LM's design cases and one past them, Apollo
+/// 11's touchdown, RETALT1's design case).
+const EVERY: &[Shipped] = shipped!(
+    "S1", "S2", "S3", "S4", "S5", "S6", "S7", "S8", "S9", "LM-V", "LM-VH", "LM-S6", "LM-S12",
+    "LM-PAST", "AP11", "RETALT1"
+);
+
 /// The nine scenarios of the study's Table 1.
-const SHIPPED: &[Shipped] = shipped!("S1", "S2", "S3", "S4", "S5", "S6", "S7", "S8", "S9");
+const SHIPPED: &[Shipped] = EVERY.split_at(9).0;
 
 /// The study's ground presets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -311,9 +319,10 @@ impl Scenario {
             .collect()
     }
 
-    /// Load a shipped scenario by id (`S1`..`S9`) or a scenario file by path.
+    /// Load a shipped scenario by id (`S1`..`S9`, `LM-V`, `AP11`, ...) or a
+    /// scenario file by path.
     pub fn load(spec: &str) -> Result<Scenario, Error> {
-        let (text, origin) = resolve(spec, SHIPPED, "scenario")?;
+        let (text, origin) = resolve(spec, EVERY, "scenario")?;
         Scenario::from_toml(&text, &origin)
     }
 
@@ -401,7 +410,7 @@ impl Scenario {
     }
 
     pub fn shipped_ids() -> impl Iterator<Item = &'static str> {
-        SHIPPED.iter().map(|s| s.name)
+        EVERY.iter().map(|s| s.name)
     }
 }
 

@@ -200,7 +200,7 @@ impl<'m> LinkageLanding<'m> {
                         (cylinder, Vector::ZERO),
                         (piston, Vector::ZERO),
                         (pad - upper).length(),
-                        (stroke, BACKSTOP_M),
+                        (stroke, 0.0),
                         (spring, Damping::Law),
                         linkage.pad_mass_kg,
                     ));
@@ -496,7 +496,10 @@ impl<'m> LinkageLanding<'m> {
             } else {
                 0.0
             };
-            s.bottomed |= x > s.compression_m || x < -s.tension_m;
+            // Out of stroke: on the compression stop, or crushed through
+            // a tension stroke (a strut at full extension is only topped
+            // out).
+            s.bottomed |= x > s.compression_m || (s.tension_m > 0.0 && x < -s.tension_m);
             s.force = StrutForce {
                 c_ns_per_m: c,
                 spring_n: spring,
