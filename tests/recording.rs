@@ -425,3 +425,32 @@ fn the_same_command_records_the_same_landing() {
     assert_eq!(a.statics, b.statics);
     assert_eq!(a.views(), b.views());
 }
+
+/// A mechanism gear's recording draws every strut between its two ends
+/// (the primary is the leg's own line) and plots each strut's force, its
+/// peak the one the JSON reports.
+#[test]
+fn a_cantilever_recording_draws_and_plots_every_strut() {
+    let (out, back) = land_recorded(&[
+        "--vehicle", "lm", "--scenario", "LM-VH", "--damper", "crush", "--duration", "1",
+        "--json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let samples = 1001;
+    for leg in 0..4 {
+        for name in ["secondary-a", "secondary-b"] {
+            let path = format!("/world/crush/leg{leg}/{name}");
+            assert_eq!(back.rows(&path), samples, "{path}");
+        }
+        assert!(!back.entities.contains(&format!("/world/crush/leg{leg}/primary")));
+    }
+    for strut in doc["runs"][0]["struts"].as_array().unwrap() {
+        let (leg, name) = (strut["leg"].as_u64().unwrap(), strut["strut"].as_str().unwrap());
+        let peak = strut["peak_force_kn"].as_f64().unwrap();
+        let path = format!("/plots/strut_force_kN/crush/leg{leg}/{name}");
+        assert_eq!(back.rows(&path), samples, "{path}");
+        if peak > 0.0 {
+            assert_eq!(back.series_max(&path), peak, "{path}");
+        }
+    }
+}

@@ -315,15 +315,21 @@ pub fn log_3d(
                 .with_colors([shade]),
         )?;
 
+        log_members(rec, &leg, i, shade, &times, frames, damper)?;
         let foot = format!("{leg}/foot");
         let centres = frames.iter().map(|f| v3(f.legs[i].foot));
         let points = rerun::Points3D::update_fields().with_positions(centres);
         send_over_time(rec, &foot, &times, points.columns_of_unit_batches())?;
+        // A mechanism's pad is drawn its own size.
+        let drawn = model
+            .linkage
+            .as_ref()
+            .map_or(foot_radius, |l| 0.5 * l.pad.diameter_m);
         send_static(
             rec,
             &foot,
             &rerun::Points3D::update_fields()
-                .with_radii([foot_radius as f32])
+                .with_radii([drawn as f32])
                 .with_colors([shade])
                 .with_labels([format!("leg {i}")])
                 .with_show_labels(true),
@@ -364,6 +370,45 @@ pub fn log_3d(
         let path = format!("/plots/vehicle/{quantity}/{damper}");
         series(rec, &path, &times, frames.iter().map(value))?;
         label(rec, &path, damper, color(look))?;
+    }
+    Ok(())
+}
+
+/// A mechanism gear's struts on leg `i` (the primary is the leg's own
+/// line): each drawn between its two ends, and its force plotted.
+fn log_members(
+    rec: &RecordingStream,
+    leg_path: &str,
+    i: usize,
+    shade: rerun::Color,
+    times: &[f64],
+    frames: &[Frame],
+    damper: &str,
+) -> Result<(), Error> {
+    // Every frame holds the struts in the same order.
+    for (k, m) in frames[0].members.iter().enumerate() {
+        if m.leg != i {
+            continue;
+        }
+        let name = m.member.name();
+        let at = |f: &Frame| f.members[k];
+        if m.member != crate::description::linkage::Member::Primary {
+            let path = format!("{leg_path}/{name}");
+            let ends = frames.iter().map(|f| at(f).ends.map(v3));
+            let strips = rerun::LineStrips3D::update_fields().with_strips(ends);
+            send_over_time(rec, &path, times, strips.columns_of_unit_batches())?;
+            send_static(
+                rec,
+                &path,
+                &rerun::LineStrips3D::update_fields()
+                    .with_radii([0.04])
+                    .with_colors([shade]),
+            )?;
+        }
+        let path = format!("/plots/strut_force_kN/{damper}/leg{i}/{name}");
+        let force = |f: &Frame| crate::units::kn(at(f).force.total_n());
+        series(rec, &path, times, frames.iter().map(force))?;
+        label(rec, &path, &format!("{damper} leg {i} {name}"), shade)?;
     }
     Ok(())
 }
