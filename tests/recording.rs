@@ -432,7 +432,14 @@ fn the_same_command_records_the_same_landing() {
 #[test]
 fn a_cantilever_recording_draws_and_plots_every_strut() {
     let (out, back) = land_recorded(&[
-        "--vehicle", "lm", "--scenario", "LM-VH", "--damper", "crush", "--duration", "1",
+        "--vehicle",
+        "lm",
+        "--scenario",
+        "LM-VH",
+        "--damper",
+        "crush",
+        "--duration",
+        "1",
         "--json",
     ]);
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -442,10 +449,17 @@ fn a_cantilever_recording_draws_and_plots_every_strut() {
             let path = format!("/world/crush/leg{leg}/{name}");
             assert_eq!(back.rows(&path), samples, "{path}");
         }
-        assert!(!back.entities.contains(&format!("/world/crush/leg{leg}/primary")));
+        assert!(
+            !back
+                .entities
+                .contains(&format!("/world/crush/leg{leg}/primary"))
+        );
     }
     for strut in doc["runs"][0]["struts"].as_array().unwrap() {
-        let (leg, name) = (strut["leg"].as_u64().unwrap(), strut["strut"].as_str().unwrap());
+        let (leg, name) = (
+            strut["leg"].as_u64().unwrap(),
+            strut["strut"].as_str().unwrap(),
+        );
         let peak = strut["peak_force_kn"].as_f64().unwrap();
         let path = format!("/plots/strut_force_kN/crush/leg{leg}/{name}");
         assert_eq!(back.rows(&path), samples, "{path}");

@@ -528,7 +528,7 @@ pub struct BatchArgs {
 
 #[derive(Debug, Args)]
 pub struct EnvelopeArgs {
-    /// A shipped envelope (slope-drift) or an envelope TOML file.
+    /// A shipped envelope (slope-drift, lm-slope6, lm-slope12) or an envelope TOML file.
     #[arg(long, value_name = "NAME|FILE")]
     pub envelope: String,
     /// Land only shard I of N (0 <= I < N) of the grid's lines; put the

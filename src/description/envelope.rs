@@ -17,11 +17,23 @@ use serde::{Deserialize, Serialize};
 pub const MAX_STEPS: usize = 1000;
 pub const MAX_ITERATIONS: usize = 30;
 
-const SHIPPED: &[Shipped] = &[Shipped {
-    name: "slope-drift",
-    file: "envelopes/slope-drift.toml",
-    text: include_str!("../../envelopes/slope-drift.toml"),
-}];
+const SHIPPED: &[Shipped] = &[
+    Shipped {
+        name: "slope-drift",
+        file: "envelopes/slope-drift.toml",
+        text: include_str!("../../envelopes/slope-drift.toml"),
+    },
+    Shipped {
+        name: "lm-slope6",
+        file: "envelopes/lm-slope6.toml",
+        text: include_str!("../../envelopes/lm-slope6.toml"),
+    },
+    Shipped {
+        name: "lm-slope12",
+        file: "envelopes/lm-slope12.toml",
+        text: include_str!("../../envelopes/lm-slope12.toml"),
+    },
+];
 
 pub const DURATION: Field = super::scenario::DURATION.keyed("duration_s");
 

@@ -28,7 +28,6 @@ use super::super::engine::Engine;
 use super::super::linkage::{LinkageLeg, Member, MemberFrame};
 use super::super::strut::{StrutForce, StrutSpring};
 use super::super::{Frame, LegFrame, MODE_STEP, ThreeDModel};
-use super::FRICTION_MODE;
 use super::contact::coulomb;
 use crate::damper::device::DeviceState;
 use crate::damper::{Damper, DamperLaw, Device, StrutState};
@@ -38,7 +37,21 @@ use rapier3d_f64::prelude::*;
 
 /// How far past a strut's stops Rapier's prismatic limits sit (m): a
 /// backstop; the stops are the step's own, their work booked.
-const BACKSTOP_M: f64 = 0.05;
+const BACKSTOP_M: f64 = 0.25;
+
+/// The pads' friction element's stiffness as h^2 k / m on the pad's own
+/// mass: its mode at h w = 0.7, a quarter of the strut engine's stiffness
+/// ([`super::FRICTION_MODE`]). Measured on the LM at 5 m/s with 1.5 m/s
+/// downhill on 12 deg, its primary on its stop and its pads sliding 5 m,
+/// at 1 ms: the books were off by 1.5% (passive) and 2.7% (MR) at the
+/// strut engine's stiffness, 0.4% and 0.55% at this one; a stuck pad
+/// creeps under a millimetre.
+const FRICTION_MODE: f64 = 0.5;
+
+/// How stiff a strut's stop is, as h w on the lighter part it stops: a
+/// quarter of what the step holds (at h w = 0.5 the same landing's books
+/// were off by 1.3%, at 0.25 by 0.45%).
+const STOP_MODE: f64 = 0.25;
 
 /// A stop's damping, as a fraction of critical on the lightest part it
 /// stops: an impact that does not ring.
@@ -82,6 +95,10 @@ struct Strut {
     rate_start: f64,
     absorbed_j: f64,
     bottomed: bool,
+    /// The stops' stiffness, as the step holds it (N/m), and their
+    /// damping's part of the stop force this step (N).
+    k_stop: f64,
+    stop_damping_n: f64,
 }
 
 /// One pad on the ground.
@@ -113,6 +130,8 @@ pub struct LinkageLanding<'m> {
     /// Physics steps Rapier takes per engine step, found at the first.
     inner: usize,
     audit: EnergyAudit,
+    /// What the soil kept of pads that have left it (J).
+    soil_kept_j: f64,
     t_s: f64,
 }
 
@@ -275,6 +294,7 @@ impl<'m> LinkageLanding<'m> {
             contacts: vec![PadContact::default(); n],
             inner: 0,
             audit: EnergyAudit::default(),
+            soil_kept_j: 0.0,
             t_s: 0.0,
         };
         landing.kinematics();
@@ -317,6 +337,8 @@ impl Strut {
             rate_start: 0.0,
             absorbed_j: 0.0,
             bottomed: false,
+            k_stop: 0.0,
+            stop_damping_n: 0.0,
         }
     }
 
@@ -340,6 +362,18 @@ impl Strut {
             stroke_rate: (va - vb).dot(axis),
             body_rate: va.dot(axis),
         };
+    }
+
+    /// How far past a stop the stroke `x` is (m): positive past the
+    /// compression stop, negative past the extension stop.
+    fn past_stop(&self, x: f64) -> f64 {
+        if x > self.compression_m {
+            x - self.compression_m
+        } else if x < -self.tension_m {
+            x + self.tension_m
+        } else {
+            0.0
+        }
     }
 
     /// The stiffest spring it pushes with while elastic (N/m).
@@ -414,8 +448,10 @@ impl<'m> LinkageLanding<'m> {
             let touch = m.terrain.touch(joint, standoff, m.reach_m(v.length()));
             let c = &mut self.contacts[i];
             if touch.depth <= 0.0 {
+                // A pad that leaves the ground leaves what the soil kept of
+                // it booked; it meets fresh soil when it comes back.
+                self.soil_kept_j += m.ground.kept_j(c.deepest);
                 *c = PadContact {
-                    deepest: c.deepest,
                     normal: touch.normal,
                     ..PadContact::default()
                 };
@@ -487,15 +523,17 @@ impl<'m> LinkageLanding<'m> {
             let damping = damping + bearing;
             // The stops: as stiff as the step holds on the lighter end,
             // damped so an impact does not ring.
-            let k_stop = s.light_kg * (MODE_STEP / h).powi(2);
-            let c_stop = STOP_DAMPING_RATIO * 2.0 * (k_stop * s.light_kg).sqrt();
-            let stop = if x > s.compression_m {
-                (k_stop * (x - s.compression_m) + c_stop * u).max(0.0)
-            } else if x < -s.tension_m {
-                (k_stop * (x + s.tension_m) + c_stop * u).min(0.0)
-            } else {
-                0.0
+            s.k_stop = s.light_kg * (STOP_MODE / h).powi(2);
+            let c_stop = STOP_DAMPING_RATIO * 2.0 * (s.k_stop * s.light_kg).sqrt();
+            let over = s.past_stop(x);
+            let stop = match over {
+                o if o > 0.0 => (s.k_stop * o + c_stop * u).max(0.0),
+                o if o < 0.0 => (s.k_stop * o + c_stop * u).min(0.0),
+                _ => 0.0,
             };
+            // Its spring stores (the energy counts it); the rest is the
+            // damping the books take.
+            s.stop_damping_n = stop - s.k_stop * over;
             // Out of stroke: on the compression stop, or crushed through
             // a tension stroke (a strut at full extension is only topped
             // out).
@@ -523,7 +561,7 @@ impl<'m> LinkageLanding<'m> {
             let damper = s.force.damping_n * mid * h;
             s.absorbed_j += damper;
             self.audit.damper_j += damper;
-            self.audit.end_stop_j += s.force.end_stop_n * mid * h;
+            self.audit.end_stop_j += s.stop_damping_n * mid * h;
         }
         for (i, c) in self.contacts.iter().enumerate() {
             if !c.in_contact {
@@ -552,7 +590,10 @@ impl<'m> LinkageLanding<'m> {
             + self
                 .struts
                 .iter()
-                .map(|s| s.spring.stored_j(s.state.stroke))
+                .map(|s| {
+                    s.spring.stored_j(s.state.stroke)
+                        + 0.5 * s.k_stop * s.past_stop(s.state.stroke).powi(2)
+                })
                 .sum::<f64>()
     }
 
@@ -684,11 +725,12 @@ impl Engine for LinkageLanding<'_> {
 
     fn books(&self) -> EnergyAudit {
         let mut audit = self.audit;
-        audit.soil_j = self
-            .contacts
-            .iter()
-            .map(|c| self.model.ground.kept_j(c.deepest))
-            .sum();
+        audit.soil_j = self.soil_kept_j
+            + self
+                .contacts
+                .iter()
+                .map(|c| self.model.ground.kept_j(c.deepest))
+                .sum::<f64>();
         audit.ground_j -= audit.soil_j;
         audit
     }
