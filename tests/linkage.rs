@@ -273,3 +273,23 @@ fn a_gear_that_does_not_close_is_refused_by_its_field() {
     let e = Vehicle::from_toml(&bad, &origin).unwrap_err().to_string();
     assert!(e.contains("gear.strut_stroke_m"), "{e}");
 }
+
+/// `kind = "strut"` is the gear the booster always had: written out, it
+/// lands the same landing to the bit.
+#[test]
+fn a_strut_gear_named_so_lands_to_the_bit() {
+    let origin = touchdown::error::Origin::File("v.toml".into());
+    let text =
+        include_str!("../vehicles/booster.toml").replace("[gear]", "[gear]\nkind = \"strut\"");
+    let named = Vehicle::from_toml(&text, &origin).unwrap();
+    let shipped = Vehicle::load("booster").unwrap();
+    assert_eq!(named.gear, shipped.gear);
+    let mut s = Scenario::nominal();
+    s.tilt_deg = 10.0;
+    s.sim.duration_s = Some(1.0);
+    let a = ThreeDModel::resolved(&named, &s).unwrap();
+    let b = ThreeDModel::resolved(&shipped, &s).unwrap();
+    let (_, fa) = land(&a, &named.damper, DamperKind::Mr);
+    let (_, fb) = land(&b, &shipped.damper, DamperKind::Mr);
+    assert!(fa == fb, "the frames differ");
+}

@@ -275,8 +275,10 @@ fn yes_no(b: Option<bool>) -> String {
     }
 }
 
-/// A per-leg column: name, unit, how to print it.
-type LegFigure = (&'static str, &'static str, fn(&LegReport) -> String);
+/// A column of per-part figures: name, unit, how to print it.
+type Figure<T> = (&'static str, &'static str, fn(&T) -> String);
+/// A per-leg column.
+type LegFigure = Figure<LegReport>;
 /// A vehicle row: name, how to print it for one run.
 type VehicleFigure = (&'static str, fn(&RunReport) -> String);
 
@@ -289,7 +291,7 @@ fn short_name(damper: DamperKind) -> &'static str {
 /// below; `first` heads the rows' own column.
 fn side_by_side<T>(
     first: &str,
-    figures: &[(&'static str, &'static str, fn(&T) -> String)],
+    figures: &[Figure<T>],
     names: &[&str],
 ) -> TextTable {
     let headers: Vec<(String, String)> = std::iter::once((first.to_string(), String::new()))
@@ -311,8 +313,8 @@ fn side_by_side<T>(
     TextTable::new(&cols)
 }
 
-/// A strut's column: name, unit, how to print it.
-type StrutFigure = (&'static str, &'static str, fn(&MemberReport) -> String);
+/// A strut's column.
+type StrutFigure = Figure<MemberReport>;
 
 /// A mechanism gear's every strut, leg by leg, with the runs side by side;
 /// empty for single struts.
