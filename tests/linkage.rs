@@ -293,3 +293,33 @@ fn a_strut_gear_named_so_lands_to_the_bit() {
     let (_, fb) = land(&b, &shipped.damper, DamperKind::Mr);
     assert!(fa == fb, "the frames differ");
 }
+
+/// The LM's dispersed campaign: each row is `land`'s landing of its draw,
+/// its secondaries' peak the most any secondary of that landing carried,
+/// and the summary spreads it.
+#[test]
+fn an_lm_campaign_rows_its_secondaries() {
+    use touchdown::campaign;
+    let c = touchdown::description::Campaign::load("lm-dispersed").unwrap();
+    let rows = campaign::run(&c, 0..2, &|_| {}).unwrap();
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        let (v, s) = c.apply(&c.draw(r.sample));
+        let model = ThreeDModel::resolved(&v, &s).unwrap();
+        let run = land(&model, &v.damper, r.damper).0;
+        let most = run
+            .members
+            .iter()
+            .filter(|m| matches!(m.member, Member::Secondary(_)))
+            .map(|m| m.peak_force_n.abs())
+            .fold(0.0, f64::max);
+        assert_eq!(r.peak_secondary_n, Some(most));
+        assert!(most > 0.0);
+        assert_eq!(r.peak_spring_n, run.peak_spring_n());
+    }
+    let summary = campaign::summary::summarise(&rows).unwrap();
+    for law in &summary.dampers {
+        let spread = law.peak_secondary_n.as_ref().unwrap();
+        assert!(spread.max >= spread.mean && spread.mean > 0.0, "{spread:?}");
+    }
+}

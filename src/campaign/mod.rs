@@ -94,6 +94,10 @@ pub struct LandingRow {
     /// it went into the ground; empty otherwise.
     #[serde(default)]
     pub min_nozzle_clearance_m: Option<f64>,
+    /// A cantilever gear: the most a secondary strut carried, either way
+    /// (N); empty otherwise.
+    #[serde(default)]
+    pub peak_secondary_n: Option<f64>,
 }
 
 impl LandingRow {
@@ -193,5 +197,6 @@ fn row(c: &LoadedCampaign, index: usize, draw: &Draw, run: LandingRun) -> Landin
         problems,
         max_crushed_m: run.max_crushed_m(),
         min_nozzle_clearance_m: run.min_nozzle_clearance_m(),
+        peak_secondary_n: run.peak_secondary_n(),
     }
 }

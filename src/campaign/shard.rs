@@ -106,6 +106,7 @@ fn check_row(r: &LandingRow, origin: &Origin) -> Result<(), Error> {
     figure("settle_s", "s").check_opt(r.settle_s, origin)?;
     figure("max_crushed_m", "m").check_opt(r.max_crushed_m, origin)?;
     Field::new("min_nozzle_clearance_m", "", "m").check_opt(r.min_nozzle_clearance_m, origin)?;
+    figure("peak_secondary_n", "N").check_opt(r.peak_secondary_n, origin)?;
     Ok(())
 }
 

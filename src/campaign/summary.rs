@@ -75,6 +75,9 @@ pub struct DamperSummary {
     pub min_nozzle_clearance_m: Option<Spread>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub p_nozzle_contact: Option<f64>,
+    /// A cantilever gear: the spread of the most a secondary carried (N).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_secondary_n: Option<Spread>,
 }
 
 impl DamperSummary {
@@ -92,6 +95,11 @@ impl DamperSummary {
             self.min_nozzle_clearance_m
                 .as_ref()
                 .map(|s| ("min_nozzle_clearance_m", s)),
+        );
+        figures.extend(
+            self.peak_secondary_n
+                .as_ref()
+                .map(|s| ("peak_secondary_n", s)),
         );
         figures
     }
@@ -185,6 +193,7 @@ pub fn summarise(rows: &[LandingRow]) -> Option<CampaignSummary> {
                 max_crushed_m: some(|r| r.max_crushed_m),
                 min_nozzle_clearance_m: some(|r| r.min_nozzle_clearance_m),
                 p_nozzle_contact: share(of, |r| r.min_nozzle_clearance_m.map(|c| c <= 0.0)),
+                peak_secondary_n: some(|r| r.peak_secondary_n),
             }
         })
         .collect();

@@ -41,7 +41,7 @@ macro_rules! shipped {
     };
 }
 
-const SHIPPED: &[Shipped] = shipped!("dispersed-s2");
+const SHIPPED: &[Shipped] = shipped!("dispersed-s2", "lm-dispersed");
 
 /// The distribution of one dispersed input.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -144,10 +144,21 @@ impl LandingRun {
     /// Whether some strut reached its end stop; None when the legs have
     /// no stroke limit (the study's leg).
     pub fn bottomed_out(&self) -> Option<bool> {
+        let struts = self.members.iter().any(|m| m.bottomed);
         self.legs
             .iter()
             .map(|l| l.bottomed_out)
-            .try_fold(false, |any, b| b.map(|b| any || b))
+            .try_fold(struts, |any, b| b.map(|b| any || b))
+    }
+
+    /// A cantilever gear: the most any secondary strut carried, pushing
+    /// or pulling (N).
+    pub fn peak_secondary_n(&self) -> Option<f64> {
+        self.members
+            .iter()
+            .filter(|m| matches!(m.member, crate::description::linkage::Member::Secondary(_)))
+            .map(|m| m.peak_force_n.abs())
+            .reduce(f64::max)
     }
 
     /// Peak upward acceleration of the carried mass (g): in 3D of the

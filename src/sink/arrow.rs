@@ -91,6 +91,14 @@ pub fn campaign_rows(rows: &[LandingRow]) -> Result<Vec<u8>, Error> {
                     .collect::<Float64Array>(),
             ),
         ),
+        (
+            "peak_secondary_n",
+            Arc::new(
+                rows.iter()
+                    .map(|r| r.peak_secondary_n)
+                    .collect::<Float64Array>(),
+            ),
+        ),
     ];
     let schema = Arc::new(Schema::new(
         columns
@@ -120,5 +128,6 @@ fn nullable(name: &str) -> bool {
             | "problems"
             | "max_crushed_m"
             | "min_nozzle_clearance_m"
+            | "peak_secondary_n"
     )
 }

@@ -289,11 +289,7 @@ fn short_name(damper: DamperKind) -> &'static str {
 /// A table of figures with the runs side by side: one column per run for
 /// each figure, its name over the first, the run's name and the unit
 /// below; `first` heads the rows' own column.
-fn side_by_side<T>(
-    first: &str,
-    figures: &[Figure<T>],
-    names: &[&str],
-) -> TextTable {
+fn side_by_side<T>(first: &str, figures: &[Figure<T>], names: &[&str]) -> TextTable {
     let headers: Vec<(String, String)> = std::iter::once((first.to_string(), String::new()))
         .chain(figures.iter().flat_map(|(name, unit, _)| {
             names.iter().enumerate().map(move |(j, d)| {
@@ -756,6 +752,7 @@ pub fn campaign_summary(s: &CampaignSummary) -> String {
             1.0,
             3,
         ),
+        ("peak_secondary_n", "peak secondary force (kN)", 1e-3, 1),
     ];
     for (key, name, scale, digits) in shown {
         if s.dampers.iter().all(|d| d.figure(key).is_none()) {
