@@ -155,6 +155,9 @@ pub struct EnergyAudit {
     #[serde(skip_serializing_if = "is_zero")]
     pub soil_j: f64,
     pub friction_j: f64,
+    /// The end stops' work; on a mechanism gear, whose stops are springs
+    /// stiff as the step holds, only their damping's (their springs' store
+    /// is in `final_j`, as the struts' own).
     pub end_stop_j: f64,
     /// What the books do not explain: solver and integration error.
     pub residual_j: f64,
@@ -168,6 +171,14 @@ fn is_zero(v: &f64) -> bool {
 }
 
 impl EnergyAudit {
+    /// The books with what soil kept for good, `kept_j`, moved out of the
+    /// ground's work into its own line.
+    pub fn with_soil_kept(mut self, kept_j: f64) -> Self {
+        self.soil_j = kept_j;
+        self.ground_j -= kept_j;
+        self
+    }
+
     /// The energy that moved in the landing: every entry of the books
     /// (each force's work: what the landing took out or stored) and the
     /// body's largest kinetic energy (what falling turned potential energy

@@ -323,3 +323,50 @@ fn an_lm_campaign_rows_its_secondaries() {
         assert!(spread.max >= spread.mean && spread.mean > 0.0, "{spread:?}");
     }
 }
+
+/// A secondary may take a law of the vehicle's in place of its passive
+/// damper: `damper = "passive"` is the passive damper of the same c to the
+/// bit; an MR secondary switches between its bounds and lands with its
+/// books closed; the honeycomb law and two dampers are refused.
+#[test]
+fn a_secondary_takes_a_law_of_its_own() {
+    let lm = include_str!("../vehicles/lm.toml");
+    let origin = touchdown::error::Origin::File("v.toml".into());
+    let with = |line: &str| {
+        let text = lm.replace(
+            "[gear.secondary.crush]",
+            &format!("[gear.secondary]\n{line}\n\n[gear.secondary.crush]"),
+        );
+        Vehicle::from_toml(&text, &origin)
+    };
+    let s = Scenario::load("LM-VH").unwrap();
+    let frames = |v: &Vehicle| {
+        let model = ThreeDModel::resolved(v, &s).unwrap();
+        land(&model, &v.damper, DamperKind::Crush)
+    };
+    let (_, by_law) = frames(&with("damper = \"passive\"").unwrap());
+    let (_, own) = frames(&with("c_ns_per_m = 8000.0").unwrap());
+    assert!(
+        by_law == own,
+        "the passive law and the passive damper differ"
+    );
+    let (run, mr) = frames(&with("damper = \"mr\"").unwrap());
+    assert!(run.problems().is_empty(), "{:?}", run.problems());
+    // From the first step on (touchdown's sample holds no force yet).
+    let coefficients: Vec<f64> = mr
+        .iter()
+        .skip(1)
+        .flat_map(|f| f.members.iter())
+        .filter(|m| matches!(m.member, Member::Secondary(_)))
+        .map(|m| m.force.c_ns_per_m)
+        .collect();
+    let (lo, hi) = coefficients
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &c| (a.min(c), b.max(c)));
+    assert_eq!(lo, 500.0, "c_min");
+    assert!(hi > 1e5, "{hi}");
+    for bad in ["damper = \"crush\"", "damper = \"mr\"\nc_ns_per_m = 100.0"] {
+        let e = with(bad).unwrap_err().to_string();
+        assert!(e.contains("gear.secondary.damper"), "{e}");
+    }
+}

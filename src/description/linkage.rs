@@ -100,7 +100,9 @@ impl Pad {
 }
 
 /// `[gear.secondary]`: what a cantilever's secondary strut pushes with, a
-/// crushable absorber or a linear spring, with a passive damper if named.
+/// crushable absorber or a linear spring, damped by a passive damper of
+/// its own (`c_ns_per_m`) or by one of the vehicle's laws (`damper`, sized
+/// for the secondary's spring).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SecondaryStrut {
@@ -110,6 +112,10 @@ pub struct SecondaryStrut {
     pub stiffness_n_per_m: Option<f64>,
     #[serde(default)]
     pub c_ns_per_m: f64,
+    /// A law of the vehicle's `[damper.*]` for each secondary (`mr`,
+    /// `passive`, ...), in place of `c_ns_per_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damper: Option<crate::damper::DamperKind>,
 }
 
 /// `[gear]` with `kind = "cantilever"`.

@@ -492,6 +492,9 @@ impl Vehicle {
         }
         if let Some(gear) = &self.gear {
             gear.validate(origin)?;
+            if let GearSpec::Cantilever(c) = gear {
+                self.check_secondary_law(&c.secondary, origin)?;
+            }
         }
         MU.check(self.ground.mu, origin)?;
         GROUND_DAMPING.check(self.ground.damping_ratio, origin)?;
@@ -506,6 +509,41 @@ impl Vehicle {
             .into());
         }
         Ok(())
+    }
+
+    /// A secondary strut's law, if it names one: one the vehicle's
+    /// `[damper.*]` offers, not the honeycomb (its own is
+    /// `[gear.secondary.crush]`), and not beside a passive damper of its own.
+    fn check_secondary_law(
+        &self,
+        s: &super::linkage::SecondaryStrut,
+        origin: &Origin,
+    ) -> Result<(), Error> {
+        let Some(kind) = s.damper else {
+            return Ok(());
+        };
+        let refuse = |problem: String, allowed: &str| -> Result<(), Error> {
+            Err(conflict(origin, "gear.secondary.damper", &problem, allowed).into())
+        };
+        if kind == crate::damper::DamperKind::Crush {
+            return refuse(
+                "= \"crush\": a secondary's honeycomb is its own table".into(),
+                "[gear.secondary.crush] for its honeycomb; damper names a law on its spring",
+            );
+        }
+        if s.c_ns_per_m > 0.0 {
+            return refuse(
+                format!("is set beside c_ns_per_m = {}", s.c_ns_per_m),
+                "one damper per secondary: its law (damper) or its passive c_ns_per_m",
+            );
+        }
+        match self.damper.offers(kind) {
+            Ok(()) => Ok(()),
+            Err(e) => refuse(
+                format!("= \"{}\": {e}", kind.name()),
+                "a law the vehicle's [damper.*] sets",
+            ),
+        }
     }
 
     /// The body and gear of a 3D vehicle, or an error that says this one is

@@ -106,8 +106,70 @@ struct FrameCsvRow<'a> {
     tilt_deg: f64,
 }
 
-/// 3D time histories: one row per leg per sample, the runs one after the other.
+/// A mechanism gear's time histories: one row per strut per sample.
+#[derive(Serialize)]
+struct StrutCsvRow<'a> {
+    damper: &'a str,
+    t_s: f64,
+    leg: usize,
+    strut: &'static str,
+    stroke_m: f64,
+    c_ns_per_m: f64,
+    spring_n: f64,
+    total_n: f64,
+    end_stop_n: f64,
+    /// A honeycomb's crush so far in compression and in tension (m).
+    crushed_m: Option<f64>,
+    crushed_in_tension_m: Option<f64>,
+    absorbed_j: f64,
+    /// The leg's pad: the ground's push on it, and where it is (m).
+    ground_normal_n: f64,
+    pad_x_m: f64,
+    pad_y_m: f64,
+    pad_z_m: f64,
+    com_z_m: f64,
+    com_vz_mps: f64,
+    tilt_deg: f64,
+}
+
+/// 3D time histories, the runs one after the other: one row per leg per
+/// sample, or on a mechanism gear one per strut per sample.
 pub fn frames<'a>(runs: impl IntoIterator<Item = (&'a str, &'a Vec<Frame>)>) -> String {
+    let runs: Vec<_> = runs.into_iter().collect();
+    if runs
+        .iter()
+        .any(|(_, f)| f.first().is_some_and(|f| !f.members.is_empty()))
+    {
+        return to_csv(runs.into_iter().flat_map(|(damper, frames)| {
+            frames.iter().flat_map(move |f| {
+                let tilt = f.tilt_deg();
+                f.members.iter().map(move |m| {
+                    let pad = &f.legs[m.leg];
+                    StrutCsvRow {
+                        damper,
+                        t_s: f.t_s,
+                        leg: m.leg,
+                        strut: m.member.name(),
+                        stroke_m: m.stroke_m,
+                        c_ns_per_m: m.force.c_ns_per_m,
+                        spring_n: m.force.spring_n,
+                        total_n: m.force.total_n(),
+                        end_stop_n: m.force.end_stop_n,
+                        crushed_m: m.crushed_m.map(|[c, _]| c),
+                        crushed_in_tension_m: m.crushed_m.map(|[_, t]| t),
+                        absorbed_j: m.absorbed_j,
+                        ground_normal_n: pad.ground_normal_n,
+                        pad_x_m: pad.foot.x,
+                        pad_y_m: pad.foot.y,
+                        pad_z_m: pad.foot.z,
+                        com_z_m: f.com.z,
+                        com_vz_mps: f.com_velocity.z,
+                        tilt_deg: tilt,
+                    }
+                })
+            })
+        }));
+    }
     to_csv(runs.into_iter().flat_map(|(damper, frames)| {
         frames.iter().flat_map(move |f| {
             let tilt = f.tilt_deg();

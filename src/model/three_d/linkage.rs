@@ -72,6 +72,9 @@ impl LinkageLeg {
 pub struct StrutLaw {
     pub spring: StrutSpring,
     pub c_ns_per_m: f64,
+    /// A law of the vehicle's in place of the passive damper, sized for
+    /// this strut (built with the 3D model: [`super::ThreeDModel::new`]).
+    pub law: Option<crate::damper::Damper>,
     pub compression_m: f64,
     pub tension_m: f64,
 }
@@ -150,6 +153,7 @@ impl Linkage {
             secondary: Some(StrutLaw {
                 spring,
                 c_ns_per_m: s.c_ns_per_m,
+                law: None,
                 compression_m: g.secondary_compression_m,
                 tension_m: g.secondary_tension_m,
             }),

@@ -281,6 +281,26 @@ impl ThreeDModel {
             )));
         }
         let struts = view.struts;
+        let mut linkage = view.linkage;
+        if let (Some(l), GearSpec::Cantilever(c)) = (linkage.as_mut(), gear) {
+            let secondary = l.secondary.as_mut().expect("a cantilever has secondaries");
+            if let Some(kind) = c.secondary.damper {
+                let k = secondary.spring.stiffness_n_per_m();
+                // The secondary's law sized for its own spring, on the
+                // leg's share of the mass, held for the model's step.
+                secondary.law = Some(vehicle.damper.build(
+                    kind,
+                    &StrutSizing {
+                        mass_kg: vehicle.leg.mass_kg,
+                        stiffness_n_per_m: k,
+                        effective_stiffness_n_per_m: k,
+                        spring_n_per_m: k,
+                        dt_s: scenario.sim.dt_s,
+                        gravity_m_per_s2: scenario.gravity_m_per_s2(),
+                    },
+                ));
+            }
+        }
 
         // Attitude: tilt about the horizontal axis z x d, d the azimuth the
         // tilt lowers (0 = toward leg 0), so that side goes down first.
@@ -345,7 +365,7 @@ impl ThreeDModel {
             foot_radius_m: view.foot_radius_m,
             footpad: view.footpad,
             stroke_limit_m: view.stroke_limit_m,
-            linkage: view.linkage,
+            linkage,
             strut_stiffness_n_per_m: strut_k,
             ground_model,
             ground,

@@ -57,13 +57,17 @@ const STOP_MODE: f64 = 0.25;
 /// stops: an impact that does not ring.
 const STOP_DAMPING_RATIO: f64 = 0.5;
 
-/// Who sets a strut's damper.
+/// Who sets a strut's damper. (A law inline: a lander has a dozen
+/// struts, and they stay `Copy`.)
 #[derive(Debug, Clone, Copy)]
+#[allow(clippy::large_enum_variant)]
 enum Damping {
     /// The landing's law on this leg (the primary, the tripod's strut).
     Law,
     /// A passive damper of its own (N s/m).
     Passive(f64),
+    /// A law of its own (a secondary's), and its coefficient this step.
+    Own(Damper, f64),
 }
 
 /// One strut of the mechanism as stepped: a force along the line between
@@ -231,7 +235,13 @@ impl<'m> LinkageLanding<'m> {
                             (cylinder, collar - upper),
                             (collar - *fitting).length(),
                             (law.compression_m, law.tension_m),
-                            (law.spring, Damping::Passive(law.c_ns_per_m)),
+                            (
+                                law.spring,
+                                match law.law {
+                                    Some(own) => Damping::Own(own, 0.0),
+                                    None => Damping::Passive(law.c_ns_per_m),
+                                },
+                            ),
                             linkage.upper_mass_kg,
                         ));
                     }
@@ -414,6 +424,7 @@ impl<'m> LinkageLanding<'m> {
         for s in &self.struts {
             let c = match s.damping {
                 Damping::Law => laws[s.leg].bounds().1,
+                Damping::Own(law, _) => law.bounds().1,
                 Damping::Passive(c) => c,
             };
             omega = omega.max((s.stiffness() / s.light_kg).sqrt());
@@ -500,8 +511,11 @@ impl<'m> LinkageLanding<'m> {
             let spring = s.spring.force_n(x);
             let (c, damping) = match s.damping {
                 Damping::Passive(c) => (c, c * u),
-                Damping::Law => {
-                    let c = coefficients[s.leg];
+                Damping::Law | Damping::Own(..) => {
+                    let c = match s.damping {
+                        Damping::Own(_, c) => c,
+                        _ => coefficients[s.leg],
+                    };
                     let (force, _) = s.device.force(c, u, &s.device_state);
                     // A hysteretic device carries its state over the step.
                     if matches!(s.device, Device::BoucWen(_) | Device::Spencer(_)) {
@@ -677,9 +691,13 @@ impl Engine for LinkageLanding<'_> {
 
     fn start(&mut self, devices: &[Device]) {
         for s in &mut self.struts {
-            if matches!(s.damping, Damping::Law) {
-                s.device = devices[s.leg];
-                s.spring = StrutSpring::new(self.model, &s.device);
+            match s.damping {
+                Damping::Law => {
+                    s.device = devices[s.leg];
+                    s.spring = StrutSpring::new(self.model, &s.device);
+                }
+                Damping::Own(law, _) => s.device = law.device(),
+                Damping::Passive(_) => {}
             }
         }
     }
@@ -696,6 +714,12 @@ impl Engine for LinkageLanding<'_> {
                 laws[i].coefficient(&state)
             })
             .collect();
+        // A secondary's own law chooses from its strut, as the leg's does.
+        for s in &mut self.struts {
+            if let Damping::Own(law, c) = &mut s.damping {
+                *c = law.coefficient(&s.state);
+            }
+        }
         let h_in = h / self.inner as f64;
         self.world.integration_parameters.dt = h_in;
         for _ in 0..self.inner {
@@ -724,14 +748,8 @@ impl Engine for LinkageLanding<'_> {
     }
 
     fn books(&self) -> EnergyAudit {
-        let mut audit = self.audit;
-        audit.soil_j = self.soil_kept_j
-            + self
-                .contacts
-                .iter()
-                .map(|c| self.model.ground.kept_j(c.deepest))
-                .sum::<f64>();
-        audit.ground_j -= audit.soil_j;
-        audit
+        let ground = &self.model.ground;
+        let held: f64 = self.contacts.iter().map(|c| ground.kept_j(c.deepest)).sum();
+        self.audit.with_soil_kept(self.soil_kept_j + held)
     }
 }

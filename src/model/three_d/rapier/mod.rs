@@ -1215,14 +1215,8 @@ impl Engine for RapierLanding<'_> {
     }
 
     fn books(&self) -> EnergyAudit {
-        let mut audit = self.audit;
-        audit.soil_j = self.soil_kept_j
-            + self
-                .memory
-                .iter()
-                .map(|p| self.model.ground.kept_j(p.deepest))
-                .sum::<f64>();
-        audit.ground_j -= audit.soil_j;
-        audit
+        let ground = &self.model.ground;
+        let held: f64 = self.memory.iter().map(|p| ground.kept_j(p.deepest)).sum();
+        self.audit.with_soil_kept(self.soil_kept_j + held)
     }
 }

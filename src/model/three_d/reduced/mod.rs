@@ -822,17 +822,15 @@ impl Engine for ReducedLanding<'_> {
     }
 
     fn books(&self) -> EnergyAudit {
-        let mut audit = self.audit;
         // What soil kept is its permanent sets' work, in closed form from
         // each foot's deepest: the rest of the ground's work stays booked
         // to the ground, so the residual checks the step's soil too.
-        audit.soil_j = self
-            .deepest
-            .iter()
-            .map(|&d| self.model.ground.kept_j(d))
-            .sum();
-        audit.ground_j -= audit.soil_j;
-        audit
+        self.audit.with_soil_kept(
+            self.deepest
+                .iter()
+                .map(|&d| self.model.ground.kept_j(d))
+                .sum(),
+        )
     }
 }
 
