@@ -227,7 +227,23 @@ impl Crush {
 }
 
 impl CrushSettings {
+    /// Check `[damper.crush]`.
     pub fn validate(&self, origin: &Origin) -> Result<(), InputError> {
+        self.validate_as("damper.crush", origin)
+    }
+
+    /// Check the table where the file has it (`gear.secondary.crush`): its
+    /// errors name its keys there.
+    pub fn validate_as(&self, table: &str, origin: &Origin) -> Result<(), InputError> {
+        self.checks(origin).map_err(|mut e| {
+            if let Some(key) = e.field.strip_prefix("damper.crush") {
+                e.field = format!("{table}{key}");
+            }
+            e
+        })
+    }
+
+    fn checks(&self, origin: &Origin) -> Result<(), InputError> {
         let check = |table: &[[f64; 2]], name: &str| -> Result<(), InputError> {
             if table.len() > MAX_STAGES {
                 return Err(conflict(

@@ -250,7 +250,7 @@ impl Cantilever {
         }
         let s = &self.secondary;
         match (&s.crush, s.stiffness_n_per_m) {
-            (Some(c), None) => c.validate(origin)?,
+            (Some(c), None) => c.validate_as("gear.secondary.crush", origin)?,
             (None, Some(k)) => {
                 Field::new("gear.secondary.stiffness_n_per_m", "", "N/m")
                     .min(Bound::Open(0.0))
