@@ -262,7 +262,10 @@ fn a_gear_that_does_not_close_is_refused_by_its_field() {
     let bad = lm.replace("kind = \"cantilever\"", "kind = \"tripod\"");
     let e = Vehicle::from_toml(&bad, &origin).unwrap_err().to_string();
     assert!(e.contains("inverted-tripod"), "{e}");
-    let bad = lm.replace("bearing_friction = 0.15           # 10-20%", "bearing_friction = 2.0 #");
+    let bad = lm.replace(
+        "bearing_friction = 0.15           # 10-20%",
+        "bearing_friction = 2.0 #",
+    );
     let e = Vehicle::from_toml(&bad, &origin).unwrap_err().to_string();
     assert!(e.contains("gear.secondary.crush.bearing_friction"), "{e}");
     let retalt = include_str!("../vehicles/retalt1.toml");
