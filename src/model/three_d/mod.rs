@@ -539,7 +539,13 @@ impl ThreeDModel {
     pub fn check_memory(&self, landings: usize) -> Result<(), Error> {
         // Up to four legs live in the sample; more go on the heap, all.
         let spilled = if self.legs() > 4 { self.legs() } else { 0 };
-        let frame = std::mem::size_of::<Frame>() + spilled * std::mem::size_of::<LegFrame>();
+        // A mechanism's struts are on the heap, every sample.
+        let struts = self.linkage.as_ref().map_or(0, |l| {
+            l.legs.len() * if l.secondary.is_some() { 3 } else { 1 }
+        });
+        let frame = std::mem::size_of::<Frame>()
+            + spilled * std::mem::size_of::<LegFrame>()
+            + struts * std::mem::size_of::<linkage::MemberFrame>();
         use crate::model::memory::{OVERHEAD_3D, check_fits};
         check_fits(self.steps + 1, landings * frame, OVERHEAD_3D)
     }
