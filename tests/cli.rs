@@ -613,3 +613,33 @@ fn land_csv_has_every_sample_of_both_runs() {
     );
     assert_eq!(lines.count(), 2 * 501);
 }
+
+/// `--set KEY=VALUE` reaches any input by its TOML key, read as a file is:
+/// the value a file holds lands the same landing, a key set by its flag's
+/// value lands as the flag does, and a value out of range or a line that
+/// is not KEY=VALUE exits 2 naming the key and what is allowed.
+#[test]
+fn set_reaches_any_input_by_its_key() {
+    let runs = |args: &[&str]| {
+        let out = common::ok(&[&["land", "--json", "--no-rrd", "--tilt", "10"], args].concat());
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        doc["runs"].clone()
+    };
+    assert_eq!(runs(&[]), runs(&["--set", "body.com_height_m=6.0"]));
+    assert_eq!(
+        runs(&["--velocity", "2.5"]),
+        runs(&["--set", "velocity_mps=2.5"])
+    );
+    assert_ne!(runs(&[]), runs(&["--set", "gear.splay_deg=25"]));
+    let out = touchdown(&["land", "--set", "body.com_height_m=5000"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--set body.com_height_m") && err.contains("<= 1000"),
+        "{err}"
+    );
+    let out = touchdown(&["land", "--set", "gravity"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("expected KEY=VALUE"), "{err}");
+}

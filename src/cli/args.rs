@@ -137,9 +137,16 @@ impl DamperChoice {
 #[derive(Debug, Clone, Default, Args)]
 #[command(next_help_heading = "Scenario")]
 pub struct ScenarioArgs {
-    /// A shipped scenario id (S1..S9) or a scenario TOML file [default: S2].
+    /// A shipped scenario id (the study's S1..S9; the flown gears' LM-V, LM-VH, LM-S6,
+    /// LM-S12, LM-PAST, AP11, RETALT1) or a scenario TOML file [default: S2].
     #[arg(long, short = 's', value_name = "ID|FILE")]
     pub scenario: Option<String>,
+    /// Any input of the vehicle or the scenario by its TOML key, checked
+    /// against its range as in a file: `--set body.com_height_m=7`,
+    /// `--set gear.pad.diameter_m=1.2`, `--set gravity_m_per_s2=moon`
+    /// (repeatable; applied after the other flags).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Touchdown speed along the vehicle axis (m/s).
     #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
     pub velocity: Option<f64>,
@@ -244,7 +251,7 @@ pub struct SimArgs {
 #[derive(Debug, Clone, Default, Args)]
 #[command(next_help_heading = "Vehicle")]
 pub struct VehicleArgs {
-    /// A shipped vehicle (booster, paper-leg, study-leg) or a vehicle TOML file
+    /// A shipped vehicle (booster, paper-leg, study-leg, lm, retalt1) or a vehicle TOML file
     /// [default: booster for the 3D model, study-leg for the 1-DOF model and the study's commands].
     #[arg(long, value_name = "NAME|FILE")]
     pub vehicle: Option<String>,
@@ -724,14 +731,88 @@ fn landing_by(
     model: ModelKind,
     way: ThreeDWay,
 ) -> Result<(Scenario, Vehicle, Vec<String>), Error> {
+    let sets = &scenario.set;
     let (scenario, mut changed) = scenario.resolve()?;
     let vehicle = vehicle.resolve(model.default_vehicle(), &mut changed)?;
+    let (scenario, vehicle) = apply_sets(sets, scenario, vehicle, &mut changed)?;
     if model == ModelKind::OneDof {
         flat_for_1dof(&scenario, &vehicle, way)?;
         only_1dof_inputs(&scenario, &changed, way)?;
     }
     soil_ratio_on_soil(&scenario, &vehicle, &changed)?;
     Ok((scenario, vehicle, changed))
+}
+
+/// The vehicle's top-level keys: a `--set` key under one of them is the
+/// vehicle's, any other the scenario's.
+const VEHICLE_KEYS: [&str; 7] = [
+    "name",
+    "description",
+    "leg",
+    "body",
+    "gear",
+    "ground",
+    "damper",
+];
+
+/// `--set KEY=VALUE`, each in turn: the key's value replaced in the
+/// vehicle's or the scenario's TOML, which is then read as a file is (its
+/// ranges, its unknown keys), the error naming `--set KEY`.
+fn apply_sets(
+    sets: &[String],
+    mut scenario: Scenario,
+    mut vehicle: Vehicle,
+    changed: &mut Vec<String>,
+) -> Result<(Scenario, Vehicle), Error> {
+    for item in sets {
+        let Some((key, value)) = item.split_once('=') else {
+            return Err(Error::Usage(format!(
+                "--set {item}: expected KEY=VALUE, as in --set body.com_height_m=7 or \
+                 --set gravity_m_per_s2=moon"
+            )));
+        };
+        let key = key.trim();
+        // A TOML value as a file writes it; a bare word is a string.
+        let value = toml::from_str::<toml::Table>(&format!("v = {}", value.trim()))
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(value.trim().to_string()));
+        let origin = crate::error::Origin::File(format!("--set {key}"));
+        let path: Vec<&str> = key.split('.').collect();
+        if VEHICLE_KEYS.contains(&path[0]) {
+            let text = with_key(&vehicle, &path, value, key)?;
+            vehicle = Vehicle::from_toml(&text, &origin)?;
+        } else {
+            let text = with_key(&scenario, &path, value, key)?;
+            scenario = Scenario::from_toml(&text, &origin)?;
+        }
+        changed.push(key.to_string());
+    }
+    Ok((scenario, vehicle))
+}
+
+/// `doc` as TOML with the value at `path` replaced (or added).
+fn with_key<T: serde::Serialize>(
+    doc: &T,
+    path: &[&str],
+    value: toml::Value,
+    key: &str,
+) -> Result<String, Error> {
+    let usage = |why: String| Error::Usage(format!("--set {key}: {why}"));
+    let mut table = toml::Table::try_from(doc).map_err(|e| usage(e.to_string()))?;
+    let (last, parents) = path.split_last().expect("a key has a name");
+    let mut at = &mut table;
+    for part in parents {
+        let next = at
+            .entry(part.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        at = match next {
+            toml::Value::Table(t) => t,
+            _ => return Err(usage(format!("`{part}` is a value, not a table of keys"))),
+        };
+    }
+    at.insert(last.to_string(), value);
+    toml::to_string(&table).map_err(|e| usage(e.to_string()))
 }
 
 /// Where a refused 1-DOF input can go instead: to the 3D model through the
