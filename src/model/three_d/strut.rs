@@ -131,10 +131,7 @@ impl StrutSpring {
     /// How far the honeycomb has crushed in compression (m); none for a
     /// linear spring.
     pub fn crushed_m(&self) -> Option<f64> {
-        match self {
-            StrutSpring::Linear(_) => None,
-            StrutSpring::Crush(_, s) => Some(s.compressed_m),
-        }
+        self.crushed_both_m().map(|[compressed, _]| compressed)
     }
 
     /// How far the honeycomb has crushed each way (m): in compression, in

@@ -29,7 +29,7 @@ use super::super::linkage::{LinkageLeg, Member, MemberFrame};
 use super::super::strut::{StrutForce, StrutSpring};
 use super::super::{Frame, LegFrame, MODE_STEP, ThreeDModel};
 use super::contact::coulomb;
-use crate::damper::device::DeviceState;
+use crate::damper::device::{Bingham, DeviceState};
 use crate::damper::{Damper, DamperLaw, Device, StrutState};
 use crate::description::Footpad;
 use crate::metrics::EnergyAudit;
@@ -524,16 +524,13 @@ impl<'m> LinkageLanding<'m> {
                     (c, force)
                 }
             };
-            // A honeycomb strut's bearings: friction as a fraction of its
-            // force, smoothed below the rate an explicit step holds it at.
-            let bearing = match s.spring {
-                StrutSpring::Crush(k, _) => {
-                    let yield_n = k.bearing_friction * spring.abs();
-                    let v_eps = (2.0 * h * yield_n / s.light_kg).max(0.01);
-                    yield_n * (u / v_eps).clamp(-1.0, 1.0)
-                }
-                StrutSpring::Linear(_) => 0.0,
-            };
+            // A honeycomb strut's bearings: its Bingham yield, as the other
+            // engines take it, smoothed over no less than the rate an
+            // explicit step holds it at.
+            let bearing = s.spring.bearing(x).map_or(0.0, |b| {
+                let v_eps = b.v_eps.max(2.0 * h * b.f_y / s.light_kg);
+                Bingham::yielding(b.f_y, v_eps).implicit(1.0, u, u).force_n
+            });
             let damping = damping + bearing;
             // The stops: as stiff as the step holds on the lighter end,
             // damped so an impact does not ring.
