@@ -12,6 +12,7 @@
 //! viewer, the SVG plots and the terminal).
 
 pub mod crush;
+pub mod custom;
 pub mod device;
 mod force_limit;
 mod lag;
@@ -90,6 +91,10 @@ pub trait DamperLaw {
     fn device(&self) -> Device {
         Device::Viscous
     }
+    /// The time the next step starts at (s), told by the run loop before
+    /// each ask; only a law that reads the clock keeps it.
+    #[inline(always)]
+    fn clock(&mut self, _time_s: f64) {}
 }
 
 /// What a force-limiting law aimed at, and where it could not get there.
@@ -133,6 +138,12 @@ pub enum DamperKind {
     /// Crushable honeycomb in place of the leg's spring and damper: absorbs
     /// once, stays crushed (3D; the vehicle's `[damper.crush]`).
     Crush,
+    /// A law handed in by a binding (a Python function), on the MR device.
+    /// Not a choice on the command line nor in a file: it has no settings
+    /// there to build it from.
+    #[value(skip)]
+    #[serde(skip_deserializing)]
+    Custom,
 }
 
 /// Its name, as on the command line and in JSON.
@@ -151,6 +162,7 @@ impl DamperKind {
             DamperKind::ForceLimit => "force-limit",
             DamperKind::PeakMin => "peak-min",
             DamperKind::Crush => "crush",
+            DamperKind::Custom => "custom",
         }
     }
 
@@ -160,7 +172,8 @@ impl DamperKind {
         self != DamperKind::Crush
     }
 
-    /// Every law, in the order reports list them.
+    /// Every law the command line and the files offer, in the order reports
+    /// list them (a custom law comes only from a binding).
     pub const ALL: [DamperKind; 6] = [
         DamperKind::Mr,
         DamperKind::Passive,
@@ -198,6 +211,9 @@ pub struct DamperSettings {
     /// no honeycomb to land on.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub crush: Option<crush::CrushSettings>,
+    /// The `custom` law's callback, when a binding hands one in.
+    #[serde(skip)]
+    pub custom: Option<custom::CustomSettings>,
     /// How the MR laws' coefficient becomes a force: viscous (the study's),
     /// Bingham or Bouc-Wen.
     #[serde(default)]
@@ -228,6 +244,13 @@ impl DamperSettings {
                     .into(),
             ));
         }
+        if kind == DamperKind::Custom && self.custom.is_none() {
+            return Err(crate::error::Error::Usage(
+                "the custom law is a callback handed in from Python (touchdown.Law); \
+                 choose one of the built-in laws here"
+                    .into(),
+            ));
+        }
         Ok(())
     }
 
@@ -236,7 +259,7 @@ impl DamperSettings {
     pub fn build(&self, kind: DamperKind, strut: &StrutSizing) -> Damper {
         let law = self.law(kind, strut);
         let (c_min, c_max) = law.bounds();
-        let (lag, device) = match law {
+        let (lag, device) = match &law {
             Law::Passive(_) => (None, Device::Viscous),
             Law::Crush(c) => (None, c.device()),
             _ => (
@@ -273,13 +296,19 @@ impl DamperSettings {
                         .expect("the crush law is chosen only for a vehicle with [damper.crush]"),
                 ),
             }),
+            DamperKind::Custom => Law::Custom(custom::CustomLaw::new(
+                self.custom
+                    .as_ref()
+                    .expect("the custom law is chosen only with its callback"),
+                self.mr.bounds(strut),
+            )),
         }
     }
 }
 
 /// A law on its device: the law, and the MR actuation lag between what it
 /// commands and what the damper delivers (none when instantaneous).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Damper {
     pub law: Law,
     pub lag: Option<ActuationLag>,
@@ -288,8 +317,9 @@ pub struct Damper {
 
 /// Any of the laws, chosen at run time. An enum rather than a trait object
 /// so that the law inlines into the models' step loops (a virtual call per
-/// step cost a third of a 1-DOF landing).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// step cost a third of a 1-DOF landing). Not `Copy`: a custom law holds
+/// its callback.
+#[derive(Debug, Clone, PartialEq)]
 pub enum Law {
     Mr(SkyhookMr),
     Passive(Passive),
@@ -297,6 +327,7 @@ pub enum Law {
     ForceLimit(ForceLimit),
     PeakMin(PeakMin),
     Crush(crush::CrushLaw),
+    Custom(custom::CustomLaw),
 }
 
 /// `$body` with `$d` bound to whichever law `$damper` holds.
@@ -309,6 +340,7 @@ macro_rules! each_law {
             Law::ForceLimit($d) => $body,
             Law::PeakMin($d) => $body,
             Law::Crush($d) => $body,
+            Law::Custom($d) => $body,
         }
     };
 }
@@ -326,6 +358,12 @@ impl DamperLaw for Law {
     }
     fn force_limit(&self) -> Option<ForceLimitOutcome> {
         each_law!(self, d => d.force_limit())
+    }
+    #[inline(always)]
+    fn clock(&mut self, time_s: f64) {
+        if let Law::Custom(d) = self {
+            d.clock(time_s)
+        }
     }
 }
 
@@ -350,5 +388,9 @@ impl DamperLaw for Damper {
     }
     fn device(&self) -> Device {
         self.device
+    }
+    #[inline(always)]
+    fn clock(&mut self, time_s: f64) {
+        self.law.clock(time_s)
     }
 }

@@ -328,6 +328,7 @@ impl OneDof {
                     model.sample_device(i, s[j], &d[j], c[j], &devices[j])
                 };
                 observers[j].observe(&sample);
+                laws[j].clock(i as f64 * lanes[j].dt_s);
                 c[j] = laws[j].coefficient(&strut(s[j]));
             }
         }

@@ -67,6 +67,11 @@ pub const fn law(kind: DamperKind) -> Style {
             short: "crush",
             rgb: [188, 150, 40],
         },
+        DamperKind::Custom => Style {
+            legend: "custom (Python)",
+            short: "cust",
+            rgb: [214, 39, 120],
+        },
     }
 }
 
@@ -121,6 +126,7 @@ mod tests {
     #[test]
     fn every_law_has_its_own_look() {
         let mut looks: Vec<Style> = DamperKind::ALL.iter().map(|&k| law(k)).collect();
+        looks.push(law(DamperKind::Custom));
         looks.push(Series::Reference.style());
         for (i, a) in looks.iter().enumerate() {
             for b in &looks[..i] {

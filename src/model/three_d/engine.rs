@@ -57,12 +57,15 @@ pub fn run_observed<E: Engine>(
     // would choose from it (asked of copies: the first step asks again).
     let mut first = engine.frame(0.0);
     for (leg, law) in first.legs.iter_mut().zip(laws.iter()) {
-        let mut probe = *law;
+        let mut probe = law.clone();
         leg.force.c_ns_per_m = probe.coefficient(&leg.state);
     }
     frames.push(first);
     for step in 1..=steps {
-        for _ in 0..substeps {
+        for sub in 0..substeps {
+            // The clock of the step about to start, for the laws that read it.
+            let t = (step - 1) as f64 * dt + sub as f64 * h;
+            laws.iter_mut().for_each(|law| law.clock(t));
             engine.step(laws, h);
             observe(&engine);
         }

@@ -156,7 +156,7 @@ fn members(model: &ThreeDModel, frames: &[Frame]) -> Vec<MemberMetrics> {
             let at = |f: &Frame| f.members[j];
             let end = at(last);
             let limit = match end.member {
-                Member::Secondary(_) => linkage.secondary.map_or(0.0, |s| s.compression_m),
+                Member::Secondary(_) => linkage.secondary.as_ref().map_or(0.0, |s| s.compression_m),
                 Member::Primary | Member::Strut => model.stroke_limit_m,
             };
             let push = max(frames.iter().map(|f| at(f).force.total_n()));

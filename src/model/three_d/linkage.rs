@@ -68,7 +68,7 @@ impl LinkageLeg {
 
 /// A two-force strut's law: its spring (a honeycomb or a linear rate), a
 /// passive damper, and its stroke each way before it bottoms.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct StrutLaw {
     pub spring: StrutSpring,
     pub c_ns_per_m: f64,

@@ -57,9 +57,8 @@ const STOP_MODE: f64 = 0.25;
 /// stops: an impact that does not ring.
 const STOP_DAMPING_RATIO: f64 = 0.5;
 
-/// Who sets a strut's damper. (A law inline: a lander has a dozen
-/// struts, and they stay `Copy`.)
-#[derive(Debug, Clone, Copy)]
+/// Who sets a strut's damper.
+#[derive(Debug, Clone)]
 #[allow(clippy::large_enum_variant)]
 enum Damping {
     /// The landing's law on this leg (the primary, the tripod's strut).
@@ -72,7 +71,7 @@ enum Damping {
 
 /// One strut of the mechanism as stepped: a force along the line between
 /// a point on each of two bodies.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Strut {
     leg: usize,
     member: Member,
@@ -227,7 +226,10 @@ impl<'m> LinkageLanding<'m> {
                         (spring, Damping::Law),
                         linkage.pad_mass_kg,
                     ));
-                    let law = linkage.secondary.expect("a cantilever has secondaries");
+                    let law = linkage
+                        .secondary
+                        .as_ref()
+                        .expect("a cantilever has secondaries");
                     for (side, fitting) in lower.iter().enumerate() {
                         struts.push(Strut::new(
                             (i, Member::Secondary(side as u8)),
@@ -237,8 +239,8 @@ impl<'m> LinkageLanding<'m> {
                             (law.compression_m, law.tension_m),
                             (
                                 law.spring,
-                                match law.law {
-                                    Some(own) => Damping::Own(own, 0.0),
+                                match &law.law {
+                                    Some(own) => Damping::Own(own.clone(), 0.0),
                                     None => Damping::Passive(law.c_ns_per_m),
                                 },
                             ),
@@ -422,10 +424,10 @@ impl<'m> LinkageLanding<'m> {
         let mut omega: f64 = 0.0;
         let mut rate: f64 = 0.0;
         for s in &self.struts {
-            let c = match s.damping {
+            let c = match &s.damping {
                 Damping::Law => laws[s.leg].bounds().1,
                 Damping::Own(law, _) => law.bounds().1,
-                Damping::Passive(c) => c,
+                Damping::Passive(c) => *c,
             };
             omega = omega.max((s.stiffness() / s.light_kg).sqrt());
             rate = rate.max(c / s.light_kg);
@@ -512,8 +514,8 @@ impl<'m> LinkageLanding<'m> {
             let (c, damping) = match s.damping {
                 Damping::Passive(c) => (c, c * u),
                 Damping::Law | Damping::Own(..) => {
-                    let c = match s.damping {
-                        Damping::Own(_, c) => c,
+                    let c = match &s.damping {
+                        Damping::Own(_, c) => *c,
                         _ => coefficients[s.leg],
                     };
                     let (force, _) = s.device.force(c, u, &s.device_state);
@@ -688,7 +690,7 @@ impl Engine for LinkageLanding<'_> {
 
     fn start(&mut self, devices: &[Device]) {
         for s in &mut self.struts {
-            match s.damping {
+            match &s.damping {
                 Damping::Law => {
                     s.device = devices[s.leg];
                     s.spring = StrutSpring::new(self.model, &s.device);
