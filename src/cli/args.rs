@@ -371,6 +371,60 @@ pub struct LandArgs {
     pub output: OutputArgs,
     #[command(flatten)]
     pub recording: RecordingArgs,
+    /// A binding's own law (Python's `touchdown.Law`), never a flag.
+    #[arg(skip)]
+    pub custom: Option<BindingLaw>,
+}
+
+/// A law handed in by a binding (the Python package): its callback, landed
+/// after the laws `--damper` (or a file's `dampers`) names, or alone.
+#[derive(Debug, Clone)]
+pub struct BindingLaw {
+    pub settings: crate::damper::custom::CustomSettings,
+    pub alone: bool,
+}
+
+impl BindingLaw {
+    /// A file's `dampers` as `--damper` and a binding's law change them,
+    /// with the vehicle's damper settings given the binding's callback;
+    /// checked as the file's own list is.
+    pub(crate) fn choose(
+        flags: &[DamperChoice],
+        binding: Option<&BindingLaw>,
+        dampers: &mut Vec<DamperKind>,
+        vehicle: &mut crate::description::Vehicle,
+        three_d: bool,
+    ) -> Result<(), Error> {
+        if flags.is_empty() && binding.is_none() {
+            return Ok(());
+        }
+        let named = if flags.is_empty() {
+            dampers.clone()
+        } else {
+            DamperChoice::resolve(flags)
+        };
+        *dampers = BindingLaw::after(binding, named);
+        vehicle.damper.custom = binding.map(|b| b.settings.clone());
+        crate::description::check_dampers_on(dampers, vehicle, three_d, &CLI).map_err(|e| {
+            Error::Input(crate::error::InputError {
+                field: "--damper".into(),
+                ..e
+            })
+        })
+    }
+
+    /// `kinds` with the custom law after them, or the custom law alone.
+    pub fn after(binding: Option<&BindingLaw>, kinds: Vec<DamperKind>) -> Vec<DamperKind> {
+        match binding {
+            None => kinds,
+            Some(b) if b.alone => vec![DamperKind::Custom],
+            Some(_) => kinds
+                .into_iter()
+                .filter(|&k| k != DamperKind::Custom)
+                .chain([DamperKind::Custom])
+                .collect(),
+        }
+    }
 }
 
 /// Where the Rerun recording goes.
@@ -518,6 +572,9 @@ pub struct BatchArgs {
     /// The model to land with [default: the campaign's].
     #[arg(long, value_enum)]
     pub model: Option<ModelKind>,
+    /// The laws to land, comma-separated [default: the campaign's `dampers`].
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub damper: Vec<DamperChoice>,
     /// The engine that lands the 3D model: rapier or reduced [default: the campaign's, else rapier].
     #[arg(long, value_enum)]
     pub engine: Option<EngineKind>,
@@ -531,6 +588,9 @@ pub struct BatchArgs {
     /// The summary as a table, --json or --csv.
     #[command(flatten)]
     pub output: OutputArgs,
+    /// A binding's own law (Python's `touchdown.Law`), never a flag.
+    #[arg(skip)]
+    pub custom: Option<BindingLaw>,
 }
 
 #[derive(Debug, Args)]
@@ -559,6 +619,9 @@ pub struct EnvelopeArgs {
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// The engine that lands the grid: rapier or reduced [default: the envelope's, else rapier].
+    /// The laws to land, comma-separated [default: the envelope's `dampers`].
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub damper: Vec<DamperChoice>,
     #[arg(long, value_enum)]
     pub engine: Option<EngineKind>,
     #[command(flatten)]
@@ -566,6 +629,9 @@ pub struct EnvelopeArgs {
     /// The report as a table, --json (grid, cells and edge) or --csv (the edge).
     #[command(flatten)]
     pub output: OutputArgs,
+    /// A binding's own law (Python's `touchdown.Law`), never a flag.
+    #[arg(skip)]
+    pub custom: Option<BindingLaw>,
 }
 
 /// How a parallel batch of landings runs: on how many threads, and

@@ -1,17 +1,34 @@
 //! `touchdown batch`: a Monte Carlo campaign, or one shard of it.
 
-use crate::campaign::{self, shard::Shard, summary};
+use crate::campaign::{self, LandingRow, shard::Shard, summary};
 use crate::description::Campaign;
+use crate::description::campaign::LoadedCampaign;
 use crate::error::Error;
 use crate::model::ModelKind;
 use crate::model::one_dof::OneDofLanding;
 use crate::model::three_d::ThreeDModel;
 use crate::sink;
 
-use crate::cli::args::{BatchArgs, CLI, ThreeDWay};
+use crate::cli::args::{BatchArgs, BindingLaw, CLI, ThreeDWay};
 use crate::cli::progress_bar;
 
 pub fn run(args: &BatchArgs) -> Result<bool, Error> {
+    args.outputs.check(&args.output)?;
+    let (c, shard, rows) = landed(args)?;
+    args.outputs.write(&rows)?;
+    let summary = summary::summarise(&rows).expect("a shard with samples has rows");
+    let heading = sink::terminal::campaign_heading(&c, shard);
+    args.output.emit(
+        &summary,
+        |s| format!("{heading}\n{}", sink::terminal::campaign_summary(s)),
+        sink::csv::campaign_summary,
+    )?;
+    Ok(summary.all_landed())
+}
+
+/// Land the campaign (or its shard) `args` names, with no sink: the
+/// campaign as flags changed it, the shard, and its rows.
+pub fn landed(args: &BatchArgs) -> Result<(LoadedCampaign, Shard, Vec<LandingRow>), Error> {
     let mut c = Campaign::load(&args.campaign)?;
     if let Some(n) = args.samples {
         c.campaign.samples = n;
@@ -29,6 +46,13 @@ pub fn run(args: &BatchArgs) -> Result<bool, Error> {
             c.vehicle.three_d()?;
         }
     }
+    BindingLaw::choose(
+        &args.damper,
+        args.custom.as_ref(),
+        &mut c.campaign.dampers,
+        &mut c.vehicle,
+        c.campaign.model == ModelKind::ThreeD,
+    )?;
     c.campaign
         .validate(&CLI)
         .map_err(|e| match e.field.as_str() {
@@ -56,7 +80,6 @@ pub fn run(args: &BatchArgs) -> Result<bool, Error> {
             shard.index, shard.count, c.campaign.samples
         )));
     }
-    args.outputs.check(&args.output)?;
     let landings = samples.len() * c.campaign.dampers.len();
     let each = match c.campaign.model {
         ModelKind::OneDof => {
@@ -89,13 +112,5 @@ pub fn run(args: &BatchArgs) -> Result<bool, Error> {
             landings as f64 / s
         );
     }
-    args.outputs.write(&rows)?;
-    let summary = summary::summarise(&rows).expect("a shard with samples has rows");
-    let heading = sink::terminal::campaign_heading(&c, shard);
-    args.output.emit(
-        &summary,
-        |s| format!("{heading}\n{}", sink::terminal::campaign_summary(s)),
-        sink::csv::campaign_summary,
-    )?;
-    Ok(summary.all_landed())
+    Ok((c, shard, rows))
 }

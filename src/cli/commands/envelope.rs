@@ -2,28 +2,61 @@
 //! inputs, or one shard of it, or its shards merged.
 
 use crate::campaign::shard::Shard;
-use crate::description::envelope::Envelope;
+use crate::description::envelope::{Envelope, LoadedEnvelope};
 use crate::error::Error;
 use crate::model::three_d::ThreeDModel;
 use crate::sink;
-use crate::study::envelope::{self, EnvelopeReport};
+use crate::study::envelope::{self, EnvelopeReport, EnvelopeRow};
 
-use crate::cli::args::EnvelopeArgs;
+use crate::cli::args::{BindingLaw, EnvelopeArgs};
 use crate::cli::{in_pool, progress_bar_of};
 
 /// Returns whether every landing was one (exit 1 otherwise, as `land`).
 pub fn run(args: &EnvelopeArgs) -> Result<bool, Error> {
-    let mut e = Envelope::load(&args.envelope)?;
-    if let Some(engine) = args.engine {
-        e.envelope.engine = Some(engine);
-        e.scenario.sim.engine = engine;
-    }
     for path in args.rows.iter().chain(&args.output.output) {
         sink::check_writable(path)?;
     }
     if let Some(dir) = &args.plot {
         sink::check_folder(dir, "--plot")?;
     }
+    let (e, rows) = landed(args)?;
+    // The rows and the plots land together or not at all.
+    let mut staged = sink::Staged::default();
+    if let Some(path) = &args.rows {
+        staged.add(path, sink::csv::envelope_rows(&rows).as_bytes())?;
+    }
+    let report = EnvelopeReport::new(&e, &rows);
+    if let Some(dir) = &args.plot {
+        staged.folder(dir)?;
+        for (name, svg) in sink::plot::envelope_maps(&report)? {
+            staged.add(&dir.join(name), svg.as_bytes())?;
+        }
+    }
+    for path in staged.commit()? {
+        if args.plot.as_ref().is_some_and(|dir| path.starts_with(dir)) {
+            eprintln!("{}", path.display());
+        }
+    }
+    args.output
+        .emit(&report, sink::terminal::envelope, sink::csv::envelope_edge)?;
+    Ok(rows.iter().all(|r| r.problems.is_none()))
+}
+
+/// Land the envelope (or its shard) `args` names, or merge its shards,
+/// with no sink: the envelope as flags changed it, and its rows.
+pub fn landed(args: &EnvelopeArgs) -> Result<(LoadedEnvelope, Vec<EnvelopeRow>), Error> {
+    let mut e = Envelope::load(&args.envelope)?;
+    if let Some(engine) = args.engine {
+        e.envelope.engine = Some(engine);
+        e.scenario.sim.engine = engine;
+    }
+    BindingLaw::choose(
+        &args.damper,
+        args.custom.as_ref(),
+        &mut e.envelope.dampers,
+        &mut e.vehicle,
+        true,
+    )?;
     let rows = if args.merge.is_empty() {
         let lines = e.envelope.axes().1.steps;
         let shard = args.shard.unwrap_or(Shard::ALL);
@@ -70,24 +103,5 @@ pub fn run(args: &EnvelopeArgs) -> Result<bool, Error> {
             .collect::<Result<Vec<_>, Error>>()?;
         envelope::merge(&e, parts)?
     };
-    // The rows and the plots land together or not at all.
-    let mut staged = sink::Staged::default();
-    if let Some(path) = &args.rows {
-        staged.add(path, sink::csv::envelope_rows(&rows).as_bytes())?;
-    }
-    let report = EnvelopeReport::new(&e, &rows);
-    if let Some(dir) = &args.plot {
-        staged.folder(dir)?;
-        for (name, svg) in sink::plot::envelope_maps(&report)? {
-            staged.add(&dir.join(name), svg.as_bytes())?;
-        }
-    }
-    for path in staged.commit()? {
-        if args.plot.as_ref().is_some_and(|dir| path.starts_with(dir)) {
-            eprintln!("{}", path.display());
-        }
-    }
-    args.output
-        .emit(&report, sink::terminal::envelope, sink::csv::envelope_edge)?;
-    Ok(rows.iter().all(|r| r.problems.is_none()))
+    Ok((e, rows))
 }

@@ -1,5 +1,7 @@
 //! `touchdown land`: one scenario, one or more laws, 1-DOF or 3D.
 
+use crate::damper::DamperKind;
+use crate::description::{Scenario, Vehicle};
 use crate::error::Error;
 use crate::model::estimate;
 use crate::model::one_dof::OneDofLanding;
@@ -7,22 +9,73 @@ use crate::model::three_d::{self, Frame, ThreeDModel};
 use crate::model::{LandingRun, ModelKind};
 use crate::report::{LandReport, RunReport, ScenarioReport};
 use crate::sink;
-use crate::sink::rerun::{self as rerun_sink};
+use crate::sink::rerun::{self as rerun_sink, RecordingTarget};
 use crate::trace::Trace;
 
 use crate::cli::announce;
-use crate::cli::args::{DamperChoice, LandArgs};
+use crate::cli::args::{BindingLaw, DamperChoice, LandArgs, RecordingArgs};
 use crate::sink::style::Series;
+
+/// What `land` computed, before any sink: the report, and every run's
+/// samples (what the recording, the CSV and the Python package's traces
+/// are drawn from).
+pub struct Landed {
+    pub vehicle: Vehicle,
+    pub scenario: Scenario,
+    pub kinds: Vec<DamperKind>,
+    pub report: LandReport,
+    pub samples: Samples,
+}
+
+/// Each run's samples, in the order of [`Landed::kinds`].
+pub enum Samples {
+    OneDof(Vec<Trace>),
+    ThreeD {
+        model: Box<ThreeDModel>,
+        frames: Vec<Vec<Frame>>,
+    },
+}
 
 /// Land; `Ok(false)` when some run's figures are not a landing.
 pub fn run(args: &LandArgs) -> Result<bool, Error> {
-    let (scenario, vehicle, changed) =
+    let landed = land(args)?;
+    let target = record(&landed, &args.recording)?;
+    match &landed.samples {
+        Samples::OneDof(traces) => {
+            args.output
+                .emit(&landed.report, sink::terminal::land, |_| {
+                    sink::csv::traces(landed.kinds.iter().map(|k| k.name()).zip(traces))
+                })?
+        }
+        Samples::ThreeD { frames, .. } => {
+            args.output
+                .emit(&landed.report, sink::terminal::land, |_| {
+                    sink::csv::frames(landed.kinds.iter().map(|k| k.name()).zip(frames))
+                })?
+        }
+    }
+    target.iter().for_each(announce);
+    Ok(landed.clean())
+}
+
+impl Landed {
+    /// Whether every run's figures are a landing.
+    pub fn clean(&self) -> bool {
+        self.report.runs.iter().all(|r| r.problems.is_empty())
+    }
+}
+
+/// Land every law `args` names, with no sink.
+pub fn land(args: &LandArgs) -> Result<Landed, Error> {
+    let (scenario, mut vehicle, changed) =
         crate::cli::args::landing(&args.scenario, &args.vehicle, args.model)?;
-    let kinds = &DamperChoice::resolve(&args.damper)[..];
+    vehicle.damper.custom = args.custom.as_ref().map(|c| c.settings.clone());
+    let kinds = BindingLaw::after(args.custom.as_ref(), DamperChoice::resolve(&args.damper));
     match args.model {
         ModelKind::OneDof => {
             let landing = OneDofLanding::new(&vehicle, &scenario);
-            for &kind in kinds {
+            for &kind in &kinds {
+                vehicle.damper.offers(kind)?;
                 landing.check_stable(&vehicle.damper, kind)?;
             }
             landing.check_memory(kinds.len())?;
@@ -43,31 +96,17 @@ pub fn run(args: &LandArgs) -> Result<bool, Error> {
                 runs: runs.iter().map(RunReport::from).collect(),
                 reductions: crate::report::reductions(&runs),
             };
-            let target = args.recording.target(&report.scenario, "1dof")?;
-            if let Some(target) = &target {
-                let runs: Vec<_> = kinds
-                    .iter()
-                    .zip(traces.iter().cloned())
-                    .map(|(k, trace)| {
-                        (
-                            format!("1dof/{}", k.name()),
-                            k.name().to_string(),
-                            Series::Law(*k),
-                            trace,
-                        )
-                    })
-                    .collect();
-                rerun_sink::record_1dof(target, &format!("{} 1-DOF", scenario.id), &runs)?;
-            }
-            args.output.emit(&report, sink::terminal::land, |_| {
-                sink::csv::traces(kinds.iter().map(|k| k.name()).zip(&traces))
-            })?;
-            target.iter().for_each(announce);
-            Ok(report.runs.iter().all(|r| r.problems.is_empty()))
+            Ok(Landed {
+                vehicle,
+                scenario,
+                kinds,
+                report,
+                samples: Samples::OneDof(traces),
+            })
         }
         ModelKind::ThreeD => {
             let model = ThreeDModel::resolved(&vehicle, &scenario)?;
-            for &kind in kinds {
+            for &kind in &kinds {
                 vehicle.damper.offers(kind)?;
             }
             model.check_memory(kinds.len())?;
@@ -90,15 +129,62 @@ pub fn run(args: &LandArgs) -> Result<bool, Error> {
                 runs: runs.iter().map(RunReport::from).collect(),
                 reductions: crate::report::reductions(&runs),
             };
-            let tag = format!("3d-{}", model.engine);
-            let target = args.recording.target(&report.scenario, &tag)?;
+            Ok(Landed {
+                vehicle,
+                scenario,
+                kinds,
+                report,
+                samples: Samples::ThreeD {
+                    model: Box::new(model),
+                    frames,
+                },
+            })
+        }
+    }
+}
+
+/// Record the landing where `recording` says, if it says; the target.
+pub fn record(
+    landed: &Landed,
+    recording: &RecordingArgs,
+) -> Result<Option<RecordingTarget>, Error> {
+    let Landed {
+        vehicle,
+        scenario,
+        kinds,
+        report,
+        samples,
+    } = landed;
+    match samples {
+        Samples::OneDof(traces) => {
+            let target = recording.target(&report.scenario, "1dof")?;
             if let Some(target) = &target {
-                let reference = OneDofLanding::new(&vehicle, &scenario);
+                let runs: Vec<_> = kinds
+                    .iter()
+                    .zip(traces.iter().cloned())
+                    .map(|(k, trace)| {
+                        (
+                            format!("1dof/{}", k.name()),
+                            k.name().to_string(),
+                            Series::Law(*k),
+                            trace,
+                        )
+                    })
+                    .collect();
+                rerun_sink::record_1dof(target, &format!("{} 1-DOF", scenario.id), &runs)?;
+            }
+            Ok(target)
+        }
+        Samples::ThreeD { model, frames } => {
+            let tag = format!("3d-{}", model.engine);
+            let target = recording.target(&report.scenario, &tag)?;
+            if let Some(target) = &target {
+                let reference = OneDofLanding::new(vehicle, scenario);
                 let landings: Vec<_> = kinds.iter().copied().zip(&frames[..]).collect();
                 rerun_sink::record_3d(
                     target,
                     &format!("{} 3D ({})", scenario.id, model.engine),
-                    &model,
+                    model,
                     &landings,
                     |kind| {
                         kind.on_spring()
@@ -106,11 +192,7 @@ pub fn run(args: &LandArgs) -> Result<bool, Error> {
                     },
                 )?;
             }
-            args.output.emit(&report, sink::terminal::land, |_| {
-                sink::csv::frames(kinds.iter().map(|k| k.name()).zip(&frames))
-            })?;
-            target.iter().for_each(announce);
-            Ok(report.runs.iter().all(|r| r.problems.is_empty()))
+            Ok(target)
         }
     }
 }

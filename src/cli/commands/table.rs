@@ -1,7 +1,7 @@
 //! `touchdown table`: the study's Table 2.
 
 use crate::damper::DamperKind;
-use crate::description::Scenario;
+use crate::description::{Scenario, Vehicle};
 use crate::error::Error;
 use crate::model::one_dof::OneDofLanding;
 use crate::report::TableReport;
@@ -15,6 +15,20 @@ use crate::sink::rerun as rerun_sink;
 use crate::sink::style::Series;
 
 pub fn run(args: &TableArgs) -> Result<(), Error> {
+    let (vehicle, scenarios, report) = landed(args)?;
+    let target = args.rrd.clone().map(RecordingTarget::File);
+    if let Some(target) = &target {
+        record(&vehicle, &scenarios, target)?;
+    }
+    args.output
+        .emit(&report, sink::terminal::table, sink::csv::table)?;
+    target.iter().for_each(announce);
+    Ok(())
+}
+
+/// Land Table 2 as `args` changes it, with no sink: the vehicle, the
+/// study's scenarios and the report.
+pub fn landed(args: &TableArgs) -> Result<(Vehicle, Vec<Scenario>, TableReport), Error> {
     let mut changed = Vec::new();
     let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
     let mut scenarios = Scenario::study_scenarios();
@@ -30,26 +44,28 @@ pub fn run(args: &TableArgs) -> Result<(), Error> {
     }
     let rows = study::table::table(&vehicle, &scenarios);
     let report = TableReport::new(&vehicle, &rows);
-    let target = args.rrd.clone().map(RecordingTarget::File);
-    if let Some(target) = &target {
-        let mut runs = Vec::new();
-        for s in &scenarios {
-            let landing = OneDofLanding::new(&vehicle, s);
-            for kind in [DamperKind::Mr, DamperKind::Passive] {
-                let (_, trace) = landing.run_traced(&vehicle.damper, kind);
-                let (id, damper) = (&s.id, kind.name());
-                runs.push((
-                    format!("{id}/{damper}"),
-                    format!("{id} {damper}"),
-                    Series::Law(kind),
-                    trace,
-                ));
-            }
+    Ok((vehicle, scenarios, report))
+}
+
+/// Record every landing of the table to `target`.
+pub fn record(
+    vehicle: &Vehicle,
+    scenarios: &[Scenario],
+    target: &RecordingTarget,
+) -> Result<(), Error> {
+    let mut runs = Vec::new();
+    for s in scenarios {
+        let landing = OneDofLanding::new(vehicle, s);
+        for kind in [DamperKind::Mr, DamperKind::Passive] {
+            let (_, trace) = landing.run_traced(&vehicle.damper, kind);
+            let (id, damper) = (&s.id, kind.name());
+            runs.push((
+                format!("{id}/{damper}"),
+                format!("{id} {damper}"),
+                Series::Law(kind),
+                trace,
+            ));
         }
-        rerun_sink::record_1dof(target, "Table 2", &runs)?;
     }
-    args.output
-        .emit(&report, sink::terminal::table, sink::csv::table)?;
-    target.iter().for_each(announce);
-    Ok(())
+    rerun_sink::record_1dof(target, "Table 2", &runs)
 }
