@@ -41,15 +41,24 @@ def main():
     frame = rows.to_pandas()
     summary = touchdown.report(rows)
 
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    for name, colour in (("passive", "#2878dc"), ("mr", "#e6781e"), ("custom", "#d62778")):
-        peaks = frame.loc[frame["damper"] == name, "peak_total_n"] / 1e3
-        ax.hist(peaks, bins=30, alpha=0.6, color=colour,
-                label=f"{name} (p99 {peaks.quantile(0.99):.0f} kN)")
-    ax.set_xlabel("peak strut force (kN)")
-    ax.set_ylabel("landings")
-    ax.set_title(f"dispersed-s2, {args.samples} samples in 3D: peak total strut force per landing")
-    ax.legend()
+    # One panel per law on shared bins: overlaid histograms hide each other.
+    names = (("passive", "passive", "#2878dc"), ("mr", "MR two-state skyhook", "#e6781e"),
+             ("custom", "continuous skyhook in Python", "#d62778"))
+    peaks_kn = {name: frame.loc[frame["damper"] == name, "peak_total_n"] / 1e3 for name, _, _ in names}
+    low = min(p.min() for p in peaks_kn.values())
+    high = max(p.max() for p in peaks_kn.values())
+    bins = [low + (high - low) * i / 30 for i in range(31)]
+    fig, axes = plt.subplots(len(names), 1, figsize=(8, 6), sharex=True, sharey=True)
+    for ax, (name, label, colour) in zip(axes, names):
+        peaks = peaks_kn[name]
+        ax.hist(peaks, bins=bins, color=colour, alpha=0.8)
+        ax.axvline(peaks.quantile(0.99), color="black", linestyle="--", linewidth=1)
+        ax.set_title(f"{label}: p50 {peaks.median():.0f} kN, p99 {peaks.quantile(0.99):.0f} kN (dashed)",
+                     fontsize=10, loc="left")
+        ax.set_ylabel("landings")
+    ax = axes[-1]
+    ax.set_xlabel("peak total strut force per landing (kN)")
+    fig.suptitle(f"dispersed-s2, {args.samples} samples in 3D (reduced engine)")
     fig.tight_layout()
     fig.savefig(args.out, dpi=120)
     print(f"wrote {args.out}")
