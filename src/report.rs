@@ -300,26 +300,22 @@ fn is_zero_count(n: &usize) -> bool {
 
 impl ThreeDSetupReport {
     pub fn new(model: &ThreeDModel, scenario: &Scenario) -> Self {
+        let ground = model.ground.describe();
         ThreeDSetupReport {
             engine: model.engine,
             until_decided: model.until_decided,
             legs: model.legs(),
             gear: model.linkage.as_ref().map(|l| l.kind()),
             footpad: model.footpad.name(),
-            ground_model: model.ground_model.name(),
-            mu: model.mu,
+            ground_model: ground.model.name(),
+            mu: ground.mu,
             tilt_azimuth_deg: scenario.tilt_azimuth_deg,
             velocity_frame: scenario.velocity_frame.name(),
             drift_mps: scenario.drift_mps,
             drift_azimuth_deg: scenario.drift_azimuth_deg,
             slope_deg: (scenario.slope_deg != 0.0).then_some(scenario.slope_deg),
             slope_azimuth_deg: (scenario.slope_deg != 0.0).then_some(scenario.slope_azimuth_deg),
-            soil_unloading_ratio: match model.ground {
-                crate::model::three_d::ground::Ground::Soil(g) => {
-                    Some(g.unloading_n_per_m / g.loading.stiffness_n_per_m)
-                }
-                _ => None,
-            },
+            soil_unloading_ratio: ground.soil_unloading_ratio,
             heightfield: scenario.terrain.heightfield.clone(),
             rocks: scenario.terrain.rocks.len(),
             body_mass_kg: model.body_mass_kg,

@@ -48,7 +48,7 @@ fn settled_legs_carry_the_local_weight() {
             let mut s = at(g, Scenario::nominal());
             s.sim.engine = engine;
             s.sim.duration_s = Some(10.0);
-            let model = ThreeDModel::new(&v, &s, GroundModel::Contact, v.ground.mu).unwrap();
+            let model = ThreeDModel::new(&v, &s, GroundModel::Contact, v.ground.mu()).unwrap();
             let (run, frames) = land(&model, &v.damper, DamperKind::Passive);
             assert!(
                 run.problems().is_empty(),

@@ -53,7 +53,7 @@ fn friction_stays_in_its_cone() {
         let (mut pushed, mut on_circle) = (0, 0);
         run_observed(RapierLanding::new(&model), &mut laws, |l| {
             for &(leg, normal, friction) in l.contact_forces() {
-                let (f, limit) = (friction.length(), model.mu * normal);
+                let (f, limit) = (friction.length(), model.ground.mu() * normal);
                 assert!(
                     f <= limit * (1.0 + 1e-6),
                     "tilt {tilt} slope {slope} {leg:?}: friction {f} N over mu N = {limit} N"
@@ -138,7 +138,7 @@ fn a_push_below_mu_n_holds_above_it_slides() {
     s.sim.duration_s = Some(5.0);
     let mut model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.3).unwrap();
     let total = model.body_mass_kg + 4.0 * model.foot_mass_kg;
-    let limit = model.mu * total * GRAVITY;
+    let limit = model.ground.mu() * total * GRAVITY;
     for (fraction, slides) in [(0.5, false), (0.9, false), (1.2, true)] {
         model.push = Some(Push {
             force_n: Vector::new(fraction * limit, 0.0, 0.0),
@@ -217,7 +217,7 @@ fn a_tipped_booster_lies_on_its_hull() {
     assert!(run.problems().is_empty(), "{:?}", run.problems());
     let touched = frames.iter().position(|f| f.hull_normal_n > 0.0);
     let touched = touched.expect("the hull meets the ground");
-    let give = model.body_mass_kg * GRAVITY / model.ground_stiffness_n_per_m;
+    let give = model.body_mass_kg * GRAVITY / model.ground.describe().stiffness_n_per_m;
     let lowest = frames.iter().map(|f| f.com.z).fold(f64::INFINITY, f64::min);
     assert!(
         lowest > model.body_radius_m - give,

@@ -190,6 +190,15 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         &["land", "--soil-unloading-ratio", "3", "--no-rrd"],
         &["--soil-unloading-ratio", "`contact`", "--ground-model soil"],
     ),
+    // The same through --set: the flat [ground] took it and ignored it.
+    (
+        &["land", "--set", "ground.soil_unloading_ratio=3", "--no-rrd"],
+        &[
+            "ground.soil_unloading_ratio is a soil ground's",
+            "`contact`",
+            "model = \"soil\"",
+        ],
+    ),
     // A duration shorter than one step: was run as one 0.1 s step.
     (
         &["land", "--dt", "0.1", "--duration", "0.06", "--no-rrd"],

@@ -16,7 +16,7 @@ fn engines_and_laws() -> impl Iterator<Item = (EngineKind, DamperKind)> {
 
 fn booster(ratio: f64) -> Vehicle {
     let mut v = Vehicle::load("booster").unwrap();
-    v.ground.soil_unloading_ratio = ratio;
+    v.ground = v.ground.with_soil_unloading_ratio(ratio);
     v
 }
 
@@ -55,7 +55,7 @@ fn a_foot_at_rest_on_soil_sits_at_its_set_plus_load_over_unloading_stiffness() {
         s.sim.duration_s = Some(4.0);
         let model = ThreeDModel::new(&v, &s, GroundModel::Soil, 0.6).unwrap();
         let spring = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.6).unwrap();
-        let kg = model.ground_stiffness_n_per_m;
+        let kg = model.ground.describe().stiffness_n_per_m;
         let r = model.foot_radius_m;
         for kind in [DamperKind::Mr, DamperKind::Passive] {
             let (run, frames) = land(&model, &v.damper, kind);

@@ -45,7 +45,7 @@ fn run(
     ground: GroundModel,
     kind: DamperKind,
 ) -> (LandingRun, Vec<Frame>) {
-    let model = ThreeDModel::new(v, s, ground, v.ground.mu).unwrap();
+    let model = ThreeDModel::new(v, s, ground, v.ground.mu()).unwrap();
     land(&model, &v.damper, kind)
 }
 
@@ -166,7 +166,7 @@ fn settled_legs_carry_the_weight() {
         ] {
             for legs in [3, 4] {
                 let v = vehicle(name, legs);
-                let model = ThreeDModel::new(&v, &s, ground, v.ground.mu).unwrap();
+                let model = ThreeDModel::new(&v, &s, ground, v.ground.mu()).unwrap();
                 let (_, frames) = land(&model, &v.damper, DamperKind::Passive);
                 let share = model.body_mass_kg * GRAVITY / legs as f64;
                 let last = frames.last().unwrap();
@@ -259,7 +259,7 @@ fn energy_books_close() {
             let mut s = on(engine, &Scenario::nominal());
             s.tilt_deg = tilt;
             for kind in KINDS {
-                let (r, _) = run(&v, &s, v.ground.model, kind);
+                let (r, _) = run(&v, &s, v.ground.model(), kind);
                 let e = r.vehicle.unwrap().energy;
                 assert!(e.damper_j > 0.0, "{name} tilt {tilt} {kind:?}: {e:?}");
                 // Friction only takes energy (a level paper-leg landing has none
@@ -597,7 +597,7 @@ fn every_leg_converges_in_dt() {
 fn friction_stays_in_its_cone() {
     for tilt in [10.0, 20.0] {
         let (v, s) = booster_at(EngineKind::Reduced, tilt, 0.0, 1e-3);
-        let model = ThreeDModel::new(&v, &s, GroundModel::Contact, v.ground.mu).unwrap();
+        let model = ThreeDModel::new(&v, &s, GroundModel::Contact, v.ground.mu()).unwrap();
         let mut laws = common::laws(&v, &model, DamperKind::Mr);
         let (mut steps, mut on_circle) = (0, 0);
         let mut unconverged = 0;
@@ -605,7 +605,7 @@ fn friction_stays_in_its_cone() {
             unconverged = l.unconverged_friction_steps();
             for (i, leg) in l.leg_steps().iter().enumerate() {
                 let f = leg.friction.length();
-                let limit = model.mu * leg.normal_n;
+                let limit = model.ground.mu() * leg.normal_n;
                 assert!(
                     f <= limit * (1.0 + 1e-9),
                     "tilt {tilt} leg {i}: friction {f} N over mu N = {limit} N"
@@ -724,7 +724,7 @@ fn a_push_below_mu_n_holds_above_it_slides() {
     s.sim.duration_s = Some(5.0);
     let mut model = ThreeDModel::new(&v, &s, GroundModel::Contact, 0.3).unwrap();
     let total_mass = model.body_mass_kg + 4.0 * model.foot_mass_kg;
-    let limit = model.mu * total_mass * GRAVITY;
+    let limit = model.ground.mu() * total_mass * GRAVITY;
     for (fraction, slides) in [(0.5, false), (0.9, false), (1.2, true)] {
         model.push = Some(Push {
             force_n: Vector::new(fraction * limit, 0.0, 0.0),
@@ -944,7 +944,7 @@ fn a_strut_on_its_end_stop_has_bottomed_out() {
             let mut s = on(engine, &Scenario::nominal());
             s.velocity_mps = speed;
             s.sim.duration_s = Some(1.0);
-            let (r, frames) = run(&v, &s, v.ground.model, DamperKind::Mr);
+            let (r, frames) = run(&v, &s, v.ground.model(), DamperKind::Mr);
             let context = format!("{engine} at {speed} m/s");
             let stops_j = r.vehicle.unwrap().energy.end_stop_j;
             assert_eq!(stops_j > 0.0, bottoms, "{context}: stops took {stops_j} J");

@@ -7,7 +7,7 @@ use crate::campaign::{self, shard::Shard};
 use crate::damper::fields;
 use crate::damper::{CmaxBasis, DamperKind};
 use crate::description::{EngineKind, GroundModel, Scenario, Surface, Vehicle, VelocityFrame};
-use crate::description::{scenario, vehicle};
+use crate::description::{ground, scenario, vehicle};
 use crate::error::{Error, Origin};
 use crate::field::{Bound, Field};
 use crate::model::ModelKind;
@@ -798,6 +798,7 @@ fn landing_by(
     way: ThreeDWay,
 ) -> Result<(Scenario, Vehicle, Vec<String>), Error> {
     let sets = &scenario.set;
+    let soil_ratio = vehicle.soil_unloading_ratio;
     let (scenario, mut changed) = scenario.resolve()?;
     let vehicle = vehicle.resolve(model.default_vehicle(), &mut changed)?;
     let (scenario, vehicle) = apply_sets(sets, scenario, vehicle, &mut changed)?;
@@ -805,7 +806,7 @@ fn landing_by(
         flat_for_1dof(&scenario, &vehicle, way)?;
         only_1dof_inputs(&scenario, &changed, way)?;
     }
-    soil_ratio_on_soil(&scenario, &vehicle, &changed)?;
+    let vehicle = soil_ratio_on_soil(soil_ratio, &scenario, vehicle, &mut changed)?;
     Ok((scenario, vehicle, changed))
 }
 
@@ -950,27 +951,39 @@ fn only_1dof_inputs(s: &Scenario, changed: &[String], way: ThreeDWay) -> Result<
     }
 }
 
-/// The soil's unloading ratio means something only on soil: given for any
-/// other ground, it is refused.
-fn soil_ratio_on_soil(s: &Scenario, v: &Vehicle, changed: &[String]) -> Result<(), Error> {
-    let ground = s.ground_model.unwrap_or(v.ground.model);
-    let given = changed
-        .iter()
-        .any(|c| c == named(&vehicle::SOIL_UNLOADING_RATIO));
-    if !given || ground == GroundModel::Soil {
-        return Ok(());
+/// `--soil-unloading-ratio`: soil's own input, set on the ground the
+/// landing resolves to (the vehicle's, or the model the scenario names);
+/// given for any other ground, it is refused.
+fn soil_ratio_on_soil(
+    ratio: Option<f64>,
+    s: &Scenario,
+    mut v: Vehicle,
+    changed: &mut Vec<String>,
+) -> Result<Vehicle, Error> {
+    let Some(ratio) = ratio else { return Ok(v) };
+    let resolved = v.ground.resolved(s).model();
+    if resolved != GroundModel::Soil {
+        return Err(Error::Usage(format!(
+            "--soil-unloading-ratio: the ground is `{}`, which does not unload; it is soil's \
+             (add --ground-model soil), or leave it out",
+            resolved.name()
+        )));
     }
-    Err(Error::Usage(format!(
-        "--soil-unloading-ratio: the ground is `{}`, which does not unload; it is soil's \
-         (add --ground-model soil), or leave it out",
-        ground.name()
-    )))
+    ground::SOIL_UNLOADING_RATIO.check(ratio, &CLI)?;
+    let soil = v.ground.with_soil_unloading_ratio(ratio);
+    set(
+        &mut v.ground,
+        Some(soil),
+        named(&ground::SOIL_UNLOADING_RATIO),
+        changed,
+    );
+    Ok(v)
 }
 
 /// The 1-DOF leg stands on the study's flat spring ground: a slope,
 /// terrain or soil is refused, not ignored.
 pub(crate) fn flat_for_1dof(s: &Scenario, v: &Vehicle, way: ThreeDWay) -> Result<(), Error> {
-    if s.ground_model.unwrap_or(v.ground.model) == GroundModel::Soil {
+    if v.ground.resolved(s).model() == GroundModel::Soil {
         return Err(Error::Usage(format!(
             "the soil ground model: the 1-DOF leg stands on the study's spring ground; {}",
             way.remedy("land on soil", "choose --ground-model series")
@@ -1163,11 +1176,6 @@ impl VehicleArgs {
                 ),
                 (&mut v.damper.mr.c_min_ns_per_m, self.c_min, fields::C_MIN),
                 (&mut v.damper.mr.zeta, self.zeta, fields::ZETA),
-                (
-                    &mut v.ground.soil_unloading_ratio,
-                    self.soil_unloading_ratio,
-                    vehicle::SOIL_UNLOADING_RATIO,
-                ),
             ],
             changed,
         );

@@ -384,7 +384,7 @@ impl LoadedCampaign {
             s.drift_mps,
             s.drift_azimuth_deg,
             s.ground_stiffness_n_per_m(),
-            s.mu.unwrap_or(self.vehicle.ground.mu),
+            self.vehicle.ground.resolved(s).mu(),
             self.vehicle.leg.mass_kg,
             s.slope_deg,
             s.slope_azimuth_deg,

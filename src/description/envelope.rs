@@ -3,10 +3,11 @@
 //! axis along which the edge of the upright region is refined by
 //! bisection. Always the 3D model: tipping over is a 3D question.
 
+use super::ground::SOIL_UNLOADING_RATIO;
 use super::scenario::{
     DRIFT, DRIFT_AZIMUTH, GROUND_STIFFNESS, MU, SLOPE, SLOPE_AZIMUTH, TILT, TILT_AZIMUTH, VELOCITY,
 };
-use super::vehicle::{COM_HEIGHT, HIP_RADIUS, LEG_STIFFNESS, MASS, SOIL_UNLOADING_RATIO, SPLAY};
+use super::vehicle::{COM_HEIGHT, HIP_RADIUS, LEG_STIFFNESS, MASS, SPLAY};
 use super::{EngineKind, GroundModel, Scenario, Shipped, Vehicle, parse_toml};
 use crate::damper::DamperKind;
 use crate::error::{Error, Origin};
@@ -117,7 +118,9 @@ impl Input {
             }
             Input::Mu => s.mu = Some(value),
             Input::MassKg => vehicle.leg.mass_kg = value,
-            Input::SoilUnloadingRatio => vehicle.ground.soil_unloading_ratio = value,
+            Input::SoilUnloadingRatio => {
+                vehicle.ground = vehicle.ground.with_soil_unloading_ratio(value)
+            }
             Input::LegStiffnessNPerM => vehicle.leg.stiffness_n_per_m = value,
             Input::HipRadiusM => gear(vehicle).hip_radius_m = value,
             Input::SplayDeg => gear(vehicle).splay_deg = value,
@@ -321,8 +324,7 @@ impl Envelope {
                     .then_some("the drift is 0 in every cell"),
                 Input::SlopeAzimuthDeg => (!somewhere(Input::SlopeDeg, s.slope_deg))
                     .then_some("the slope is 0 in every cell"),
-                Input::SoilUnloadingRatio => (s.ground_model.unwrap_or(v.ground.model)
-                    != GroundModel::Soil)
+                Input::SoilUnloadingRatio => (v.ground.resolved(s).model() != GroundModel::Soil)
                     .then_some("the ground is not soil"),
                 _ => None,
             };

@@ -3,6 +3,7 @@
 
 pub mod campaign;
 pub mod envelope;
+pub mod ground;
 pub mod linkage;
 pub mod scenario;
 pub mod terrain;
@@ -11,7 +12,8 @@ pub mod vehicle;
 pub use campaign::{Campaign, Distribution, Draw, LoadedCampaign};
 pub use scenario::{Scenario, SimSettings, Surface, VelocityFrame};
 
-pub use vehicle::{Body, Footpad, Gear, GearSpec, GroundModel, GroundSettings, Leg, Vehicle};
+pub use ground::{GroundModel, GroundSpec};
+pub use vehicle::{Body, Footpad, Gear, GearSpec, Leg, Vehicle};
 
 use crate::error::{Error, Origin};
 use serde::de::DeserializeOwned;

@@ -3,6 +3,7 @@
 //! the body, the landing gear's geometry and the ground it expects
 //! (`[body]`, `[gear]`, `[ground]`).
 
+use super::ground::GroundSpec;
 use super::linkage::{Cantilever, Tripod};
 use super::{Shipped, parse_toml, resolve};
 use crate::damper::DamperSettings;
@@ -56,20 +57,6 @@ pub const FOOT_RADIUS: Field = Field::new("gear.foot_radius_m", "", "m")
 pub const FOOT_MASS: Field = Field::new("gear.foot_mass_kg", "", "kg")
     .min(Bound::Closed(0.001))
     .max(Bound::Closed(1e6));
-pub const MU: Field = Field::new("ground.mu", "--mu", "")
-    .min(Bound::Closed(0.0))
-    .max(Bound::Closed(10.0));
-pub const GROUND_DAMPING: Field = Field::new("ground.damping_ratio", "", "fraction of critical")
-    .min(Bound::Closed(0.0))
-    .max(Bound::Closed(100.0));
-pub const SOIL_UNLOADING_RATIO: Field = Field::new(
-    "ground.soil_unloading_ratio",
-    "--soil-unloading-ratio",
-    "unloading over loading stiffness",
-)
-.min(Bound::Closed(1.0))
-.max(Bound::Closed(100.0));
-
 const SHIPPED: &[Shipped] = &[
     Shipped {
         name: "booster",
@@ -115,7 +102,7 @@ pub struct Vehicle {
     pub gear: Option<GearSpec>,
     /// The ground this vehicle is meant for (3D model only).
     #[serde(default)]
-    pub ground: GroundSettings,
+    pub ground: GroundSpec,
 }
 
 /// The booster's rigid body: a solid uniform cylinder standing on the hip
@@ -289,7 +276,6 @@ pub struct Gear {
     pub footpad: Footpad,
 }
 
-/// How the ground is modelled under the feet.
 /// How a foot meets its strut, as landing gear builds it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
@@ -309,77 +295,6 @@ impl Footpad {
             Footpad::Rigid => "rigid",
             Footpad::Ball => "ball",
         }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
-pub enum GroundModel {
-    /// The study's: ground stiffness folded into the strut (k_eff), rigid
-    /// ground under the feet.
-    Series,
-    /// Each foot on its own ground spring (kg x penetration, never pulling),
-    /// in series with the strut through the foot, with Coulomb friction.
-    #[default]
-    Contact,
-    /// Each foot on soil that keeps energy: elastic-plastic, loading at
-    /// kg, unloading `ground.soil_unloading_ratio` times stiffer, leaving a
-    /// permanent set; damping and friction as `contact`.
-    Soil,
-}
-
-impl GroundModel {
-    pub fn name(self) -> &'static str {
-        match self {
-            GroundModel::Series => "series",
-            GroundModel::Contact => "contact",
-            GroundModel::Soil => "soil",
-        }
-    }
-}
-
-/// `[ground]`: the vehicle's default ground model and friction.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GroundSettings {
-    #[serde(default)]
-    pub model: GroundModel,
-    /// Coulomb friction coefficient of foot on ground.
-    #[serde(default = "GroundSettings::default_mu")]
-    pub mu: f64,
-    /// `contact` model: the ground's damping as a fraction of the critical
-    /// damping of a foot on it, 2 sqrt(kg m_foot). Real soil is far from
-    /// elastic; an undamped ground spring throws a light foot back up and
-    /// a stiff one doubles the strut's touchdown rate.
-    #[serde(default = "GroundSettings::default_damping_ratio")]
-    pub damping_ratio: f64,
-    /// `soil` model: unloading stiffness over loading stiffness (the
-    /// reload modulus over the first-load modulus of a plate-load test,
-    /// Ev2/Ev1: about 2 to 3 for compacted ground, 3 to 10 for loose soil).
-    #[serde(default = "GroundSettings::default_soil_unloading_ratio")]
-    pub soil_unloading_ratio: f64,
-}
-
-impl Default for GroundSettings {
-    fn default() -> Self {
-        GroundSettings {
-            model: GroundModel::default(),
-            mu: Self::default_mu(),
-            damping_ratio: Self::default_damping_ratio(),
-            soil_unloading_ratio: Self::default_soil_unloading_ratio(),
-        }
-    }
-}
-
-impl GroundSettings {
-    fn default_mu() -> f64 {
-        0.6
-    }
-    fn default_damping_ratio() -> f64 {
-        1.5
-    }
-    fn default_soil_unloading_ratio() -> f64 {
-        4.0
     }
 }
 
@@ -496,9 +411,7 @@ impl Vehicle {
                 self.check_secondary_law(&c.secondary, origin)?;
             }
         }
-        MU.check(self.ground.mu, origin)?;
-        GROUND_DAMPING.check(self.ground.damping_ratio, origin)?;
-        SOIL_UNLOADING_RATIO.check(self.ground.soil_unloading_ratio, origin)?;
+        self.ground.validate(origin)?;
         if self.body.is_some() != self.gear.is_some() {
             return Err(conflict(
                 origin,

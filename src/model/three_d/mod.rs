@@ -32,13 +32,13 @@ use crate::damper::{
 };
 use crate::description::scenario::DECIDE_BOUND_S;
 use crate::description::{
-    EngineKind, Footpad, Gear, GearSpec, GroundModel, Scenario, Vehicle, VelocityFrame,
+    EngineKind, Footpad, Gear, GearSpec, GroundModel, GroundSpec, Scenario, Vehicle, VelocityFrame,
 };
 use crate::error::Error;
 pub use crate::metrics::EnergyAudit;
 use crate::model::LandingRun;
 use crate::units::series_stiffness;
-use ground::{Ground, Plane, RigidGround, SoilGround, SpringGround, Terrain};
+use ground::{Ground, Plane, Terrain};
 pub use parry3d_f64::math::{Pose, Rotation, Vector};
 pub use rapier::RapierLanding;
 pub use reduced::ReducedLanding;
@@ -73,15 +73,11 @@ pub struct ThreeDModel {
     pub linkage: Option<linkage::Linkage>,
     /// The strut's spring: k, or k_eff on the series ground (N/m).
     pub strut_stiffness_n_per_m: f64,
-    pub ground_model: GroundModel,
-    /// The ground the feet stand on, built.
+    /// The ground the feet stand on, built: its model, friction and
+    /// stiffness ([`Ground::describe`]).
     pub ground: Ground,
     /// The ground's shape: flat, the scenario's slope, or its terrain.
     pub terrain: Terrain,
-    pub ground_stiffness_n_per_m: f64,
-    /// `contact` model: ground damping (N s/m).
-    pub ground_damping_ns_per_m: f64,
-    pub mu: f64,
     /// Body pose and velocity at touchdown (every body starts with the same
     /// linear velocity and no rotation rate).
     pub initial_pose: Pose,
@@ -247,22 +243,29 @@ impl ThreeDModel {
     /// The model of `vehicle` landing in `scenario` on the ground model and
     /// friction the scenario names, or else the vehicle's.
     pub fn resolved(vehicle: &Vehicle, scenario: &Scenario) -> Result<Self, Error> {
-        let ground = scenario.ground_model.unwrap_or(vehicle.ground.model);
-        let mu = scenario.mu.unwrap_or(vehicle.ground.mu);
-        Self::new(vehicle, scenario, ground, mu)
+        Self::on(vehicle, scenario, &vehicle.ground.resolved(scenario))
     }
 
+    /// The model on the vehicle's ground under `ground_model` with
+    /// friction `mu`, whatever the scenario names.
     pub fn new(
         vehicle: &Vehicle,
         scenario: &Scenario,
         ground_model: GroundModel,
         mu: f64,
     ) -> Result<Self, Error> {
+        let ground = vehicle.ground.with_model(ground_model).with_mu(mu);
+        Self::on(vehicle, scenario, &ground)
+    }
+
+    /// The model on `ground`, under the scenario's site stiffness.
+    pub fn on(vehicle: &Vehicle, scenario: &Scenario, ground: &GroundSpec) -> Result<Self, Error> {
         let (body, gear) = vehicle.three_d()?;
         let view = GearView::of(gear, scenario.sim.engine)?;
         let n = view.legs;
         let k = vehicle.leg.stiffness_n_per_m;
         let kg = scenario.ground_stiffness_n_per_m();
+        // The study's k_eff sizes the MR law on every ground.
         let k_eff = series_stiffness(k, kg);
         let on_stage = view.linkage.as_ref().map_or(0.0, |l| l.on_stage_kg);
         let body_mass = n as f64 * vehicle.leg.mass_kg + on_stage;
@@ -272,7 +275,7 @@ impl ThreeDModel {
             Some([x, y, z]) => Vector::new(x, y, z),
             None => Vector::new(lateral, lateral, body_mass * r * r / 2.0),
         };
-        if view.linkage.is_some() && ground_model == GroundModel::Series {
+        if view.linkage.is_some() && ground.model() == GroundModel::Series {
             return Err(Error::Usage(format!(
                 "a {} gear's pads land on the contact or soil ground, which push back on each \
                  pad; the series ground folds the ground into a single strut's spring: pass \
@@ -319,28 +322,8 @@ impl ThreeDModel {
             VelocityFrame::Vertical => -Vector::Z * scenario.velocity_mps,
         } + Vector::new(drift.cos(), drift.sin(), 0.0) * scenario.drift_mps;
 
-        let (strut_k, ground) = match ground_model {
-            GroundModel::Series => (k_eff, Ground::Series(RigidGround::new(mu))),
-            GroundModel::Contact => (
-                k,
-                Ground::Contact(SpringGround::new(
-                    kg,
-                    vehicle.ground.damping_ratio,
-                    view.foot_mass_kg,
-                    mu,
-                )),
-            ),
-            GroundModel::Soil => (
-                k,
-                Ground::Soil(SoilGround::new(
-                    kg,
-                    vehicle.ground.soil_unloading_ratio,
-                    vehicle.ground.damping_ratio,
-                    view.foot_mass_kg,
-                    mu,
-                )),
-            ),
-        };
+        let ground = Ground::new(ground, kg, view.foot_mass_kg);
+        let strut_k = ground.strut_stiffness_n_per_m(k);
         let engine = scenario.sim.engine;
         let substeps = match engine {
             EngineKind::Reduced => {
@@ -367,14 +350,8 @@ impl ThreeDModel {
             stroke_limit_m: view.stroke_limit_m,
             linkage,
             strut_stiffness_n_per_m: strut_k,
-            ground_model,
             ground,
             terrain,
-            ground_stiffness_n_per_m: kg,
-            ground_damping_ns_per_m: vehicle.ground.damping_ratio
-                * 2.0
-                * (kg * view.foot_mass_kg).sqrt(),
-            mu,
             initial_pose: Pose::from_parts(origin, rotation),
             initial_velocity,
             push: None,

@@ -4,9 +4,9 @@
 //! strut axis, equal and opposite on the body (at the hip) and the foot.
 
 use super::ThreeDModel;
+use super::ground::Ground;
 use crate::damper::Device;
 use crate::damper::crush::{Crush, CrushState};
-use crate::description::GroundModel;
 use parry3d_f64::math::Vector;
 
 /// Where a leg's strut sits on the body, in the body frame.
@@ -74,9 +74,9 @@ impl StrutSpring {
     pub fn new(model: &ThreeDModel, device: &Device) -> Self {
         match device {
             Device::Crush(c) => {
-                let c = match model.ground_model {
-                    GroundModel::Series => c.in_series(model.ground_stiffness_n_per_m),
-                    GroundModel::Contact | GroundModel::Soil => *c,
+                let c = match model.ground {
+                    Ground::Series(g) => c.in_series(g.series_n_per_m),
+                    _ => *c,
                 };
                 StrutSpring::Crush(c, c.initial)
             }

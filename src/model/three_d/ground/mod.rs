@@ -32,6 +32,7 @@ pub use series::RigidGround;
 pub use soil::SoilGround;
 pub use terrain::{Base, Terrain};
 
+use crate::description::{GroundModel, GroundSpec};
 use parry3d_f64::math::Vector;
 
 /// Where a spherical foot meets the ground.
@@ -73,7 +74,65 @@ pub enum Ground {
     Soil(SoilGround),
 }
 
+/// What a built ground is, for reports: its model, friction, the site's
+/// stiffness and soil's unloading ratio.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroundDescription {
+    pub model: GroundModel,
+    pub mu: f64,
+    /// The ground's (loading) stiffness; on the series ground, the site's
+    /// stiffness in series with the struts (N/m).
+    pub stiffness_n_per_m: f64,
+    /// `soil`: unloading over loading stiffness.
+    pub soil_unloading_ratio: Option<f64>,
+}
+
 impl Ground {
+    /// The ground `spec` describes under a site of stiffness `kg` (N/m),
+    /// damped for feet of `foot_mass_kg`.
+    pub fn new(spec: &GroundSpec, kg: f64, foot_mass_kg: f64) -> Ground {
+        match *spec {
+            GroundSpec::Series(g) => Ground::Series(RigidGround::new(g.mu, kg)),
+            GroundSpec::Contact(g) => {
+                Ground::Contact(SpringGround::new(kg, g.damping_ratio, foot_mass_kg, g.mu))
+            }
+            GroundSpec::Soil(g) => Ground::Soil(SoilGround::new(
+                kg,
+                g.soil_unloading_ratio,
+                g.damping_ratio,
+                foot_mass_kg,
+                g.mu,
+            )),
+        }
+    }
+
+    pub fn describe(&self) -> GroundDescription {
+        let (model, stiffness_n_per_m, soil_unloading_ratio) = match self {
+            Ground::Series(g) => (GroundModel::Series, g.series_n_per_m, None),
+            Ground::Contact(g) => (GroundModel::Contact, g.law.stiffness_n_per_m, None),
+            Ground::Soil(g) => (
+                GroundModel::Soil,
+                g.loading.stiffness_n_per_m,
+                Some(g.unloading_n_per_m / g.loading.stiffness_n_per_m),
+            ),
+        };
+        GroundDescription {
+            model,
+            mu: self.mu(),
+            stiffness_n_per_m,
+            soil_unloading_ratio,
+        }
+    }
+
+    /// The strut's spring on this ground (N/m): the leg's `k`, or on the
+    /// series ground `k` in series with the site.
+    pub fn strut_stiffness_n_per_m(&self, k: f64) -> f64 {
+        match self {
+            Ground::Series(g) => crate::units::series_stiffness(k, g.series_n_per_m),
+            _ => k,
+        }
+    }
+
     /// The normal law under a foot at depth `d` that has been `deepest`
     /// deep, and the depth to give it: one law for a spring, a branch of
     /// two for soil.
@@ -156,7 +215,7 @@ mod tests {
         assert!((law.force(sink, 0.0) - load).abs() < 1e-9);
         assert!((g.stored_j(sink, sink) - load * load / (2.0 * kg)).abs() < 1e-9);
         assert_eq!((g.mu(), g.stored_j(-0.1, 0.0)), (0.6, 0.0));
-        let rigid = Ground::Series(RigidGround::new(0.6));
+        let rigid = Ground::Series(RigidGround::new(0.6, 8e5));
         let sink = 1e5 / rigid.law_at(0.0, 0.0).0.stiffness_n_per_m;
         assert!((sink - 1e-6).abs() < 1e-18, "{sink}");
     }
@@ -167,5 +226,31 @@ mod tests {
         assert!((t.depth - 0.05).abs() < 1e-15);
         assert!((t.point - Vector::new(1.0, 2.0, -0.05)).length() < 1e-15);
         assert_eq!(t.normal, Vector::Z);
+    }
+
+    #[test]
+    fn a_built_ground_describes_the_spec_it_was_built_from() {
+        let (kg, foot) = (8e5, 50.0);
+        for (spec, ratio) in [
+            (GroundSpec::default().with_mu(0.3), None),
+            (GroundSpec::default().with_model(GroundModel::Series), None),
+            (
+                GroundSpec::default().with_soil_unloading_ratio(6.0),
+                Some(6.0),
+            ),
+        ] {
+            let ground = Ground::new(&spec, kg, foot);
+            let d = ground.describe();
+            assert_eq!((d.model, d.mu), (spec.model(), spec.mu()));
+            assert_eq!(d.stiffness_n_per_m, kg);
+            assert_eq!(d.soil_unloading_ratio, ratio);
+            // Only the series ground folds the site into the strut.
+            let k = 2e6;
+            let strut = ground.strut_stiffness_n_per_m(k);
+            match spec.model() {
+                GroundModel::Series => assert!((strut - k * kg / (k + kg)).abs() < 1e-6),
+                _ => assert_eq!(strut, k),
+            }
+        }
     }
 }

@@ -26,16 +26,24 @@ const RIGID_NS_PER_M: f64 = 1e12;
 pub struct RigidGround {
     pub law: NormalLaw,
     pub mu: f64,
+    /// The site's stiffness, folded into each strut in series (N/m).
+    pub series_n_per_m: f64,
 }
 
 impl RigidGround {
-    pub fn new(mu: f64) -> Self {
+    /// The rigid support's law (an end stop is as rigid and inelastic).
+    pub const LAW: NormalLaw = NormalLaw {
+        stiffness_n_per_m: RIGID_N_PER_M,
+        damping_ns_per_m: RIGID_NS_PER_M,
+    };
+
+    /// A rigid support with friction `mu` under a site of stiffness
+    /// `series_n_per_m`, which the struts take in series.
+    pub fn new(mu: f64, series_n_per_m: f64) -> Self {
         RigidGround {
-            law: NormalLaw {
-                stiffness_n_per_m: RIGID_N_PER_M,
-                damping_ns_per_m: RIGID_NS_PER_M,
-            },
+            law: Self::LAW,
             mu,
+            series_n_per_m,
         }
     }
 

@@ -27,11 +27,12 @@ mod contact;
 pub mod linkage;
 
 use super::engine::Engine;
+use super::ground::Ground;
 use super::strut::{StrutForce, StrutSpring};
 use super::{Frame, LegFrame, MAX_PHYSICS_STEPS, ThreeDModel, mode_steps};
 use crate::damper::device::DeviceState;
 use crate::damper::{Damper, DamperLaw, Device, StrutState};
-use crate::description::{Footpad, GroundModel};
+use crate::description::Footpad;
 use crate::error::Error;
 use crate::metrics::EnergyAudit;
 use contact::{GroundPoint, PointKey, PointMemory, coulomb};
@@ -322,7 +323,7 @@ impl<'m> RapierLanding<'m> {
         ip.static_contact_softness = stiff;
         ip.normalized_allowed_linear_error = 1e-6;
 
-        let own_ground = model.ground_model != GroundModel::Series;
+        let own_ground = !matches!(model.ground, Ground::Series(_));
         // The compliant grounds' contacts are found, not solved.
         let solver = if own_ground {
             InteractionGroups::none()
@@ -351,7 +352,7 @@ impl<'m> RapierLanding<'m> {
                     Rotation::from_rotation_arc(Vector::Y, Vector::Z),
                 ))
                 .density(0.0)
-                .friction(model.mu)
+                .friction(model.ground.mu())
                 .restitution(0.0)
                 .solver_groups(solver),
             body,
@@ -364,7 +365,7 @@ impl<'m> RapierLanding<'m> {
                 world.colliders.insert_with_parent(
                     ColliderBuilder::new(shape)
                         .position(at)
-                        .friction(model.mu)
+                        .friction(model.ground.mu())
                         .restitution(0.0),
                     ground_body,
                     &mut world.bodies,
@@ -394,7 +395,7 @@ impl<'m> RapierLanding<'m> {
                 world.colliders.insert_with_parent(
                     ColliderBuilder::ball(model.foot_radius_m)
                         .density(0.0)
-                        .friction(model.mu)
+                        .friction(model.ground.mu())
                         .restitution(0.0)
                         .solver_groups(solver),
                     foot,

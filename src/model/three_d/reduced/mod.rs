@@ -135,7 +135,7 @@ impl Unilateral {
 
 /// A rigid end stop: as rigid and as inelastic as the rigid ground.
 fn end_stop_law() -> NormalLaw {
-    RigidGround::new(0.0).law
+    RigidGround::LAW
 }
 
 /// The row of a point's velocity along `dir`, for a point at `lever` from
