@@ -73,3 +73,31 @@ def test_a_bad_campaign_raises_the_command_lines_message(cli):
     code, _, err = cli("batch", "--campaign", "dispersed-s2", "--samples", "0", "-q")
     assert code == 2
     assert str(raised.value) in err
+
+
+def test_a_long_call_lets_other_python_threads_run():
+    # While a campaign lands on a worker thread, this thread keeps
+    # running: the call released the GIL (held, it would stall here for
+    # the whole campaign).
+    import threading
+    import time
+
+    done = threading.Event()
+
+    def campaign():
+        touchdown.batch(campaign="dispersed-s2", samples=48, model="3d", engine="reduced",
+                        damper="mr", threads=1)
+        done.set()
+
+    worker = threading.Thread(target=campaign)
+    start = time.perf_counter()
+    worker.start()
+    beats = [start]
+    while not done.is_set():
+        time.sleep(0.005)
+        beats.append(time.perf_counter())
+    worker.join()
+    took = beats[-1] - start
+    longest = max(b - a for a, b in zip(beats, beats[1:]))
+    assert took > 0.2, took  # long enough to tell
+    assert longest < took / 4, (longest, took)
