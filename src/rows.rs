@@ -8,6 +8,22 @@
 pub fn read_rows<R: serde::de::DeserializeOwned>(
     path: &std::path::Path,
     writer: &str,
+    check: impl FnMut(usize, &R) -> Result<(), crate::error::Error>,
+) -> Result<Vec<R>, crate::error::Error> {
+    read_records(
+        path,
+        writer,
+        |headers, record| record.deserialize(Some(headers)).map_err(|e| e.to_string()),
+        check,
+    )
+}
+
+/// The same, each record made into a row by `parse` (with the file's
+/// header), for rows with columns of their own beyond their struct's.
+pub fn read_records<R>(
+    path: &std::path::Path,
+    writer: &str,
+    mut parse: impl FnMut(&::csv::StringRecord, &::csv::StringRecord) -> Result<R, String>,
     mut check: impl FnMut(usize, &R) -> Result<(), crate::error::Error>,
 ) -> Result<Vec<R>, crate::error::Error> {
     use crate::error::{Error, Origin};
@@ -23,14 +39,23 @@ pub fn read_rows<R: serde::de::DeserializeOwned>(
         path: path.to_path_buf(),
         source,
     })?;
-    ::csv::Reader::from_reader(file)
-        .deserialize()
+    let mut reader = ::csv::Reader::from_reader(file);
+    let origin = || Origin::File(path.display().to_string());
+    let headers = reader.headers().cloned().map_err(|e| Error::Parse {
+        origin: origin(),
+        message: format!("its header: {e} (expected the rows of `{writer}`)"),
+    })?;
+    reader
+        .records()
         .enumerate()
-        .map(|(i, row)| {
-            let row: R = row.map_err(|e| Error::Parse {
-                origin: Origin::File(path.display().to_string()),
-                message: format!("row {}: {e} (expected the rows of `{writer}`)", i + 1),
-            })?;
+        .map(|(i, record)| {
+            let row = record
+                .map_err(|e| e.to_string())
+                .and_then(|r| parse(&headers, &r))
+                .map_err(|e| Error::Parse {
+                    origin: origin(),
+                    message: format!("row {}: {e} (expected the rows of `{writer}`)", i + 1),
+                })?;
             check(i, &row)?;
             Ok(row)
         })

@@ -58,27 +58,27 @@ fn draws_follow_their_distributions() {
     };
     check(
         "velocity",
-        d.velocity_mps.unwrap(),
+        d.get("velocity_mps").unwrap(),
         draws.iter().map(|d| d.velocity_mps).collect(),
     );
     check(
         "tilt",
-        d.tilt_deg.unwrap(),
+        d.get("tilt_deg").unwrap(),
         draws.iter().map(|d| d.tilt_deg).collect(),
     );
     check(
         "drift",
-        d.drift_mps.unwrap(),
+        d.get("drift_mps").unwrap(),
         draws.iter().map(|d| d.drift_mps).collect(),
     );
     check(
         "ground",
-        d.ground_stiffness_n_per_m.unwrap(),
+        d.get("ground_stiffness_n_per_m").unwrap(),
         draws.iter().map(|d| d.ground_stiffness_n_per_m).collect(),
     );
     check(
         "mass",
-        d.mass_kg.unwrap(),
+        d.get("mass_kg").unwrap(),
         draws.iter().map(|d| d.mass_kg).collect(),
     );
     // Inputs are independent: velocity and mass uncorrelated.
@@ -418,11 +418,17 @@ fn a_3d_campaign_disperses_the_slope() {
     let plain = shipped();
     let mut sloped = shipped();
     sloped.campaign.model = touchdown::model::ModelKind::ThreeD;
-    sloped.campaign.dispersions.slope_deg = Some(Distribution::Uniform { min: 0.0, max: 8.0 });
-    sloped.campaign.dispersions.slope_azimuth_deg = Some(Distribution::Uniform {
-        min: 0.0,
-        max: 360.0,
-    });
+    sloped
+        .campaign
+        .dispersions
+        .set("slope_deg", Distribution::Uniform { min: 0.0, max: 8.0 });
+    sloped.campaign.dispersions.set(
+        "slope_azimuth_deg",
+        Distribution::Uniform {
+            min: 0.0,
+            max: 360.0,
+        },
+    );
     for i in 0..50 {
         let (a, b) = (plain.draw(i), sloped.draw(i));
         assert_eq!(
@@ -507,7 +513,7 @@ proptest::proptest! {
         let mut c = shipped();
         c.campaign.seed = seed;
         c.campaign.dispersions = Default::default();
-        c.campaign.dispersions.tilt_deg = Some(dist);
+        c.campaign.dispersions.set("tilt_deg", dist);
         let origin = touchdown::error::Origin::File("p.toml".into());
         if c.campaign.validate(&origin).is_ok() {
             for i in 0..50 {

@@ -281,7 +281,7 @@ def land(
     ones). ``rrd="landing.rrd"`` records the landing for the Rerun viewer,
     ``spawn=True`` streams it to one; by default nothing is recorded. Every
     other flag of ``touchdown land --help`` is a keyword (``model="1dof"``,
-    ``engine="reduced"``, ``tilt=10``, ``set={"leg.splay_deg": 12}``).
+    ``engine="reduced"``, ``tilt=10``, ``set={"gear.splay_deg": 12}``).
     """
     flags = dict(flags, scenario=scenario, vehicle=vehicle)
     if spawn:

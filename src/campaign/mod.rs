@@ -98,6 +98,11 @@ pub struct LandingRow {
     /// (N); empty otherwise.
     #[serde(default)]
     pub peak_secondary_n: Option<f64>,
+    /// The sample's other dispersed inputs (beyond the ten columns every
+    /// row has), by key: columns of their own after the figures, written
+    /// and read by the row sinks.
+    #[serde(skip)]
+    pub inputs: Vec<(&'static str, f64)>,
 }
 
 impl LandingRow {
@@ -198,5 +203,6 @@ fn row(c: &LoadedCampaign, index: usize, draw: &Draw, run: LandingRun) -> Landin
         max_crushed_m: run.max_crushed_m(),
         min_nozzle_clearance_m: run.min_nozzle_clearance_m(),
         peak_secondary_n: run.peak_secondary_n(),
+        inputs: draw.others.iter().map(|&(i, x)| (i.key, x)).collect(),
     }
 }

@@ -4,7 +4,8 @@
 
 use super::LandingRow;
 use crate::damper::DamperKind;
-use crate::description::{scenario, vehicle};
+use crate::description::campaign::ROW_INPUTS;
+use crate::description::inputs;
 use crate::error::{Error, Origin};
 use crate::field::{Bound, Field};
 use std::ops::Range;
@@ -53,12 +54,33 @@ impl FromStr for Shard {
 
 /// Read the rows a `batch --rows` run wrote.
 pub fn read_rows(path: &Path) -> Result<Vec<LandingRow>, Error> {
-    crate::rows::read_rows(path, "touchdown batch --rows", |i, row| {
-        check_row(
-            row,
-            &Origin::File(format!("{} row {}", path.display(), i + 1)),
-        )
-    })
+    crate::rows::read_records(
+        path,
+        "touchdown batch --rows",
+        |headers, record| {
+            let mut row: LandingRow = record
+                .deserialize(Some(headers))
+                .map_err(|e| e.to_string())?;
+            // The other dispersed inputs: the columns named by an input's
+            // key beyond the ten every row has.
+            for (key, text) in headers.iter().zip(record.iter()) {
+                let Some(input) = inputs::find(key).filter(|i| !ROW_INPUTS.contains(&i.key)) else {
+                    continue;
+                };
+                let x = text
+                    .parse::<f64>()
+                    .map_err(|e| format!("column {key}: `{text}`: {e}"))?;
+                row.inputs.push((input.key, x));
+            }
+            Ok(row)
+        },
+        |i, row| {
+            check_row(
+                row,
+                &Origin::File(format!("{} row {}", path.display(), i + 1)),
+            )
+        },
+    )
 }
 
 /// A figure a landing can report: finite and not negative.
@@ -70,37 +92,30 @@ const fn figure(column: &'static str, unit: &'static str) -> Field {
 /// under its CSV column's name), and its figures are finite: a NaN, an
 /// infinity or a stroke of -5 is an edited or corrupt file, not a landing.
 fn check_row(r: &LandingRow, origin: &Origin) -> Result<(), Error> {
-    let inputs = [
-        (scenario::VELOCITY.keyed("velocity_mps"), r.velocity_mps),
-        (scenario::TILT.keyed("tilt_deg"), r.tilt_deg),
-        (
-            scenario::TILT_AZIMUTH.keyed("tilt_azimuth_deg"),
-            r.tilt_azimuth_deg,
-        ),
-        (scenario::DRIFT.keyed("drift_mps"), r.drift_mps),
-        (
-            scenario::DRIFT_AZIMUTH.keyed("drift_azimuth_deg"),
-            r.drift_azimuth_deg,
-        ),
-        (
-            scenario::GROUND_STIFFNESS.keyed("ground_stiffness_n_per_m"),
-            r.ground_stiffness_n_per_m,
-        ),
-        (scenario::MU.keyed("mu"), r.mu),
-        (vehicle::MASS.keyed("mass_kg"), r.mass_kg),
-        (scenario::SLOPE.keyed("slope_deg"), r.slope_deg),
-        (
-            scenario::SLOPE_AZIMUTH.keyed("slope_azimuth_deg"),
-            r.slope_azimuth_deg,
-        ),
+    let row_inputs = [
+        r.velocity_mps,
+        r.tilt_deg,
+        r.tilt_azimuth_deg,
+        r.drift_mps,
+        r.drift_azimuth_deg,
+        r.ground_stiffness_n_per_m,
+        r.mu,
+        r.mass_kg,
+        r.slope_deg,
+        r.slope_azimuth_deg,
     ];
+    let columns = ROW_INPUTS
+        .iter()
+        .zip(row_inputs)
+        .chain(r.inputs.iter().map(|(k, x)| (k, *x)))
+        .map(|(key, x)| (inputs::find(key).expect("an input's key").keyed(), x));
     let figures = [
         (figure("peak_spring_n", "N"), r.peak_spring_n),
         (figure("peak_total_n", "N"), r.peak_total_n),
         (figure("max_stroke_m", "m"), r.max_stroke_m),
         (Field::new("peak_decel_g", "", "g"), r.peak_decel_g),
     ];
-    for (field, value) in inputs.into_iter().chain(figures) {
+    for (field, value) in columns.chain(figures) {
         field.check(value, origin)?;
     }
     figure("settle_s", "s").check_opt(r.settle_s, origin)?;
@@ -205,6 +220,24 @@ pub fn merge(parts: Vec<(String, Vec<LandingRow>)>) -> Result<Vec<LandingRow>, E
                 first.samples,
                 first.model.name(),
                 engine(&first)
+            )));
+        }
+    }
+    // One run disperses the same inputs in every row.
+    let dispersed = |r: &LandingRow| r.inputs.iter().map(|&(k, _)| k).collect::<Vec<_>>();
+    for (name, rows) in &parts {
+        if let Some(r) = rows.iter().find(|r| dispersed(r) != dispersed(&first)) {
+            let list = |keys: Vec<&str>| match keys.is_empty() {
+                true => "none beyond the ten".to_string(),
+                false => keys.join(", "),
+            };
+            return Err(Error::Usage(format!(
+                "{name}: sample {} disperses other inputs ({}) than {} ({}); merge only the \
+                 shards of one run",
+                r.sample,
+                list(dispersed(r)),
+                parts[0].0,
+                list(dispersed(&first))
             )));
         }
     }

@@ -767,7 +767,7 @@ pub(crate) fn whole_number(s: &str) -> Result<usize, String> {
 /// The scenario and vehicle a landing under `model` flies, with the flags
 /// applied (the model's default vehicle unless one is named), and what the
 /// flags changed.
-pub(crate) fn landing(
+pub fn landing(
     scenario: &ScenarioArgs,
     vehicle: &VehicleArgs,
     model: ModelKind,
@@ -822,9 +822,11 @@ const VEHICLE_KEYS: [&str; 7] = [
     "damper",
 ];
 
-/// `--set KEY=VALUE`, each in turn: the key's value replaced in the
-/// vehicle's or the scenario's TOML, which is then read as a file is (its
-/// ranges, its unknown keys), the error naming `--set KEY`.
+/// `--set KEY=VALUE`, each in turn: a numeric input by its accessor
+/// ([`crate::description::inputs`]), checked against its range; any other
+/// key's value replaced in the vehicle's or the scenario's TOML, which is
+/// then read as a file is (its ranges, its unknown keys). Errors name
+/// `--set KEY`.
 fn apply_sets(
     sets: &[String],
     mut scenario: Scenario,
@@ -846,7 +848,21 @@ fn apply_sets(
             .unwrap_or_else(|| toml::Value::String(value.trim().to_string()));
         let origin = crate::error::Origin::File(format!("--set {key}"));
         let path: Vec<&str> = key.split('.').collect();
-        if VEHICLE_KEYS.contains(&path[0]) {
+        let number = match value {
+            toml::Value::Float(x) => Some(x),
+            toml::Value::Integer(n) => Some(n as f64),
+            _ => None,
+        };
+        let input = crate::description::inputs::find(key)
+            .filter(|i| number.is_some() && i.get(&vehicle, &scenario).is_some());
+        if let (Some(input), Some(x)) = (input, number) {
+            // A numeric input through its accessor, which knows what else
+            // it touches (a stiffness of its own replaces the surface).
+            input.field.check(x, &origin)?;
+            input.set(&mut vehicle, &mut scenario, x);
+            vehicle.validate(&origin)?;
+            scenario.validate(&origin)?;
+        } else if VEHICLE_KEYS.contains(&path[0]) {
             let text = with_key(&vehicle, &path, value, key)?;
             vehicle = Vehicle::from_toml(&text, &origin)?;
         } else {

@@ -6,10 +6,7 @@
 //! sample index, seeded by the campaign's seed), so a sample's inputs do not
 //! depend on which thread, shard or machine lands it.
 
-use super::scenario::{
-    DRIFT, DRIFT_AZIMUTH, GROUND_STIFFNESS, MU, SLOPE, SLOPE_AZIMUTH, TILT, TILT_AZIMUTH, VELOCITY,
-};
-use super::vehicle::MASS;
+use super::inputs::{self, Input};
 use super::{EngineKind, ModelKind};
 use super::{Scenario, Shipped, Vehicle, parse_toml};
 use crate::damper::DamperKind;
@@ -200,50 +197,86 @@ fn normal_mass(mean: f64, sd: f64, min: f64, max: f64) -> f64 {
     (pdf(lo) + pdf(hi) + inner) * h / 3.0
 }
 
-/// What varies from landing to landing; absent inputs keep the base
-/// scenario's (or vehicle's) value.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Dispersions {
-    pub velocity_mps: Option<Distribution>,
-    pub tilt_deg: Option<Distribution>,
-    pub tilt_azimuth_deg: Option<Distribution>,
-    pub drift_mps: Option<Distribution>,
-    pub drift_azimuth_deg: Option<Distribution>,
-    pub ground_stiffness_n_per_m: Option<Distribution>,
-    pub mu: Option<Distribution>,
-    /// Mass carried per leg (kg).
-    pub mass_kg: Option<Distribution>,
-    /// The ground's slope and which way it goes down (deg; 3D).
-    pub slope_deg: Option<Distribution>,
-    pub slope_azimuth_deg: Option<Distribution>,
-}
+/// What varies from landing to landing, by input key (any numeric input
+/// of [`inputs::INPUTS`]); absent inputs keep the base scenario's (or
+/// vehicle's) value. Held in the registry's order, which is the drawing
+/// order: the draws of a sample must not depend on anything else, and the
+/// ten inputs every row carries come first, so a campaign over them draws
+/// what it drew before the others could be dispersed.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Dispersions(Vec<(&'static Input, Distribution)>);
 
 impl Dispersions {
-    /// Each input with its range, in drawing order (a fixed order: the
-    /// draws of a sample must not depend on anything else).
-    fn fields(&self) -> [(&Option<Distribution>, Field); 10] {
-        [
-            (&self.velocity_mps, VELOCITY),
-            (&self.tilt_deg, TILT),
-            (&self.tilt_azimuth_deg, TILT_AZIMUTH),
-            (&self.drift_mps, DRIFT),
-            (&self.drift_azimuth_deg, DRIFT_AZIMUTH),
-            (&self.ground_stiffness_n_per_m, GROUND_STIFFNESS),
-            (&self.mu, MU),
-            (
-                &self.mass_kg,
-                Field {
-                    key: "mass_kg",
-                    ..MASS
-                },
-            ),
-            // Last: a campaign without them draws what it drew before.
-            (&self.slope_deg, SLOPE),
-            (&self.slope_azimuth_deg, SLOPE_AZIMUTH),
-        ]
+    /// The distribution of the input keyed `key`, if it is dispersed.
+    pub fn get(&self, key: &str) -> Option<Distribution> {
+        self.0.iter().find(|(i, _)| i.key == key).map(|&(_, d)| d)
+    }
+
+    /// Disperse the input keyed `key` (or its TOML key) as `d`, in place
+    /// of any distribution it had.
+    ///
+    /// Panics on a key no input has: for code that names its inputs (a
+    /// file's keys are checked as it is read).
+    pub fn set(&mut self, key: &str, d: Distribution) {
+        let input = inputs::find(key).unwrap_or_else(|| panic!("no input is keyed {key}"));
+        self.0.retain(|(i, _)| *i != input);
+        self.0.push((input, d));
+        self.0
+            .sort_by_key(|(i, _)| inputs::INPUTS.iter().position(|j| j == *i));
+    }
+
+    /// Each dispersed input with its distribution, in drawing order.
+    pub fn iter(&self) -> impl Iterator<Item = (&'static Input, Distribution)> + '_ {
+        self.0.iter().copied()
     }
 }
+
+impl Serialize for Dispersions {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (input, d) in &self.0 {
+            map.serialize_entry(input.key, d)?;
+        }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Dispersions {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error as _;
+        let given = std::collections::BTreeMap::<String, Distribution>::deserialize(d)?;
+        let mut dispersed = Vec::with_capacity(given.len());
+        for (name, dist) in given {
+            let input = inputs::find(&name)
+                .ok_or_else(|| D::Error::unknown_field(&name, inputs::keys()))?;
+            if dispersed.iter().any(|&(i, _)| i == input) {
+                return Err(D::Error::custom(format!(
+                    "dispersions.{name}: {} is dispersed twice (as {} and {})",
+                    input.key, input.key, input.field.key
+                )));
+            }
+            dispersed.push((input, dist));
+        }
+        dispersed.sort_by_key(|(i, _)| inputs::INPUTS.iter().position(|j| j == *i));
+        Ok(Dispersions(dispersed))
+    }
+}
+
+/// The inputs every campaign row carries, in their columns' order: the
+/// first of [`inputs::INPUTS`]. Other dispersed inputs add columns.
+pub const ROW_INPUTS: [&str; 10] = [
+    "velocity_mps",
+    "tilt_deg",
+    "tilt_azimuth_deg",
+    "drift_mps",
+    "drift_azimuth_deg",
+    "ground_stiffness_n_per_m",
+    "mu",
+    "mass_kg",
+    "slope_deg",
+    "slope_azimuth_deg",
+];
 
 /// A campaign file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -271,8 +304,9 @@ pub struct Campaign {
 }
 
 /// One landing's inputs, resolved: the dispersed ones drawn, the others
-/// from the base scenario and vehicle.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// from the base scenario and vehicle: the ten every row carries, and the
+/// other dispersed inputs with their draws.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Draw {
     pub velocity_mps: f64,
     pub tilt_deg: f64,
@@ -284,6 +318,8 @@ pub struct Draw {
     pub mass_kg: f64,
     pub slope_deg: f64,
     pub slope_azimuth_deg: f64,
+    /// The other dispersed inputs and their values, in drawing order.
+    pub others: Vec<(&'static Input, f64)>,
 }
 
 /// A campaign with its vehicle and base scenario loaded.
@@ -321,7 +357,24 @@ impl Campaign {
             campaign.model == ModelKind::ThreeD,
             &origin,
         )?;
-        if campaign.dispersions.slope_deg.is_some() && scenario.terrain.heightfield.is_some() {
+        for (input, _) in campaign.dispersions.iter() {
+            if input.get(&vehicle, &scenario).is_none() {
+                return Err(conflict(
+                    &origin,
+                    &format!("dispersions.{}", input.key),
+                    &format!(
+                        "is an input vehicle {} does not have here (its gear's, or its \
+                         ground's under scenario {})",
+                        vehicle.name, campaign.scenario
+                    ),
+                    "an input of the landing (a strut gear's for the gear's geometry, soil's \
+                     ratio on soil)",
+                )
+                .into());
+            }
+        }
+        if campaign.dispersions.get("slope_deg").is_some() && scenario.terrain.heightfield.is_some()
+        {
             return Err(conflict(
                 &origin,
                 "dispersions.slope_deg",
@@ -348,10 +401,8 @@ impl Campaign {
             ));
         }
         super::check_dampers(&self.dampers, origin)?;
-        for (dist, field) in self.dispersions.fields() {
-            if let Some(d) = dist {
-                d.validate(&field, origin)?;
-            }
+        for (input, d) in self.dispersions.iter() {
+            d.validate(&input.keyed(), origin)?;
         }
         Ok(())
     }
@@ -359,9 +410,8 @@ impl Campaign {
     /// The distributions given, as (input, distribution name) pairs.
     pub fn dispersed(&self) -> Vec<(&'static str, &'static str)> {
         self.dispersions
-            .fields()
             .iter()
-            .filter_map(|(d, f)| d.map(|d| (f.key, d.name())))
+            .map(|(input, d)| (input.key, d.name()))
             .collect()
     }
 
@@ -376,38 +426,31 @@ impl LoadedCampaign {
     pub fn draw(&self, index: usize) -> Draw {
         let mut rng = ChaCha8Rng::seed_from_u64(self.campaign.seed);
         rng.set_stream(index as u64);
-        let s = &self.scenario;
-        let base = [
-            s.velocity_mps,
-            s.tilt_deg,
-            s.tilt_azimuth_deg,
-            s.drift_mps,
-            s.drift_azimuth_deg,
-            s.ground_stiffness_n_per_m(),
-            self.vehicle.ground.resolved(s).mu(),
-            self.vehicle.leg.mass_kg,
-            s.slope_deg,
-            s.slope_azimuth_deg,
-        ];
-        let mut v = [0.0; 10];
-        for ((slot, (dist, field)), b) in v
-            .iter_mut()
-            .zip(self.campaign.dispersions.fields())
-            .zip(base)
-        {
-            *slot = dist.map_or(b, |d| d.draw(&mut rng, &field));
+        let (v, s) = (&self.vehicle, &self.scenario);
+        let mut row = [0.0; ROW_INPUTS.len()];
+        let mut others = Vec::new();
+        for input in inputs::INPUTS {
+            let dispersed = self.campaign.dispersions.get(input.key);
+            let value = dispersed.map(|d| d.draw(&mut rng, &input.keyed()));
+            match ROW_INPUTS.iter().position(|&k| k == input.key) {
+                Some(column) => {
+                    row[column] = value.or_else(|| input.get(v, s)).expect("a row's input")
+                }
+                None => others.extend(value.map(|x| (input, x))),
+            }
         }
         Draw {
-            velocity_mps: v[0],
-            tilt_deg: v[1],
-            tilt_azimuth_deg: v[2],
-            drift_mps: v[3],
-            drift_azimuth_deg: v[4],
-            ground_stiffness_n_per_m: v[5],
-            mu: v[6],
-            mass_kg: v[7],
-            slope_deg: v[8],
-            slope_azimuth_deg: v[9],
+            velocity_mps: row[0],
+            tilt_deg: row[1],
+            tilt_azimuth_deg: row[2],
+            drift_mps: row[3],
+            drift_azimuth_deg: row[4],
+            ground_stiffness_n_per_m: row[5],
+            mu: row[6],
+            mass_kg: row[7],
+            slope_deg: row[8],
+            slope_azimuth_deg: row[9],
+            others,
         }
     }
 
@@ -421,13 +464,21 @@ impl LoadedCampaign {
         s.tilt_azimuth_deg = d.tilt_azimuth_deg;
         s.drift_mps = d.drift_mps;
         s.drift_azimuth_deg = d.drift_azimuth_deg;
-        if self.campaign.dispersions.ground_stiffness_n_per_m.is_some() {
+        if self
+            .campaign
+            .dispersions
+            .get("ground_stiffness_n_per_m")
+            .is_some()
+        {
             s.surface = None;
             s.ground_stiffness_n_per_m = Some(d.ground_stiffness_n_per_m);
         }
         s.mu = Some(d.mu);
         s.slope_deg = d.slope_deg;
         s.slope_azimuth_deg = d.slope_azimuth_deg;
+        for &(input, x) in &d.others {
+            input.set(&mut vehicle, &mut s, x);
+        }
         (vehicle, s)
     }
 }

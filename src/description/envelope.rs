@@ -3,11 +3,7 @@
 //! axis along which the edge of the upright region is refined by
 //! bisection. Always the 3D model: tipping over is a 3D question.
 
-use super::ground::SOIL_UNLOADING_RATIO;
-use super::scenario::{
-    DRIFT, DRIFT_AZIMUTH, GROUND_STIFFNESS, MU, SLOPE, SLOPE_AZIMUTH, TILT, TILT_AZIMUTH, VELOCITY,
-};
-use super::vehicle::{COM_HEIGHT, HIP_RADIUS, LEG_STIFFNESS, MASS, SPLAY};
+use super::inputs;
 use super::{EngineKind, GroundModel, Scenario, Shipped, Vehicle, parse_toml};
 use crate::damper::DamperKind;
 use crate::error::{Error, Origin};
@@ -38,107 +34,58 @@ const SHIPPED: &[Shipped] = &[
 
 pub const DURATION: Field = super::scenario::DURATION.keyed("duration_s");
 
-/// An input an envelope can vary: a scenario's key or the vehicle's.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Input {
-    VelocityMps,
-    TiltDeg,
-    TiltAzimuthDeg,
-    DriftMps,
-    DriftAzimuthDeg,
-    SlopeDeg,
-    SlopeAzimuthDeg,
-    GroundStiffnessNPerM,
-    Mu,
-    /// The mass one leg carries (the vehicle's `leg.mass_kg`).
-    MassKg,
-    /// The `soil` ground's unloading ratio (the vehicle's).
-    SoilUnloadingRatio,
-    /// The strut spring (the vehicle's `leg.stiffness_n_per_m`).
-    LegStiffnessNPerM,
-    /// How far out the hips stand (`gear.hip_radius_m`): the stance.
-    HipRadiusM,
-    /// The struts' splay from the body axis (`gear.splay_deg`).
-    SplayDeg,
-    /// The centre of mass above the hip plane (`body.com_height_m`).
-    ComHeightM,
+/// An input an envelope can vary: any numeric input of the landing, by
+/// its key ([`inputs::INPUTS`]).
+#[derive(Clone, Copy, PartialEq)]
+pub struct Input(&'static inputs::Input);
+
+impl std::fmt::Debug for Input {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
+impl Serialize for Input {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.key())
+    }
+}
+
+impl<'de> Deserialize<'de> for Input {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        Input::named(&name).ok_or_else(|| serde::de::Error::unknown_variant(&name, inputs::keys()))
+    }
 }
 
 impl Input {
-    /// The input's descriptor: its key and its allowed range.
+    /// The input named `name` (its key or its TOML key).
+    pub fn named(name: &str) -> Option<Input> {
+        inputs::find(name).map(Input)
+    }
+
+    /// The input's descriptor under its key: its allowed range.
     pub fn field(self) -> Field {
-        match self {
-            Input::VelocityMps => VELOCITY,
-            Input::TiltDeg => TILT,
-            Input::TiltAzimuthDeg => TILT_AZIMUTH,
-            Input::DriftMps => DRIFT,
-            Input::DriftAzimuthDeg => DRIFT_AZIMUTH,
-            Input::SlopeDeg => SLOPE,
-            Input::SlopeAzimuthDeg => SLOPE_AZIMUTH,
-            Input::GroundStiffnessNPerM => GROUND_STIFFNESS,
-            Input::Mu => MU,
-            Input::MassKg => MASS.keyed("mass_kg"),
-            Input::SoilUnloadingRatio => SOIL_UNLOADING_RATIO.keyed("soil_unloading_ratio"),
-            Input::LegStiffnessNPerM => LEG_STIFFNESS.keyed("leg_stiffness_n_per_m"),
-            Input::HipRadiusM => HIP_RADIUS.keyed("hip_radius_m"),
-            Input::SplayDeg => SPLAY.keyed("splay_deg"),
-            Input::ComHeightM => COM_HEIGHT.keyed("com_height_m"),
-        }
+        self.0.keyed()
     }
 
     /// The key, as in the envelope file and the rows.
     pub fn key(self) -> &'static str {
-        self.field().key.rsplit('.').next().unwrap_or_default()
+        self.0.key
     }
 
     /// Its axis title on a plot.
     pub fn title(self) -> String {
-        let f = self.field();
-        if f.unit.is_empty() || f.unit.contains(' ') {
-            self.key().to_string()
-        } else {
-            format!("{} ({})", self.key(), f.unit)
-        }
+        self.0.title()
+    }
+
+    fn is(self, key: &str) -> bool {
+        self.0.key == key
     }
 
     /// Set this input to `value` in a landing's vehicle and scenario.
     pub fn apply(self, vehicle: &mut Vehicle, s: &mut Scenario, value: f64) {
-        match self {
-            Input::VelocityMps => s.velocity_mps = value,
-            Input::TiltDeg => s.tilt_deg = value,
-            Input::TiltAzimuthDeg => s.tilt_azimuth_deg = value,
-            Input::DriftMps => s.drift_mps = value,
-            Input::DriftAzimuthDeg => s.drift_azimuth_deg = value,
-            Input::SlopeDeg => s.slope_deg = value,
-            Input::SlopeAzimuthDeg => s.slope_azimuth_deg = value,
-            Input::GroundStiffnessNPerM => {
-                s.surface = None;
-                s.ground_stiffness_n_per_m = Some(value);
-            }
-            Input::Mu => s.mu = Some(value),
-            Input::MassKg => vehicle.leg.mass_kg = value,
-            Input::SoilUnloadingRatio => {
-                vehicle.ground = vehicle.ground.with_soil_unloading_ratio(value)
-            }
-            Input::LegStiffnessNPerM => vehicle.leg.stiffness_n_per_m = value,
-            Input::HipRadiusM => gear(vehicle).hip_radius_m = value,
-            Input::SplayDeg => gear(vehicle).splay_deg = value,
-            Input::ComHeightM => {
-                vehicle
-                    .body
-                    .as_mut()
-                    .expect("an envelope's vehicle is 3D")
-                    .com_height_m = value
-            }
-        }
-    }
-}
-
-fn gear(vehicle: &mut Vehicle) -> &mut super::Gear {
-    match vehicle.gear.as_mut() {
-        Some(super::GearSpec::Strut(g)) => g,
-        _ => unreachable!("an envelope over the hips or the splay is checked for a strut gear"),
+        self.0.set(vehicle, s, value)
     }
 }
 
@@ -262,21 +209,26 @@ impl Envelope {
         let (_, gear) = vehicle.three_d()?;
         super::check_dampers_on(&envelope.dampers, &vehicle, true, &origin)?;
         for axis in [envelope.x.input, envelope.y.input] {
-            if matches!(axis, Input::HipRadiusM | Input::SplayDeg) && gear.as_strut().is_none() {
+            // Soil's ratio is asked after the scenario's ground is known.
+            if axis.0.get(&vehicle, &scenario).is_none() && !axis.is("soil_unloading_ratio") {
                 return Err(conflict(
                     &origin,
                     "x.input or y.input",
                     &format!(
-                        "is {}, which a {} gear does not have",
-                        axis.field().key,
-                        gear.kind()
+                        "is {}, which vehicle {} (a {} gear, on the {} ground) does not have",
+                        axis.key(),
+                        vehicle.name,
+                        gear.kind(),
+                        vehicle.ground.resolved(&scenario).model().name()
                     ),
-                    "an input of the landing, or a vehicle with a strut gear",
+                    "an input of the landing (a strut gear's, for the gear's geometry)",
                 )
                 .into());
             }
         }
-        let slopes = [envelope.x.input, envelope.y.input].contains(&Input::SlopeDeg);
+        let slopes = [envelope.x.input, envelope.y.input]
+            .iter()
+            .any(|i| i.is("slope_deg"));
         if slopes && scenario.terrain.heightfield.is_some() {
             return Err(conflict(
                 &origin,
@@ -313,21 +265,22 @@ impl Envelope {
     fn check_inputs_used(&self, v: &Vehicle, s: &Scenario, origin: &Origin) -> Result<(), Error> {
         for (name, axis, other) in [("x", &self.x, &self.y), ("y", &self.y, &self.x)] {
             // Somewhere nonzero: in the base scenario, or along the other axis.
-            let somewhere = |magnitude: Input, base: f64| {
+            let somewhere = |magnitude: &str, base: f64| {
                 base != 0.0
-                    || (other.input == magnitude && other.values().iter().any(|&x| x != 0.0))
+                    || (other.input.is(magnitude) && other.values().iter().any(|&x| x != 0.0))
             };
-            let unused = match axis.input {
-                Input::TiltAzimuthDeg => (!somewhere(Input::TiltDeg, s.tilt_deg))
-                    .then_some("the tilt is 0 in every cell"),
-                Input::DriftAzimuthDeg => (!somewhere(Input::DriftMps, s.drift_mps))
-                    .then_some("the drift is 0 in every cell"),
-                Input::SlopeAzimuthDeg => (!somewhere(Input::SlopeDeg, s.slope_deg))
-                    .then_some("the slope is 0 in every cell"),
-                Input::SoilUnloadingRatio => (v.ground.resolved(s).model() != GroundModel::Soil)
-                    .then_some("the ground is not soil"),
-                _ => None,
-            };
+            let unused =
+                match axis.input.key() {
+                    "tilt_azimuth_deg" => (!somewhere("tilt_deg", s.tilt_deg))
+                        .then_some("the tilt is 0 in every cell"),
+                    "drift_azimuth_deg" => (!somewhere("drift_mps", s.drift_mps))
+                        .then_some("the drift is 0 in every cell"),
+                    "slope_azimuth_deg" => (!somewhere("slope_deg", s.slope_deg))
+                        .then_some("the slope is 0 in every cell"),
+                    "soil_unloading_ratio" => (v.ground.resolved(s).model() != GroundModel::Soil)
+                        .then_some("the ground is not soil"),
+                    _ => None,
+                };
             if let Some(why) = unused {
                 return Err(conflict(
                     origin,

@@ -239,6 +239,17 @@ impl GroundSpec {
         self
     }
 
+    /// This ground damped at `ratio` of critical; the rigid support has no
+    /// damping to set.
+    pub fn with_damping_ratio(mut self, ratio: f64) -> GroundSpec {
+        match &mut self {
+            GroundSpec::Series(_) => {}
+            GroundSpec::Contact(g) => g.damping_ratio = ratio,
+            GroundSpec::Soil(g) => g.damping_ratio = ratio,
+        }
+        self
+    }
+
     /// This ground as soil unloading `ratio` times stiffer than it loads.
     pub fn with_soil_unloading_ratio(self, ratio: f64) -> GroundSpec {
         match self.with_model(GroundModel::Soil) {

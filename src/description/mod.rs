@@ -4,6 +4,7 @@
 pub mod campaign;
 pub mod envelope;
 pub mod ground;
+pub mod inputs;
 pub mod linkage;
 pub mod scenario;
 pub mod terrain;

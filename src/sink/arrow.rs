@@ -55,7 +55,7 @@ pub fn campaign_batch(rows: &[LandingRow]) -> Result<RecordBatch, Error> {
     let real = |f: fn(&LandingRow) -> f64| -> ArrayRef {
         Arc::new(Float64Array::from_iter_values(rows.iter().map(f)))
     };
-    let columns: Vec<(&str, ArrayRef)> = vec![
+    let mut columns: Vec<(&str, ArrayRef)> = vec![
         ("campaign", text(|r| &r.campaign)),
         ("seed", whole(|r| r.seed)),
         ("samples", whole(|r| r.samples as u64)),
@@ -130,6 +130,20 @@ pub fn campaign_batch(rows: &[LandingRow]) -> Result<RecordBatch, Error> {
             ),
         ),
     ];
+    // The other dispersed inputs, a column each, as the CSV has them.
+    for (j, &(key, _)) in rows
+        .first()
+        .map_or(&[][..], |r| &r.inputs)
+        .iter()
+        .enumerate()
+    {
+        columns.push((
+            key,
+            Arc::new(Float64Array::from_iter_values(
+                rows.iter().map(|r| r.inputs[j].1),
+            )),
+        ));
+    }
     batch(columns, nullable)
 }
 

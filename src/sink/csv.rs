@@ -195,9 +195,31 @@ pub fn frames<'a>(runs: impl IntoIterator<Item = (&'a str, &'a Vec<Frame>)>) -> 
     }))
 }
 
-/// A campaign's rows, one per landing, SI, in sample order.
+/// A campaign's rows, one per landing, SI, in sample order; the other
+/// dispersed inputs (a row's `inputs`) in columns of their own at the end.
 pub fn campaign_rows(rows: &[LandingRow]) -> String {
-    to_csv(rows)
+    let keys: Vec<&str> = rows
+        .first()
+        .map_or(Vec::new(), |r| r.inputs.iter().map(|&(k, _)| k).collect());
+    let fixed = to_csv(rows);
+    if keys.is_empty() {
+        return fixed;
+    }
+    // Each record read back (the fixed part, quoted as csv quotes it) and
+    // extended; the values as csv writes a float (ryu, as serde_json).
+    let mut read = ::csv::Reader::from_reader(fixed.as_bytes());
+    let mut w = ::csv::Writer::from_writer(Vec::new());
+    let mut header = read.headers().expect("rows just written").clone();
+    header.extend(&keys);
+    w.write_record(&header).expect("in-memory writer");
+    for (record, row) in read.records().zip(rows) {
+        let mut record = record.expect("rows just written");
+        for (_, x) in &row.inputs {
+            record.push_field(&serde_json::to_string(x).expect("a finite input"));
+        }
+        w.write_record(&record).expect("in-memory writer");
+    }
+    String::from_utf8(w.into_inner().expect("in-memory writer")).expect("csv is UTF-8")
 }
 
 #[derive(Serialize)]

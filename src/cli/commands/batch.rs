@@ -64,7 +64,7 @@ pub fn landed(args: &BatchArgs) -> Result<(LoadedCampaign, Shard, Vec<LandingRow
         })?;
     if c.campaign.model == ModelKind::OneDof {
         crate::cli::args::flat_for_1dof(&c.scenario, &c.vehicle, ThreeDWay::ModelFlag)?;
-        if c.campaign.dispersions.slope_deg.is_some() {
+        if c.campaign.dispersions.get("slope_deg").is_some() {
             return Err(Error::Usage(
                 "dispersions.slope_deg: the 1-DOF leg stands on flat ground; disperse the \
                  slope with --model 3d (or model = \"3d\"), or leave it out"
