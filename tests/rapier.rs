@@ -380,3 +380,89 @@ fn merge_refuses_rows_of_two_engines() {
         "{err}"
     );
 }
+
+/// The vendored Rapier (vendor/README.md) keeps the solver's joint assembly
+/// over a step whose bodies were written only forces; stock Rapier 0.36
+/// re-assembles it. Kept or re-built, the same joints must come out: a
+/// body with four sprung feet on prismatic joints, each foot pushed by a
+/// force that changes every step, lands to the bit the same whether the
+/// assembly is kept or forced anew each step (a joint's mutable access
+/// re-assembles it, in both Rapiers).
+#[test]
+fn a_kept_joint_assembly_steps_as_a_fresh_one() {
+    use rapier3d_f64::prelude::*;
+    let run = |fresh_each_step: bool| {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -9.81);
+        world.integration_parameters.dt = 1e-3;
+        world.integration_parameters.num_solver_iterations = 1;
+        let body = world.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(0.0, 0.0, 3.0))
+                .rotation(Vector::new(0.1, 0.05, 0.0))
+                .additional_mass_properties(MassProperties::new(
+                    Vector::ZERO,
+                    20_000.0,
+                    Vector::new(9e4, 9e4, 2e4),
+                ))
+                .can_sleep(false),
+        );
+        let mut legs = vec![];
+        for k in 0..4 {
+            let angle = std::f64::consts::FRAC_PI_2 * k as f64;
+            let anchor = Vector::new(2.0 * angle.cos(), 2.0 * angle.sin(), -1.5);
+            let axis = Vector::new(0.3 * angle.cos(), 0.3 * angle.sin(), -1.0).normalize();
+            let foot = world.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(Vector::new(0.0, 0.0, 3.0) + anchor)
+                    .additional_mass_properties(MassProperties::new(
+                        Vector::ZERO,
+                        50.0,
+                        Vector::splat(1.8),
+                    ))
+                    .can_sleep(false),
+            );
+            let joint = world.impulse_joints.insert(
+                body,
+                foot,
+                PrismaticJointBuilder::new(axis)
+                    .local_anchor1(anchor)
+                    .local_anchor2(Vector::ZERO)
+                    .limits([-0.8, 0.0]),
+                true,
+            );
+            legs.push((foot, joint));
+        }
+        for step in 0..1500 {
+            for (k, (foot, joint)) in legs.iter().enumerate() {
+                let z = world.bodies[*foot].translation().z;
+                let vz = world.bodies[*foot].linvel().z;
+                // A ground spring under each foot, and a side push that
+                // turns with time, so every step's forces differ.
+                let ground = if z < 0.0 { -2e6 * z - 4e3 * vz } else { 0.0 };
+                let side = 500.0 * (0.01 * step as f64 + k as f64).sin();
+                let b = &mut world.bodies[*foot];
+                b.reset_forces(false);
+                b.add_force(Vector::new(side, -side, ground), false);
+                if fresh_each_step {
+                    world.impulse_joints.get_mut(*joint, false);
+                }
+            }
+            world.step();
+        }
+        std::iter::once(body)
+            .chain(legs.iter().map(|(f, _)| *f))
+            .map(|h| {
+                let b = &world.bodies[h];
+                (b.translation(), *b.rotation(), b.linvel(), b.angvel())
+            })
+            .collect::<Vec<_>>()
+    };
+    let (kept, fresh) = (run(false), run(true));
+    assert!(kept[0].0.z < 2.5, "the body came down: {:?}", kept[0].0);
+    assert_eq!(
+        format!("{kept:?}"),
+        format!("{fresh:?}"),
+        "a kept joint assembly steps as a fresh one, to the bit"
+    );
+}
