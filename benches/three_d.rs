@@ -447,7 +447,47 @@ fn grounds_3d(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, landing_3d, devices_3d, grounds_3d);
+/// A 12 deg ramp as a heightfield at ever finer spacings, on both engines,
+/// against the same ramp at 25 cm in the same run: what a heightfield's
+/// fineness costs (the terrain's pyramid query, issue #25 item 9). A 1 s
+/// landing, the booster at 1 m/s.
+fn heightfield_spacing_3d(c: &mut Criterion) {
+    use std::sync::Arc;
+    use touchdown::description::terrain::Heightfield;
+    let mut group = c.benchmark_group("landing_1s_ramp_spacing");
+    group.sample_size(10);
+    let booster = Vehicle::load("booster").unwrap();
+    let rise = 12f64.to_radians().tan();
+    for engine in EngineKind::ALL {
+        for (name, spacing) in [("25cm_baseline", 0.25), ("5cm", 0.05), ("2cm", 0.02)] {
+            let mut s = on(engine, Scenario::nominal());
+            s.velocity_mps = 1.0;
+            s.sim.duration_s = Some(1.0);
+            let n = (12.0 / spacing) as usize + 1;
+            s.terrain.heightfield = Some("ramp".into());
+            s.terrain.grid = Some(Arc::new(Heightfield {
+                spacing_m: spacing,
+                origin_m: Some([-6.0, -6.0]),
+                heights_m: (0..n)
+                    .map(|_| (0..n).map(|i| rise * (i as f64 * spacing - 6.0)).collect())
+                    .collect(),
+            }));
+            let model = ThreeDModel::resolved(&booster, &s).unwrap();
+            group.bench_function(format!("{engine}_{name}"), |b| {
+                b.iter(|| land(black_box(&model), &booster.damper, DamperKind::Mr))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    landing_3d,
+    devices_3d,
+    grounds_3d,
+    heightfield_spacing_3d
+);
 
 fn main() {
     versus_mujoco();

@@ -90,11 +90,13 @@ fn a_flat_heightfield_lands_as_flat_ground() {
     // a foot going from slip to stick settles within the friction solve's
     // tolerance, from another rounding).
     //
-    // On Rapier the two meet the feet through different shapes of its
-    // collision pipeline (a half-space, the grid's triangles): the same to
-    // rounding, until a foot's switch between sticking and slipping falls
-    // a step apart (at 0.2 s here); measured after it 2e-4 m and 1 kN, the
-    // peaks to 1e-5. Held to 1e-3 m, 2 kN and peaks to 1e-4.
+    // On Rapier the feet meet the plane through its half-space collider
+    // and the grid through the terrain's own query (the engine does not
+    // pair them with the grid's triangles): measured 3e-10 m and 1e-6 kN
+    // on the soft ground, 4e-14 m and 2e-10 kN on the tilted landing, the
+    // peaks to 1e-9 N. (Through parry's triangles they were 2e-4 m and 1
+    // kN apart once a foot's switch between sticking and slipping fell a
+    // step apart.)
     for (engine, flat, kind, states, forces) in [
         (EngineKind::Reduced, &tilted, DamperKind::Mr, 1e-9, 1e-9),
         (
@@ -105,9 +107,9 @@ fn a_flat_heightfield_lands_as_flat_ground() {
             1e-9,
         ),
         (EngineKind::Reduced, &soft, DamperKind::Passive, 1e-9, 1e-6),
-        (EngineKind::Rapier, &tilted, DamperKind::Mr, 1e-3, 2.0),
-        (EngineKind::Rapier, &tilted, DamperKind::Passive, 1e-3, 2.0),
-        (EngineKind::Rapier, &soft, DamperKind::Passive, 1e-3, 2.0),
+        (EngineKind::Rapier, &tilted, DamperKind::Mr, 1e-9, 1e-8),
+        (EngineKind::Rapier, &tilted, DamperKind::Passive, 1e-9, 1e-8),
+        (EngineKind::Rapier, &soft, DamperKind::Passive, 1e-8, 1e-5),
     ] {
         let mut flat = flat.clone();
         flat.sim.engine = engine;
@@ -121,11 +123,7 @@ fn a_flat_heightfield_lands_as_flat_ground() {
             "{engine} {kind:?}: {state:e} m, {force:e} kN"
         );
         assert!(rb.problems().is_empty(), "{:?}", rb.problems());
-        let peaks = if engine == EngineKind::Reduced {
-            1e-6
-        } else {
-            1e-4 * ra.peak_total_n()
-        };
+        let peaks = 1e-6;
         assert!(
             (ra.peak_total_n() - rb.peak_total_n()).abs() < peaks,
             "{engine} {kind:?}"
@@ -155,9 +153,11 @@ fn a_ramp_lands_as_the_sloped_plane() {
     }));
     // Forces to a newton's thousandth: at the sample a foot goes from
     // slipping to sticking, the friction solve settles within its
-    // tolerance, in another order of rounding. On Rapier (a half-space
-    // against the grid's triangles, as on the flat heightfield above) to
-    // 1e-3 m and 2 kN: measured 1e-4 m and 0.5 kN.
+    // tolerance, in another order of rounding. On Rapier (parry's
+    // half-space manifold against the terrain's query on the grid: the
+    // same geometry, rounded in other frames) the same until a foot's
+    // switch between sticking and slipping falls a step apart; held to
+    // 1e-3 m and 2 kN: measured 7e-5 m and 0.9 kN.
     for (engine, states, forces) in [
         (EngineKind::Reduced, 1e-9, 1e-6),
         (EngineKind::Rapier, 1e-3, 2.0),

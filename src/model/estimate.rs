@@ -9,7 +9,7 @@
 //! once upright or tipped, most within seconds).
 
 use super::three_d::ThreeDModel;
-use super::three_d::ground::Base;
+use super::three_d::ground::{Base, Ground};
 use crate::description::EngineKind;
 
 /// One 1-DOF step: the step map's 7 ns (the study's laws); the laws
@@ -19,11 +19,12 @@ const ONE_DOF_STEP_S: f64 = 1e-8;
 /// legs: the reduced step's 8 ms and Rapier's 23 ms a 3 s landing.
 const REDUCED_STEP_S: f64 = 3e-6;
 const RAPIER_STEP_S: f64 = 8e-6;
-/// A foot's heightfield query on the reduced step, per cell it looks into
-/// (the pyramid's: a few on flat ground at any spacing, 0.6 / spacing on a
-/// 12 deg slope), and on Rapier, whose narrow phase meets every triangle
-/// within the foot's reach, per triangle (3 min for a 3 s landing of both
-/// laws on a 1 cm grid: 0.9 us each).
+/// A foot's heightfield query through the grid's pyramid (both engines on
+/// the compliant grounds), per cell it looks into (a few on flat ground at
+/// any spacing, 0.6 / spacing on a 12 deg slope); and on Rapier's series
+/// ground, whose feet keep Rapier's pairs with the grid, per triangle its
+/// narrow phase meets within the foot's reach (3 min for a 3 s landing of
+/// both laws on a 1 cm grid: 0.9 us each).
 const REDUCED_CELL_S: f64 = 1.2e-7;
 const RAPIER_TRIANGLE_S: f64 = 9e-7;
 /// Under this a run is not worth a word.
@@ -52,18 +53,20 @@ pub fn three_d(model: &ThreeDModel) -> Estimate {
         EngineKind::Rapier => RAPIER_STEP_S,
     } * legs
         / 4.0;
-    // A foot's query on a heightfield: on Rapier every triangle under its
-    // reach, growing as (foot radius / spacing)^2; on the reduced step the
-    // cells its pyramid descends to, as 1 / spacing at most.
+    // A foot's query on a heightfield: the cells the pyramid descends to,
+    // as 1 / spacing at most; where Rapier's narrow phase pairs the feet
+    // with the grid (the series ground), every triangle under the foot's
+    // reach, growing as (foot radius / spacing)^2.
     let query = match &model.terrain.base {
         Base::Heightfield(grid) => {
             let spacing = grid.source.spacing_m;
             let reach = model.foot_radius_m + model.reach_m(0.0);
-            match model.engine {
-                EngineKind::Rapier => {
-                    2.0 * std::f64::consts::PI * (reach / spacing).powi(2) * RAPIER_TRIANGLE_S
-                }
-                EngineKind::Reduced => (4.0 + 2.0 * reach / spacing) * REDUCED_CELL_S,
+            let rapier_pairs =
+                model.engine == EngineKind::Rapier && matches!(model.ground, Ground::Series(_));
+            if rapier_pairs {
+                2.0 * std::f64::consts::PI * (reach / spacing).powi(2) * RAPIER_TRIANGLE_S
+            } else {
+                (4.0 + 2.0 * reach / spacing) * REDUCED_CELL_S
             }
         }
         Base::Plane(_) => 0.0,
@@ -123,34 +126,45 @@ pub fn duration(s: f64) -> String {
 mod tests {
     use super::*;
 
-    /// On Rapier a heightfield's share grows as (foot reach / spacing)^2:
-    /// halving the spacing quadruples it.
+    /// Where Rapier pairs the feet with a heightfield (the series ground)
+    /// its share grows as (foot reach / spacing)^2: halving the spacing
+    /// quadruples it. Through the pyramid (the compliant grounds, either
+    /// engine) it at most doubles.
     #[test]
-    fn a_finer_heightfield_costs_the_square() {
+    fn a_finer_heightfield_costs_the_square_only_on_rapiers_pairs() {
         use crate::description::terrain::Heightfield;
-        use crate::description::{Scenario, Vehicle};
+        use crate::description::{GroundModel, Scenario, Vehicle};
         use std::sync::Arc;
         let booster = Vehicle::load("booster").unwrap();
-        let cost = |spacing: f64| {
+        // A 3 s landing's estimate, less the same on the plane: the grid's.
+        let grid_s = |ground: Option<GroundModel>, engine: EngineKind, spacing: Option<f64>| {
             let mut s = Scenario::nominal();
+            s.ground_model = ground;
+            s.sim.engine = engine;
             s.sim.duration_s = Some(3.0);
-            let n = (12.0 / spacing) as usize;
-            s.terrain.heightfield = Some("flat".into());
-            s.terrain.grid = Some(Arc::new(Heightfield {
-                spacing_m: spacing,
-                origin_m: Some([-6.0, -6.0]),
-                heights_m: vec![vec![0.0; n]; n],
-            }));
+            if let Some(spacing) = spacing {
+                let n = (12.0 / spacing) as usize;
+                s.terrain.heightfield = Some("flat".into());
+                s.terrain.grid = Some(Arc::new(Heightfield {
+                    spacing_m: spacing,
+                    origin_m: Some([-6.0, -6.0]),
+                    heights_m: vec![vec![0.0; n]; n],
+                }));
+            }
             three_d(&ThreeDModel::resolved(&booster, &s).unwrap()).cpu_s
         };
-        let plane = {
-            let mut s = Scenario::nominal();
-            s.sim.duration_s = Some(3.0);
-            three_d(&ThreeDModel::resolved(&booster, &s).unwrap()).cpu_s
+        let grid = |ground, engine, spacing| {
+            grid_s(ground, engine, Some(spacing)) - grid_s(ground, engine, None)
         };
-        let (coarse, fine) = (cost(0.1) - plane, cost(0.05) - plane);
-        assert!((fine / coarse - 4.0).abs() < 1e-9, "{coarse} {fine}");
+        let series = Some(GroundModel::Series);
+        let ratio = grid(series, EngineKind::Rapier, 0.05) / grid(series, EngineKind::Rapier, 0.1);
+        assert!((ratio - 4.0).abs() < 1e-9, "{ratio}");
+        for engine in EngineKind::ALL {
+            let ratio = grid(None, engine, 0.05) / grid(None, engine, 0.1);
+            assert!(ratio > 1.0 && ratio < 2.0, "{engine}: {ratio}");
+        }
         // The booster's 3 s landing on the plane: 3,000 steps at 8 us.
+        let plane = grid_s(None, EngineKind::Rapier, None);
         assert!((plane - 0.024).abs() < 1e-9, "{plane}");
     }
 

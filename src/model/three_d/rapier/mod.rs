@@ -52,6 +52,12 @@ const PREDICTION_M: f64 = 0.1;
 /// catch a stroke that got past them.
 const BACKSTOP_M: f64 = 0.05;
 
+/// Collision groups: the ground's heightfield, and the feet, which look for
+/// it with the terrain's own query on the compliant grounds (see
+/// `grid_contacts`).
+const GRID: Group = Group::GROUP_1;
+const FEET: Group = Group::GROUP_2;
+
 /// How near the ground the body's hull comes before Rapier looks for its
 /// contacts (m): more than it falls in a step.
 const HULL_MARGIN_M: f64 = 1.0;
@@ -361,17 +367,35 @@ impl<'m> RapierLanding<'m> {
         let ground_body = world.bodies.insert(RigidBodyBuilder::fixed());
         let mut grounds = Vec::new();
         for (shape, at) in model.terrain.shapes() {
+            // The first shape is the base: a heightfield's is in its group.
+            let groups = match (grounds.is_empty(), &model.terrain.base) {
+                (true, super::ground::Base::Heightfield(_)) => {
+                    InteractionGroups::all().with_memberships(GRID)
+                }
+                _ => InteractionGroups::all(),
+            };
             grounds.push(
                 world.colliders.insert_with_parent(
                     ColliderBuilder::new(shape)
                         .position(at)
                         .friction(model.ground.mu())
-                        .restitution(0.0),
+                        .restitution(0.0)
+                        .collision_groups(groups),
                     ground_body,
                     &mut world.bodies,
                 ),
             );
         }
+        // On the compliant grounds the feet meet a heightfield through the
+        // terrain's query, not Rapier's pairs (`grid_contacts`); the series
+        // ground's rigid support is Rapier's contact, so its feet keep them.
+        let foot_groups = if own_ground {
+            InteractionGroups::all()
+                .with_memberships(FEET)
+                .with_filter(Group::ALL - GRID)
+        } else {
+            InteractionGroups::all()
+        };
         let foot_inertia = 0.4 * model.foot_mass_kg * model.foot_radius_m.powi(2);
         let mut feet = Vec::new();
         let mut foot_colliders = Vec::new();
@@ -397,7 +421,8 @@ impl<'m> RapierLanding<'m> {
                         .density(0.0)
                         .friction(model.ground.mu())
                         .restitution(0.0)
-                        .solver_groups(solver),
+                        .solver_groups(solver)
+                        .collision_groups(foot_groups),
                     foot,
                     &mut world.bodies,
                 ),
@@ -609,7 +634,7 @@ impl<'m> RapierLanding<'m> {
                 }
             }
         }
-        self.sunk_feet(&mut before);
+        self.grid_contacts(&mut before);
         // A point gone from the manifolds has left the ground: what soil
         // kept of it is booked, and it starts afresh if it comes back.
         self.soil_kept_j += before
@@ -639,13 +664,18 @@ impl<'m> RapierLanding<'m> {
         }
     }
 
-    /// A foot sunk deeper than its radius into a heightfield (soft ground
-    /// under a heavy foot) has its centre under the grid's triangles, where
-    /// a ball-triangle contact turns over or is not found: its contact with
-    /// the grid is then the terrain's own nearest-point query, which looks
-    /// as far as the ground above it (the plane's half-space holds a foot
-    /// at any depth).
-    fn sunk_feet(&mut self, before: &mut Vec<PointMemory>) {
+    /// Each foot's contact with a heightfield from the terrain's own
+    /// nearest-point query (the grid's min/max pyramid, as the reduced step
+    /// has it), where Rapier's pairs do not give a sound one. On the
+    /// compliant grounds the feet are not paired with the grid at all:
+    /// parry's ball-heightfield manifold visits every triangle under the
+    /// foot's box, (2 r / spacing)^2 of them, so a fine grid cost seconds a
+    /// simulated second; the query's cost does not grow so. The series
+    /// ground keeps Rapier's pairs (its rigid support is Rapier's contact),
+    /// and a foot there sunk deeper than its radius (its centre under the
+    /// triangles, where a ball-triangle contact turns over or is not found)
+    /// gets the query's contact, which looks as far as the ground above it.
+    fn grid_contacts(&mut self, before: &mut Vec<PointMemory>) {
         let m = self.model;
         let super::ground::Base::Heightfield(grid) = &m.terrain.base else {
             return;
@@ -663,8 +693,9 @@ impl<'m> RapierLanding<'m> {
             if sound || !grid.covers(foot) {
                 continue;
             }
-            let touch = grid.touch(foot, m.foot_radius_m, m.reach_m(0.0));
-            if touch.depth <= -m.reach_m(0.0) {
+            let reach = m.reach_m(self.world.bodies[self.feet[i]].linvel().length());
+            let touch = grid.touch(foot, m.foot_radius_m, reach);
+            if touch.depth <= -reach {
                 continue;
             }
             let friction_point = match m.footpad {
