@@ -322,6 +322,24 @@ pub struct Draw {
     pub others: Vec<(&'static Input, f64)>,
 }
 
+impl Draw {
+    /// The values of [`ROW_INPUTS`], in their order.
+    pub fn row_inputs(&self) -> [f64; ROW_INPUTS.len()] {
+        [
+            self.velocity_mps,
+            self.tilt_deg,
+            self.tilt_azimuth_deg,
+            self.drift_mps,
+            self.drift_azimuth_deg,
+            self.ground_stiffness_n_per_m,
+            self.mu,
+            self.mass_kg,
+            self.slope_deg,
+            self.slope_azimuth_deg,
+        ]
+    }
+}
+
 /// A campaign with its vehicle and base scenario loaded.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadedCampaign {
@@ -454,28 +472,20 @@ impl LoadedCampaign {
         }
     }
 
-    /// The vehicle and scenario of one landing.
+    /// The vehicle and scenario of one landing: every input set through
+    /// its registry entry.
     pub fn apply(&self, d: &Draw) -> (Vehicle, Scenario) {
         let mut vehicle = self.vehicle.clone();
-        vehicle.leg.mass_kg = d.mass_kg;
         let mut s = self.scenario.clone();
-        s.velocity_mps = d.velocity_mps;
-        s.tilt_deg = d.tilt_deg;
-        s.tilt_azimuth_deg = d.tilt_azimuth_deg;
-        s.drift_mps = d.drift_mps;
-        s.drift_azimuth_deg = d.drift_azimuth_deg;
-        if self
-            .campaign
-            .dispersions
-            .get("ground_stiffness_n_per_m")
-            .is_some()
-        {
-            s.surface = None;
-            s.ground_stiffness_n_per_m = Some(d.ground_stiffness_n_per_m);
+        for (key, x) in ROW_INPUTS.iter().zip(d.row_inputs()) {
+            // A stiffness of its own replaces the surface preset: only
+            // where the stiffness is drawn.
+            if *key == "ground_stiffness_n_per_m" && self.campaign.dispersions.get(key).is_none() {
+                continue;
+            }
+            let input = inputs::find(key).expect("a row input is an input");
+            input.set(&mut vehicle, &mut s, x);
         }
-        s.mu = Some(d.mu);
-        s.slope_deg = d.slope_deg;
-        s.slope_azimuth_deg = d.slope_azimuth_deg;
         for &(input, x) in &d.others {
             input.set(&mut vehicle, &mut s, x);
         }
