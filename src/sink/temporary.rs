@@ -68,9 +68,14 @@ impl Temporary {
         }
         remove_stale(target);
         let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
-        let (file, temp) = tempfile::Builder::new()
-            .prefix(&format!(".{}.{}.", file_name(target), std::process::id()))
-            .suffix(".tmp")
+        let prefix = format!(".{}.{}.", file_name(target), std::process::id());
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(".tmp");
+        // An output's mode is a created file's (0666 less the umask), not
+        // a temporary's private 0600, which would outlive the rename.
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let (file, temp) = builder
             .tempfile_in(super::folder(target))
             .map_err(|e| write_error(target, e))?
             .into_parts();
@@ -236,6 +241,24 @@ mod tests {
         assert_eq!(left_by(".a.rrd.1.2.3.tmp", "a.rrd"), None);
         assert_eq!(left_by("a.rrd.123.tmp", "a.rrd"), None);
         assert_eq!(left_by(".a.rrd..tmp", "a.rrd"), None);
+    }
+
+    /// An output reads as a file `File::create` made beside it (the
+    /// umask's mode), not as a private temporary.
+    #[cfg(unix)]
+    #[test]
+    fn an_output_has_a_created_files_mode() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        let created = dir.path().join("created.csv");
+        File::create(&created).unwrap();
+        let target = dir.path().join("rows.csv");
+        let (tmp, file) = Temporary::beside(&target).unwrap();
+        drop(file);
+        tmp.persist().unwrap();
+        // Under the usual umask 022: 0644, not 0600.
+        assert_eq!(mode(&target), mode(&created));
     }
 
     #[test]
