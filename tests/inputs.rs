@@ -1,7 +1,8 @@
 //! Every numeric input by its key (`description::inputs::INPUTS`), walked
 //! through each place that reaches inputs by key: `--set KEY=VALUE` on the
-//! command line and an envelope's axis. Nothing here names an input: a new
-//! one in the registry is walked as it is added.
+//! command line, an envelope's axis, a campaign's dispersion and its rows'
+//! columns. Nothing here names an input: a new one in the registry is
+//! walked as it is added.
 
 use clap::Parser;
 use touchdown::cli::{Cli, Command};
@@ -12,20 +13,34 @@ use touchdown::description::inputs::{INPUTS, Input};
 
 mod common;
 
-/// The booster at S2, on soil where the input is soil's.
-fn base(input: &Input) -> (Vehicle, Scenario, bool) {
+/// An input on the booster at S2 (on soil where the input is soil's): its
+/// value there, and another in its range.
+struct Walk {
+    v: Vehicle,
+    s: Scenario,
+    soil: bool,
+    now: f64,
+    value: f64,
+}
+
+fn walk(input: &Input) -> Walk {
     let v = Vehicle::load("booster").unwrap();
     let mut s = Scenario::load("S2").unwrap();
     let soil = input.get(&v, &s).is_none();
     if soil {
         s.ground_model = Some(touchdown::description::GroundModel::Soil);
     }
-    assert!(
-        input.get(&v, &s).is_some(),
-        "{} has no value on the booster",
-        input.key
-    );
-    (v, s, soil)
+    let now = input
+        .get(&v, &s)
+        .unwrap_or_else(|| panic!("{} has no value on the booster", input.key));
+    let value = other_value(input, now);
+    Walk {
+        v,
+        s,
+        soil,
+        now,
+        value,
+    }
 }
 
 /// S2 on soil, written in `dir`: its path.
@@ -54,9 +69,13 @@ fn other_value(input: &Input, now: f64) -> f64 {
 #[test]
 fn every_input_is_set_by_its_toml_key_on_the_command_line() {
     for input in INPUTS {
-        let (v, s, soil) = base(input);
-        let now = input.get(&v, &s).unwrap();
-        let value = other_value(input, now);
+        let Walk {
+            v,
+            s,
+            soil,
+            now,
+            value,
+        } = walk(input);
         let set = format!("{}={value}", input.field.key);
         let mut argv = vec![
             "touchdown",
@@ -90,9 +109,13 @@ fn every_input_is_an_envelope_axis() {
     let dir = tempfile::tempdir().unwrap();
     let soil = soil_scenario(dir.path());
     for input in INPUTS {
-        let (v, s, on_soil) = base(input);
-        let now = input.get(&v, &s).unwrap();
-        let value = other_value(input, now);
+        let Walk {
+            v,
+            s,
+            soil: on_soil,
+            now,
+            value,
+        } = walk(input);
         // The other axis gives the directions a magnitude to turn.
         let y = match input.key {
             "velocity_mps" => "mu",
@@ -140,9 +163,13 @@ fn every_input_is_a_dispersion() {
     let dir = tempfile::tempdir().unwrap();
     let soil = soil_scenario(dir.path());
     for input in INPUTS {
-        let (v, s, on_soil) = base(input);
-        let now = input.get(&v, &s).unwrap();
-        let value = other_value(input, now);
+        let Walk {
+            v,
+            s,
+            soil: on_soil,
+            now,
+            value,
+        } = walk(input);
         let path = campaign_over(
             dir.path(),
             input.key,
