@@ -16,8 +16,6 @@ mod common;
 /// An input on the booster at S2 (on soil where the input is soil's): its
 /// value there, and another in its range.
 struct Walk {
-    v: Vehicle,
-    s: Scenario,
     soil: bool,
     now: f64,
     value: f64,
@@ -34,13 +32,7 @@ fn walk(input: &Input) -> Walk {
         .get(&v, &s)
         .unwrap_or_else(|| panic!("{} has no value on the booster", input.key));
     let value = other_value(input, now);
-    Walk {
-        v,
-        s,
-        soil,
-        now,
-        value,
-    }
+    Walk { soil, now, value }
 }
 
 /// S2 on soil, written in `dir`: its path.
@@ -69,13 +61,7 @@ fn other_value(input: &Input, now: f64) -> f64 {
 #[test]
 fn every_input_is_set_by_its_toml_key_on_the_command_line() {
     for input in INPUTS {
-        let Walk {
-            v,
-            s,
-            soil,
-            now,
-            value,
-        } = walk(input);
+        let Walk { soil, value, .. } = walk(input);
         let set = format!("{}={value}", input.field.key);
         let mut argv = vec![
             "touchdown",
@@ -110,8 +96,6 @@ fn every_input_is_an_envelope_axis() {
     let soil = soil_scenario(dir.path());
     for input in INPUTS {
         let Walk {
-            v,
-            s,
             soil: on_soil,
             now,
             value,
@@ -164,8 +148,6 @@ fn every_input_is_a_dispersion() {
     let soil = soil_scenario(dir.path());
     for input in INPUTS {
         let Walk {
-            v,
-            s,
             soil: on_soil,
             now,
             value,
