@@ -197,6 +197,56 @@ fn a_foot_at_rest_sinks_its_load_over_the_ground_stiffness() {
     }
 }
 
+/// The hull meets a heightfield as one contact whatever the grid: the
+/// booster tipped 40 deg onto flat grids of 50, 25 and 10 cm (the hull's
+/// points found along its length, a point per disc of the body) meets
+/// the ground at the same sample as on the plane, with the same peak push
+/// on every grid to 1e-9, within 10% of the plane's (measured 8.7%: the
+/// plane's half-space manifold has the two ends of the hull's line, where
+/// the grid has its length, so the push is the same at the deepest point
+/// but spread, and damped, otherwise). Summed over its points, as it was,
+/// the peak grew with them: 7.7 MN on the 50 cm grid, 1.16 MN on the plane.
+#[test]
+fn the_hull_meets_every_grid_as_one_contact() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = booster(4);
+    let mut plane = rapier(Scenario::nominal());
+    plane.tilt_deg = 40.0;
+    plane.sim.duration_s = Some(4.0);
+    let hull = |s: &Scenario| {
+        let model = ThreeDModel::resolved(&v, s).unwrap();
+        let (run, frames) = land(&model, &v.damper, DamperKind::Passive);
+        let veh = run.vehicle.unwrap();
+        assert!(run.tipped_over().unwrap(), "{veh:?}");
+        (
+            veh.hull_contact_s.unwrap(),
+            veh.hull_peak_force_n.unwrap(),
+            frames.len(),
+        )
+    };
+    let (touched, peak, samples) = hull(&plane);
+    let mut grids = Vec::new();
+    for spacing in [0.5, 0.25, 0.1] {
+        let mut s = plane.clone();
+        let name = format!("flat-{spacing}.toml");
+        s.terrain.heightfield = Some(common::heightfield(
+            dir.path(),
+            &name,
+            20.0,
+            spacing,
+            |_, _| 0.0,
+        ));
+        let (t, p, n) = hull(&s);
+        assert_eq!((t, n), (touched, samples), "{spacing} m");
+        assert!(
+            rel(p, peak) < 0.10,
+            "{spacing} m: {p} N against {peak} N on the plane"
+        );
+        grids.push(p);
+    }
+    assert!(grids.iter().all(|p| rel(*p, grids[0]) < 1e-9), "{grids:?}");
+}
+
 /// Tipped over, the booster lies on the ground in Rapier: tilted 40 deg it
 /// falls past 60 deg, its hull meets the ground (a contact on the body's
 /// collider), and its centre of mass stays above the ground by its radius

@@ -5,34 +5,11 @@
 
 mod common;
 
-use common::touchdown;
+use common::{heightfield, touchdown};
 use touchdown::damper::DamperKind;
-use touchdown::description::terrain::{Heightfield, Rock};
+use touchdown::description::terrain::Rock;
 use touchdown::description::{EngineKind, GroundModel, Scenario, Vehicle};
 use touchdown::model::three_d::{Frame, ThreeDModel, land};
-
-/// A heightfield file of `f(x, y)` over a square of side `2 half` at
-/// `spacing`, centred on 0, in `dir`.
-fn heightfield(
-    dir: &std::path::Path,
-    name: &str,
-    half: f64,
-    spacing: f64,
-    f: impl Fn(f64, f64) -> f64,
-) -> String {
-    let n = (2.0 * half / spacing).round() as usize + 1;
-    let at = |i: usize| -half + i as f64 * spacing;
-    let grid = Heightfield {
-        spacing_m: spacing,
-        origin_m: Some([-half, -half]),
-        heights_m: (0..n)
-            .map(|j| (0..n).map(|i| f(at(i), at(j))).collect())
-            .collect(),
-    };
-    let path = dir.join(name);
-    std::fs::write(&path, toml::to_string(&grid).unwrap()).unwrap();
-    path.to_string_lossy().into_owned()
-}
 
 fn booster_landing(s: &Scenario, kind: DamperKind) -> (touchdown::model::LandingRun, Vec<Frame>) {
     let v = Vehicle::load("booster").unwrap();

@@ -34,6 +34,29 @@ pub fn write_file(dir: &Path, name: &str, text: &str) -> String {
     path.to_string_lossy().into_owned()
 }
 
+/// A heightfield file of `f(x, y)` over a square of side `2 half` at
+/// `spacing`, centred on 0, in `dir`.
+pub fn heightfield(
+    dir: &std::path::Path,
+    name: &str,
+    half: f64,
+    spacing: f64,
+    f: impl Fn(f64, f64) -> f64,
+) -> String {
+    let n = (2.0 * half / spacing).round() as usize + 1;
+    let at = |i: usize| -half + i as f64 * spacing;
+    let grid = touchdown::description::terrain::Heightfield {
+        spacing_m: spacing,
+        origin_m: Some([-half, -half]),
+        heights_m: (0..n)
+            .map(|j| (0..n).map(|i| f(at(i), at(j))).collect())
+            .collect(),
+    };
+    let path = dir.join(name);
+    std::fs::write(&path, toml::to_string(&grid).unwrap()).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
 /// Run the `touchdown` binary.
 pub fn touchdown(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_touchdown"))

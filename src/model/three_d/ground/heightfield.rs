@@ -13,11 +13,7 @@ use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query::{PointProjection, PointQuery};
 use parry3d_f64::shape::{HeightField, SharedShape};
 use parry3d_f64::utils::Array2;
-use std::sync::{Arc, OnceLock};
-
-/// The spacing the body's hull meets a finer grid at (m): a copy of the
-/// same surface sampled this coarse (see [`HeightMap::hull_shape`]).
-pub const HULL_SPACING_M: f64 = 0.1;
+use std::sync::Arc;
 
 /// A heightfield in the world frame (z up).
 #[derive(Debug, Clone)]
@@ -34,8 +30,6 @@ pub struct HeightMap {
     /// The grid's heights, least and most, over blocks of 2^k cells: what
     /// lets a foot's query skip every block out of its reach.
     pyramid: Arc<Pyramid>,
-    /// The grid sampled at [`HULL_SPACING_M`] for the hull, made once.
-    hull: Arc<OnceLock<Arc<HeightField>>>,
 }
 
 /// Least and most height over blocks of cells, level k's blocks 2^k cells
@@ -156,7 +150,6 @@ impl HeightMap {
             centre,
             extent,
             source,
-            hull: Arc::default(),
         }
     }
 
@@ -235,36 +228,6 @@ impl HeightMap {
         (SharedShape(self.field.clone()), Pose::from_parts(at, turn))
     }
 
-    /// The grid as the body's hull meets it: where the grid is finer than
-    /// [`HULL_SPACING_M`], the same surface sampled that coarse over the
-    /// same extent (its points on the fine grid's triangles, so a plane or
-    /// a ramp is the same plane). parry's cylinder-heightfield manifold
-    /// visits every triangle under the hull's box, a lying booster's some
-    /// 40 m by 4 m: 33 s for a 6 s tip-over on a 2 cm grid. Relief finer
-    /// than 10 cm under a hull metres across is not what holds it.
-    pub fn hull_shape(&self) -> (SharedShape, Pose) {
-        let (shape, at) = self.shape();
-        if self.source.spacing_m >= HULL_SPACING_M {
-            return (shape, at);
-        }
-        let field = self.hull.get_or_init(|| {
-            let [x0, x1, y0, y1] = self.extent;
-            let points = |from: f64, to: f64| ((to - from) / HULL_SPACING_M).ceil() as usize + 1;
-            let (nx, ny) = (points(x0, x1), points(y0, y1));
-            let at = |from: f64, to: f64, n: usize, k: usize| {
-                (from + (to - from) * k as f64 / (n - 1) as f64).clamp(from, to)
-            };
-            // Laid out as `new` lays out the file's: rows of x, one per y.
-            let heights = (0..ny)
-                .flat_map(|j| (0..nx).map(move |i| (at(x0, x1, nx, i), at(y0, y1, ny, j))))
-                .map(|(x, y)| self.height_at(x, y).expect("a point of the grid"))
-                .collect();
-            let scale = Vector::new(y1 - y0, 1.0, x1 - x0);
-            Arc::new(HeightField::new(Array2::new(nx, ny, heights), scale))
-        });
-        (SharedShape(field.clone()), at)
-    }
-
     fn local(&self, p: Vector) -> Vector {
         Vector::new(p.y - self.centre[1], p.z, p.x - self.centre[0])
     }
@@ -284,6 +247,12 @@ impl HeightMap {
     /// two triangles of the cell, split along the diagonal from its
     /// (x1, y0) corner to its (x0, y1) corner.
     pub fn height_at(&self, x: f64, y: f64) -> Option<f64> {
+        self.surface_at(x, y).map(|(z, _)| z)
+    }
+
+    /// The ground's height at (x, y) (m) and its unit normal there, up: the
+    /// plane of the triangle under (x, y); None off the grid.
+    pub fn surface_at(&self, x: f64, y: f64) -> Option<(f64, Vector)> {
         if !self.covers(Vector::new(x, y, 0.0)) {
             return None;
         }
@@ -294,11 +263,15 @@ impl HeightMap {
         let j = (v.floor() as usize).min(ny - 2);
         let (fu, fv) = (u - i as f64, v - j as f64);
         let h = |di: usize, dj: usize| self.source.heights_m[j + dj][i + di];
-        Some(if fu + fv <= 1.0 {
-            h(0, 0) + fu * (h(1, 0) - h(0, 0)) + fv * (h(0, 1) - h(0, 0))
+        // The height and its rises along x and y, per cell.
+        let (z, rise_x, rise_y) = if fu + fv <= 1.0 {
+            let (dx, dy) = (h(1, 0) - h(0, 0), h(0, 1) - h(0, 0));
+            (h(0, 0) + fu * dx + fv * dy, dx, dy)
         } else {
-            h(1, 1) + (1.0 - fu) * (h(0, 1) - h(1, 1)) + (1.0 - fv) * (h(1, 0) - h(1, 1))
-        })
+            let (dx, dy) = (h(1, 1) - h(0, 1), h(1, 1) - h(1, 0));
+            (h(1, 1) - (1.0 - fu) * dx - (1.0 - fv) * dy, dx, dy)
+        };
+        Some((z, Vector::new(-rise_x, -rise_y, s).normalize()))
     }
 
     /// Where a spherical foot of `radius` centred at `centre` meets the
@@ -487,6 +460,29 @@ mod tests {
             assert!(a.dot(b).abs() < 1e-15);
         }
         assert_eq!(ramp.height_at(2.5, 0.0), None);
+        // The surface's normal is the plane's, on either triangle of a cell.
+        for (x, y) in [(1.3, -0.4), (1.45, -0.05)] {
+            let (z, normal) = ramp.surface_at(x, y).unwrap();
+            assert!((z - rise * x).abs() < 1e-12 && (normal - n).length() < 1e-12);
+        }
+    }
+
+    /// The surface's normal under a point is its triangle's: the normal a
+    /// foot of a micrometre resting there meets, inside a triangle of a
+    /// bumpy grid (to the rounding of its offset, 1e-16 m in 1e-6 m).
+    #[test]
+    fn the_normal_is_the_triangles() {
+        let bumpy = grid(7, 6, 0.5, |x, y| 0.3 * (2.0 * x).sin() * (3.0 * y).cos());
+        for (x, y) in [(0.1, -1.3), (0.37, -0.2), (-1.2, 0.33), (1.45, 0.45)] {
+            let (h, normal) = bumpy.surface_at(x, y).unwrap();
+            let t = bumpy.touch(Vector::new(x, y, h + 1e-6), 1e-6, 0.1);
+            assert!(
+                (normal - t.normal).length() < 1e-8,
+                "({x}, {y}): {normal:?} {:?}",
+                t.normal
+            );
+            assert!((normal.length() - 1.0).abs() < 1e-15 && normal.z > 0.0);
+        }
     }
 
     /// The height under a point is on parry's own triangles: a foot of a

@@ -52,11 +52,15 @@ const PREDICTION_M: f64 = 0.1;
 /// catch a stroke that got past them.
 const BACKSTOP_M: f64 = 0.05;
 
-/// Collision groups: the ground's heightfield, and the feet, which look for
-/// it with the terrain's own query on the compliant grounds (see
-/// `grid_contacts`).
+/// Collision groups: the ground's heightfield, and the vehicle, which looks
+/// for it with the terrain's own query on the compliant grounds (see
+/// `grid_contacts` and `hull_grid_contacts`).
 const GRID: Group = Group::GROUP_1;
-const FEET: Group = Group::GROUP_2;
+const VEHICLE: Group = Group::GROUP_2;
+
+/// How far apart along the body's axis the hull meets a heightfield (m) on
+/// the compliant grounds: one point per disc of the body this far apart.
+const HULL_SAMPLE_M: f64 = 0.25;
 
 /// How near the ground the body's hull comes before Rapier looks for its
 /// contacts (m): more than it falls in a step.
@@ -349,6 +353,17 @@ impl<'m> RapierLanding<'m> {
                 .gyroscopic_forces_enabled(true)
                 .can_sleep(false),
         );
+        // On the compliant grounds the vehicle meets a heightfield through
+        // the terrain's query, not Rapier's pairs (`grid_contacts`,
+        // `hull_grid_contacts`); the series ground's rigid support is
+        // Rapier's contact, so there the vehicle keeps them.
+        let vehicle_groups = if own_ground {
+            InteractionGroups::all()
+                .with_memberships(VEHICLE)
+                .with_filter(Group::ALL - GRID)
+        } else {
+            InteractionGroups::all()
+        };
         // parry's cylinder stands on its y axis: turned onto the body's z,
         // its base on the hip plane.
         let hull = world.colliders.insert_with_parent(
@@ -360,19 +375,14 @@ impl<'m> RapierLanding<'m> {
                 .density(0.0)
                 .friction(model.ground.mu())
                 .restitution(0.0)
+                .collision_groups(vehicle_groups)
                 .solver_groups(solver),
             body,
             &mut world.bodies,
         );
         let ground_body = world.bodies.insert(RigidBodyBuilder::fixed());
         let mut grounds = Vec::new();
-        let mut shapes = model.terrain.shapes();
-        if let (true, super::ground::Base::Heightfield(grid)) = (own_ground, &model.terrain.base) {
-            // Only the hull pairs with the grid there (the feet ask the
-            // pyramid): it meets the grid sampled at 10 cm.
-            shapes[0] = grid.hull_shape();
-        }
-        for (shape, at) in shapes {
+        for (shape, at) in model.terrain.shapes() {
             // The first shape is the base: a heightfield's is in its group.
             let groups = match (grounds.is_empty(), &model.terrain.base) {
                 (true, super::ground::Base::Heightfield(_)) => {
@@ -392,16 +402,6 @@ impl<'m> RapierLanding<'m> {
                 ),
             );
         }
-        // On the compliant grounds the feet meet a heightfield through the
-        // terrain's query, not Rapier's pairs (`grid_contacts`); the series
-        // ground's rigid support is Rapier's contact, so its feet keep them.
-        let foot_groups = if own_ground {
-            InteractionGroups::all()
-                .with_memberships(FEET)
-                .with_filter(Group::ALL - GRID)
-        } else {
-            InteractionGroups::all()
-        };
         let foot_inertia = 0.4 * model.foot_mass_kg * model.foot_radius_m.powi(2);
         let mut feet = Vec::new();
         let mut foot_colliders = Vec::new();
@@ -428,7 +428,7 @@ impl<'m> RapierLanding<'m> {
                         .friction(model.ground.mu())
                         .restitution(0.0)
                         .solver_groups(solver)
-                        .collision_groups(foot_groups),
+                        .collision_groups(vehicle_groups),
                     foot,
                     &mut world.bodies,
                 ),
@@ -641,6 +641,7 @@ impl<'m> RapierLanding<'m> {
             }
         }
         self.grid_contacts(&mut before);
+        self.hull_grid_contacts(&mut before);
         // A point gone from the manifolds has left the ground: what soil
         // kept of it is booked, and it starts afresh if it comes back.
         self.soil_kept_j += before
@@ -731,6 +732,68 @@ impl<'m> RapierLanding<'m> {
         }
     }
 
+    /// The hull's contacts with a heightfield on the compliant grounds,
+    /// from the grid's own triangles rather than Rapier's pairs: parry's
+    /// cylinder-heightfield manifold visits every triangle under the hull's
+    /// box, a lying booster's 12 m by 4 m or more, so a 6 s tip-over took
+    /// 21 s on a 25 cm grid and 143 s on a 10 cm one (0.17 s on a plane).
+    /// The hull is taken as discs [`HULL_SAMPLE_M`] apart along its axis,
+    /// each meeting the ground at its rim's point lowest along the ground's
+    /// normal there (found from the triangle under the point lowest
+    /// straight down, then once more from the triangle under that, which
+    /// is exact on a plane or a ramp): the hull's line of contact when it
+    /// lies, its rim's lowest point when it comes down on its base, at a
+    /// cost that does not grow with the grid's fineness. Relief that meets
+    /// the hull off that line (a ridge against its side) is not seen.
+    fn hull_grid_contacts(&mut self, before: &mut Vec<PointMemory>) {
+        let m = self.model;
+        let super::ground::Base::Heightfield(grid) = &m.terrain.base else {
+            return;
+        };
+        if !self.own_ground || !self.world.colliders[self.hull].is_enabled() {
+            return;
+        }
+        let ground = self.grounds[0];
+        let pose = *self.body().position();
+        let axis = pose.rotation * Vector::Z;
+        let (r, length) = (m.body_radius_m, m.body_height_m);
+        // The point of the disc at `centre` lowest along -n, and the ground
+        // under it: its height and normal.
+        let lowest = |centre: Vector, n: Vector| {
+            let across = -n - axis * (-n).dot(axis);
+            let p = centre + across.try_normalize().map_or(Vector::ZERO, |d| d * r);
+            grid.surface_at(p.x, p.y).map(|(z, normal)| (p, z, normal))
+        };
+        let discs = (length / HULL_SAMPLE_M).ceil() as usize + 1;
+        for k in 0..discs {
+            let centre = pose.translation + axis * (length * k as f64 / (discs - 1) as f64);
+            let Some((_, _, n)) = lowest(centre, Vector::Z) else {
+                continue;
+            };
+            let Some((point, z, normal)) = lowest(centre, n) else {
+                continue;
+            };
+            let depth = (z - point.z) * normal.z;
+            if depth <= 0.0 {
+                continue;
+            }
+            let key = PointKey {
+                vehicle: self.hull,
+                ground,
+                feature: (k as u32, 0),
+            };
+            self.memory.push(PointMemory::recalled(before, key));
+            self.points.push(GroundPoint::found(
+                self.body(),
+                self.body,
+                None,
+                (point, point),
+                normal,
+                depth,
+            ));
+        }
+    }
+
     /// The lightest mass the friction element at a point moves, along the
     /// worst tangent (kg): a foot moves alone along its strut's share of
     /// the ground plane; across the strut it moves the body, which turns
@@ -763,7 +826,40 @@ impl<'m> RapierLanding<'m> {
         };
         let sharing = self.points.iter().filter(|p| in_ground(p)).count();
         let (com, inverse_inertia) = self.body_inertia();
-        for j in 0..self.points.len() {
+        // The hull meets each part of the ground as one contact, as a foot
+        // does: its law at the deepest point, not at each of its points (a
+        // grid gives a point or two per triangle under it, a plane two).
+        // The law's spring is shared among the points in proportion to
+        // depth squared and its damping to depth, so the push is the law's
+        // at the deepest depth and the depth-weighted rate, acting at the
+        // points' depth-weighted centre, whatever the grid; a point coming
+        // in at depth 0 takes no share, so it is continuous as points come
+        // and go. (spring share, damping share) of each point:
+        let hull_in = |j: usize| self.points[j].leg.is_none() && self.points[j].depth > 0.0;
+        let depths: Vec<(f64, f64, f64)> = (self.grounds.iter())
+            .map(|&ground| {
+                (0..self.points.len())
+                    .filter(|&j| hull_in(j) && self.memory[j].key.ground == ground)
+                    .map(|j| self.points[j].depth)
+                    .fold((0.0, 0.0, 0.0), |(deepest, sum, squares), d| {
+                        (f64::max(deepest, d), sum + d, squares + d * d)
+                    })
+            })
+            .collect();
+        let hull_shares: Vec<(f64, f64)> = (0..self.points.len())
+            .map(|j| {
+                let ground = self.memory[j].key.ground;
+                match self.grounds.iter().position(|&g| g == ground) {
+                    Some(at) if hull_in(j) => {
+                        let (deepest, sum, squares) = depths[at];
+                        let d = self.points[j].depth;
+                        (d * deepest / squares, d / sum)
+                    }
+                    _ => (1.0, 1.0),
+                }
+            })
+            .collect();
+        for (j, &(spring, damping)) in hull_shares.iter().enumerate() {
             let p = self.points[j];
             // In the ground by the step's end: a foot solved with its strut
             // meets the ground within the step it reaches it in.
@@ -791,8 +887,9 @@ impl<'m> RapierLanding<'m> {
                     let turn = r.cross(p.normal);
                     let give =
                         sharing as f64 * (1.0 / m.body_mass_kg + turn.dot(inverse_inertia(turn)));
-                    let gain = law.damping_ns_per_m + h * law.stiffness_n_per_m;
-                    ((law.stiffness_n_per_m * d + gain * rate) / (1.0 + h * gain * give)).max(0.0)
+                    let stiffness = spring * law.stiffness_n_per_m;
+                    let gain = damping * law.damping_ns_per_m + h * stiffness;
+                    ((stiffness * d + gain * rate) / (1.0 + h * gain * give)).max(0.0)
                 }
                 None => 0.0,
             };
