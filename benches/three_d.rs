@@ -458,7 +458,13 @@ fn heightfield_spacing_3d(c: &mut Criterion) {
     group.sample_size(10);
     let booster = Vehicle::load("booster").unwrap();
     let rise = 12f64.to_radians().tan();
-    for engine in EngineKind::ALL {
+    // The contact ground (the vehicle's), and the series ground's rigid
+    // support, which Rapier's contact solves.
+    let grounds = [("", None), ("series_", Some(GroundModel::Series))];
+    for (engine, (ground, model)) in EngineKind::ALL
+        .into_iter()
+        .flat_map(|e| grounds.map(|g| (e, g)))
+    {
         for (name, spacing) in [("25cm_baseline", 0.25), ("5cm", 0.05), ("2cm", 0.02)] {
             let mut s = on(engine, Scenario::nominal());
             s.velocity_mps = 1.0;
@@ -472,8 +478,11 @@ fn heightfield_spacing_3d(c: &mut Criterion) {
                     .map(|_| (0..n).map(|i| rise * (i as f64 * spacing - 6.0)).collect())
                     .collect(),
             }));
-            let model = ThreeDModel::resolved(&booster, &s).unwrap();
-            group.bench_function(format!("{engine}_{name}"), |b| {
+            let model = match model {
+                Some(g) => ThreeDModel::new(&booster, &s, g, booster.ground.mu()).unwrap(),
+                None => ThreeDModel::resolved(&booster, &s).unwrap(),
+            };
+            group.bench_function(format!("{engine}_{ground}{name}"), |b| {
                 b.iter(|| land(black_box(&model), &booster.damper, DamperKind::Mr))
             });
         }

@@ -155,6 +155,53 @@ fn a_ramp_lands_as_the_sloped_plane() {
     }
 }
 
+/// The series ground's rigid support on a ramp is its sloped plane too, on
+/// both engines: Rapier solves each foot against its pad (the plane tangent
+/// to the grid where the terrain's query finds the foot), the reduced step
+/// against the same query. On a 50 cm grid and a 5 cm one, where pairing
+/// the foot with the grid itself visited (2 r / spacing)^2 = 144 triangles
+/// a step. Held as the contact ground's ramp is (measured: reduced 3e-10 m
+/// and 3e-6 kN; Rapier 6e-5 m and 0.5 kN, a foot's switch between sticking
+/// and slipping a step apart).
+#[test]
+fn the_series_ground_on_a_ramp_is_its_sloped_plane() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = Vehicle::load("booster").unwrap();
+    let rise = 8f64.to_radians().tan();
+    let mut plane = Scenario::nominal();
+    plane.slope_deg = 8.0;
+    plane.slope_azimuth_deg = 0.0;
+    plane.velocity_mps = 1.0;
+    plane.sim.duration_s = Some(1.0);
+    let series = |s: &Scenario| {
+        let model = ThreeDModel::new(&v, s, GroundModel::Series, v.ground.mu()).unwrap();
+        land(&model, &v.damper, DamperKind::Passive).1
+    };
+    for spacing in [0.5, 0.05] {
+        let mut ramp = plane.clone();
+        ramp.slope_deg = 0.0;
+        let name = format!("ramp-{spacing}.toml");
+        ramp.terrain.heightfield = Some(heightfield(dir.path(), &name, 6.0, spacing, |x, _| {
+            -rise * x
+        }));
+        for (engine, states, forces) in [
+            (EngineKind::Reduced, 1e-9, 1e-5),
+            (EngineKind::Rapier, 1e-3, 2.0),
+        ] {
+            let (mut plane, mut ramp) = (plane.clone(), ramp.clone());
+            plane.sim.engine = engine;
+            ramp.sim.engine = engine;
+            let (a, b) = (series(&plane), series(&ramp));
+            assert!(a[0].legs[2].in_contact && !a[0].legs[0].in_contact);
+            let (state, force) = largest_differences(&a, &b);
+            assert!(
+                state < states && force < forces,
+                "{engine} at {spacing} m: {state:e} m, {force:e} kN"
+            );
+        }
+    }
+}
+
 /// A rock under leg 2: leg 2 touches first, alone, and carries more than
 /// it does on flat ground (its peak ground force and strut force); the
 /// other legs touch later.

@@ -9,7 +9,7 @@
 //! once upright or tipped, most within seconds).
 
 use super::three_d::ThreeDModel;
-use super::three_d::ground::{Base, Ground};
+use super::three_d::ground::Base;
 use crate::description::EngineKind;
 
 /// One 1-DOF step: the step map's 7 ns (the study's laws); the laws
@@ -19,14 +19,11 @@ const ONE_DOF_STEP_S: f64 = 1e-8;
 /// legs: the reduced step's 8 ms and Rapier's 23 ms a 3 s landing.
 const REDUCED_STEP_S: f64 = 3e-6;
 const RAPIER_STEP_S: f64 = 8e-6;
-/// A foot's heightfield query through the grid's pyramid (both engines on
-/// the compliant grounds), per cell it looks into (a few on flat ground at
-/// any spacing, 0.6 / spacing on a 12 deg slope); and on Rapier's series
-/// ground, whose feet keep Rapier's pairs with the grid, per triangle its
-/// narrow phase meets within the foot's reach (3 min for a 3 s landing of
-/// both laws on a 1 cm grid: 0.9 us each).
+/// A foot's heightfield query through the grid's pyramid (every ground on
+/// both engines: on Rapier's series ground it places the foot's pad), per
+/// cell it looks into: a few on flat ground at any spacing, 0.6 / spacing
+/// on a 12 deg slope.
 const REDUCED_CELL_S: f64 = 1.2e-7;
-const RAPIER_TRIANGLE_S: f64 = 9e-7;
 /// Under this a run is not worth a word.
 const SAY_PAST_S: f64 = 10.0;
 
@@ -54,20 +51,11 @@ pub fn three_d(model: &ThreeDModel) -> Estimate {
     } * legs
         / 4.0;
     // A foot's query on a heightfield: the cells the pyramid descends to,
-    // as 1 / spacing at most; where Rapier's narrow phase pairs the feet
-    // with the grid (the series ground), every triangle under the foot's
-    // reach, growing as (foot radius / spacing)^2.
+    // as 1 / spacing at most.
     let query = match &model.terrain.base {
         Base::Heightfield(grid) => {
-            let spacing = grid.source.spacing_m;
             let reach = model.foot_radius_m + model.reach_m(0.0);
-            let rapier_pairs =
-                model.engine == EngineKind::Rapier && matches!(model.ground, Ground::Series(_));
-            if rapier_pairs {
-                2.0 * std::f64::consts::PI * (reach / spacing).powi(2) * RAPIER_TRIANGLE_S
-            } else {
-                (4.0 + 2.0 * reach / spacing) * REDUCED_CELL_S
-            }
+            (4.0 + 2.0 * reach / grid.source.spacing_m) * REDUCED_CELL_S
         }
         Base::Plane(_) => 0.0,
     };
@@ -126,12 +114,11 @@ pub fn duration(s: f64) -> String {
 mod tests {
     use super::*;
 
-    /// Where Rapier pairs the feet with a heightfield (the series ground)
-    /// its share grows as (foot reach / spacing)^2: halving the spacing
-    /// quadruples it. Through the pyramid (the compliant grounds, either
-    /// engine) it at most doubles.
+    /// A heightfield's share of a landing's cost at most doubles as its
+    /// spacing halves, on every ground and engine: the feet meet it through
+    /// the grid's pyramid (on Rapier's series ground, through their pads).
     #[test]
-    fn a_finer_heightfield_costs_the_square_only_on_rapiers_pairs() {
+    fn a_finer_heightfield_costs_at_most_twice_as_much() {
         use crate::description::terrain::Heightfield;
         use crate::description::{GroundModel, Scenario, Vehicle};
         use std::sync::Arc;
@@ -156,12 +143,12 @@ mod tests {
         let grid = |ground, engine, spacing| {
             grid_s(ground, engine, Some(spacing)) - grid_s(ground, engine, None)
         };
-        let series = Some(GroundModel::Series);
-        let ratio = grid(series, EngineKind::Rapier, 0.05) / grid(series, EngineKind::Rapier, 0.1);
-        assert!((ratio - 4.0).abs() < 1e-9, "{ratio}");
-        for engine in EngineKind::ALL {
-            let ratio = grid(None, engine, 0.05) / grid(None, engine, 0.1);
-            assert!(ratio > 1.0 && ratio < 2.0, "{engine}: {ratio}");
+        for (engine, ground) in EngineKind::ALL
+            .into_iter()
+            .flat_map(|e| [None, Some(GroundModel::Series)].map(|g| (e, g)))
+        {
+            let ratio = grid(ground, engine, 0.05) / grid(ground, engine, 0.1);
+            assert!(ratio > 1.0 && ratio < 2.0, "{engine} {ground:?}: {ratio}");
         }
         // The booster's 3 s landing on the plane: 3,000 steps at 8 us.
         let plane = grid_s(None, EngineKind::Rapier, None);

@@ -10,7 +10,12 @@
 //! heightfield, the rocks). On the compliant grounds (`contact`, `soil`)
 //! the ground's own law and Coulomb friction push back ([`contact`]); on
 //! the rigid `series` ground Rapier's own contact does, made stiff enough
-//! that its softness adds no spring the file does not name.
+//! that its softness adds no spring the file does not name. A heightfield
+//! is met through the terrain's own queries, whose cost does not grow with
+//! the grid's fineness as parry's manifolds' does: each foot's nearest
+//! point (`grid_contacts`; on the series ground, a pad under the foot that
+//! Rapier's contact solves: `place_pads`) and the hull's line of discs
+//! (`hull_grid_contacts`).
 //!
 //! Each step runs in named stages, as the reduced step's:
 //! 1. [`kinematics`](RapierLanding::kinematics): each strut's stroke, rate
@@ -57,6 +62,12 @@ const BACKSTOP_M: f64 = 0.05;
 /// `grid_contacts` and `hull_grid_contacts`).
 const GRID: Group = Group::GROUP_1;
 const VEHICLE: Group = Group::GROUP_2;
+
+/// The group of foot `leg` and of its pad on the series ground's grid (see
+/// [`RapierLanding::place_pads`]): legs are at most 16, so bits 3 to 18.
+fn pad_group(leg: usize) -> Group {
+    Group::from_bits_truncate(1 << (2 + leg))
+}
 
 /// How far apart along the body's axis the hull meets a heightfield (m) on
 /// the compliant grounds: one point per disc of the body this far apart.
@@ -276,7 +287,12 @@ pub struct RapierLanding<'m> {
     hull: ColliderHandle,
     feet: Vec<RigidBodyHandle>,
     foot_colliders: Vec<ColliderHandle>,
+    /// Every part of the ground: the base (the plane or the grid), the
+    /// rocks, and on the series ground's grid each foot's pad.
     grounds: Vec<ColliderHandle>,
+    /// The series ground's grid: a half-space under each foot, tangent to
+    /// the grid where the foot meets it (`place_pads`).
+    pads: Vec<ColliderHandle>,
     struts: Vec<ImpulseJointHandle>,
     /// The compliant grounds push back by their law; the rigid one through
     /// Rapier's contacts.
@@ -402,6 +418,30 @@ impl<'m> RapierLanding<'m> {
                 ),
             );
         }
+        // The series ground's rigid support on a grid: a pad under each
+        // foot, its own (`place_pads`), and the feet do not pair with the grid.
+        let padded =
+            !own_ground && matches!(model.terrain.base, super::ground::Base::Heightfield(_));
+        let pads: Vec<ColliderHandle> = (0..if padded { model.legs() } else { 0 })
+            .map(|leg| {
+                world.colliders.insert(
+                    ColliderBuilder::new(SharedShape::halfspace(Vector::Z))
+                        .friction(model.ground.mu())
+                        .restitution(0.0)
+                        .collision_groups(InteractionGroups::new(
+                            pad_group(leg),
+                            pad_group(leg),
+                            InteractionTestMode::And,
+                        )),
+                )
+            })
+            .collect();
+        let foot_groups = |leg: usize| match padded {
+            true => InteractionGroups::all()
+                .with_memberships(VEHICLE | pad_group(leg))
+                .with_filter(Group::ALL - GRID),
+            false => vehicle_groups,
+        };
         let foot_inertia = 0.4 * model.foot_mass_kg * model.foot_radius_m.powi(2);
         let mut feet = Vec::new();
         let mut foot_colliders = Vec::new();
@@ -428,7 +468,7 @@ impl<'m> RapierLanding<'m> {
                         .friction(model.ground.mu())
                         .restitution(0.0)
                         .solver_groups(solver)
-                        .collision_groups(vehicle_groups),
+                        .collision_groups(foot_groups(feet.len())),
                     foot,
                     &mut world.bodies,
                 ),
@@ -449,6 +489,11 @@ impl<'m> RapierLanding<'m> {
             struts.push(world.impulse_joints.insert(body, foot, joint, true));
             feet.push(foot);
         }
+        if let super::ground::Base::Heightfield(grid) = &model.terrain.base {
+            for (pad, foot) in pads.iter().zip(&feet) {
+                place_pad(&mut world, *pad, grid, model, *foot);
+            }
+        }
         // A step of no length applies the changes and finds the contacts
         // of the touchdown pose.
         let h = world.integration_parameters.dt;
@@ -463,7 +508,8 @@ impl<'m> RapierLanding<'m> {
             hull,
             feet,
             foot_colliders,
-            grounds,
+            grounds: grounds.iter().chain(&pads).copied().collect(),
+            pads,
             struts,
             own_ground,
             devices: vec![Device::Viscous; n],
@@ -671,33 +717,26 @@ impl<'m> RapierLanding<'m> {
         }
     }
 
-    /// Each foot's contact with a heightfield from the terrain's own
-    /// nearest-point query (the grid's min/max pyramid, as the reduced step
-    /// has it), where Rapier's pairs do not give a sound one. On the
-    /// compliant grounds the feet are not paired with the grid at all:
+    /// Each foot's contact with a heightfield on the compliant grounds, from
+    /// the terrain's own nearest-point query (the grid's min/max pyramid, as
+    /// the reduced step has it): the feet are not paired with the grid, as
     /// parry's ball-heightfield manifold visits every triangle under the
     /// foot's box, (2 r / spacing)^2 of them, so a fine grid cost seconds a
     /// simulated second; the query's cost does not grow so. The series
-    /// ground keeps Rapier's pairs (its rigid support is Rapier's contact),
-    /// and a foot there sunk deeper than its radius (its centre under the
-    /// triangles, where a ball-triangle contact turns over or is not found)
-    /// gets the query's contact, which looks as far as the ground above it.
+    /// ground's feet meet the grid through their pads instead (its rigid
+    /// support is Rapier's contact: `place_pads`), placed by the same query.
     fn grid_contacts(&mut self, before: &mut Vec<PointMemory>) {
         let m = self.model;
         let super::ground::Base::Heightfield(grid) = &m.terrain.base else {
             return;
         };
+        if !self.own_ground {
+            return;
+        }
         let ground = self.grounds[0];
         for i in 0..self.kin.len() {
             let foot = self.kin[i].foot;
-            // memory[j] is points[j]'s: it names the point's ground.
-            let held = (0..self.points.len())
-                .find(|&j| self.points[j].leg == Some(i) && self.memory[j].key.ground == ground);
-            let sound = held.is_some_and(|j| {
-                let p = &self.points[j];
-                p.depth < m.foot_radius_m && p.normal.z > 0.0
-            });
-            if sound || !grid.covers(foot) {
+            if !grid.covers(foot) {
                 continue;
             }
             let reach = m.reach_m(self.world.bodies[self.feet[i]].linvel().length());
@@ -709,26 +748,20 @@ impl<'m> RapierLanding<'m> {
                 Footpad::Ball => foot,
                 Footpad::Rigid => touch.point,
             };
-            let point = GroundPoint::found(
+            let key = PointKey {
+                vehicle: self.foot_colliders[i],
+                ground,
+                feature: (0, 0),
+            };
+            self.memory.push(PointMemory::recalled(before, key));
+            self.points.push(GroundPoint::found(
                 &self.world.bodies[self.feet[i]],
                 self.feet[i],
                 Some(i),
                 (touch.point, friction_point),
                 touch.normal,
                 touch.depth,
-            );
-            match held {
-                Some(j) => self.points[j] = point,
-                None => {
-                    let key = PointKey {
-                        vehicle: self.foot_colliders[i],
-                        ground,
-                        feature: (0, 0),
-                    };
-                    self.memory.push(PointMemory::recalled(before, key));
-                    self.points.push(point);
-                }
-            }
+            ));
         }
     }
 
@@ -791,6 +824,25 @@ impl<'m> RapierLanding<'m> {
                 normal,
                 depth,
             ));
+        }
+    }
+
+    /// The series ground's grid meets each foot through the foot's own pad:
+    /// a half-space tangent to the grid at the point the terrain's query
+    /// finds nearest the foot, placed before each Rapier step, so that
+    /// Rapier's contact solves the foot against a plane. A ball meets the
+    /// ground at its nearest point with the normal through its centre,
+    /// which is the pad's, so the contact is the grid's own; paired with
+    /// the grid itself, parry's ball-heightfield manifold visits every
+    /// triangle under the foot's box, (2 r / spacing)^2 of them (a 2 s
+    /// landing: 33 s on a 2 cm grid, 0.17 s on a 25 cm one). One contact
+    /// a foot, its deepest, as on the compliant grounds.
+    fn place_pads(&mut self) {
+        let super::ground::Base::Heightfield(grid) = &self.model.terrain.base else {
+            return;
+        };
+        for (pad, foot) in self.pads.iter().zip(&self.feet) {
+            place_pad(&mut self.world, *pad, grid, self.model, *foot);
         }
     }
 
@@ -1302,6 +1354,31 @@ impl<'m> RapierLanding<'m> {
     }
 }
 
+/// Foot `foot`'s pad: tangent to the grid where the foot meets it, if the
+/// ground is within the foot's reach; else far under the foot.
+fn place_pad(
+    world: &mut PhysicsWorld,
+    pad: ColliderHandle,
+    grid: &super::ground::HeightMap,
+    m: &ThreeDModel,
+    foot: RigidBodyHandle,
+) {
+    let body = &world.bodies[foot];
+    let (centre, reach) = (body.translation(), m.reach_m(body.linvel().length()));
+    let touch = grid
+        .covers(centre)
+        .then(|| grid.touch(centre, m.foot_radius_m, reach))
+        .filter(|t| t.depth > -reach);
+    let pose = match touch {
+        Some(t) => Pose::from_parts(
+            t.point + t.normal * t.depth,
+            Rotation::from_rotation_arc(Vector::Z, t.normal),
+        ),
+        None => Pose::from_translation(centre - Vector::Z * (m.foot_radius_m + 2.0 * reach)),
+    };
+    world.colliders[pad].set_position(pose);
+}
+
 impl Engine for RapierLanding<'_> {
     const HULL_CONTACT: bool = true;
 
@@ -1336,6 +1413,7 @@ impl Engine for RapierLanding<'_> {
         for (v, f) in self.foot_start_velocity.iter_mut().zip(&self.feet) {
             *v = self.world.bodies[*f].linvel();
         }
+        self.place_pads();
         self.world.step();
         self.book(h);
         self.find_contacts();
