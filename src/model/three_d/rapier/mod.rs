@@ -320,6 +320,9 @@ pub struct RapierLanding<'m> {
     applied: Vec<(Option<usize>, f64, Vector)>,
     /// Each foot's velocity at the step's start (m/s).
     foot_start_velocity: Vec<Vector>,
+    /// The body's centre of mass, velocity and spin at the step's start,
+    /// for the rigid ground's work on the hull.
+    body_start: (Vector, Vector, Vector),
     /// Stage 3's workspaces: the struts' steps and, between its sweeps,
     /// each strut's change of push and of the ground's push across it.
     strut_steps: Vec<StrutStep>,
@@ -372,13 +375,15 @@ impl<'m> RapierLanding<'m> {
         // On the compliant grounds the vehicle meets a heightfield through
         // the terrain's query, not Rapier's pairs (`grid_contacts`,
         // `hull_grid_contacts`); the series ground's rigid support is
-        // Rapier's contact, so there the vehicle keeps them.
+        // Rapier's contact, so there the hull keeps them (the feet meet
+        // their pads). Only a foot is in its pad's group: a pad is a
+        // half-space, and under a foot in the air it is nowhere the ground is.
         let vehicle_groups = if own_ground {
             InteractionGroups::all()
                 .with_memberships(VEHICLE)
                 .with_filter(Group::ALL - GRID)
         } else {
-            InteractionGroups::all()
+            InteractionGroups::all().with_memberships(VEHICLE)
         };
         // parry's cylinder stands on its y axis: turned onto the body's z,
         // its base on the hip plane.
@@ -527,6 +532,7 @@ impl<'m> RapierLanding<'m> {
             strut_steps: Vec::with_capacity(n),
             changes: Vec::with_capacity(n),
             foot_start_velocity: vec![Vector::ZERO; n],
+            body_start: (Vector::ZERO, Vector::ZERO, Vector::ZERO),
             applied: Vec::new(),
             t_s: 0.0,
             ground_before: vec![Vector::ZERO; n],
@@ -1230,6 +1236,7 @@ impl<'m> RapierLanding<'m> {
                     pair.collider1
                 };
                 let leg = self.foot_colliders.iter().position(|c| *c == vehicle);
+                let hull_pose = *self.world.colliders[vehicle].position();
                 for manifold in &contacts.manifolds {
                     let n = manifold.data.normal;
                     let sign = if pair.collider1 == ground { 1.0 } else { -1.0 };
@@ -1242,7 +1249,24 @@ impl<'m> RapierLanding<'m> {
                             l.in_contact |= normal > 0.0;
                             l.ground_normal = Some(n * sign);
                         }
-                        None => self.hull_normal_n += normal,
+                        None => {
+                            self.hull_normal_n += normal;
+                            // The hull's work from its contacts' impulses
+                            // (normal, and friction's in the world frame),
+                            // at each point's mean velocity over the step.
+                            let (com, v, w) = self.body_start;
+                            let body = &self.world.bodies[self.body];
+                            for c in &manifold.points {
+                                let on_hull = if sign > 0.0 { c.local_p2 } else { c.local_p1 };
+                                let p = hull_pose.transform_point(on_hull);
+                                let start = v + w.cross(p - com);
+                                let mid = 0.5 * (start + body.velocity_at_point(p));
+                                let push = n * (sign * c.data.impulse);
+                                let rub = c.data.warmstart_tangent_world * -sign;
+                                self.audit.ground_j -= push.dot(mid);
+                                self.audit.friction_j -= rub.dot(mid);
+                            }
+                        }
                     }
                 }
             }
@@ -1410,6 +1434,8 @@ impl Engine for RapierLanding<'_> {
             self.world.bodies[self.body].add_force(push.at(self.t_s), false);
         }
         self.t_s += h;
+        let body = self.body();
+        self.body_start = (body.center_of_mass(), body.linvel(), body.angvel());
         for (v, f) in self.foot_start_velocity.iter_mut().zip(&self.feet) {
             *v = self.world.bodies[*f].linvel();
         }
