@@ -115,19 +115,6 @@ fn a_flat_heightfield_lands_as_flat_ground() {
 /// and in closed form on the other).
 #[test]
 fn a_ramp_lands_as_the_sloped_plane() {
-    let dir = tempfile::tempdir().unwrap();
-    let rise = 8f64.to_radians().tan();
-    let mut plane = Scenario::nominal();
-    plane.slope_deg = 8.0;
-    plane.slope_azimuth_deg = 0.0;
-    plane.velocity_mps = 1.0;
-    plane.sim.duration_s = Some(1.0);
-    let mut ramp = plane.clone();
-    ramp.slope_deg = 0.0;
-    ramp.slope_azimuth_deg = 0.0;
-    ramp.terrain.heightfield = Some(heightfield(dir.path(), "ramp.toml", 8.0, 0.5, |x, _| {
-        -rise * x
-    }));
     // Forces to a newton's thousandth: at the sample a foot goes from
     // slipping to sticking, the friction solve settles within its
     // tolerance, in another order of rounding. On Rapier (parry's
@@ -135,24 +122,7 @@ fn a_ramp_lands_as_the_sloped_plane() {
     // same geometry, rounded in other frames) the same until a foot's
     // switch between sticking and slipping falls a step apart; held to
     // 1e-3 m and 2 kN: measured 7e-5 m and 0.9 kN.
-    for (engine, states, forces) in [
-        (EngineKind::Reduced, 1e-9, 1e-6),
-        (EngineKind::Rapier, 1e-3, 2.0),
-    ] {
-        let (mut plane, mut ramp) = (plane.clone(), ramp.clone());
-        plane.sim.engine = engine;
-        ramp.sim.engine = engine;
-        let (_, a) = booster_landing(&plane, DamperKind::Passive);
-        let (_, b) = booster_landing(&ramp, DamperKind::Passive);
-        // The uphill leg touches first on both, and the landing goes somewhere.
-        assert!(a[0].legs[2].in_contact && !a[0].legs[0].in_contact);
-        assert!(a.last().unwrap().tilt_deg() > 1.0);
-        let (state, force) = largest_differences(&a, &b);
-        assert!(
-            state < states && force < forces,
-            "{engine}: {state:e} m, {force:e} kN"
-        );
-    }
+    ramp_against_plane(None, (8.0, 0.5), 1e-6);
 }
 
 /// The series ground's rigid support on a ramp is its sloped plane too, on
@@ -165,6 +135,16 @@ fn a_ramp_lands_as_the_sloped_plane() {
 /// and slipping a step apart).
 #[test]
 fn the_series_ground_on_a_ramp_is_its_sloped_plane() {
+    for spacing in [0.5, 0.05] {
+        ramp_against_plane(Some(GroundModel::Series), (6.0, spacing), 1e-5);
+    }
+}
+
+/// The booster at 1 m/s on an 8 degree ramp of `half` metres either way at
+/// `spacing`, against the sloped plane, on `ground` (the vehicle's if
+/// none), over 1 s on both engines: every state to 1e-9 m and force to
+/// `reduced_kn` on the reduced step, to 1e-3 m and 2 kN on Rapier.
+fn ramp_against_plane(ground: Option<GroundModel>, (half, spacing): (f64, f64), reduced_kn: f64) {
     let dir = tempfile::tempdir().unwrap();
     let v = Vehicle::load("booster").unwrap();
     let rise = 8f64.to_radians().tan();
@@ -173,32 +153,38 @@ fn the_series_ground_on_a_ramp_is_its_sloped_plane() {
     plane.slope_azimuth_deg = 0.0;
     plane.velocity_mps = 1.0;
     plane.sim.duration_s = Some(1.0);
-    let series = |s: &Scenario| {
-        let model = ThreeDModel::new(&v, s, GroundModel::Series, v.ground.mu()).unwrap();
+    let mut ramp = plane.clone();
+    ramp.slope_deg = 0.0;
+    ramp.terrain.heightfield = Some(heightfield(
+        dir.path(),
+        "ramp.toml",
+        half,
+        spacing,
+        |x, _| -rise * x,
+    ));
+    let landing = |s: &Scenario| {
+        let model = match ground {
+            Some(g) => ThreeDModel::new(&v, s, g, v.ground.mu()).unwrap(),
+            None => ThreeDModel::resolved(&v, s).unwrap(),
+        };
         land(&model, &v.damper, DamperKind::Passive).1
     };
-    for spacing in [0.5, 0.05] {
-        let mut ramp = plane.clone();
-        ramp.slope_deg = 0.0;
-        let name = format!("ramp-{spacing}.toml");
-        ramp.terrain.heightfield = Some(heightfield(dir.path(), &name, 6.0, spacing, |x, _| {
-            -rise * x
-        }));
-        for (engine, states, forces) in [
-            (EngineKind::Reduced, 1e-9, 1e-5),
-            (EngineKind::Rapier, 1e-3, 2.0),
-        ] {
-            let (mut plane, mut ramp) = (plane.clone(), ramp.clone());
-            plane.sim.engine = engine;
-            ramp.sim.engine = engine;
-            let (a, b) = (series(&plane), series(&ramp));
-            assert!(a[0].legs[2].in_contact && !a[0].legs[0].in_contact);
-            let (state, force) = largest_differences(&a, &b);
-            assert!(
-                state < states && force < forces,
-                "{engine} at {spacing} m: {state:e} m, {force:e} kN"
-            );
-        }
+    for (engine, states, forces) in [
+        (EngineKind::Reduced, 1e-9, reduced_kn),
+        (EngineKind::Rapier, 1e-3, 2.0),
+    ] {
+        let (mut plane, mut ramp) = (plane.clone(), ramp.clone());
+        plane.sim.engine = engine;
+        ramp.sim.engine = engine;
+        let (a, b) = (landing(&plane), landing(&ramp));
+        // The uphill leg touches first on both, and the landing goes somewhere.
+        assert!(a[0].legs[2].in_contact && !a[0].legs[0].in_contact);
+        assert!(a.last().unwrap().tilt_deg() > 1.0);
+        let (state, force) = largest_differences(&a, &b);
+        assert!(
+            state < states && force < forces,
+            "{engine} at {spacing} m: {state:e} m, {force:e} kN"
+        );
     }
 }
 
