@@ -252,8 +252,8 @@ fn the_hull_meets_every_grid_as_one_contact() {
 /// impulses (normal and friction, at each point's mean velocity over the
 /// step): the books close within 1% (measured 0.36% and 0.04% on the
 /// plane, 0.22% and 0.24% on a flat 50 cm grid; unbooked, 58 to 69%). On
-/// the grid the feet meet their pads and the hull the grid itself, at the
-/// same sample as on the plane (a pad in the hull's group met it early).
+/// the grid the feet meet their pads and the hull the grid, at the same
+/// sample as on the plane (a pad in the hull's group met it early).
 #[test]
 fn the_rigid_ground_books_its_work_on_the_hull() {
     let dir = tempfile::tempdir().unwrap();
@@ -285,6 +285,31 @@ fn the_rigid_ground_books_its_work_on_the_hull() {
         touched[2..],
         "the hull met the grid as it met the plane"
     );
+    // Finer than the shipped grids' 25 cm, the hull meets a copy sampled at
+    // 25 cm (a 6 s tip-over on 10 cm: 26 s, now 3.6 s): the same landing
+    // as on a 25 cm grid of the same ground, to the bit.
+    let hull = |spacing: f64| {
+        let mut s = plane.clone();
+        let name = format!("flat-{spacing}.toml");
+        s.terrain.heightfield = Some(common::heightfield(
+            dir.path(),
+            &name,
+            20.0,
+            spacing,
+            |_, _| 0.0,
+        ));
+        let model = ThreeDModel::new(&v, &s, GroundModel::Series, v.ground.mu()).unwrap();
+        let veh = land(&model, &v.damper, DamperKind::Passive)
+            .0
+            .vehicle
+            .unwrap();
+        (
+            veh.hull_contact_s.unwrap(),
+            veh.hull_peak_force_n.unwrap(),
+            veh.final_tilt_deg,
+        )
+    };
+    assert_eq!(hull(0.1), hull(0.25));
 }
 
 /// Tipped over, the booster lies on the ground in Rapier: tilted 40 deg it

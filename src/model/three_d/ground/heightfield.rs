@@ -13,7 +13,12 @@ use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query::{PointProjection, PointQuery};
 use parry3d_f64::shape::{HeightField, SharedShape};
 use parry3d_f64::utils::Array2;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
+
+/// The spacing the body's hull meets a finer grid at on the rigid ground
+/// (m): a copy of the same surface sampled this coarse (see
+/// [`HeightMap::hull_shape`]); the shipped grids' own.
+pub const HULL_SPACING_M: f64 = 0.25;
 
 /// A heightfield in the world frame (z up).
 #[derive(Debug, Clone)]
@@ -30,6 +35,8 @@ pub struct HeightMap {
     /// The grid's heights, least and most, over blocks of 2^k cells: what
     /// lets a foot's query skip every block out of its reach.
     pyramid: Arc<Pyramid>,
+    /// The grid sampled at [`HULL_SPACING_M`] for the hull, made once.
+    hull: Arc<OnceLock<Arc<HeightField>>>,
 }
 
 /// Least and most height over blocks of cells, level k's blocks 2^k cells
@@ -150,6 +157,7 @@ impl HeightMap {
             centre,
             extent,
             source,
+            hull: Arc::default(),
         }
     }
 
@@ -226,6 +234,37 @@ impl HeightMap {
         ));
         let at = Vector::new(self.centre[0], self.centre[1], 0.0);
         (SharedShape(self.field.clone()), Pose::from_parts(at, turn))
+    }
+
+    /// The grid as the body's hull meets it through an engine's collision
+    /// pipeline: where the grid is finer than [`HULL_SPACING_M`], the same
+    /// surface sampled that coarse over the same extent (its points on the
+    /// fine grid's triangles, so a plane or a ramp is the same plane).
+    /// parry's cylinder-heightfield manifold visits every triangle under the
+    /// hull's box, a lying booster's 12 m by 4 m or more: a 6 s tip-over on
+    /// the rigid ground took 24 s on a 10 cm grid. Relief finer than the
+    /// shipped grids' 25 cm under a hull metres across is not what holds it.
+    pub fn hull_shape(&self) -> (SharedShape, Pose) {
+        let (shape, at) = self.shape();
+        if self.source.spacing_m >= HULL_SPACING_M {
+            return (shape, at);
+        }
+        let field = self.hull.get_or_init(|| {
+            let [x0, x1, y0, y1] = self.extent;
+            let points = |from: f64, to: f64| ((to - from) / HULL_SPACING_M).ceil() as usize + 1;
+            let (nx, ny) = (points(x0, x1), points(y0, y1));
+            let at = |from: f64, to: f64, n: usize, k: usize| {
+                (from + (to - from) * k as f64 / (n - 1) as f64).clamp(from, to)
+            };
+            // Laid out as `new` lays out the file's: rows of x, one per y.
+            let heights = (0..ny)
+                .flat_map(|j| (0..nx).map(move |i| (at(x0, x1, nx, i), at(y0, y1, ny, j))))
+                .map(|(x, y)| self.height_at(x, y).expect("a point of the grid"))
+                .collect();
+            let scale = Vector::new(y1 - y0, 1.0, x1 - x0);
+            Arc::new(HeightField::new(Array2::new(nx, ny, heights), scale))
+        });
+        (SharedShape(field.clone()), at)
     }
 
     fn local(&self, p: Vector) -> Vector {

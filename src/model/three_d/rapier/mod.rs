@@ -403,7 +403,13 @@ impl<'m> RapierLanding<'m> {
         );
         let ground_body = world.bodies.insert(RigidBodyBuilder::fixed());
         let mut grounds = Vec::new();
-        for (shape, at) in model.terrain.shapes() {
+        let mut shapes = model.terrain.shapes();
+        if let (false, super::ground::Base::Heightfield(grid)) = (own_ground, &model.terrain.base) {
+            // Only the hull pairs with the grid on the rigid ground (the feet
+            // meet their pads), through a copy no finer than the shipped grids.
+            shapes[0] = grid.hull_shape();
+        }
+        for (shape, at) in shapes {
             // The first shape is the base: a heightfield's is in its group.
             let groups = match (grounds.is_empty(), &model.terrain.base) {
                 (true, super::ground::Base::Heightfield(_)) => {
