@@ -197,6 +197,20 @@ fn a_foot_at_rest_sinks_its_load_over_the_ground_stiffness() {
     }
 }
 
+/// The booster tilted 40 deg on Rapier for 4 s, long enough to tip and
+/// lie on its hull: on the plane, or with `grid` a flat heightfield of that
+/// spacing 40 m across, written in `dir`.
+fn tipped_over(dir: &std::path::Path, grid: Option<f64>) -> Scenario {
+    let mut s = rapier(Scenario::nominal());
+    s.tilt_deg = 40.0;
+    s.sim.duration_s = Some(4.0);
+    if let Some(spacing) = grid {
+        let name = format!("flat-{spacing}.toml");
+        s.terrain.heightfield = Some(common::heightfield(dir, &name, 20.0, spacing, |_, _| 0.0));
+    }
+    s
+}
+
 /// The hull meets a heightfield as one contact whatever the grid: the
 /// booster tipped 40 deg onto flat grids of 50, 25 and 10 cm (the hull's
 /// points found along its length, a point per disc of the body) meets
@@ -210,9 +224,6 @@ fn a_foot_at_rest_sinks_its_load_over_the_ground_stiffness() {
 fn the_hull_meets_every_grid_as_one_contact() {
     let dir = tempfile::tempdir().unwrap();
     let v = booster(4);
-    let mut plane = rapier(Scenario::nominal());
-    plane.tilt_deg = 40.0;
-    plane.sim.duration_s = Some(4.0);
     let hull = |s: &Scenario| {
         let model = ThreeDModel::resolved(&v, s).unwrap();
         let (run, frames) = land(&model, &v.damper, DamperKind::Passive);
@@ -224,19 +235,10 @@ fn the_hull_meets_every_grid_as_one_contact() {
             frames.len(),
         )
     };
-    let (touched, peak, samples) = hull(&plane);
+    let (touched, peak, samples) = hull(&tipped_over(dir.path(), None));
     let mut grids = Vec::new();
     for spacing in [0.5, 0.25, 0.1] {
-        let mut s = plane.clone();
-        let name = format!("flat-{spacing}.toml");
-        s.terrain.heightfield = Some(common::heightfield(
-            dir.path(),
-            &name,
-            20.0,
-            spacing,
-            |_, _| 0.0,
-        ));
-        let (t, p, n) = hull(&s);
+        let (t, p, n) = hull(&tipped_over(dir.path(), Some(spacing)));
         assert_eq!((t, n), (touched, samples), "{spacing} m");
         assert!(
             rel(p, peak) < 0.10,
@@ -258,20 +260,10 @@ fn the_hull_meets_every_grid_as_one_contact() {
 fn the_rigid_ground_books_its_work_on_the_hull() {
     let dir = tempfile::tempdir().unwrap();
     let v = booster(4);
-    let mut plane = rapier(Scenario::nominal());
-    plane.tilt_deg = 40.0;
-    plane.sim.duration_s = Some(4.0);
-    let mut grid = plane.clone();
-    grid.terrain.heightfield = Some(common::heightfield(
-        dir.path(),
-        "flat.toml",
-        20.0,
-        0.5,
-        |_, _| 0.0,
-    ));
     let mut touched = Vec::new();
-    for s in [&plane, &grid] {
-        let model = ThreeDModel::new(&v, s, GroundModel::Series, v.ground.mu()).unwrap();
+    for grid in [None, Some(0.5)] {
+        let s = tipped_over(dir.path(), grid);
+        let model = ThreeDModel::new(&v, &s, GroundModel::Series, v.ground.mu()).unwrap();
         for kind in [DamperKind::Passive, DamperKind::Mr] {
             let (run, _) = land(&model, &v.damper, kind);
             assert!(run.problems().is_empty(), "{kind:?}: {:?}", run.problems());
@@ -289,15 +281,7 @@ fn the_rigid_ground_books_its_work_on_the_hull() {
     // 25 cm (a 6 s tip-over on 10 cm: 26 s, now 3.6 s): the same landing
     // as on a 25 cm grid of the same ground, to the bit.
     let hull = |spacing: f64| {
-        let mut s = plane.clone();
-        let name = format!("flat-{spacing}.toml");
-        s.terrain.heightfield = Some(common::heightfield(
-            dir.path(),
-            &name,
-            20.0,
-            spacing,
-            |_, _| 0.0,
-        ));
+        let s = tipped_over(dir.path(), Some(spacing));
         let model = ThreeDModel::new(&v, &s, GroundModel::Series, v.ground.mu()).unwrap();
         let veh = land(&model, &v.damper, DamperKind::Passive)
             .0

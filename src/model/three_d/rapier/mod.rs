@@ -64,7 +64,7 @@ const GRID: Group = Group::GROUP_1;
 const VEHICLE: Group = Group::GROUP_2;
 
 /// The group of foot `leg` and of its pad on the series ground's grid (see
-/// [`RapierLanding::place_pads`]): legs are at most 16, so bits 3 to 18.
+/// [`place_pads`]): legs are at most 16, so bits 3 to 18.
 fn pad_group(leg: usize) -> Group {
     Group::from_bits_truncate(1 << (2 + leg))
 }
@@ -500,11 +500,7 @@ impl<'m> RapierLanding<'m> {
             struts.push(world.impulse_joints.insert(body, foot, joint, true));
             feet.push(foot);
         }
-        if let super::ground::Base::Heightfield(grid) = &model.terrain.base {
-            for (pad, foot) in pads.iter().zip(&feet) {
-                place_pad(&mut world, *pad, grid, model, *foot);
-            }
-        }
+        place_pads(&mut world, &pads, &feet, model);
         // A step of no length applies the changes and finds the contacts
         // of the touchdown pose.
         let h = world.integration_parameters.dt;
@@ -839,25 +835,6 @@ impl<'m> RapierLanding<'m> {
         }
     }
 
-    /// The series ground's grid meets each foot through the foot's own pad:
-    /// a half-space tangent to the grid at the point the terrain's query
-    /// finds nearest the foot, placed before each Rapier step, so that
-    /// Rapier's contact solves the foot against a plane. A ball meets the
-    /// ground at its nearest point with the normal through its centre,
-    /// which is the pad's, so the contact is the grid's own; paired with
-    /// the grid itself, parry's ball-heightfield manifold visits every
-    /// triangle under the foot's box, (2 r / spacing)^2 of them (a 2 s
-    /// landing: 33 s on a 2 cm grid, 0.17 s on a 25 cm one). One contact
-    /// a foot, its deepest, as on the compliant grounds.
-    fn place_pads(&mut self) {
-        let super::ground::Base::Heightfield(grid) = &self.model.terrain.base else {
-            return;
-        };
-        for (pad, foot) in self.pads.iter().zip(&self.feet) {
-            place_pad(&mut self.world, *pad, grid, self.model, *foot);
-        }
-    }
-
     /// The lightest mass the friction element at a point moves, along the
     /// worst tangent (kg): a foot moves alone along its strut's share of
     /// the ground plane; across the strut it moves the body, which turns
@@ -898,32 +875,25 @@ impl<'m> RapierLanding<'m> {
         // at the deepest depth and the depth-weighted rate, acting at the
         // points' depth-weighted centre, whatever the grid; a point coming
         // in at depth 0 takes no share, so it is continuous as points come
-        // and go. (spring share, damping share) of each point:
-        let hull_in = |j: usize| self.points[j].leg.is_none() && self.points[j].depth > 0.0;
-        let depths: Vec<(f64, f64, f64)> = (self.grounds.iter())
-            .map(|&ground| {
-                (0..self.points.len())
-                    .filter(|&j| hull_in(j) && self.memory[j].key.ground == ground)
-                    .map(|j| self.points[j].depth)
-                    .fold((0.0, 0.0, 0.0), |(deepest, sum, squares), d| {
-                        (f64::max(deepest, d), sum + d, squares + d * d)
-                    })
-            })
-            .collect();
-        let hull_shares: Vec<(f64, f64)> = (0..self.points.len())
-            .map(|j| {
-                let ground = self.memory[j].key.ground;
-                match self.grounds.iter().position(|&g| g == ground) {
-                    Some(at) if hull_in(j) => {
-                        let (deepest, sum, squares) = depths[at];
-                        let d = self.points[j].depth;
-                        (d * deepest / squares, d / sum)
-                    }
-                    _ => (1.0, 1.0),
+        // and go. Per part of the ground the hull is in: (its handle, the
+        // deepest, the sum and the sum of squares of the depths); empty,
+        // and unallocated, while the hull is clear.
+        let mut hull_depths: Vec<(ColliderHandle, f64, f64, f64)> = Vec::new();
+        for (p, memory) in self.points.iter().zip(&self.memory) {
+            if p.leg.is_some() || p.depth <= 0.0 {
+                continue;
+            }
+            let d = p.depth;
+            match hull_depths.iter_mut().find(|g| g.0 == memory.key.ground) {
+                Some((_, deepest, sum, squares)) => {
+                    *deepest = f64::max(*deepest, d);
+                    *sum += d;
+                    *squares += d * d;
                 }
-            })
-            .collect();
-        for (j, &(spring, damping)) in hull_shares.iter().enumerate() {
+                None => hull_depths.push((memory.key.ground, f64::max(0.0, d), d, d * d)),
+            }
+        }
+        for j in 0..self.points.len() {
             let p = self.points[j];
             // In the ground by the step's end: a foot solved with its strut
             // meets the ground within the step it reaches it in.
@@ -947,6 +917,13 @@ impl<'m> RapierLanding<'m> {
                 // the ground: the ground's damping, sized for a foot, is
                 // past what an explicit force holds on the body's swing.
                 None if d > 0.0 => {
+                    let (spring, damping) = hull_depths
+                        .iter()
+                        .filter(|_| p.depth > 0.0)
+                        .find(|g| g.0 == self.memory[j].key.ground)
+                        .map_or((1.0, 1.0), |&(_, deepest, sum, squares)| {
+                            (p.depth * deepest / squares, p.depth / sum)
+                        });
                     let r = p.point - com;
                     let turn = r.cross(p.normal);
                     let give =
@@ -1384,29 +1361,43 @@ impl<'m> RapierLanding<'m> {
     }
 }
 
-/// Foot `foot`'s pad: tangent to the grid where the foot meets it, if the
-/// ground is within the foot's reach; else far under the foot.
-fn place_pad(
+/// The series ground's grid meets each foot through the foot's own pad:
+/// a half-space tangent to the grid at the point the terrain's query
+/// finds nearest the foot, placed before each Rapier step, so that
+/// Rapier's contact solves the foot against a plane. A ball meets the
+/// ground at its nearest point with the normal through its centre,
+/// which is the pad's, so the contact is the grid's own; paired with
+/// the grid itself, parry's ball-heightfield manifold visits every
+/// triangle under the foot's box, (2 r / spacing)^2 of them (a 2 s
+/// landing: 33 s on a 2 cm grid, 0.17 s on a 25 cm one). One contact
+/// a foot, its deepest, as on the compliant grounds.
+fn place_pads(
     world: &mut PhysicsWorld,
-    pad: ColliderHandle,
-    grid: &super::ground::HeightMap,
+    pads: &[ColliderHandle],
+    feet: &[RigidBodyHandle],
     m: &ThreeDModel,
-    foot: RigidBodyHandle,
 ) {
-    let body = &world.bodies[foot];
-    let (centre, reach) = (body.translation(), m.reach_m(body.linvel().length()));
-    let touch = grid
-        .covers(centre)
-        .then(|| grid.touch(centre, m.foot_radius_m, reach))
-        .filter(|t| t.depth > -reach);
-    let pose = match touch {
-        Some(t) => Pose::from_parts(
-            t.point + t.normal * t.depth,
-            Rotation::from_rotation_arc(Vector::Z, t.normal),
-        ),
-        None => Pose::from_translation(centre - Vector::Z * (m.foot_radius_m + 2.0 * reach)),
+    let super::ground::Base::Heightfield(grid) = &m.terrain.base else {
+        return;
     };
-    world.colliders[pad].set_position(pose);
+    for (&pad, &foot) in pads.iter().zip(feet) {
+        let body = &world.bodies[foot];
+        let (centre, reach) = (body.translation(), m.reach_m(body.linvel().length()));
+        let touch = grid
+            .covers(centre)
+            .then(|| grid.touch(centre, m.foot_radius_m, reach))
+            .filter(|t| t.depth > -reach);
+        // Tangent to the grid where the foot meets it, if the ground is
+        // within the foot's reach; else far under the foot.
+        let pose = match touch {
+            Some(t) => Pose::from_parts(
+                t.point + t.normal * t.depth,
+                Rotation::from_rotation_arc(Vector::Z, t.normal),
+            ),
+            None => Pose::from_translation(centre - Vector::Z * (m.foot_radius_m + 2.0 * reach)),
+        };
+        world.colliders[pad].set_position(pose);
+    }
 }
 
 impl Engine for RapierLanding<'_> {
@@ -1445,7 +1436,7 @@ impl Engine for RapierLanding<'_> {
         for (v, f) in self.foot_start_velocity.iter_mut().zip(&self.feet) {
             *v = self.world.bodies[*f].linvel();
         }
-        self.place_pads();
+        place_pads(&mut self.world, &self.pads, &self.feet, self.model);
         self.world.step();
         self.book(h);
         self.find_contacts();
