@@ -441,6 +441,63 @@ fn the_engines_agree_leg_by_leg() {
     }
 }
 
+/// A booster tipping onto its downhill leg on the rigid 8 deg slope (the
+/// series ground), on both engines: the strut stops at its limit, and the
+/// uphill struts, rising with the body to full extension, lift their feet
+/// with them. Two faults this holds: the reduced step let the stop go in
+/// its frictionless pass and never took it back once friction held the
+/// foot (the strut ran 8 cm through it at 0.47 m/s); Rapier's held the foot
+/// on the ground as the top stop pulled it, so the stop took the body's
+/// swing on a 50 kg foot (275 m/s up the strut, the MR damper booking 2.3
+/// MJ against the stop's -2.2 MJ). The engines' damper work agrees within
+/// 2%, and no stop gives back more than 0.2% of the landing's energy.
+#[test]
+fn a_strut_stops_at_its_limit_and_lifts_its_foot_at_full_extension() {
+    let v = booster(4);
+    let mut s = Scenario::nominal();
+    s.slope_deg = 8.0;
+    s.ground_model = Some(GroundModel::Series);
+    let limit = ThreeDModel::resolved(&v, &s).unwrap().stroke_limit_m;
+    for kind in [DamperKind::Passive, DamperKind::Mr] {
+        let mut books = Vec::new();
+        for engine in [EngineKind::Rapier, EngineKind::Reduced] {
+            let mut on = s.clone();
+            on.sim.engine = engine;
+            let model = ThreeDModel::resolved(&v, &on).unwrap();
+            let (run, frames) = land(&model, &v.damper, kind);
+            let context = format!("{kind:?} on {engine:?}");
+            assert!(run.tipped_over().unwrap(), "{context}: it tips");
+            for (i, leg) in run.legs.iter().enumerate() {
+                assert!(
+                    leg.max_stroke_m <= limit + touchdown::metrics::END_STOP_REACH_M,
+                    "{context} leg {i}: stroke {} m past the {limit} m stop",
+                    leg.max_stroke_m
+                );
+            }
+            if kind == DamperKind::Passive {
+                // Passive, the downhill strut bottoms on both engines.
+                assert_eq!(run.legs[0].bottomed_out, Some(true), "{context}");
+            }
+            let fastest = frames
+                .iter()
+                .flat_map(|f| f.legs.iter().map(|l| l.state.stroke_rate.abs()))
+                .fold(0.0, f64::max);
+            assert!(fastest < 5.0, "{context}: a strut ran at {fastest} m/s");
+            let energy = run.vehicle.unwrap().energy;
+            assert!(
+                energy.end_stop_j > -2e-3 * energy.initial_j,
+                "{context}: the stops gave {} J",
+                -energy.end_stop_j
+            );
+            books.push(energy.damper_j);
+        }
+        assert!(
+            rel(books[0], books[1]) < 0.02,
+            "{kind:?}: damper work {books:?} J, rapier vs reduced"
+        );
+    }
+}
+
 /// Rows of two engines do not merge: a campaign's shards landed one on
 /// each engine are refused, the message naming both; the 3D rows carry
 /// their engine in a column.

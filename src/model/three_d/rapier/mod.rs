@@ -122,16 +122,20 @@ struct StrutStep {
     spring: f64,
     /// The strut's push the step before (N).
     before: f64,
-    /// How readily the foot (1 / kg; none where the rigid ground holds it)
-    /// and the body at the hip give along the strut.
+    /// How readily the foot (1 / kg) and the body at the hip give along
+    /// the strut.
     foot_mobility: f64,
     body_mobility: f64,
     /// The explicit pushes on the foot along the strut: its weight,
     /// friction, and the ground but at its deepest contact (N).
     explicit: f64,
     /// On the rigid ground, where Rapier's contact stops the foot this
-    /// step: the foot's velocity along the ground, which it keeps.
-    stopped: Option<Vector>,
+    /// step: the foot's velocity along the ground, which it keeps, and the
+    /// ground's normal.
+    stopped: Option<(Vector, Vector)>,
+    /// The foot's weight along the ground's normal where it is stopped (N,
+    /// negative: into the ground).
+    weight_in: f64,
     /// The deepest contact's normal and its law at the step's end,
     /// N = push + gain r', r' the foot's rate into the ground.
     ground: Option<(Vector, f64, f64)>,
@@ -176,14 +180,39 @@ impl StrutStep {
         points: &[GroundPoint],
         h: f64,
     ) -> (f64, Option<f64>, f64) {
-        let (a, u) = (kin.axis, kin.strut.stroke_rate);
-        let (p, q) = (self.foot_mobility, self.foot_mobility + self.body_mobility);
+        if let Some((slide, normal)) = self.stopped {
+            // The rigid ground holds the foot only while the strut presses
+            // it in: a strut pulling it off harder than its weight (the top
+            // stop as the body rises, a damper in rebound) lifts it, and a
+            // foot held still there would take the whole body's swing.
+            let held = self.solve_on(kin, accel, others, points, h, Some(slide));
+            let push = self.spring + held.0 + held.2;
+            if push * kin.axis.dot(normal) + self.weight_in <= 0.0 {
+                return held;
+            }
+        }
+        self.solve_on(kin, accel, others, points, h, None)
+    }
+
+    /// [`Self::solve`] with the foot held by the rigid ground (`hold`: the
+    /// slide along it the foot keeps) or free.
+    fn solve_on(
+        &self,
+        kin: &LegKinematics,
+        accel: Vector,
+        others: f64,
+        points: &[GroundPoint],
+        h: f64,
+        hold: Option<Vector>,
+    ) -> (f64, Option<f64>, f64) {
+        let a = kin.axis;
         // A foot the rigid ground stops keeps only its slide along it: the
-        // stroke rate is the body's less that.
-        let u = match self.stopped {
-            Some(slide) => (kin.body_velocity - slide).dot(a),
-            None => u,
+        // stroke rate is the body's less that, and the foot does not give.
+        let (u, p) = match hold {
+            Some(slide) => ((kin.body_velocity - slide).dot(a), 0.0),
+            None => (kin.strut.stroke_rate, self.foot_mobility),
         };
+        let q = p + self.body_mobility;
         // The foot pushed up the strut closes it; the body's own change is
         // the strut's, implicitly.
         let free = u + h
@@ -990,7 +1019,7 @@ impl<'m> RapierLanding<'m> {
                     .find(|p| p.leg == Some(i) && p.depth - h * p.velocity.dot(p.normal) > 0.0)
                     .map(|p| {
                         let v = self.world.bodies[self.feet[i]].linvel();
-                        v - p.normal * v.dot(p.normal).min(0.0)
+                        (v - p.normal * v.dot(p.normal).min(0.0), p.normal)
                     })
             };
             // The foot's deepest contact, solved with the strut; the rest of
@@ -1040,11 +1069,8 @@ impl<'m> RapierLanding<'m> {
                 c,
                 spring: spring.force_n(kin.strut.stroke),
                 before: self.legs[i].force.axial_n(),
-                foot_mobility: if stopped.is_some() {
-                    0.0
-                } else {
-                    1.0 / m.foot_mass_kg
-                },
+                foot_mobility: 1.0 / m.foot_mass_kg,
+                weight_in: stopped.map_or(0.0, |(_, n)| (m.gravity() * m.foot_mass_kg).dot(n)),
                 stopped,
                 body_mobility: 1.0 / m.body_mass_kg + lever.dot(inverse_inertia(lever)),
                 explicit: explicit.dot(a),

@@ -115,6 +115,13 @@ struct Unilateral {
     active: bool,
     /// Let go this step for pulling: not taken back in the same step.
     released: bool,
+    /// Taken back after friction's solve (which carried the strut onto its
+    /// stop, or the foot into the ground, past where the frictionless step
+    /// let it go): kept through the next pass's frictionless solve.
+    held: bool,
+    /// Taken back and found pulling all the same: not taken back again
+    /// this step.
+    refused: bool,
 }
 
 impl Unilateral {
@@ -244,6 +251,8 @@ impl<'m> ReducedLanding<'m> {
                     law,
                     active: false,
                     released: false,
+                    held: false,
+                    refused: false,
                 })
             })
             .collect();
@@ -513,15 +522,23 @@ impl<'m> ReducedLanding<'m> {
         for s in self.springs.iter_mut() {
             s.active = s.reaches(&self.u, h);
         }
-        // Two passes: friction can unload a foot the first pass held.
-        for _pass in 0..2 {
+        // Up to three passes: friction can unload a foot a pass held, or
+        // carry a strut onto the stop the frictionless step let go (a foot
+        // held by friction under a body tipping onto its leg: frictionless,
+        // the foot slides out and the strut extends; held, it compresses),
+        // and a spring so taken back that still pulls is let go for good.
+        const PASSES: usize = 3;
+        self.springs
+            .iter_mut()
+            .for_each(|s| (s.held, s.refused) = (false, false));
+        for pass in 0..PASSES {
             self.springs.iter_mut().for_each(|s| s.released = false);
             for _ in 0..=self.springs.len() {
                 self.solve_with_springs(h);
                 let mut changed = false;
                 for s in self.springs.iter_mut() {
                     let want = if s.active {
-                        s.force(&self.u_end, h) > 0.0
+                        s.held || s.force(&self.u_end, h) > 0.0
                     } else {
                         // Once let go for pulling, it stays let go this step.
                         !s.released && s.reaches(&self.u_end, h)
@@ -535,13 +552,24 @@ impl<'m> ReducedLanding<'m> {
                 }
             }
             self.solve_friction(h);
-            let pulling = self
-                .springs
-                .iter_mut()
-                .filter(|s| s.active && s.force(&self.u_end, h) < 0.0)
-                .map(|s| s.active = false)
-                .count();
-            if pulling == 0 {
+            if pass == PASSES - 1 {
+                // The last pass's set stands: the velocity is its.
+                break;
+            }
+            let mut changed = false;
+            for s in self.springs.iter_mut() {
+                if s.active && s.force(&self.u_end, h) < 0.0 {
+                    // Taken back and still pulling: friction did not carry
+                    // it in after all.
+                    s.refused |= s.held;
+                    (s.active, s.held) = (false, false);
+                    changed = true;
+                } else if !s.active && !s.refused && s.reaches(&self.u_end, h) {
+                    (s.active, s.held) = (true, true);
+                    changed = true;
+                }
+            }
+            if !changed {
                 break;
             }
         }
