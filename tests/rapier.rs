@@ -489,13 +489,61 @@ fn a_strut_stops_at_its_limit_and_lifts_its_foot_at_full_extension() {
                 "{context}: the stops gave {} J",
                 -energy.end_stop_j
             );
-            books.push(energy.damper_j);
+            books.push((energy.damper_j, energy.end_stop_j));
         }
         assert!(
-            rel(books[0], books[1]) < 0.02,
+            rel(books[0].0, books[1].0) < 0.02,
             "{kind:?}: damper work {books:?} J, rapier vs reduced"
         );
+        if kind == DamperKind::Passive {
+            // The downhill strut's impact on its stop (2.1 and 2.2 kJ; on
+            // Rapier it was -3.9 kJ while the foot took the stop's push).
+            assert!(
+                rel(books[0].1, books[1].1) < 0.1,
+                "stop work {books:?} J, rapier vs reduced"
+            );
+        }
     }
+}
+
+/// A strut bottoming under a foot the rigid ground holds stops the body; it
+/// does not throw it. The booster tilted 40 deg onto a 12 deg rigid slope
+/// rising toward its first leg meets the stop at 4 m/s: the stop's push on
+/// the 50 kg foot was tens of MN, which Rapier's contact and joint did not
+/// cancel together in one solver pass, and the booster left the ground at
+/// 53 m/s. Now its centre of mass never rises faster than it came down,
+/// its hull comes to the ground, and on the level the booster tips over
+/// when the reduced step's does, within 10% (1.87 and 1.96 s; it was 1.02 s).
+#[test]
+fn a_strut_bottoming_on_the_rigid_ground_stops_the_body() {
+    let v = booster(4);
+    let mut s = rapier(Scenario::nominal());
+    s.tilt_deg = 40.0;
+    s.ground_model = Some(GroundModel::Series);
+    let mut slope = s.clone();
+    slope.slope_deg = 12.0;
+    slope.slope_azimuth_deg = 180.0;
+    slope.sim.duration_s = Some(4.0);
+    let model = ThreeDModel::resolved(&v, &slope).unwrap();
+    for kind in [DamperKind::Passive, DamperKind::Mr] {
+        let (run, frames) = land(&model, &v.damper, kind);
+        let rising = frames
+            .iter()
+            .map(|f| f.com_velocity.z)
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(rising < 3.0, "{kind:?}: the body rose at {rising} m/s");
+        let veh = run.vehicle.unwrap();
+        assert!(veh.hull_contact_s.is_some(), "{kind:?}: {veh:?}");
+    }
+    let tipped = |engine: EngineKind| {
+        let mut on = s.clone();
+        on.sim.engine = engine;
+        let model = ThreeDModel::resolved(&v, &on).unwrap();
+        let run = land(&model, &v.damper, DamperKind::Passive).0;
+        run.vehicle.unwrap().tip_over_s.expect("it tips")
+    };
+    let (a, b) = (tipped(EngineKind::Rapier), tipped(EngineKind::Reduced));
+    assert!(rel(a, b) < 0.1, "tipped at {a} s on rapier, {b} s reduced");
 }
 
 /// Rows of two engines do not merge: a campaign's shards landed one on

@@ -286,6 +286,13 @@ impl StrutStep {
     }
 }
 
+/// Whether the rigid ground, normal `n`, holds a push `f` on a foot
+/// without Rapier: pressed in, and inside friction's cone (coefficient `mu`).
+fn holds(f: Vector, n: Vector, mu: f64) -> bool {
+    let into = -f.dot(n);
+    into > 0.0 && (f + n * into).length() <= mu * into
+}
+
 /// Where one leg is at the start of a step.
 #[derive(Debug, Clone, Copy)]
 struct LegKinematics {
@@ -358,6 +365,9 @@ pub struct RapierLanding<'m> {
     changes: Vec<(f64, Vector)>,
     /// The ground's push on each foot the step before (N).
     ground_before: Vec<Vector>,
+    /// The end stop's push on each foot the rigid ground holds, which the
+    /// ground takes without Rapier (N; see `strut_forces`).
+    ground_takes: Vec<Vector>,
 }
 
 impl<'m> RapierLanding<'m> {
@@ -567,6 +577,7 @@ impl<'m> RapierLanding<'m> {
             applied: Vec::new(),
             t_s: 0.0,
             ground_before: vec![Vector::ZERO; n],
+            ground_takes: vec![Vector::ZERO; n],
         };
         landing.kinematics();
         landing.find_contacts();
@@ -1145,8 +1156,22 @@ impl<'m> RapierLanding<'m> {
             self.strut_start_rates[i] = kin.strut.stroke_rate;
             let push = kin.axis * self.legs[i].force.axial_n();
             self.world.bodies[self.body].add_force_at_point(-push, kin.hip, false);
+            // A foot the rigid ground holds (pressed in, the stop's push in
+            // friction's cone) passes its end stop's push straight to the
+            // ground: a strut bottoming is an impulse of tens of MN on the
+            // 50 kg foot, which Rapier's one solver pass does not cancel
+            // through the contact and the joint together (the booster tilted
+            // 40 deg, bottoming at 4 m/s on a 12 deg rigid slope, was thrown
+            // up at 53 m/s). Held, the foot does not move under it; the
+            // ground's reaction joins the leg's reported loads, and does no
+            // work (the foot is held).
+            let stop = kin.axis * st.solved.2;
+            self.ground_takes[i] = match st.stopped {
+                Some((_, n)) if st.solved.2 != 0.0 && holds(stop, n, mu) => stop,
+                _ => Vector::ZERO,
+            };
             let foot = self.feet[i];
-            self.world.bodies[foot].add_force(push, false);
+            self.world.bodies[foot].add_force(push - self.ground_takes[i], false);
             if let (Some(j), Some(normal)) = (st.deepest, normal) {
                 // Friction is held to the normal force the step applies.
                 let p = &mut self.points[j];
@@ -1306,16 +1331,19 @@ impl<'m> RapierLanding<'m> {
             let on_body = body_rotation
                 * joint.data.local_frame1.rotation
                 * Vector::new(imp[0], imp[1], imp[2]);
-            // The strut's whole push on the foot: spring, damper and
-            // end stop.
-            let push = self.kin[i].axis * self.legs[i].force.axial_n();
+            // The strut's push on the foot: spring, damper and end stop,
+            // less what the ground took of the stop's straight.
+            let push = self.kin[i].axis * self.legs[i].force.axial_n() - self.ground_takes[i];
             let (start, end) = (self.foot_start_velocity[i], foot.linvel());
             let ground = (end - start) * m.foot_mass_kg - (push + weight) * h + on_body;
             let mid = 0.5 * (start + end);
             let along = n * ground.dot(n);
             self.audit.ground_j -= along.dot(mid);
             self.audit.friction_j -= (ground - along).dot(mid);
-            self.legs[i].friction = (ground - along) / h;
+            let took = -self.ground_takes[i];
+            let took_normal = n * took.dot(n);
+            self.legs[i].normal_n += took.dot(n);
+            self.legs[i].friction = (ground - along) / h + (took - took_normal);
         }
     }
 
