@@ -546,6 +546,77 @@ fn a_strut_bottoming_on_the_rigid_ground_stops_the_body() {
     assert!(rel(a, b) < 0.1, "tipped at {a} s on rapier, {b} s reduced");
 }
 
+/// The rigid ground's books close while the booster turns over a foot. A
+/// rigid foot turns with the body (its joint locks it), so the contact it
+/// meets the ground at moves with the body's spin, and friction works
+/// there, not at the foot's centre (booked there, a 40 deg tilt was 1.4%
+/// off when it had tipped, a 5 deg slope 1.0%): on the level tilted 40
+/// deg, on a 5 deg slope, and tilted 40 deg onto a 12 deg slope rising
+/// toward its first leg, both laws, the books within 0.5% (measured 0.03
+/// to 0.34%).
+#[test]
+fn the_rigid_ground_books_a_foot_the_body_turns_over() {
+    let v = booster(4);
+    let mut s = rapier(Scenario::nominal());
+    s.ground_model = Some(GroundModel::Series);
+    let mut tilted = s.clone();
+    tilted.tilt_deg = 40.0;
+    let mut slope = s.clone();
+    slope.slope_deg = 5.0;
+    let mut onto = tilted.clone();
+    onto.slope_deg = 12.0;
+    onto.slope_azimuth_deg = 180.0;
+    for (name, s) in [
+        ("tilt 40", tilted),
+        ("5 deg slope", slope),
+        ("tilt 40 onto 12 deg", onto),
+    ] {
+        let model = ThreeDModel::resolved(&v, &s).unwrap();
+        for kind in [DamperKind::Passive, DamperKind::Mr] {
+            let run = land(&model, &v.damper, kind).0;
+            let e = run.vehicle.unwrap().energy.relative_residual();
+            assert!(
+                e.abs() < 5e-3,
+                "{name} {kind:?}: books {:.3}% off",
+                100.0 * e
+            );
+        }
+    }
+}
+
+/// A ball-jointed pad tilts to sit flat; it does not roll. In Rapier the
+/// pad meets the ground as a ball, which, free to turn under the rigid
+/// ground's friction at its contact, rolled: the booster on four such
+/// pads ran 617 m down an 8 deg rigid slope in 30 s, its books 24% off.
+/// Now it slides as on the reduced step (3.90 m both), within 5%, its
+/// books within 1%.
+#[test]
+fn a_ball_jointed_pad_does_not_roll() {
+    use touchdown::description::Footpad;
+    let mut v = booster(4);
+    v.gear.as_mut().unwrap().as_strut_mut().unwrap().footpad = Footpad::Ball;
+    let mut s = Scenario::nominal();
+    s.slope_deg = 8.0;
+    s.ground_model = Some(GroundModel::Series);
+    let slide = |engine: EngineKind| {
+        let mut on = s.clone();
+        on.sim.engine = engine;
+        let model = ThreeDModel::resolved(&v, &on).unwrap();
+        let veh = land(&model, &v.damper, DamperKind::Passive)
+            .0
+            .vehicle
+            .unwrap();
+        assert!(
+            veh.energy.relative_residual().abs() < 0.01,
+            "{engine:?}: {:?}",
+            veh.energy
+        );
+        veh.slide_m
+    };
+    let (a, b) = (slide(EngineKind::Rapier), slide(EngineKind::Reduced));
+    assert!(rel(a, b) < 0.05, "slid {a} m on rapier, {b} m reduced");
+}
+
 /// Rows of two engines do not merge: a campaign's shards landed one on
 /// each engine are refused, the message naming both; the 3D rows carry
 /// their engine in a column.

@@ -497,20 +497,27 @@ impl<'m> RapierLanding<'m> {
         let mut foot_colliders = Vec::new();
         let mut struts = Vec::new();
         for s in &model.struts {
-            let foot = world.bodies.insert(
-                RigidBodyBuilder::dynamic()
-                    .pose(Pose::from_parts(
-                        pose.transform_point(s.extended_foot),
-                        pose.rotation,
-                    ))
-                    .linvel(model.initial_velocity)
-                    .additional_mass_properties(MassProperties::new(
-                        Vector::ZERO,
-                        model.foot_mass_kg,
-                        Vector::splat(foot_inertia),
-                    ))
-                    .can_sleep(false),
-            );
+            let mut foot = RigidBodyBuilder::dynamic()
+                .pose(Pose::from_parts(
+                    pose.transform_point(s.extended_foot),
+                    pose.rotation,
+                ))
+                .linvel(model.initial_velocity)
+                .additional_mass_properties(MassProperties::new(
+                    Vector::ZERO,
+                    model.foot_mass_kg,
+                    Vector::splat(foot_inertia),
+                ))
+                .can_sleep(false);
+            if model.footpad == Footpad::Ball {
+                // A ball-jointed pad tilts on the strut's end to sit flat;
+                // it does not roll. Free to turn, the ball Rapier meets the
+                // ground with rolled: on the rigid ground's contact, whose
+                // friction acts at the contact, the booster ran 617 m down
+                // an 8 deg slope on its four pads (the reduced step: 3.9 m).
+                foot = foot.lock_rotations();
+            }
+            let foot = world.bodies.insert(foot);
             foot_colliders.push(
                 world.colliders.insert_with_parent(
                     ColliderBuilder::ball(model.foot_radius_m)
@@ -1162,9 +1169,9 @@ impl<'m> RapierLanding<'m> {
             // 50 kg foot, which Rapier's one solver pass does not cancel
             // through the contact and the joint together (the booster tilted
             // 40 deg, bottoming at 4 m/s on a 12 deg rigid slope, was thrown
-            // up at 53 m/s). Held, the foot does not move under it; the
-            // ground's reaction joins the leg's reported loads, and does no
-            // work (the foot is held).
+            // up at 53 m/s). Held, the foot does not move under it but for
+            // its slide; the ground's answer joins the leg's reported loads
+            // and its books (`book_rigid_ground`).
             let stop = kin.axis * st.solved.2;
             self.ground_takes[i] = match st.stopped {
                 Some((_, n)) if st.solved.2 != 0.0 && holds(stop, n, mu) => stop,
@@ -1339,9 +1346,28 @@ impl<'m> RapierLanding<'m> {
             let mid = 0.5 * (start + end);
             let along = n * ground.dot(n);
             self.audit.ground_j -= along.dot(mid);
-            self.audit.friction_j -= (ground - along).dot(mid);
+            // Friction acts at the contact, which a rigid foot carries
+            // round at the body's spin as the booster turns over it (the
+            // joint locks the foot to the body; the foot's own spin is
+            // Rapier's, which its one pass does not hold to the body's
+            // through an impact): booked at the foot's centre it missed
+            // that turn, 1.4% of a 40 deg tip-over's energy; at the
+            // contact at the foot's own spin, more. A ball-jointed pad
+            // does not turn (see `new`).
+            let turn = match m.footpad {
+                Footpad::Rigid => 0.5 * (self.body_start.2 + self.world.bodies[self.body].angvel()),
+                Footpad::Ball => Vector::ZERO,
+            };
+            let at_contact = mid + turn.cross(-n * m.foot_radius_m);
+            self.audit.friction_j -= (ground - along).dot(at_contact);
+            // The ground's answer to the stop's push it took: its work at
+            // the foot's velocity (a held foot keeps its slide) is the
+            // ground's and friction's, as the stop's is booked across
+            // the strut.
             let took = -self.ground_takes[i];
             let took_normal = n * took.dot(n);
+            self.audit.ground_j -= took_normal.dot(mid) * h;
+            self.audit.friction_j -= (took - took_normal).dot(mid) * h;
             self.legs[i].normal_n += took.dot(n);
             self.legs[i].friction = (ground - along) / h + (took - took_normal);
         }
