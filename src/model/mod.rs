@@ -84,9 +84,17 @@ impl LandingRun {
             }
             let books = v.energy.relative_residual();
             if !books.is_finite() || books.abs() > ENERGY_BOOKS_BOUND {
+                // Rapier's books can stay open at any step (an impact its
+                // solver exchanges impulses through: see the guide's 3D
+                // page), so there a smaller step is not the only advice.
+                let advice = if v.hull_modelled {
+                    "lower --dt, and if the books stay off, land with --engine reduced"
+                } else {
+                    "lower --dt"
+                };
                 problems.push(format!(
                     "the energy books are off by {:.3}% of the energy that moved (bound {}%): \
-                     the step did not resolve this landing; lower --dt",
+                     the step did not resolve this landing; {advice}",
                     books * 100.0,
                     ENERGY_BOOKS_BOUND * 100.0
                 ));

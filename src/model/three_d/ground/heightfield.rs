@@ -42,11 +42,20 @@ pub struct HeightMap {
 /// Least and most height over blocks of cells, level k's blocks 2^k cells
 /// on a side; the top level is one block. Level 0, the cells themselves,
 /// is read from the heights when needed rather than stored (a 4096 x 4096
-/// grid's cells would take 256 MB more).
+/// grid's cells would take 256 MB more). Each block from level 2 up also
+/// keeps a slab: a plane and how far the block's heights stray from it
+/// (level 1's is formed from its nine heights when asked), which bounds a
+/// sloping block far tighter than its box: on a ramp the box of every
+/// block the foot's sphere reaches pokes up toward it by the slope times
+/// the block's size, so the boxes alone let a foot visit cells as 1 /
+/// spacing (242 at 2 mm).
 #[derive(Debug)]
 struct Pyramid {
     /// Cells along parry's i (rows, its z) and j (columns, its x).
     cells: (usize, usize),
+    /// The grid's first corner and cell size in parry's x and z.
+    origin: (f64, f64),
+    cell: (f64, f64),
     /// Levels 1 and up.
     levels: Vec<Level>,
 }
@@ -59,7 +68,47 @@ struct Level {
     /// Per block, row-major.
     lo: Vec<f64>,
     hi: Vec<f64>,
+    /// Per block, its slab (empty on level 1).
+    slabs: Vec<Slab>,
 }
+
+/// Heights within `stray` (m, vertically) of the plane through
+/// `(centre x, height, centre z)` with slopes `slope` (dy/dx, dy/dz).
+#[derive(Debug, Clone, Copy)]
+struct Slab {
+    slope: (f64, f64),
+    height: f64,
+    stray: f64,
+}
+
+impl Slab {
+    /// The plane's height at (x, z), the block's centre at (cx, cz).
+    fn at(&self, (cx, cz): (f64, f64), x: f64, z: f64) -> f64 {
+        self.height + self.slope.0 * (x - cx) + self.slope.1 * (z - cz)
+    }
+
+    /// Squared distance from `c` to any point of the slab over the
+    /// footprint `x` by `z` (centre `centre`), a lower bound: c's distance
+    /// across the plane, less the slab's half-thickness, and from c's foot
+    /// on the plane to the footprint along the ground, less how far the
+    /// thickness shifts it.
+    fn bound(&self, c: Vector, centre: (f64, f64), x: (f64, f64), z: (f64, f64)) -> f64 {
+        let (ax, az) = self.slope;
+        let norm = (1.0 + ax * ax + az * az).sqrt();
+        let (cos, sin) = (1.0 / norm, (ax * ax + az * az).sqrt() / norm);
+        let across = (c.y - self.at(centre, c.x, c.z)) * cos;
+        let gap_across = (across.abs() - self.stray * cos).max(0.0);
+        // c's foot on the plane: c less `across` along the normal
+        // (-ax, 1, -az) / norm.
+        let (fx, fz) = (c.x + across * ax * cos, c.z + across * az * cos);
+        let gap = |v: f64, (from, to): (f64, f64)| (from - v).max(v - to).max(0.0);
+        let along = (gap(fx, x).hypot(gap(fz, z)) - self.stray * sin * cos).max(0.0);
+        gap_across * gap_across + along * along
+    }
+}
+
+/// A slab's margin over the rounding of its fit (m).
+const SLAB_MARGIN_M: f64 = 1e-9;
 
 impl Pyramid {
     fn new(field: &HeightField) -> Pyramid {
@@ -83,8 +132,20 @@ impl Pyramid {
                 hi.push(u);
             }
         }
-        let mut levels = vec![Level { rows, cols, lo, hi }];
-        while let Some(below) = levels.last().filter(|l| l.rows > 1 || l.cols > 1) {
+        let mut pyramid = Pyramid {
+            cells,
+            origin: (field.x_at(0), field.z_at(0)),
+            cell: (field.cell_width(), field.cell_height()),
+            levels: vec![Level {
+                rows,
+                cols,
+                lo,
+                hi,
+                slabs: Vec::new(),
+            }],
+        };
+        while let Some(below) = pyramid.levels.last().filter(|l| l.rows > 1 || l.cols > 1) {
+            let level = pyramid.levels.len() + 1;
             let (rows, cols) = (below.rows.div_ceil(2), below.cols.div_ceil(2));
             let (mut lo, mut hi) = (
                 vec![f64::INFINITY; rows * cols],
@@ -97,9 +158,109 @@ impl Pyramid {
                     hi[to] = hi[to].max(below.hi[from]);
                 }
             }
-            levels.push(Level { rows, cols, lo, hi });
+            let (below_rows, below_cols) = (below.rows, below.cols);
+            let slabs = (0..rows * cols)
+                .map(|k| {
+                    let (i, j) = (k / cols, k % cols);
+                    let children: Vec<(usize, usize, Slab)> = (2 * i..(2 * i + 2).min(below_rows))
+                        .flat_map(|ci| (2 * j..(2 * j + 2).min(below_cols)).map(move |cj| (ci, cj)))
+                        .map(|(ci, cj)| (ci, cj, pyramid.slab(h, level - 1, ci, cj)))
+                        .collect();
+                    pyramid.merge(level, i, j, &children)
+                })
+                .collect();
+            pyramid.levels.push(Level {
+                rows,
+                cols,
+                lo,
+                hi,
+                slabs,
+            });
         }
-        Pyramid { cells, levels }
+        pyramid
+    }
+
+    /// Block (i, j) at `level`: its centre and its extent in parry's x and z.
+    fn footprint(&self, level: usize, i: usize, j: usize) -> ((f64, f64), (f64, f64), (f64, f64)) {
+        let size = (1usize << level) as f64;
+        let x = (
+            self.origin.0 + j as f64 * size * self.cell.0,
+            self.origin.0 + (j + 1) as f64 * size * self.cell.0,
+        );
+        let z = (
+            self.origin.1 + i as f64 * size * self.cell.1,
+            self.origin.1 + (i + 1) as f64 * size * self.cell.1,
+        );
+        ((0.5 * (x.0 + x.1), 0.5 * (z.0 + z.1)), x, z)
+    }
+
+    /// Block (i, j)'s slab at `level` (1 and up): level 1's through its
+    /// corner heights, straying by the most any of its nine does.
+    fn slab(&self, heights: &Array2<f64>, level: usize, i: usize, j: usize) -> Slab {
+        if level > 1 {
+            return self.levels[level - 1].slabs[self.levels[level - 1].cols * i + j];
+        }
+        let (i0, i1) = (2 * i, (2 * i + 2).min(self.cells.0));
+        let (j0, j1) = (2 * j, (2 * j + 2).min(self.cells.1));
+        let (x, z) = (
+            |j: usize| self.origin.0 + j as f64 * self.cell.0,
+            |i: usize| self.origin.1 + i as f64 * self.cell.1,
+        );
+        let h = |i: usize, j: usize| heights[(i, j)];
+        let slope = (
+            (h(i0, j1) + h(i1, j1) - h(i0, j0) - h(i1, j0)) / (2.0 * (x(j1) - x(j0))),
+            (h(i1, j0) + h(i1, j1) - h(i0, j0) - h(i0, j1)) / (2.0 * (z(i1) - z(i0))),
+        );
+        let (centre, ..) = self.footprint(1, i, j);
+        let mean = 0.25 * (h(i0, j0) + h(i0, j1) + h(i1, j0) + h(i1, j1));
+        let height = mean
+            - slope.0 * (0.5 * (x(j0) + x(j1)) - centre.0)
+            - slope.1 * (0.5 * (z(i0) + z(i1)) - centre.1);
+        let mut slab = Slab {
+            slope,
+            height,
+            stray: 0.0,
+        };
+        let stray = (i0..=i1)
+            .flat_map(|a| (j0..=j1).map(move |b| (a, b)))
+            .map(|(a, b)| (h(a, b) - slab.at(centre, x(b), z(a))).abs())
+            .fold(0.0, f64::max);
+        slab.stray = stray + SLAB_MARGIN_M;
+        slab
+    }
+
+    /// Block (i, j)'s slab at `level` from its children's: their mean
+    /// plane, straying by the most a child's plane strays from it at the
+    /// child's corners (planes differ most at corners), plus the child's.
+    fn merge(&self, level: usize, i: usize, j: usize, children: &[(usize, usize, Slab)]) -> Slab {
+        let (centre, ..) = self.footprint(level, i, j);
+        let n = children.len() as f64;
+        let mut slab = Slab {
+            slope: (
+                children.iter().map(|c| c.2.slope.0).sum::<f64>() / n,
+                children.iter().map(|c| c.2.slope.1).sum::<f64>() / n,
+            ),
+            height: 0.0,
+            stray: 0.0,
+        };
+        slab.height = children
+            .iter()
+            .map(|&(ci, cj, c)| c.at(self.footprint(level - 1, ci, cj).0, centre.0, centre.1))
+            .sum::<f64>()
+            / n;
+        let stray = children
+            .iter()
+            .map(|&(ci, cj, c)| {
+                let (at, x, z) = self.footprint(level - 1, ci, cj);
+                [(x.0, z.0), (x.0, z.1), (x.1, z.0), (x.1, z.1)]
+                    .into_iter()
+                    .map(|(px, pz)| (c.at(at, px, pz) - slab.at(centre, px, pz)).abs())
+                    .fold(0.0, f64::max)
+                    + c.stray
+            })
+            .fold(0.0, f64::max);
+        slab.stray = stray + SLAB_MARGIN_M;
+        slab
     }
 
     /// The top level: one block.
@@ -170,27 +331,20 @@ impl HeightMap {
     /// cell's two triangles are parry's, and so is the projection on them.
     fn nearest(&self, c: Vector, max_dist: f64) -> (Option<PointProjection>, usize) {
         let f = &*self.field;
-        let (width, depth) = (f.cell_width(), f.cell_height());
-        let (x0, z0) = (f.x_at(0), f.z_at(0));
         let (pyramid, heights) = (&*self.pyramid, f.heights());
         let top = pyramid.top();
-        // Squared distance from c to block (level, i, j)'s box.
+        // Squared distance from c to block (level, i, j), a lower bound:
+        // to its box, and from level 1 up to its slab.
         let bound = |level: usize, i: usize, j: usize| {
             let (lo, hi) = pyramid.range(heights, level, i, j);
-            let size = (1usize << level) as f64;
-            let gap = |v: f64, from: f64, to: f64| (from - v).max(v - to).max(0.0);
-            let dx = gap(
-                c.x,
-                x0 + j as f64 * size * width,
-                x0 + (j + 1) as f64 * size * width,
-            );
-            let dz = gap(
-                c.z,
-                z0 + i as f64 * size * depth,
-                z0 + (i + 1) as f64 * size * depth,
-            );
-            let dy = gap(c.y, lo, hi);
-            dx * dx + dy * dy + dz * dz
+            let (centre, x, z) = pyramid.footprint(level, i, j);
+            let gap = |v: f64, (from, to): (f64, f64)| (from - v).max(v - to).max(0.0);
+            let (dx, dy, dz) = (gap(c.x, x), gap(c.y, (lo, hi)), gap(c.z, z));
+            let to_box = dx * dx + dy * dy + dz * dz;
+            match level {
+                0 => to_box,
+                _ => to_box.max(pyramid.slab(heights, level, i, j).bound(c, centre, x, z)),
+            }
         };
         let mut best = (max_dist * max_dist, None);
         let mut cells = 0;
@@ -430,10 +584,10 @@ mod tests {
         assert!(found > 3000, "{found}");
     }
 
-    /// A foot resting on flat ground looks into the same few cells at any
-    /// spacing (parry's query: (2 x 0.35 / spacing)^2, 8 at 0.25 m and
-    /// 122,500 at 2 mm); on a 12 deg slope the cells grow as 1 / spacing,
-    /// not its square.
+    /// A foot resting on flat ground, or on a 12 deg slope, looks into the
+    /// same few cells at any spacing (parry's query: (2 x 0.35 /
+    /// spacing)^2, 8 at 0.25 m and 122,500 at 2 mm; the blocks' boxes
+    /// alone, without their slabs, as 1 / spacing on the slope).
     #[test]
     fn a_finer_grid_costs_a_foot_no_more() {
         let foot = |map: &HeightMap, ground: f64| {
@@ -447,14 +601,12 @@ mod tests {
             let ramp = foot(&square(2.0, spacing, |x, _| slope * x), 0.013 * slope);
             counts.push((spacing, flat, ramp));
         }
-        // Measured: flat 1, 1, 1, 1 cells; the ramp 2, 14, 52, 242 (parry's
-        // own query: 8, 196, 4,900, 122,500).
+        // Measured: flat 1, 1, 1, 1 cells; the ramp 1, 4, 4, 8 (on the
+        // blocks' boxes alone 2, 14, 52, 242, as 1 / spacing; parry's own
+        // query: 8, 196, 4,900, 122,500).
         for &(spacing, flat, ramp) in &counts {
             assert!(flat <= 4, "{counts:?}");
-            assert!(
-                (ramp as f64) <= 4.0 + 0.6 / spacing,
-                "{spacing}: {counts:?}"
-            );
+            assert!(ramp <= 16, "{spacing}: {counts:?}");
         }
     }
 
