@@ -102,7 +102,8 @@ impl Slab {
         // (-ax, 1, -az) / norm.
         let (fx, fz) = (c.x + across * ax * cos, c.z + across * az * cos);
         let gap = |v: f64, (from, to): (f64, f64)| (from - v).max(v - to).max(0.0);
-        let along = (gap(fx, x).hypot(gap(fz, z)) - self.stray * sin * cos).max(0.0);
+        let (gx, gz) = (gap(fx, x), gap(fz, z));
+        let along = ((gx * gx + gz * gz).sqrt() - self.stray * sin * cos).max(0.0);
         gap_across * gap_across + along * along
     }
 }
@@ -221,10 +222,12 @@ impl Pyramid {
             height,
             stray: 0.0,
         };
-        let stray = (i0..=i1)
-            .flat_map(|a| (j0..=j1).map(move |b| (a, b)))
-            .map(|(a, b)| (h(a, b) - slab.at(centre, x(b), z(a))).abs())
-            .fold(0.0, f64::max);
+        let mut stray: f64 = 0.0;
+        for a in i0..=i1 {
+            for b in j0..=j1 {
+                stray = stray.max((h(a, b) - slab.at(centre, x(b), z(a))).abs());
+            }
+        }
         slab.stray = stray + SLAB_MARGIN_M;
         slab
     }
@@ -334,23 +337,27 @@ impl HeightMap {
         let (pyramid, heights) = (&*self.pyramid, f.heights());
         let top = pyramid.top();
         // Squared distance from c to block (level, i, j), a lower bound:
-        // to its box, and from level 1 up to its slab.
-        let bound = |level: usize, i: usize, j: usize| {
+        // to its box, and from level 1 up to its slab, asked only where the
+        // box leaves the block within `reach` (squared).
+        let bound = |level: usize, i: usize, j: usize, reach: f64| {
             let (lo, hi) = pyramid.range(heights, level, i, j);
             let (centre, x, z) = pyramid.footprint(level, i, j);
             let gap = |v: f64, (from, to): (f64, f64)| (from - v).max(v - to).max(0.0);
             let (dx, dy, dz) = (gap(c.x, x), gap(c.y, (lo, hi)), gap(c.z, z));
             let to_box = dx * dx + dy * dy + dz * dz;
-            match level {
-                0 => to_box,
-                _ => to_box.max(pyramid.slab(heights, level, i, j).bound(c, centre, x, z)),
+            if level == 0 || to_box > reach {
+                return to_box;
             }
+            to_box.max(pyramid.slab(heights, level, i, j).bound(c, centre, x, z))
         };
         let mut best = (max_dist * max_dist, None);
         let mut cells = 0;
-        let mut stack = vec![(top, 0, 0)];
-        while let Some((level, i, j)) = stack.pop() {
-            if bound(level, i, j) > best.0 {
+        // Blocks to visit with their bounds: a block farther than the
+        // nearest point found by the time it comes off is skipped, and one
+        // farther than it when it goes on is never put on.
+        let mut stack = vec![(bound(top, 0, 0, best.0), top, 0, 0)];
+        while let Some((near, level, i, j)) = stack.pop() {
+            if near > best.0 {
                 continue;
             }
             if level == 0 {
@@ -368,12 +375,23 @@ impl HeightMap {
             }
             // The children nearest c last on the stack: visited first.
             let (rows, cols) = pyramid.size(level - 1);
-            let mut children: Vec<(f64, usize, usize)> = (2 * i..(2 * i + 2).min(rows))
-                .flat_map(|ci| (2 * j..(2 * j + 2).min(cols)).map(move |cj| (ci, cj)))
-                .map(|(ci, cj)| (bound(level - 1, ci, cj), ci, cj))
-                .collect();
-            children.sort_by(|a, b| b.0.total_cmp(&a.0));
-            stack.extend(children.into_iter().map(|(_, ci, cj)| (level - 1, ci, cj)));
+            let mut children = [(0.0, 0, 0); 4];
+            let mut n = 0;
+            for ci in 2 * i..(2 * i + 2).min(rows) {
+                for cj in 2 * j..(2 * j + 2).min(cols) {
+                    let near = bound(level - 1, ci, cj, best.0);
+                    if near <= best.0 {
+                        children[n] = (near, ci, cj);
+                        n += 1;
+                    }
+                }
+            }
+            children[..n].sort_by(|a, b| b.0.total_cmp(&a.0));
+            stack.extend(
+                children[..n]
+                    .iter()
+                    .map(|&(near, ci, cj)| (near, level - 1, ci, cj)),
+            );
         }
         (best.1, cells)
     }
