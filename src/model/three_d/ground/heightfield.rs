@@ -74,7 +74,7 @@ struct Level {
 
 /// Heights within `stray` (m, vertically) of the plane through
 /// `(centre x, height, centre z)` with slopes `slope` (dy/dx, dy/dz).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 struct Slab {
     slope: (f64, f64),
     height: f64,
@@ -159,15 +159,16 @@ impl Pyramid {
                     hi[to] = hi[to].max(below.hi[from]);
                 }
             }
-            let (below_rows, below_cols) = (below.rows, below.cols);
             let slabs = (0..rows * cols)
                 .map(|k| {
                     let (i, j) = (k / cols, k % cols);
-                    let children: Vec<(usize, usize, Slab)> = (2 * i..(2 * i + 2).min(below_rows))
-                        .flat_map(|ci| (2 * j..(2 * j + 2).min(below_cols)).map(move |cj| (ci, cj)))
-                        .map(|(ci, cj)| (ci, cj, pyramid.slab(h, level - 1, ci, cj)))
-                        .collect();
-                    pyramid.merge(level, i, j, &children)
+                    let mut children = [(0, 0, Slab::default()); 4];
+                    let mut n = 0;
+                    for (ci, cj) in pyramid.children(level, i, j) {
+                        children[n] = (ci, cj, pyramid.slab(h, level - 1, ci, cj));
+                        n += 1;
+                    }
+                    pyramid.merge(level, i, j, &children[..n])
                 })
                 .collect();
             pyramid.levels.push(Level {
@@ -279,6 +280,14 @@ impl Pyramid {
         }
     }
 
+    /// Block (i, j)'s children at `level - 1`: up to four, where the grid
+    /// ends.
+    fn children(&self, level: usize, i: usize, j: usize) -> impl Iterator<Item = (usize, usize)> {
+        let (rows, cols) = self.size(level - 1);
+        (2 * i..(2 * i + 2).min(rows))
+            .flat_map(move |ci| (2 * j..(2 * j + 2).min(cols)).map(move |cj| (ci, cj)))
+    }
+
     /// Least and most height of block (i, j) at `level`.
     fn range(&self, heights: &Array2<f64>, level: usize, i: usize, j: usize) -> (f64, f64) {
         if level == 0 {
@@ -374,16 +383,13 @@ impl HeightMap {
                 continue;
             }
             // The children nearest c last on the stack: visited first.
-            let (rows, cols) = pyramid.size(level - 1);
             let mut children = [(0.0, 0, 0); 4];
             let mut n = 0;
-            for ci in 2 * i..(2 * i + 2).min(rows) {
-                for cj in 2 * j..(2 * j + 2).min(cols) {
-                    let near = bound(level - 1, ci, cj, best.0);
-                    if near <= best.0 {
-                        children[n] = (near, ci, cj);
-                        n += 1;
-                    }
+            for (ci, cj) in pyramid.children(level, i, j) {
+                let near = bound(level - 1, ci, cj, best.0);
+                if near <= best.0 {
+                    children[n] = (near, ci, cj);
+                    n += 1;
                 }
             }
             children[..n].sort_by(|a, b| b.0.total_cmp(&a.0));

@@ -1320,6 +1320,8 @@ impl<'m> RapierLanding<'m> {
         // the rest friction's.
         let m = self.model;
         let body_rotation = self.world.bodies[self.body].position().rotation;
+        // The body's mean spin over the step, which turns a rigid foot.
+        let body_turn = 0.5 * (self.body_start.2 + self.world.bodies[self.body].angvel());
         let weight = m.gravity() * m.foot_mass_kg;
         for i in 0..self.kin.len() {
             let Some(n) = self.legs[i]
@@ -1355,7 +1357,7 @@ impl<'m> RapierLanding<'m> {
             // contact at the foot's own spin, more. A ball-jointed pad
             // does not turn (see `new`).
             let turn = match m.footpad {
-                Footpad::Rigid => 0.5 * (self.body_start.2 + self.world.bodies[self.body].angvel()),
+                Footpad::Rigid => body_turn,
                 Footpad::Ball => Vector::ZERO,
             };
             let at_contact = mid + turn.cross(-n * m.foot_radius_m);
