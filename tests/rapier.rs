@@ -741,3 +741,51 @@ fn a_kept_joint_assembly_steps_as_a_fresh_one() {
         "a kept joint assembly steps as a fresh one, to the bit"
     );
 }
+
+/// A strut's joint limits (its backstops, past the strut's own end stops)
+/// are in Rapier's solver only near them: landings that bottom hard enough
+/// to arm them, on the compliant and the rigid ground, step to the same
+/// bits as with every limit armed at every step, as stock Rapier has them.
+#[test]
+fn backstops_armed_near_their_limits_land_as_always_armed() {
+    for (velocity, tilt, ground) in [
+        (45.0, 5.0, GroundModel::Series),
+        (40.0, 0.0, GroundModel::Series),
+        (45.0, 0.0, GroundModel::Contact),
+        (8.0, 10.0, GroundModel::Contact),
+    ] {
+        let v = booster(4);
+        let mut s = rapier(Scenario::nominal());
+        s.velocity_mps = velocity;
+        s.sim.duration_s = Some(0.6);
+        s.tilt_deg = tilt;
+        s.ground_model = Some(ground);
+        let model = ThreeDModel::resolved(&v, &s).unwrap();
+        let mut armed = 0;
+        let mut laws = common::laws(&v, &model, DamperKind::Passive);
+        let (near, near_books) = run_observed(RapierLanding::new(&model), &mut laws, |l| {
+            armed += l.armed_backstops()
+        });
+        let mut laws = common::laws(&v, &model, DamperKind::Passive);
+        let (always, always_books) = run_observed(
+            RapierLanding::new(&model).always_backstopped(),
+            &mut laws,
+            |_| {},
+        );
+        let what = format!("{velocity} m/s, tilt {tilt}, {ground:?}");
+        assert_eq!(near.len(), always.len(), "{what}");
+        for (a, b) in near.iter().zip(&always) {
+            assert_eq!(a.pose, b.pose, "{what} at {} s", a.t_s);
+            assert_eq!(a.com_velocity, b.com_velocity, "{what} at {} s", a.t_s);
+            for (x, y) in a.legs.iter().zip(&b.legs) {
+                assert_eq!(x.state.stroke, y.state.stroke, "{what} at {} s", a.t_s);
+            }
+        }
+        assert_eq!(near_books.end_stop_j, always_books.end_stop_j, "{what}");
+        // On the rigid ground the fast landings bottom at over 30 m/s and
+        // arm them; on the compliant ground the feet sink, and the struts
+        // meet their stops slower.
+        let bottoms_fast = velocity > 30.0 && ground == GroundModel::Series;
+        assert_eq!(armed > 0, bottoms_fast, "{what}: {armed} leg-steps armed");
+    }
+}

@@ -57,6 +57,11 @@ const PREDICTION_M: f64 = 0.1;
 /// catch a stroke that got past them.
 const BACKSTOP_M: f64 = 0.05;
 
+/// How near its limit (m), beyond what the stroke moves in a step, a
+/// strut's joint carries its limit row: a row is a sixth of the joint's
+/// solve, and far from its limit it pushes nothing (`arm_backstops`).
+const BACKSTOP_ARM_M: f64 = 0.02;
+
 /// Collision groups: the ground's heightfield, and the vehicle, which looks
 /// for it with the terrain's own query on the compliant grounds (see
 /// `grid_contacts` and `hull_grid_contacts`).
@@ -368,6 +373,11 @@ pub struct RapierLanding<'m> {
     /// The end stop's push on each foot the rigid ground holds, which the
     /// ground takes without Rapier (N; see `strut_forces`).
     ground_takes: Vec<Vector>,
+    /// Whether each strut's joint carries its limit row this step.
+    backstops_armed: Vec<bool>,
+    /// Every joint's limit row in the solver at every step, as stock
+    /// (`always_backstopped`: the check that arming them changes nothing).
+    always_backstopped: bool,
 }
 
 impl<'m> RapierLanding<'m> {
@@ -539,6 +549,9 @@ impl<'m> RapierLanding<'m> {
                 .contacts_enabled(false)
                 .build()
                 .data;
+            // At full extension the top limit is BACKSTOP_M away; armed
+            // from the first step if a stroke could reach it.
+            joint.limit_axes = JointAxesMask::empty();
             if model.footpad == Footpad::Ball {
                 // A ball-jointed pad turns freely on the strut's end.
                 joint.locked_axes = JointAxesMask::LIN_Y | JointAxesMask::LIN_Z;
@@ -585,6 +598,8 @@ impl<'m> RapierLanding<'m> {
             t_s: 0.0,
             ground_before: vec![Vector::ZERO; n],
             ground_takes: vec![Vector::ZERO; n],
+            backstops_armed: vec![false; n],
+            always_backstopped: false,
         };
         landing.kinematics();
         landing.find_contacts();
@@ -595,6 +610,19 @@ impl<'m> RapierLanding<'m> {
     /// leg's foot (none: the hull), the normal force (N) and friction (N).
     pub fn contact_forces(&self) -> &[(Option<usize>, f64, Vector)] {
         &self.applied
+    }
+
+    /// The same landing with every strut's joint limits in Rapier's solver
+    /// at every step, rather than only near them: the same bits, or
+    /// [`BACKSTOP_ARM_M`] is too short.
+    pub fn always_backstopped(mut self) -> Self {
+        self.always_backstopped = true;
+        self
+    }
+
+    /// How many struts' joint limits are in Rapier's solver this step.
+    pub fn armed_backstops(&self) -> usize {
+        self.backstops_armed.iter().filter(|a| **a).count()
     }
 
     /// The whole vehicle's linear momentum, body and feet (kg m/s).
@@ -1201,6 +1229,36 @@ impl<'m> RapierLanding<'m> {
         self.changes = changes;
     }
 
+    /// Each strut's joint limits (its backstops) in Rapier's solver only
+    /// while the stroke could reach one within the step, give or take
+    /// [`BACKSTOP_ARM_M`]: the strut's own end stops hold it BACKSTOP_M
+    /// short of them, so a limit row elsewhere adds nothing but its solve
+    /// (a sixth of the joint's rows: 4% of a landing). Switching a joint's
+    /// row re-assembles Rapier's joints for one step; a landing does so a
+    /// few times, at its bottoming or none.
+    fn arm_backstops(&mut self, h: f64) {
+        let limit = self.model.stroke_limit_m;
+        for (i, kin) in self.kin.iter().enumerate() {
+            let stroke = kin.strut.stroke;
+            let clear = (limit + BACKSTOP_M - stroke).min(stroke + BACKSTOP_M);
+            let armed = self.always_backstopped
+                || clear <= kin.strut.stroke_rate.abs() * h + BACKSTOP_ARM_M;
+            if armed != self.backstops_armed[i] {
+                self.backstops_armed[i] = armed;
+                let joint = self
+                    .world
+                    .impulse_joints
+                    .get_mut(self.struts[i], false)
+                    .expect("a strut per leg");
+                joint.data.limit_axes = if armed {
+                    JointAxesMask::LIN_X
+                } else {
+                    JointAxesMask::empty()
+                };
+            }
+        }
+    }
+
     /// Stage 5: what each leg felt over the step, and each force's work, as
     /// its impulse times the mean of the start and end velocities along it.
     fn book(&mut self, h: f64) {
@@ -1519,6 +1577,7 @@ impl Engine for RapierLanding<'_> {
             *v = self.world.bodies[*f].linvel();
         }
         place_pads(&mut self.world, &self.pads, &self.feet, self.model);
+        self.arm_backstops(h);
         self.world.step();
         self.book(h);
         self.find_contacts();
