@@ -10,7 +10,7 @@ use common::rel;
 use touchdown::damper::DamperKind;
 use touchdown::description::{EngineKind, GroundModel, Scenario, Vehicle};
 use touchdown::model::three_d::engine::run_observed;
-use touchdown::model::three_d::{Push, RapierLanding, ThreeDModel, Vector, land};
+use touchdown::model::three_d::{PadJoints, Push, RapierLanding, ThreeDModel, Vector, land};
 use touchdown::units::GRAVITY;
 
 fn rapier(mut s: Scenario) -> Scenario {
@@ -787,5 +787,76 @@ fn backstops_armed_near_their_limits_land_as_always_armed() {
         // meet their stops slower.
         let bottoms_fast = velocity > 30.0 && ground == GroundModel::Series;
         assert_eq!(armed > 0, bottoms_fast, "{what}: {armed} leg-steps armed");
+    }
+}
+
+/// On the compliant grounds a rigid pad does not turn in Rapier: its joint
+/// holds it on the strut's axis with two rows, its spin inertia is the
+/// body's and the moment of the ground's push about its centre goes to the
+/// body. That is the same mechanics as the pad turning with the body
+/// through all five of its joint's rows: the body's path, every stroke and
+/// the books within 1e-5 of it (1e-5 m), landing tilted, on a slope, on soil
+/// with six legs, and tipping over onto the hull (1e-4 m).
+#[test]
+fn a_rigid_pad_turning_with_the_body_lands_as_one_its_joint_turns() {
+    type Case = (usize, f64, f64, Option<GroundModel>, f64);
+    let cases: [Case; 4] = [
+        (4, 10.0, 0.0, None, 3.0),
+        (4, 0.0, 5.0, None, 3.0),
+        (6, 20.0, 0.0, Some(GroundModel::Soil), 2.0),
+        (4, 40.0, 0.0, None, 4.0),
+    ];
+    for (legs, tilt, slope, ground, duration) in cases {
+        let v = booster(legs);
+        let mut s = rapier(Scenario::nominal());
+        s.tilt_deg = tilt;
+        s.slope_deg = slope;
+        s.ground_model = ground;
+        s.sim.duration_s = Some(duration);
+        let model = ThreeDModel::resolved(&v, &s).unwrap();
+        let what = format!("{legs} legs, tilt {tilt}, slope {slope}, {ground:?}");
+        let land = |joints| {
+            let mut laws = common::laws(&v, &model, DamperKind::Mr);
+            run_observed(
+                RapierLanding::with_pad_joints(&model, joints),
+                &mut laws,
+                |_| {},
+            )
+        };
+        let ((fewest, fewest_books), (rotating, rotating_books)) =
+            (land(PadJoints::Fewest), land(PadJoints::Rotating));
+        assert_eq!(fewest.len(), rotating.len(), "{what}");
+        let (mut path, mut stroke) = (0.0f64, 0.0f64);
+        for (a, b) in fewest.iter().zip(&rotating) {
+            path = path.max((a.com - b.com).length());
+            for (x, y) in a.legs.iter().zip(&b.legs) {
+                stroke = stroke.max((x.state.stroke - y.state.stroke).abs());
+            }
+        }
+        let last = fewest.last().unwrap();
+        println!(
+            "{what}: path {path:.1e} m, stroke {stroke:.1e} m, final tilt {:.1}",
+            last.tilt_deg()
+        );
+        // Tipping over, the difference grows on the lying body's swing.
+        let within = if tilt == 40.0 { 1e-4 } else { 1e-5 };
+        assert!(
+            path < within && stroke < within,
+            "{what}: path {path} m, stroke {stroke} m apart"
+        );
+        for (x, y, book) in [
+            (fewest_books.damper_j, rotating_books.damper_j, "damper"),
+            (
+                fewest_books.friction_j,
+                rotating_books.friction_j,
+                "friction",
+            ),
+            (fewest_books.ground_j, rotating_books.ground_j, "ground"),
+        ] {
+            assert!(rel(x, y) < 1e-5, "{what}: {book} {x} J vs {y} J");
+        }
+        if tilt == 40.0 {
+            assert!(last.tilt_deg() > 60.0, "{what}: it tips onto its hull");
+        }
     }
 }

@@ -40,7 +40,7 @@ use crate::model::LandingRun;
 use crate::units::series_stiffness;
 use ground::{Ground, Plane, Terrain};
 pub use parry3d_f64::math::{Pose, Rotation, Vector};
-pub use rapier::RapierLanding;
+pub use rapier::{PadJoints, RapierLanding};
 pub use reduced::ReducedLanding;
 use strut::{StrutForce, StrutGeometry};
 

@@ -88,13 +88,13 @@ pub(super) struct GroundPoint {
 }
 
 impl GroundPoint {
-    /// A point found this step, on `body` (a foot, `leg`, or the hull),
-    /// before the ground has pushed on it: friction acts at `friction_point`
-    /// (the contact point, or a ball-jointed pad's centre).
+    /// A point found this step, on the body `handle` (a foot, `leg`, or the
+    /// hull), before the ground has pushed on it: friction acts at
+    /// `friction_point` (the contact point, or a ball-jointed pad's centre).
     pub fn found(
-        body: &RigidBody,
-        handle: RigidBodyHandle,
-        leg: Option<usize>,
+        spin: &PadSpin,
+        bodies: &RigidBodySet,
+        (handle, leg): (RigidBodyHandle, Option<usize>),
         (point, friction_point): (Vector, Vector),
         normal: Vector,
         depth: f64,
@@ -110,8 +110,29 @@ impl GroundPoint {
             normal_n: 0.0,
             friction: Vector::ZERO,
             trial_friction: Vector::ZERO,
-            velocity: body.velocity_at_point(point),
-            friction_velocity: body.velocity_at_point(friction_point),
+            velocity: spin.velocity(bodies, handle, point),
+            friction_velocity: spin.velocity(bodies, handle, friction_point),
+        }
+    }
+}
+
+/// How a foot's points move: with the foot's own spin in Rapier, or, where
+/// a rigid pad's rotation is not Rapier's (the compliant grounds: the
+/// foot's rotation locked, its spin inertia the body's), with the body's.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PadSpin {
+    pub body: RigidBodyHandle,
+    pub pads_turn_with_body: bool,
+}
+
+impl PadSpin {
+    /// The velocity of the vehicle's point `p` on the body `on` (m/s).
+    pub fn velocity(&self, bodies: &RigidBodySet, on: RigidBodyHandle, p: Vector) -> Vector {
+        let b = &bodies[on];
+        if self.pads_turn_with_body && on != self.body {
+            b.linvel() + bodies[self.body].angvel().cross(p - b.center_of_mass())
+        } else {
+            b.velocity_at_point(p)
         }
     }
 }

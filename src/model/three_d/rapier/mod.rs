@@ -40,7 +40,7 @@ use crate::damper::{Damper, DamperLaw, Device, StrutState};
 use crate::description::Footpad;
 use crate::error::Error;
 use crate::metrics::EnergyAudit;
-use contact::{GroundPoint, PointKey, PointMemory, coulomb};
+use contact::{GroundPoint, PadSpin, PointKey, PointMemory, coulomb};
 use rapier3d_f64::prelude::*;
 
 /// The friction element's stiffness as h^2 k / m on the lightest mass it
@@ -321,6 +321,19 @@ struct LegStep {
 }
 
 /// A landing in progress in a Rapier world.
+/// How each strut's prismatic joint holds its foot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PadJoints {
+    /// On the axis alone where the foot's turning is not Rapier's to
+    /// solve (the compliant grounds; a ball-jointed pad): see
+    /// [`RapierLanding::new`].
+    Fewest,
+    /// A rigid pad turning with the body through its joint's five rows
+    /// on every ground: the check that [`PadJoints::Fewest`] is the same
+    /// mechanics.
+    Rotating,
+}
+
 pub struct RapierLanding<'m> {
     pub model: &'m ThreeDModel,
     world: PhysicsWorld,
@@ -375,13 +388,26 @@ pub struct RapierLanding<'m> {
     ground_takes: Vec<Vector>,
     /// Whether each strut's joint carries its limit row this step.
     backstops_armed: Vec<bool>,
+    /// Whether a foot turns in Rapier or with the body (see `new`).
+    spin: PadSpin,
+    /// The body's principal moments of inertia in Rapier, the spin of
+    /// pads that turn with it included (kg m^2).
+    body_inertia: Vector,
     /// Every joint's limit row in the solver at every step, as stock
     /// (`always_backstopped`: the check that arming them changes nothing).
     always_backstopped: bool,
 }
 
 impl<'m> RapierLanding<'m> {
+    /// The landing at touchdown, each strut's joint holding its foot with
+    /// the fewest rows its ground needs ([`PadJoints::Fewest`]).
     pub fn new(model: &'m ThreeDModel) -> Self {
+        Self::with_pad_joints(model, PadJoints::Fewest)
+    }
+
+    /// The landing with each strut's joint holding its foot as `joints`
+    /// says.
+    pub fn with_pad_joints(model: &'m ThreeDModel, joints: PadJoints) -> Self {
         let mut world = PhysicsWorld::new();
         world.gravity = model.gravity();
         let ip = &mut world.integration_parameters;
@@ -408,6 +434,24 @@ impl<'m> RapierLanding<'m> {
         } else {
             InteractionGroups::all()
         };
+        // A foot slides on its strut's axis. On the compliant grounds the
+        // ground's pushes are touchdown's own, so a rigid pad's turning need
+        // not be Rapier's: its rotation is locked, its spin inertia the
+        // body's (a sphere's is the same about every axis), and the moment
+        // of the ground's push about its centre goes to the body
+        // (`strut_forces`), so its joint holds it on the axis alone: two
+        // rows, not five (a campaign landing 11% fewer instructions). On the rigid ground
+        // Rapier's contact pushes at the contact, on the foot, so a rigid
+        // pad there turns with the body through its joint.
+        let fewest = joints == PadJoints::Fewest;
+        let pads_turn_with_body = fewest && own_ground && model.footpad == Footpad::Rigid;
+        let slide_only = (fewest && own_ground) || model.footpad == Footpad::Ball;
+        let spin_inertia = if pads_turn_with_body {
+            model.foot_spin_inertia() * model.legs() as f64
+        } else {
+            0.0
+        };
+        let body_inertia = model.body_inertia + Vector::splat(spin_inertia);
         let pose = model.initial_pose;
         let body = world.bodies.insert(
             RigidBodyBuilder::dynamic()
@@ -416,7 +460,7 @@ impl<'m> RapierLanding<'m> {
                 .additional_mass_properties(MassProperties::new(
                     model.body_com,
                     model.body_mass_kg,
-                    model.body_inertia,
+                    body_inertia,
                 ))
                 .gyroscopic_forces_enabled(true)
                 .can_sleep(false),
@@ -519,12 +563,13 @@ impl<'m> RapierLanding<'m> {
                     Vector::splat(foot_inertia),
                 ))
                 .can_sleep(false);
-            if model.footpad == Footpad::Ball {
+            if slide_only {
                 // A ball-jointed pad tilts on the strut's end to sit flat;
                 // it does not roll. Free to turn, the ball Rapier meets the
                 // ground with rolled: on the rigid ground's contact, whose
                 // friction acts at the contact, the booster ran 617 m down
                 // an 8 deg slope on its four pads (the reduced step: 3.9 m).
+                // A rigid pad on the compliant grounds turns with the body.
                 foot = foot.lock_rotations();
             }
             let foot = world.bodies.insert(foot);
@@ -552,8 +597,9 @@ impl<'m> RapierLanding<'m> {
             // At full extension the top limit is BACKSTOP_M away; armed
             // from the first step if a stroke could reach it.
             joint.limit_axes = JointAxesMask::empty();
-            if model.footpad == Footpad::Ball {
-                // A ball-jointed pad turns freely on the strut's end.
+            if slide_only {
+                // On the axis alone: a ball-jointed pad turns freely on the
+                // strut's end; a rigid one's turn is the body's (above).
                 joint.locked_axes = JointAxesMask::LIN_Y | JointAxesMask::LIN_Z;
             }
             struts.push(world.impulse_joints.insert(body, foot, joint, true));
@@ -600,6 +646,11 @@ impl<'m> RapierLanding<'m> {
             ground_takes: vec![Vector::ZERO; n],
             backstops_armed: vec![false; n],
             always_backstopped: false,
+            spin: PadSpin {
+                body,
+                pads_turn_with_body,
+            },
+            body_inertia,
         };
         landing.kinematics();
         landing.find_contacts();
@@ -649,7 +700,7 @@ impl<'m> RapierLanding<'m> {
         let body = self.body();
         let (com, rotation) = (body.center_of_mass(), body.position().rotation);
         let r = Matrix::from_quat(rotation);
-        let inverse = r * Matrix::from_diagonal(self.model.body_inertia.recip()) * r.transpose();
+        let inverse = r * Matrix::from_diagonal(self.body_inertia.recip()) * r.transpose();
         (com, move |x: Vector| inverse * x)
     }
 
@@ -708,7 +759,6 @@ impl<'m> RapierLanding<'m> {
                 else {
                     continue;
                 };
-                let on = &bodies[owner];
                 let vehicle_pose = *collider.position();
                 let first = self.points.len();
                 for manifold in &contacts.manifolds {
@@ -758,9 +808,9 @@ impl<'m> RapierLanding<'m> {
                         };
                         self.memory.push(PointMemory::recalled(&mut before, key));
                         self.points.push(GroundPoint::found(
-                            on,
-                            owner,
-                            leg,
+                            &self.spin,
+                            bodies,
+                            (owner, leg),
                             (point, friction_point),
                             normal,
                             depth,
@@ -838,9 +888,9 @@ impl<'m> RapierLanding<'m> {
             };
             self.memory.push(PointMemory::recalled(before, key));
             self.points.push(GroundPoint::found(
-                &self.world.bodies[self.feet[i]],
-                self.feet[i],
-                Some(i),
+                &self.spin,
+                &self.world.bodies,
+                (self.feet[i], Some(i)),
                 (touch.point, friction_point),
                 touch.normal,
                 touch.depth,
@@ -900,9 +950,9 @@ impl<'m> RapierLanding<'m> {
             };
             self.memory.push(PointMemory::recalled(before, key));
             self.points.push(GroundPoint::found(
-                self.body(),
-                self.body,
-                None,
+                &self.spin,
+                &self.world.bodies,
+                (self.body, None),
                 (point, point),
                 normal,
                 depth,
@@ -918,7 +968,7 @@ impl<'m> RapierLanding<'m> {
     fn friction_mass(&self, p: &GroundPoint, sharing: usize) -> f64 {
         let m = self.model;
         let r = p.point - self.body().center_of_mass();
-        let lightest = m.body_inertia.min_element();
+        let lightest = self.body_inertia.min_element();
         let body = sharing as f64 * (1.0 / m.body_mass_kg + r.length_squared() / lightest);
         let foot = match p.leg {
             Some(i) => (1.0 - self.kin[i].axis.dot(p.normal).powi(2)) / m.foot_mass_kg,
@@ -1219,9 +1269,19 @@ impl<'m> RapierLanding<'m> {
                 .iter()
                 .filter(|p| p.leg == Some(i) && p.law.is_some())
             {
-                let b = &mut self.world.bodies[foot];
-                b.add_force_at_point(p.normal * p.normal_n, p.point, false);
-                b.add_force_at_point(p.friction, p.friction_point, false);
+                let normal = p.normal * p.normal_n;
+                if self.spin.pads_turn_with_body {
+                    // The foot does not turn in Rapier: the push's moment
+                    // about its centre goes to the body it turns with.
+                    let moment = (p.point - kin.foot).cross(normal)
+                        + (p.friction_point - kin.foot).cross(p.friction);
+                    self.world.bodies[foot].add_force(normal + p.friction, false);
+                    self.world.bodies[self.body].add_torque(moment, false);
+                } else {
+                    let b = &mut self.world.bodies[foot];
+                    b.add_force_at_point(normal, p.point, false);
+                    b.add_force_at_point(p.friction, p.friction_point, false);
+                }
             }
             self.ground_before[i] = st.ground_push(&self.points);
         }
@@ -1299,9 +1359,9 @@ impl<'m> RapierLanding<'m> {
         );
         let bodies = &self.world.bodies;
         for p in &self.points {
-            let b = &bodies[p.body];
-            let v_mid = 0.5 * (p.velocity + b.velocity_at_point(p.point));
-            let vf_mid = 0.5 * (p.friction_velocity + b.velocity_at_point(p.friction_point));
+            let v_mid = 0.5 * (p.velocity + self.spin.velocity(bodies, p.body, p.point));
+            let vf_mid =
+                0.5 * (p.friction_velocity + self.spin.velocity(bodies, p.body, p.friction_point));
             self.audit.ground_j -= p.normal_n * p.normal.dot(v_mid) * h;
             self.audit.friction_j -= p.friction.dot(vf_mid) * h;
             match p.leg {
