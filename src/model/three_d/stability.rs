@@ -9,6 +9,7 @@
 
 use super::figures::TIP_OVER_DEG;
 use super::{Frame, ThreeDModel};
+use smallvec::SmallVec;
 
 // The outcome is a figure of the landing: it lives with the metrics.
 pub use crate::metrics::Outcome;
@@ -62,7 +63,7 @@ impl Decider {
 
 /// The static stability margin of a sample (m); None with no foot down.
 pub fn margin(model: &ThreeDModel, frame: &Frame) -> Option<f64> {
-    let feet: Vec<[f64; 2]> = frame
+    let feet: Points = frame
         .legs
         .iter()
         .filter(|l| l.in_contact)
@@ -115,9 +116,13 @@ pub fn outcome(
     }
 }
 
+/// Points in the plane: the feet down, or their hull; on the stack for up
+/// to eight legs (a sample's margin is formed every step).
+type Points = SmallVec<[[f64; 2]; 8]>;
+
 /// The convex hull of points in the plane, counter-clockwise (Andrew's
 /// monotone chain); one or two points stay as they are.
-fn convex_hull(mut p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+fn convex_hull(mut p: Points) -> Points {
     p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
     p.dedup();
     if p.len() < 3 {
@@ -126,10 +131,11 @@ fn convex_hull(mut p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
     let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
         (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
     };
-    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(2 * p.len());
-    for pass in [&p[..], &p.iter().rev().copied().collect::<Vec<_>>()[..]] {
+    let mut hull = Points::new();
+    // The lower chain left to right, then the upper one back.
+    let chain = |hull: &mut Points, pass: &mut dyn Iterator<Item = [f64; 2]>| {
         let start = hull.len();
-        for &q in pass {
+        for q in pass {
             while hull.len() >= start + 2
                 && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
             {
@@ -138,7 +144,9 @@ fn convex_hull(mut p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
             hull.push(q);
         }
         hull.pop();
-    }
+    };
+    chain(&mut hull, &mut p.iter().copied());
+    chain(&mut hull, &mut p.iter().rev().copied());
     hull
 }
 
@@ -178,17 +186,20 @@ mod tests {
     /// margin is the distance to it, negative.
     #[test]
     fn the_margin_of_a_square_a_point_outside_and_a_segment() {
-        let square = convex_hull(vec![
-            [1.0, 1.0],
-            [-1.0, 1.0],
-            [-1.0, -1.0],
-            [1.0, -1.0],
-            [0.0, 0.5],
-        ]);
+        let square = convex_hull(
+            vec![
+                [1.0, 1.0],
+                [-1.0, 1.0],
+                [-1.0, -1.0],
+                [1.0, -1.0],
+                [0.0, 0.5],
+            ]
+            .into(),
+        );
         assert_eq!(square.len(), 4, "{square:?}");
         assert!((signed_distance(&square, [0.0, 0.0]) - 1.0).abs() < 1e-15);
         assert!((signed_distance(&square, [1.5, 0.0]) + 0.5).abs() < 1e-15);
-        let pair = convex_hull(vec![[1.0, 0.0], [-1.0, 0.0]]);
+        let pair = convex_hull(vec![[1.0, 0.0], [-1.0, 0.0]].into());
         assert!((signed_distance(&pair, [0.0, 0.25]) + 0.25).abs() < 1e-15);
     }
 }
