@@ -298,6 +298,33 @@ fn holds(f: Vector, n: Vector, mu: f64) -> bool {
     into > 0.0 && (f + n * into).length() <= mu * into
 }
 
+/// What touchdown pushes a body with over a step: the force, and its
+/// moment about the body's centre of mass (as Rapier sums them).
+#[derive(Debug, Clone, Copy, Default)]
+struct Load {
+    force: Vector,
+    torque: Vector,
+    com: Vector,
+}
+
+impl Load {
+    /// Nothing yet, on `body`.
+    fn on(body: &RigidBody) -> Load {
+        Load {
+            com: body.center_of_mass(),
+            ..Load::default()
+        }
+    }
+
+    /// A force `f` at the point `p`.
+    fn at(&mut self, f: Vector, p: Vector) {
+        if f != Vector::ZERO {
+            self.force += f;
+            self.torque += (p - self.com).cross(f);
+        }
+    }
+}
+
 /// Where one leg is at the start of a step.
 #[derive(Debug, Clone, Copy)]
 struct LegKinematics {
@@ -388,6 +415,9 @@ pub struct RapierLanding<'m> {
     ground_takes: Vec<Vector>,
     /// Whether each strut's joint carries its limit row this step.
     backstops_armed: Vec<bool>,
+    /// The step's forces on the body, then on each foot, summed before
+    /// they are written.
+    loads: Vec<Load>,
     /// Whether a foot turns in Rapier or with the body (see `new`).
     spin: PadSpin,
     /// The body's principal moments of inertia in Rapier, the spin of
@@ -645,6 +675,7 @@ impl<'m> RapierLanding<'m> {
             ground_before: vec![Vector::ZERO; n],
             ground_takes: vec![Vector::ZERO; n],
             backstops_armed: vec![false; n],
+            loads: vec![Load::default(); n + 1],
             always_backstopped: false,
             spin: PadSpin {
                 body,
@@ -1072,9 +1103,9 @@ impl<'m> RapierLanding<'m> {
             point.friction = friction;
             point.trial_friction = trial;
             if p.leg.is_none() {
-                let body = &mut self.world.bodies[p.body];
-                body.add_force_at_point(p.normal * normal, p.point, false);
-                body.add_force_at_point(friction, p.friction_point, false);
+                let body = &mut self.loads[0];
+                body.at(p.normal * normal, p.point);
+                body.at(friction, p.friction_point);
             }
         }
     }
@@ -1240,7 +1271,7 @@ impl<'m> RapierLanding<'m> {
             };
             self.strut_start_rates[i] = kin.strut.stroke_rate;
             let push = kin.axis * self.legs[i].force.axial_n();
-            self.world.bodies[self.body].add_force_at_point(-push, kin.hip, false);
+            self.loads[0].at(-push, kin.hip);
             // A foot the rigid ground holds (pressed in, the stop's push in
             // friction's cone) passes its end stop's push straight to the
             // ground: a strut bottoming is an impulse of tens of MN on the
@@ -1255,8 +1286,7 @@ impl<'m> RapierLanding<'m> {
                 Some((_, n)) if st.solved.2 != 0.0 && holds(stop, n, mu) => stop,
                 _ => Vector::ZERO,
             };
-            let foot = self.feet[i];
-            self.world.bodies[foot].add_force(push - self.ground_takes[i], false);
+            self.loads[1 + i].force += push - self.ground_takes[i];
             if let (Some(j), Some(normal)) = (st.deepest, normal) {
                 // Friction is held to the normal force the step applies.
                 let p = &mut self.points[j];
@@ -1275,12 +1305,12 @@ impl<'m> RapierLanding<'m> {
                     // about its centre goes to the body it turns with.
                     let moment = (p.point - kin.foot).cross(normal)
                         + (p.friction_point - kin.foot).cross(p.friction);
-                    self.world.bodies[foot].add_force(normal + p.friction, false);
-                    self.world.bodies[self.body].add_torque(moment, false);
+                    self.loads[1 + i].force += normal + p.friction;
+                    self.loads[0].torque += moment;
                 } else {
-                    let b = &mut self.world.bodies[foot];
-                    b.add_force_at_point(normal, p.point, false);
-                    b.add_force_at_point(p.friction, p.friction_point, false);
+                    let foot = &mut self.loads[1 + i];
+                    foot.at(normal, p.point);
+                    foot.at(p.friction, p.friction_point);
                 }
             }
             self.ground_before[i] = st.ground_push(&self.points);
@@ -1617,10 +1647,9 @@ impl Engine for RapierLanding<'_> {
 
     fn step(&mut self, laws: &mut [Damper], h: f64) {
         self.world.integration_parameters.dt = h;
-        for handle in std::iter::once(self.body).chain(self.feet.iter().copied()) {
-            let b = &mut self.world.bodies[handle];
-            b.reset_forces(false);
-            b.reset_torques(false);
+        let bodies = std::iter::once(&self.body).chain(&self.feet);
+        for (load, handle) in self.loads.iter_mut().zip(bodies) {
+            *load = Load::on(&self.world.bodies[*handle]);
         }
         self.hull_near_ground();
         self.ground_forces(h);
@@ -1628,7 +1657,16 @@ impl Engine for RapierLanding<'_> {
         if let Some(push) = self.model.push {
             // At the centre of mass, at the step's start (as the reduced
             // step has it).
-            self.world.bodies[self.body].add_force(push.at(self.t_s), false);
+            self.loads[0].force += push.at(self.t_s);
+        }
+        // Written once a body: each mutable access marks it changed.
+        let bodies = std::iter::once(&self.body).chain(&self.feet);
+        for (load, handle) in self.loads.iter().zip(bodies) {
+            let b = &mut self.world.bodies[*handle];
+            b.reset_forces(false);
+            b.reset_torques(false);
+            b.add_force(load.force, false);
+            b.add_torque(load.torque, false);
         }
         self.t_s += h;
         let body = self.body();
