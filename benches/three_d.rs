@@ -107,8 +107,14 @@ fn touchdown_campaign_ms(engine: EngineKind, samples: usize, reps: usize) -> f64
 /// How a floor row builds the booster in Rapier.
 #[derive(Clone, Copy)]
 enum Floor {
-    /// The engine's way: the feet on impulse prismatic joints.
+    /// The engine's way on the compliant grounds: each foot on an impulse
+    /// prismatic joint holding it on the strut's axis (two rows), its
+    /// rotation locked, the limit row off (armed only near a limit).
     Impulse,
+    /// The same joints with all five rows and the limit row, the foot
+    /// turning with the body through them (the engine until 2026-12-23;
+    /// still the series ground's).
+    FiveRows,
     /// The legs as links of one multibody rooted at the body (reduced
     /// coordinates: no joint constraints to assemble).
     Multibody,
@@ -151,25 +157,33 @@ fn rapier_floor_ms(floor: Floor, landings: usize, write_forces: bool, reps: usiz
                     );
                     handles.push(body);
                     for s in &model.struts {
-                        let foot = world.bodies.insert(
-                            RigidBodyBuilder::dynamic()
-                                .pose(Pose::from_parts(
-                                    pose.transform_point(s.extended_foot),
-                                    pose.rotation,
-                                ))
-                                .additional_mass_properties(MassProperties::new(
-                                    Vector::ZERO,
-                                    model.foot_mass_kg,
-                                    Vector::splat(1.8),
-                                ))
-                                .can_sleep(false),
-                        );
-                        let joint = PrismaticJointBuilder::new(s.axis)
+                        let mut foot = RigidBodyBuilder::dynamic()
+                            .pose(Pose::from_parts(
+                                pose.transform_point(s.extended_foot),
+                                pose.rotation,
+                            ))
+                            .additional_mass_properties(MassProperties::new(
+                                Vector::ZERO,
+                                model.foot_mass_kg,
+                                Vector::splat(1.8),
+                            ))
+                            .can_sleep(false);
+                        if matches!(floor, Floor::Impulse) {
+                            foot = foot.lock_rotations();
+                        }
+                        let foot = world.bodies.insert(foot);
+                        let mut joint = PrismaticJointBuilder::new(s.axis)
                             .local_anchor1(s.extended_foot)
                             .local_anchor2(Vector::ZERO)
-                            .limits([-model.stroke_limit_m, 0.0]);
+                            .limits([-model.stroke_limit_m, 0.0])
+                            .build()
+                            .data;
+                        if matches!(floor, Floor::Impulse) {
+                            joint.locked_axes = JointAxesMask::LIN_Y | JointAxesMask::LIN_Z;
+                            joint.limit_axes = JointAxesMask::empty();
+                        }
                         match floor {
-                            Floor::Impulse => {
+                            Floor::Impulse | Floor::FiveRows => {
                                 world.impulse_joints.insert(body, foot, joint, true);
                             }
                             Floor::Multibody => {
@@ -258,6 +272,12 @@ fn versus_mujoco() {
         (
             "  the same, a force written per body",
             Floor::Impulse,
+            1,
+            true,
+        ),
+        (
+            "  the same, five-row joints with limits",
+            Floor::FiveRows,
             1,
             true,
         ),
