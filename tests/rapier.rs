@@ -860,3 +860,54 @@ fn a_rigid_pad_turning_with_the_body_lands_as_one_its_joint_turns() {
         }
     }
 }
+
+/// The hull meets relief off its lowest line. The booster tipped 40 deg
+/// onto a flat 10 cm grid comes to rest on its hull along some line; two
+/// ridges 0.5 m high are raised beside that line (0.85 to 1.15 m either
+/// side of it, under the body from 4 to 11 m up its axis), where the
+/// lying hull's side is 1.83 - sqrt(1.83^2 - 0.85^2) = 0.209 m above its
+/// lowest line: tipped again, it lies cradled on them, its axis at least
+/// 0.15 m higher than on the flat grid (0.29 m less the ground's give),
+/// its books within 1%. Looking only along the lowest line, which runs
+/// between the ridges on flat ground, it lay as on the flat grid.
+#[test]
+fn the_hull_meets_relief_off_its_lowest_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = booster(4);
+    let lie = |s: &Scenario| {
+        let model = ThreeDModel::resolved(&v, s).unwrap();
+        let (run, frames) = land(&model, &v.damper, DamperKind::Passive);
+        let last = frames.last().unwrap().clone();
+        assert!(last.tilt_deg() > 80.0, "it lies: {} deg", last.tilt_deg());
+        (run, last)
+    };
+    let mut s = tipped_over(dir.path(), Some(0.1));
+    s.sim.duration_s = Some(6.0);
+    let (_, flat) = lie(&s);
+    // The resting line: the body's axis, over the ground.
+    let base = flat.pose.translation;
+    let axis = flat.pose.rotation * Vector::Z;
+    let along = Vector::new(axis.x, axis.y, 0.0).normalize();
+    let ridges = move |x: f64, y: f64| {
+        let d = Vector::new(x - base.x, y - base.y, 0.0);
+        let (s, off) = (d.dot(along), d.cross(along).z.abs());
+        if (4.0..=11.0).contains(&s) && (0.85..=1.15).contains(&off) {
+            0.5
+        } else {
+            0.0
+        }
+    };
+    s.terrain.heightfield = Some(common::heightfield(
+        dir.path(),
+        "ridges.toml",
+        20.0,
+        0.1,
+        ridges,
+    ));
+    let (run, cradled) = lie(&s);
+    let rise = cradled.com.z - flat.com.z;
+    let books = run.vehicle.unwrap().energy.relative_residual();
+    println!("on the ridges the axis lies {rise:.3} m higher; books {books:.2e}");
+    assert!(rise > 0.15, "the hull lies {rise} m higher on the ridges");
+    assert!(books.abs() < 0.01, "books {books}");
+}

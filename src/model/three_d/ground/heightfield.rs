@@ -37,7 +37,14 @@ pub struct HeightMap {
     pyramid: Arc<Pyramid>,
     /// The grid sampled at [`HULL_SPACING_M`] for the hull, made once.
     hull: Arc<OnceLock<Arc<HeightField>>>,
+    /// Whether every height lies on one plane, to [`PLANAR_M`].
+    planar: bool,
+    /// The grid's greatest height (m).
+    top_m: f64,
 }
+
+/// How near one plane every height of a flat grid or a ramp lies (m).
+const PLANAR_M: f64 = 1e-6;
 
 /// Least and most height over blocks of cells, level k's blocks 2^k cells
 /// on a side; the top level is one block. Level 0, the cells themselves,
@@ -308,6 +315,20 @@ impl Pyramid {
     }
 }
 
+/// Whether every height lies on the plane through the grid's three
+/// corners (rows of x, one per y), to [`PLANAR_M`].
+fn planar(heights: &[Vec<f64>]) -> bool {
+    let (ny, nx) = (heights.len(), heights[0].len());
+    let z0 = heights[0][0];
+    let rise_x = (heights[0][nx - 1] - z0) / (nx - 1) as f64;
+    let rise_y = (heights[ny - 1][0] - z0) / (ny - 1) as f64;
+    heights.iter().enumerate().all(|(j, row)| {
+        row.iter()
+            .enumerate()
+            .all(|(i, z)| (z - z0 - rise_x * i as f64 - rise_y * j as f64).abs() <= PLANAR_M)
+    })
+}
+
 impl PartialEq for HeightMap {
     fn eq(&self, other: &Self) -> bool {
         self.source == other.source
@@ -329,9 +350,27 @@ impl HeightMap {
             field: Arc::new(field),
             centre,
             extent,
+            planar: planar(&source.heights_m),
+            top_m: source
+                .heights_m
+                .iter()
+                .flatten()
+                .copied()
+                .fold(f64::MIN, f64::max),
             source,
             hull: Arc::default(),
         }
+    }
+
+    /// Whether the grid is one plane (flat, or a ramp), to a micrometre:
+    /// then the body's hull meets it along its lowest line alone.
+    pub fn is_planar(&self) -> bool {
+        self.planar
+    }
+
+    /// The grid's greatest height (m): nothing above it touches it.
+    pub fn top_m(&self) -> f64 {
+        self.top_m
     }
 
     /// The point of the grid nearest local point `c` within `max_dist`, and
@@ -657,6 +696,20 @@ mod tests {
 
     /// The grid's axes are the world's: a ramp rising along +x (not y, not
     /// backwards) at 12 degrees tilts the foot's normal back toward -x by
+    /// A flat grid and a ramp along x and y are one plane; a bump of 2 um
+    /// in one cell is relief; the highest point is the grid's.
+    #[test]
+    fn a_plane_is_told_from_relief() {
+        assert!(grid(9, 7, 0.5, |_, _| 0.0).is_planar());
+        let ramp = grid(9, 7, 0.5, |x, y| 0.2 * x - 0.1 * y + 3.0);
+        assert!(ramp.is_planar());
+        assert_eq!(ramp.top_m(), 0.2 * 2.0 - 0.1 * -2.0 + 3.0);
+        let bump = |x: f64, y: f64| if (x, y) == (0.5, 0.0) { 2e-6 } else { 0.0 };
+        let bumpy = grid(9, 7, 0.5, bump);
+        assert!(!bumpy.is_planar());
+        assert_eq!(bumpy.top_m(), 2e-6);
+    }
+
     /// 12 degrees, and the height under a point is the ramp's.
     #[test]
     fn a_ramp_along_x_has_its_slope_along_x() {

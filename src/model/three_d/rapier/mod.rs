@@ -42,6 +42,7 @@ use crate::error::Error;
 use crate::metrics::EnergyAudit;
 use contact::{GroundPoint, PadSpin, PointKey, PointMemory, coulomb};
 use rapier3d_f64::prelude::*;
+use smallvec::SmallVec;
 
 /// The friction element's stiffness as h^2 k / m on the lightest mass it
 /// moves: its mode at h w = sqrt(2), stable (below 2) and stiff enough that
@@ -77,6 +78,13 @@ fn pad_group(leg: usize) -> Group {
 /// How far apart along the body's axis the hull meets a heightfield (m) on
 /// the compliant grounds: one point per disc of the body this far apart.
 const HULL_SAMPLE_M: f64 = 0.25;
+
+/// On a grid with relief, how far apart around the lower half of each of
+/// the hull's discs it looks for ground that rises into it off its lowest
+/// line (deg: 32 cm of the booster's rim), and how far above the plane
+/// under the lowest point that ground must rise to be relief (m).
+const HULL_RELIEF_DEG: f64 = 10.0;
+const HULL_RELIEF_M: f64 = 1e-3;
 
 /// How near the ground the body's hull comes before Rapier looks for its
 /// contacts (m): more than it falls in a step.
@@ -940,8 +948,11 @@ impl<'m> RapierLanding<'m> {
     /// straight down, then once more from the triangle under that, which
     /// is exact on a plane or a ramp): the hull's line of contact when it
     /// lies, its rim's lowest point when it comes down on its base, at a
-    /// cost that does not grow with the grid's fineness. Relief that meets
-    /// the hull off that line (a ridge against its side) is not seen.
+    /// cost that does not grow with the grid's fineness. On a grid that is
+    /// not one plane, each disc also looks round the lower half of its rim
+    /// for relief that rises into the hull off that line (a ridge against
+    /// its side): a point wherever the ground rises above the plane it has
+    /// under the lowest point, and into the rim.
     fn hull_grid_contacts(&mut self, before: &mut Vec<PointMemory>) {
         let m = self.model;
         let super::ground::Base::Heightfield(grid) = &m.terrain.base else {
@@ -962,22 +973,22 @@ impl<'m> RapierLanding<'m> {
             grid.surface_at(p.x, p.y).map(|(z, normal)| (p, z, normal))
         };
         let discs = (length / HULL_SAMPLE_M).ceil() as usize + 1;
-        for k in 0..discs {
-            let centre = pose.translation + axis * (length * k as f64 / (discs - 1) as f64);
-            let Some((_, _, n)) = lowest(centre, Vector::Z) else {
-                continue;
-            };
-            let Some((point, z, normal)) = lowest(centre, n) else {
-                continue;
-            };
-            let depth = (z - point.z) * normal.z;
-            if depth <= 0.0 {
-                continue;
-            }
+        // The turns round the rim from the lowest point, either way, to a
+        // quarter turn: 1, -1, 2, -2, ... times HULL_RELIEF_DEG.
+        let steps = (90.0 / HULL_RELIEF_DEG).round() as u32;
+        let turns: SmallVec<[(f64, f64); 18]> = (1..=2 * steps)
+            .map(|arc| {
+                let side = if arc % 2 == 0 { 1.0 } else { -1.0 };
+                (side * HULL_RELIEF_DEG * arc.div_ceil(2) as f64)
+                    .to_radians()
+                    .sin_cos()
+            })
+            .collect();
+        let mut found = |k: usize, arc: u32, point: Vector, normal: Vector, depth: f64| {
             let key = PointKey {
                 vehicle: self.hull,
                 ground,
-                feature: (k as u32, 0),
+                feature: (k as u32, arc),
             };
             self.memory.push(PointMemory::recalled(before, key));
             self.points.push(GroundPoint::found(
@@ -988,6 +999,45 @@ impl<'m> RapierLanding<'m> {
                 normal,
                 depth,
             ));
+        };
+        for k in 0..discs {
+            let centre = pose.translation + axis * (length * k as f64 / (discs - 1) as f64);
+            let Some((_, _, n)) = lowest(centre, Vector::Z) else {
+                continue;
+            };
+            let Some((point, z, normal)) = lowest(centre, n) else {
+                continue;
+            };
+            let depth = (z - point.z) * normal.z;
+            if depth > 0.0 {
+                found(k, 0, point, normal, depth);
+            }
+            if grid.is_planar() {
+                continue;
+            }
+            // Relief off the lowest line: the lower half of the disc's rim
+            // every HULL_RELIEF_DEG, wherever the ground there rises above
+            // the plane it has under the lowest point (a ridge against the
+            // hull's side, a rock beside its line) and into the hull.
+            let down = (point - centre) / r;
+            let across = axis.cross(down);
+            let plane = |p: Vector| {
+                z - (normal.x * (p.x - point.x) + normal.y * (p.y - point.y)) / normal.z
+            };
+            for (arc, &(sin, cos)) in (1..).zip(&turns) {
+                let p = centre + (down * cos + across * sin) * r;
+                // Above the grid's highest point, the rim meets nothing.
+                if p.z > grid.top_m() {
+                    continue;
+                }
+                let Some((z_p, n_p)) = grid.surface_at(p.x, p.y) else {
+                    continue;
+                };
+                let depth = (z_p - p.z) * n_p.z;
+                if z_p - plane(p) > HULL_RELIEF_M && depth > 0.0 {
+                    found(k, arc, p, n_p, depth);
+                }
+            }
         }
     }
 
