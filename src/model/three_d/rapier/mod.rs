@@ -355,7 +355,6 @@ struct LegStep {
     in_contact: bool,
 }
 
-/// A landing in progress in a Rapier world.
 /// How each strut's prismatic joint holds its foot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PadJoints {
@@ -369,6 +368,7 @@ pub enum PadJoints {
     Rotating,
 }
 
+/// A landing in progress in a Rapier world.
 pub struct RapierLanding<'m> {
     pub model: &'m ThreeDModel,
     world: PhysicsWorld,
@@ -478,9 +478,9 @@ impl<'m> RapierLanding<'m> {
         // body's (a sphere's is the same about every axis), and the moment
         // of the ground's push about its centre goes to the body
         // (`strut_forces`), so its joint holds it on the axis alone: two
-        // rows, not five (a campaign landing 11% fewer instructions). On the rigid ground
-        // Rapier's contact pushes at the contact, on the foot, so a rigid
-        // pad there turns with the body through its joint.
+        // rows, not five (a landing 11% fewer instructions). On the rigid
+        // ground Rapier's contact pushes at the contact, on the foot, so a
+        // rigid pad there turns with the body through its joint.
         let fewest = joints == PadJoints::Fewest;
         let pads_turn_with_body = fewest && own_ground && model.footpad == Footpad::Rigid;
         let slide_only = (fewest && own_ground) || model.footpad == Footpad::Ball;
@@ -974,7 +974,7 @@ impl<'m> RapierLanding<'m> {
         };
         let discs = (length / HULL_SAMPLE_M).ceil() as usize + 1;
         // The turns round the rim from the lowest point, either way, to a
-        // quarter turn: 1, -1, 2, -2, ... times HULL_RELIEF_DEG.
+        // quarter turn: -1, 1, -2, 2, ... times HULL_RELIEF_DEG.
         let steps = (90.0 / HULL_RELIEF_DEG).round() as u32;
         let turns: SmallVec<[(f64, f64); 18]> = (1..=2 * steps)
             .map(|arc| {
