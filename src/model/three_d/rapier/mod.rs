@@ -3,7 +3,9 @@
 //! Rapier's; the strut's force is the project's own spring and damper law
 //! and its end stops' (stage 3), applied to the body at the hip and to the
 //! foot along the strut each step. The joint's limits sit past the stops,
-//! a backstop.
+//! a backstop in Rapier's solver only while a stroke could reach it. On the
+//! compliant grounds the joint holds its foot on the strut's axis alone
+//! (two rows), a rigid pad turning with the body ([`PadJoints`]).
 //!
 //! Rapier's collision pipeline finds every contact of the vehicle (the feet
 //! as balls, the body as a cylinder) with the ground (a half-space, the
