@@ -9,8 +9,9 @@ mod common;
 use common::rel;
 use touchdown::damper::DamperKind;
 use touchdown::description::{EngineKind, GroundModel, Scenario, Vehicle};
+use touchdown::model::LandingRun;
 use touchdown::model::three_d::engine::run_observed;
-use touchdown::model::three_d::{PadJoints, Push, RapierLanding, ThreeDModel, Vector, land};
+use touchdown::model::three_d::{Frame, PadJoints, Push, RapierLanding, ThreeDModel, Vector, land};
 use touchdown::units::GRAVITY;
 
 fn rapier(mut s: Scenario) -> Scenario {
@@ -211,6 +212,14 @@ fn tipped_over(dir: &std::path::Path, grid: Option<f64>) -> Scenario {
     s
 }
 
+/// `v` landed passive on `s`, which tips it over (asserted).
+fn tipped(v: &Vehicle, s: &Scenario) -> (LandingRun, Vec<Frame>) {
+    let model = ThreeDModel::resolved(v, s).unwrap();
+    let (run, frames) = land(&model, &v.damper, DamperKind::Passive);
+    assert!(run.tipped_over().unwrap(), "{:?}", run.vehicle);
+    (run, frames)
+}
+
 /// The hull meets a heightfield as one contact whatever the grid: the
 /// booster tipped 40 deg onto flat grids of 50, 25 and 10 cm (the hull's
 /// points found along its length, a point per disc of the body) meets
@@ -225,10 +234,8 @@ fn the_hull_meets_every_grid_as_one_contact() {
     let dir = tempfile::tempdir().unwrap();
     let v = booster(4);
     let hull = |s: &Scenario| {
-        let model = ThreeDModel::resolved(&v, s).unwrap();
-        let (run, frames) = land(&model, &v.damper, DamperKind::Passive);
+        let (run, frames) = tipped(&v, s);
         let veh = run.vehicle.unwrap();
-        assert!(run.tipped_over().unwrap(), "{veh:?}");
         (
             veh.hull_contact_s.unwrap(),
             veh.hull_peak_force_n.unwrap(),
@@ -875,8 +882,7 @@ fn the_hull_meets_relief_off_its_lowest_line() {
     let dir = tempfile::tempdir().unwrap();
     let v = booster(4);
     let lie = |s: &Scenario| {
-        let model = ThreeDModel::resolved(&v, s).unwrap();
-        let (run, frames) = land(&model, &v.damper, DamperKind::Passive);
+        let (run, frames) = tipped(&v, s);
         let last = frames.last().unwrap().clone();
         assert!(last.tilt_deg() > 80.0, "it lies: {} deg", last.tilt_deg());
         (run, last)

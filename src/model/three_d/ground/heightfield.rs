@@ -39,8 +39,6 @@ pub struct HeightMap {
     hull: Arc<OnceLock<Arc<HeightField>>>,
     /// Whether every height lies on one plane, to [`PLANAR_M`].
     planar: bool,
-    /// The grid's greatest height (m).
-    top_m: f64,
 }
 
 /// How near one plane every height of a flat grid or a ramp lies (m).
@@ -351,12 +349,6 @@ impl HeightMap {
             centre,
             extent,
             planar: planar(&source.heights_m),
-            top_m: source
-                .heights_m
-                .iter()
-                .flatten()
-                .copied()
-                .fold(f64::MIN, f64::max),
             source,
             hull: Arc::default(),
         }
@@ -370,7 +362,8 @@ impl HeightMap {
 
     /// The grid's greatest height (m): nothing above it touches it.
     pub fn top_m(&self) -> f64 {
-        self.top_m
+        let pyramid = &*self.pyramid;
+        pyramid.range(self.field.heights(), pyramid.top(), 0, 0).1
     }
 
     /// The point of the grid nearest local point `c` within `max_dist`, and
@@ -694,8 +687,6 @@ mod tests {
         }))
     }
 
-    /// The grid's axes are the world's: a ramp rising along +x (not y, not
-    /// backwards) at 12 degrees tilts the foot's normal back toward -x by
     /// A flat grid and a ramp along x and y are one plane; a bump of 2 um
     /// in one cell is relief; the highest point is the grid's.
     #[test]
@@ -710,6 +701,8 @@ mod tests {
         assert_eq!(bumpy.top_m(), 2e-6);
     }
 
+    /// The grid's axes are the world's: a ramp rising along +x (not y, not
+    /// backwards) at 12 degrees tilts the foot's normal back toward -x by
     /// 12 degrees, and the height under a point is the ramp's.
     #[test]
     fn a_ramp_along_x_has_its_slope_along_x() {

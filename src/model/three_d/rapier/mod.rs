@@ -976,8 +976,13 @@ impl<'m> RapierLanding<'m> {
         };
         let discs = (length / HULL_SAMPLE_M).ceil() as usize + 1;
         // The turns round the rim from the lowest point, either way, to a
-        // quarter turn: -1, 1, -2, 2, ... times HULL_RELIEF_DEG.
-        let steps = (90.0 / HULL_RELIEF_DEG).round() as u32;
+        // quarter turn: -1, 1, -2, 2, ... times HULL_RELIEF_DEG; none on a
+        // grid that is one plane, where the lowest line is all that meets it.
+        let steps = if grid.is_planar() {
+            0
+        } else {
+            (90.0 / HULL_RELIEF_DEG).round() as u32
+        };
         let turns: SmallVec<[(f64, f64); 18]> = (1..=2 * steps)
             .map(|arc| {
                 let side = if arc % 2 == 0 { 1.0 } else { -1.0 };
@@ -986,6 +991,7 @@ impl<'m> RapierLanding<'m> {
                     .sin_cos()
             })
             .collect();
+        let top = grid.top_m();
         let mut found = |k: usize, arc: u32, point: Vector, normal: Vector, depth: f64| {
             let key = PointKey {
                 vehicle: self.hull,
@@ -1014,7 +1020,7 @@ impl<'m> RapierLanding<'m> {
             if depth > 0.0 {
                 found(k, 0, point, normal, depth);
             }
-            if grid.is_planar() {
+            if turns.is_empty() {
                 continue;
             }
             // Relief off the lowest line: the lower half of the disc's rim
@@ -1029,7 +1035,7 @@ impl<'m> RapierLanding<'m> {
             for (arc, &(sin, cos)) in (1..).zip(&turns) {
                 let p = centre + (down * cos + across * sin) * r;
                 // Above the grid's highest point, the rim meets nothing.
-                if p.z > grid.top_m() {
+                if p.z > top {
                     continue;
                 }
                 let Some((z_p, n_p)) = grid.surface_at(p.x, p.y) else {
