@@ -634,10 +634,14 @@ impl<'m> ReducedLanding<'m> {
         sc.g.resize(m * n2, 0.0);
         sc.normal0.resize(m, 0.0);
         sc.l.resize(n2, 0.0);
+        // W is symmetric to the bit (each entry's products commute), so
+        // its lower triangle is formed and mirrored.
         for (j, (r, pj)) in sc.rows.iter().zip(&sc.projected).enumerate() {
             sc.w0[j] = r.dot(&self.u_end);
-            for (k, pk) in sc.projected.iter().enumerate() {
-                sc.w[j * n2 + k] = pj.through_inverse(pk);
+            for (k, pk) in sc.projected[..=j].iter().enumerate() {
+                let x = pj.through_inverse(pk);
+                sc.w[j * n2 + k] = x;
+                sc.w[k * n2 + j] = x;
             }
         }
         for (a, &i) in sc.feet.iter().enumerate() {
