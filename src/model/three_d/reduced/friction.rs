@@ -48,7 +48,12 @@
 // Index loops here read as the formulas they compute.
 #![allow(clippy::needless_range_loop)]
 
-use super::linalg::{cholesky_solve, lu_solve};
+use nalgebra::allocator::Allocator;
+use nalgebra::{
+    DefaultAllocator, Dim, DimMin, Dyn, OMatrix, OVector, U1, U2, U3, U4, U5, U6, U8, U10, U12,
+};
+
+use super::linalg::cholesky_solve;
 
 /// One step's friction problem for `m` feet in contact (2m unknowns).
 pub struct FrictionProblem<'a> {
@@ -98,10 +103,6 @@ pub struct FrictionSolver {
     owner: Vec<usize>,
     direction: Vec<f64>,
     trial: Vec<f64>,
-    jacobian: Vec<f64>,
-    residual: Vec<f64>,
-    slip: Vec<f64>,
-    r: Vec<f64>,
     start: Vec<f64>,
     /// Steps that ended unconverged (none, on every landing the tests
     /// run): their impulses are still kept inside the cones.
@@ -147,7 +148,17 @@ impl FrictionSolver {
         let eps = p.eps();
         self.start.clear();
         self.start.extend_from_slice(l);
-        if self.semismooth(p, eps, l) {
+        let m = n / 2;
+        let fast = match m {
+            1 => Semismooth::new(p, eps, U1, U2).solve(l),
+            2 => Semismooth::new(p, eps, U2, U4).solve(l),
+            3 => Semismooth::new(p, eps, U3, U6).solve(l),
+            4 => Semismooth::new(p, eps, U4, U8).solve(l),
+            5 => Semismooth::new(p, eps, U5, U10).solve(l),
+            6 => Semismooth::new(p, eps, U6, U12).solve(l),
+            _ => Semismooth::new(p, eps, Dyn(m), Dyn(n)).solve(l),
+        };
+        if fast {
             self.finish(p, l);
             return;
         }
@@ -193,147 +204,6 @@ impl FrictionSolver {
         self.caps.clear();
         self.caps.extend((0..l.len() / 2).map(|i| p.cap(i, l)));
         project(l, &self.caps);
-    }
-
-    /// The fast path: semismooth Newton on Alart and Curnier's fixed point
-    /// F(l) = l - P(l - r w(l)) = 0, P each foot's projection onto its disc
-    /// (radius mu h N(l)), r per foot the inverse of its own slip per
-    /// impulse. A foot sticks where sigma = l - r w is inside its disc and
-    /// slides toward -sigma otherwise: the mode never hangs on the direction
-    /// of a vanishing slip. From the last step's impulses, with a
-    /// backtracking line search on |F|. Whether it converged.
-    fn semismooth(&mut self, p: &FrictionProblem, eps: f64, l: &mut [f64]) -> bool {
-        let n = l.len();
-        let m = n / 2;
-        self.jacobian.resize(n * n, 0.0);
-        self.residual.resize(n, 0.0);
-        self.slip.resize(n, 0.0);
-        self.caps.resize(m, 0.0);
-        self.r.resize(m, 0.0);
-        for i in 0..m {
-            let trace = p.w[2 * i * n + 2 * i] + p.w[(2 * i + 1) * n + 2 * i + 1];
-            self.r[i] = 2.0 / (trace + 2.0 * eps);
-        }
-        let w_scale = p.slip_scale();
-        let mut norm = self.fixed_point(p, eps, l);
-        for _ in 0..MAX_SEMISMOOTH {
-            if self.converged(w_scale) {
-                return true;
-            }
-            self.fixed_point_jacobian(p, eps, l);
-            self.step.clear();
-            self.step.extend(self.residual.iter().map(|f| -f));
-            if !lu_solve(&mut self.jacobian, &mut self.step, n) {
-                return false;
-            }
-            self.trial.clear();
-            self.trial.extend_from_slice(l);
-            let mut t = 1.0;
-            loop {
-                for ((x, li), d) in l.iter_mut().zip(&self.trial).zip(&self.step) {
-                    *x = li + t * d;
-                }
-                let next = self.fixed_point(p, eps, l);
-                if next <= (1.0 - 1e-4 * t) * norm || t < 1e-3 {
-                    norm = next;
-                    break;
-                }
-                t *= 0.5;
-            }
-        }
-        self.converged(w_scale)
-    }
-
-    /// F(l) into `residual` (and the slips and caps at l); |F|.
-    fn fixed_point(&mut self, p: &FrictionProblem, eps: f64, l: &[f64]) -> f64 {
-        let n = l.len();
-        for j in 0..n {
-            self.slip[j] = p.slip(j, l, eps);
-        }
-        let mut sum = 0.0;
-        for i in 0..n / 2 {
-            let cap = p.cap(i, l);
-            self.caps[i] = cap;
-            let r = self.r[i];
-            let sigma = [
-                l[2 * i] - r * self.slip[2 * i],
-                l[2 * i + 1] - r * self.slip[2 * i + 1],
-            ];
-            let s = (sigma[0] * sigma[0] + sigma[1] * sigma[1]).sqrt();
-            let f = if s > cap { cap / s } else { 1.0 };
-            for a in 0..2 {
-                let fa = l[2 * i + a] - f * sigma[a];
-                self.residual[2 * i + a] = fa;
-                sum += fa * fa;
-            }
-        }
-        sum.sqrt()
-    }
-
-    /// Whether F(l) is solved: F is r w on a held foot, so its slip to
-    /// SLIP_TOLERANCE of the step's scale; on a sliding foot, its impulse
-    /// to that plus a part in 1e10 of its cap.
-    fn converged(&self, w_scale: f64) -> bool {
-        (0..self.caps.len()).all(|i| {
-            let f = (self.residual[2 * i].powi(2) + self.residual[2 * i + 1].powi(2)).sqrt();
-            f <= SLIP_TOLERANCE * w_scale * self.r[i] + 1e-10 * self.caps[i]
-        })
-    }
-
-    /// dF/dl at l, into `jacobian` (after `fixed_point` at the same l).
-    fn fixed_point_jacobian(&mut self, p: &FrictionProblem, eps: f64, l: &[f64]) {
-        let n = l.len();
-        for i in 0..n / 2 {
-            let r = self.r[i];
-            let cap = self.caps[i];
-            let sigma = [
-                l[2 * i] - r * self.slip[2 * i],
-                l[2 * i + 1] - r * self.slip[2 * i + 1],
-            ];
-            let s = (sigma[0] * sigma[0] + sigma[1] * sigma[1]).sqrt();
-            // Held: F = l - sigma = r (W + eps I) l + r w0.
-            for a in 0..2 {
-                let row = 2 * i + a;
-                let (w, jac) = (
-                    &p.w[row * n..(row + 1) * n],
-                    &mut self.jacobian[row * n..(row + 1) * n],
-                );
-                for (j, x) in jac.iter_mut().zip(w) {
-                    *j = r * x;
-                }
-                jac[row] += r * eps;
-            }
-            if s <= cap {
-                continue;
-            }
-            // Sliding: F = l - cap sigma / |sigma|, and d sigma = dl - (r w
-            // rows) dl: dF = dl - (cap / s) (I - h h^T) d sigma - h dcap.
-            let hat = [sigma[0] / s, sigma[1] / s];
-            let f = cap / s;
-            let p2 = [
-                [1.0 - hat[0] * hat[0], -hat[0] * hat[1]],
-                [-hat[1] * hat[0], 1.0 - hat[1] * hat[1]],
-            ];
-            // The cap follows the normal force while the foot is loaded.
-            let loaded = cap > 0.0;
-            let (rw, rest) = self.jacobian[2 * i * n..].split_at_mut(n);
-            let rw = [rw, &mut rest[..n]];
-            for k in 0..n {
-                // d sigma_b / dl_k = delta - r (W + eps I)_bk = delta - jac_bk.
-                let ds = [
-                    (if k == 2 * i { 1.0 } else { 0.0 }) - rw[0][k],
-                    (if k == 2 * i + 1 { 1.0 } else { 0.0 }) - rw[1][k],
-                ];
-                let dcap = if loaded { p.mu_h * p.g[i * n + k] } else { 0.0 };
-                let mut out = [0.0; 2];
-                for a in 0..2 {
-                    let eye = if k == 2 * i + a { 1.0 } else { 0.0 };
-                    out[a] = eye - f * (p2[a][0] * ds[0] + p2[a][1] * ds[1]) - hat[a] * dcap;
-                }
-                rw[0][k] = out[0];
-                rw[1][k] = out[1];
-            }
-        }
     }
 
     /// q(l) = 1/2 l^T (W + eps I) l + w0^T l.
@@ -457,6 +327,181 @@ impl FrictionSolver {
             l.copy_from_slice(&self.trial);
         }
         false
+    }
+}
+
+/// The fast path: semismooth Newton on Alart and Curnier's fixed point
+/// F(l) = l - P(l - r w(l)) = 0, P each foot's projection onto its disc
+/// (radius mu h N(l)), r per foot the inverse of its own slip per impulse.
+/// A foot sticks where sigma = l - r w is inside its disc and slides toward
+/// -sigma otherwise: the mode never hangs on the direction of a vanishing
+/// slip. From the last step's impulses, with a backtracking line search on
+/// |F|. In nalgebra's matrices, sized at compile time for up to six feet in
+/// contact (`M` feet, `N = 2M` unknowns) and at run time beyond: the fixed
+/// sizes let every product unroll (a third of a landing's instructions
+/// were this solve's loops over run-time lengths).
+struct Semismooth<M: Dim, N: Dim>
+where
+    DefaultAllocator: Allocator<M> + Allocator<N> + Allocator<N, N> + Allocator<M, N>,
+{
+    /// W + eps I: the slip per impulse with the compliance.
+    w: OMatrix<f64, N, N>,
+    w0: OVector<f64, N>,
+    g: OMatrix<f64, M, N>,
+    normal0: OVector<f64, M>,
+    mu_h: f64,
+    /// Per foot, the inverse of its own mean slip per impulse.
+    r: OVector<f64, M>,
+    /// At the last `fixed_point`'s impulses: the slips, caps and F.
+    slip: OVector<f64, N>,
+    caps: OVector<f64, M>,
+    residual: OVector<f64, N>,
+}
+
+impl<M: Dim, N: Dim + DimMin<N, Output = N>> Semismooth<M, N>
+where
+    DefaultAllocator: Allocator<M> + Allocator<N> + Allocator<N, N> + Allocator<M, N>,
+{
+    fn new(p: &FrictionProblem, eps: f64, m: M, n: N) -> Self {
+        let size = n.value();
+        let mut w = OMatrix::from_row_slice_generic(n, n, p.w);
+        for j in 0..size {
+            w[(j, j)] += eps;
+        }
+        let r = OVector::from_fn_generic(m, U1, |i, _| {
+            2.0 / (p.w[2 * i * size + 2 * i] + p.w[(2 * i + 1) * size + 2 * i + 1] + 2.0 * eps)
+        });
+        Semismooth {
+            w,
+            w0: OVector::from_column_slice_generic(n, U1, p.w0),
+            g: OMatrix::from_row_slice_generic(m, n, p.g),
+            normal0: OVector::from_column_slice_generic(m, U1, p.normal0),
+            mu_h: p.mu_h,
+            r,
+            slip: OVector::zeros_generic(n, U1),
+            caps: OVector::zeros_generic(m, U1),
+            residual: OVector::zeros_generic(n, U1),
+        }
+    }
+
+    /// From the impulses in `l` (the warm start); `l` holds the answer
+    /// when it converged (whether it did).
+    fn solve(&mut self, l: &mut [f64]) -> bool {
+        let (m, n) = self.g.shape_generic();
+        let mut x = OVector::from_column_slice_generic(n, U1, l);
+        let w_scale = self.w0.iter().fold(1e-3, |a: f64, b| a.max(b.abs()));
+        let mut norm = self.fixed_point(&x);
+        let mut start = OVector::zeros_generic(n, U1);
+        let mut step = OVector::zeros_generic(n, U1);
+        let mut converged = self.converged(w_scale);
+        for _ in 0..MAX_SEMISMOOTH {
+            if converged {
+                break;
+            }
+            step.copy_from(&self.residual);
+            step.neg_mut();
+            if !self.jacobian(&x, m).lu().solve_mut(&mut step)
+                || !step.iter().all(|d| d.is_finite())
+            {
+                return false;
+            }
+            start.copy_from(&x);
+            let mut t = 1.0;
+            loop {
+                x.copy_from(&start);
+                x.axpy(t, &step, 1.0);
+                let next = self.fixed_point(&x);
+                if next <= (1.0 - 1e-4 * t) * norm || t < 1e-3 {
+                    norm = next;
+                    break;
+                }
+                t *= 0.5;
+            }
+            converged = self.converged(w_scale);
+        }
+        l.copy_from_slice(x.as_slice());
+        converged
+    }
+
+    /// F(l) into `residual` (and the slips and caps at l); |F|.
+    fn fixed_point(&mut self, l: &OVector<f64, N>) -> f64 {
+        self.slip.copy_from(&self.w0);
+        self.slip.gemv(1.0, &self.w, l, 1.0);
+        self.caps.copy_from(&self.normal0);
+        self.caps.gemv(1.0, &self.g, l, 1.0);
+        let mut sum = 0.0;
+        for i in 0..self.caps.len() {
+            let cap = self.mu_h * self.caps[i].max(0.0);
+            self.caps[i] = cap;
+            let r = self.r[i];
+            let sigma = [
+                l[2 * i] - r * self.slip[2 * i],
+                l[2 * i + 1] - r * self.slip[2 * i + 1],
+            ];
+            let s = (sigma[0] * sigma[0] + sigma[1] * sigma[1]).sqrt();
+            let f = if s > cap { cap / s } else { 1.0 };
+            for a in 0..2 {
+                let fa = l[2 * i + a] - f * sigma[a];
+                self.residual[2 * i + a] = fa;
+                sum += fa * fa;
+            }
+        }
+        sum.sqrt()
+    }
+
+    /// Whether F(l) is solved: F is r w on a held foot, so its slip to
+    /// SLIP_TOLERANCE of the step's scale; on a sliding foot, its impulse
+    /// to that plus a part in 1e10 of its cap.
+    fn converged(&self, w_scale: f64) -> bool {
+        (0..self.caps.len()).all(|i| {
+            let f = (self.residual[2 * i].powi(2) + self.residual[2 * i + 1].powi(2)).sqrt();
+            f <= SLIP_TOLERANCE * w_scale * self.r[i] + 1e-10 * self.caps[i]
+        })
+    }
+
+    /// dF/dl at l (after `fixed_point` at the same l).
+    fn jacobian(&self, l: &OVector<f64, N>, m: M) -> OMatrix<f64, N, N> {
+        // Held: F = l - sigma = r (W + eps I) l + r w0.
+        let mut jac = self.w.clone();
+        for i in 0..m.value() {
+            let r = self.r[i];
+            jac.row_mut(2 * i).scale_mut(r);
+            jac.row_mut(2 * i + 1).scale_mut(r);
+            let cap = self.caps[i];
+            let sigma = [
+                l[2 * i] - r * self.slip[2 * i],
+                l[2 * i + 1] - r * self.slip[2 * i + 1],
+            ];
+            let s = (sigma[0] * sigma[0] + sigma[1] * sigma[1]).sqrt();
+            if s <= cap {
+                continue;
+            }
+            // Sliding: F = l - cap sigma / |sigma|, and d sigma = dl - (r w
+            // rows) dl: dF = dl - (cap / s) (I - h h^T) d sigma - h dcap.
+            let hat = [sigma[0] / s, sigma[1] / s];
+            let f = cap / s;
+            let p2 = [
+                [1.0 - hat[0] * hat[0], -hat[0] * hat[1]],
+                [-hat[1] * hat[0], 1.0 - hat[1] * hat[1]],
+            ];
+            // The cap follows the normal force while the foot is loaded.
+            let loaded = cap > 0.0;
+            for k in 0..jac.ncols() {
+                // d sigma_b / dl_k = delta - r (W + eps I)_bk = delta - jac_bk.
+                let eye = |a: usize| if k == 2 * i + a { 1.0 } else { 0.0 };
+                let ds = [eye(0) - jac[(2 * i, k)], eye(1) - jac[(2 * i + 1, k)]];
+                let dcap = if loaded {
+                    self.mu_h * self.g[(i, k)]
+                } else {
+                    0.0
+                };
+                for a in 0..2 {
+                    jac[(2 * i + a, k)] =
+                        eye(a) - f * (p2[a][0] * ds[0] + p2[a][1] * ds[1]) - hat[a] * dcap;
+                }
+            }
+        }
+        jac
     }
 }
 

@@ -227,53 +227,6 @@ pub fn cholesky_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
     true
 }
 
-/// Solve the dense n x n system `a x = b` in place by LU with partial
-/// pivoting (`a` row-major, destroyed; `b` becomes x). Returns false when
-/// the matrix is singular.
-pub fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
-    for col in 0..n {
-        let mut pivot = col;
-        let mut best = a[col * n + col].abs();
-        for i in col + 1..n {
-            let x = a[i * n + col].abs();
-            if x > best {
-                best = x;
-                pivot = i;
-            }
-        }
-        if best == 0.0 || !best.is_finite() {
-            return false;
-        }
-        if pivot != col {
-            for k in 0..n {
-                a.swap(col * n + k, pivot * n + k);
-            }
-            b.swap(col, pivot);
-        }
-        let inv = 1.0 / a[col * n + col];
-        let (upper, lower) = a.split_at_mut((col + 1) * n);
-        let pivot_row = &upper[col * n..];
-        for (i, row) in lower.chunks_exact_mut(n).enumerate() {
-            let f = row[col] * inv;
-            if f != 0.0 {
-                for (x, y) in row[col..].iter_mut().zip(&pivot_row[col..]) {
-                    *x -= f * y;
-                }
-                b[col + 1 + i] -= f * b[col];
-            }
-        }
-    }
-    for i in (0..n).rev() {
-        let row = &a[i * n..(i + 1) * n];
-        let mut sum = b[i];
-        for k in i + 1..n {
-            sum -= row[k] * b[k];
-        }
-        b[i] = sum / row[i];
-    }
-    true
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -316,8 +269,10 @@ mod tests {
         let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
         let mut x = rhs.clone();
         sys.solve(&mut x);
-        let mut y = rhs.clone();
-        assert!(lu_solve(&mut dense, &mut y, n));
+        let y = nalgebra::DMatrix::from_row_slice(n, n, &dense)
+            .lu()
+            .solve(&nalgebra::DVector::from_vec(rhs))
+            .expect("the dense matrix is invertible");
         for (a, b) in x.iter().zip(&y) {
             assert!((a - b).abs() < 1e-12, "{a} vs {b}");
         }
