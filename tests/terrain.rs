@@ -369,6 +369,74 @@ fn raising_or_lowering_the_ground_changes_no_figure() {
     }
 }
 
+/// A boulder in a heightfield under the base's centre, narrower than the
+/// base (a 1 m square block 3.6 m tall; the base comes down from 3.76 m to
+/// 3.40 m on flat ground): the base's clearance looked only at its rim's
+/// lowest point, off the block, and said 0.16 m (the level base's first
+/// sample, rim and centre alike) while the base went 0.2 m into it. Now it
+/// counts the grid's vertices under the face on both engines: the reduced
+/// step, with no hull, lets the base into the block (the flat grid's
+/// 3.40 m less 3.6); Rapier's hull meets it on its face, from the sample
+/// the base reaches the block's top, and the block holds it higher.
+#[test]
+fn a_boulder_under_the_base_shows_in_its_clearance_and_meets_the_hull() {
+    let dir = tempfile::tempdir().unwrap();
+    let booster = Vehicle::load("booster").unwrap();
+    let grid = |name: &str, top: f64| {
+        let block = move |x: f64, y: f64| {
+            if x.abs() <= 0.5 && y.abs() <= 0.5 {
+                top
+            } else {
+                0.0
+            }
+        };
+        let mut s = Scenario::nominal();
+        s.sim.duration_s = Some(3.0);
+        s.terrain.heightfield = Some(heightfield(dir.path(), name, 10.0, 0.25, block));
+        s
+    };
+    let (flat, boulder) = (grid("flat.toml", 0.0), grid("boulder.toml", 3.6));
+    for engine in [EngineKind::Reduced, EngineKind::Rapier] {
+        let figures = |s: &Scenario| {
+            let mut s = s.clone();
+            s.sim.engine = engine;
+            let model = ThreeDModel::resolved(&booster, &s).unwrap();
+            land(&model, &booster.damper, DamperKind::Mr)
+                .0
+                .vehicle
+                .unwrap()
+        };
+        let (on_flat, on_boulder) = (figures(&flat), figures(&boulder));
+        let lowest = on_flat.min_base_clearance_m;
+        assert!((3.3..3.5).contains(&lowest), "{engine}: {on_flat:?}");
+        assert!(on_flat.hull_contact_s.is_none(), "{engine}: {on_flat:?}");
+        let into = on_boulder.min_base_clearance_m;
+        println!("{engine}: base {lowest:.3} m over the flat grid, {into:.3} m over the boulder");
+        match engine {
+            EngineKind::Reduced => {
+                assert!((into - (lowest - 3.6)).abs() < 1e-6, "{on_boulder:?}");
+                assert!(on_boulder.hull_contact_s.is_none() && !on_boulder.hull_modelled);
+            }
+            EngineKind::Rapier => {
+                // The base reaches the block's top 3.76 - 3.6 = 0.16 m down.
+                let touched = on_boulder.hull_contact_s.unwrap();
+                assert!((0.02..0.2).contains(&touched), "{on_boulder:?}");
+                assert!(
+                    on_boulder.hull_peak_force_n.unwrap() > 50e3,
+                    "{on_boulder:?}"
+                );
+                assert!(
+                    into > lowest - 3.6 + 0.02,
+                    "held: {into} against {}",
+                    lowest - 3.6
+                );
+                let books = on_boulder.energy.relative_residual();
+                assert!(books.abs() < 0.01, "books {books}");
+            }
+        }
+    }
+}
+
 /// A rock taller than the body's base under its centre (issue 25, item 6:
 /// the landing was bit-identical to flat ground, the rock 1.2 m into the
 /// body, said nowhere). The base's clearance counts the rocks on both

@@ -75,26 +75,30 @@ pub fn figures(
         .iter()
         .find(|f| f.tilt_deg() > TIP_OVER_DEG)
         .map(|f| f.t_s);
-    let clearance = |f: &Frame| {
-        let axis = f.pose.rotation * crate::model::three_d::Vector::Z;
-        model
-            .terrain
-            .disc_clearance(f.pose.translation, axis, model.body_radius_m)
-            .unwrap_or(f64::INFINITY)
+    // A disc on the body's axis `below` its base's centre, per sample.
+    let discs = |below: f64, radius: f64| {
+        let discs: Vec<_> = frames
+            .iter()
+            .map(|f| {
+                let axis = f.pose.rotation * crate::model::three_d::Vector::Z;
+                (f.pose.translation - axis * below, axis, radius)
+            })
+            .collect();
+        discs
     };
+    let min_base_clearance_m = model
+        .terrain
+        .least_disc_clearance(&discs(0.0, model.body_radius_m));
     // The nozzle's exit: a disc on the axis, below the hip plane.
-    let nozzle_clearance = model.nozzle.map(|n| {
-        move |f: &Frame| {
-            let axis = f.pose.rotation * crate::model::three_d::Vector::Z;
+    let nozzle = model.nozzle.map(|n| discs(n.exit_below_m, n.exit_radius_m));
+    let nozzle_contact_s = nozzle.as_ref().and_then(|discs| {
+        let touching = |&(c, a, r): &(_, _, f64)| {
             model
                 .terrain
-                .disc_clearance(
-                    f.pose.translation - axis * n.exit_below_m,
-                    axis,
-                    n.exit_radius_m,
-                )
-                .unwrap_or(f64::INFINITY)
-        }
+                .disc_clearance(c, a, r, f64::MIN_POSITIVE)
+                .is_some_and(|gap| gap <= 0.0)
+        };
+        discs.iter().position(touching).map(|k| frames[k].t_s)
     });
     let hull = frames.iter().find(|f| f.hull_normal_n > 0.0);
     let final_margin = stability::margin(model, last);
@@ -118,14 +122,11 @@ pub fn figures(
             .filter_map(|f| stability::margin(model, f))
             .reduce(f64::min),
         final_stability_margin_m: final_margin,
-        min_base_clearance_m: frames.iter().map(clearance).fold(f64::INFINITY, f64::min),
-        min_nozzle_clearance_m: nozzle_clearance
+        min_base_clearance_m,
+        min_nozzle_clearance_m: nozzle
             .as_ref()
-            .map(|c| frames.iter().map(c).fold(f64::INFINITY, f64::min)),
-        nozzle_contact_s: nozzle_clearance
-            .as_ref()
-            .and_then(|c| frames.iter().find(|f| c(f) <= 0.0))
-            .map(|f| f.t_s),
+            .map(|discs| model.terrain.least_disc_clearance(discs)),
+        nozzle_contact_s,
         hull_contact_s: hull.map(|f| f.t_s),
         hull_peak_force_n: hull.map(|_| max(frames.iter().map(|f| f.hull_normal_n))),
         hull_modelled,

@@ -13,6 +13,7 @@ use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query::{PointProjection, PointQuery};
 use parry3d_f64::shape::{HeightField, SharedShape};
 use parry3d_f64::utils::Array2;
+use smallvec::SmallVec;
 use std::sync::{Arc, OnceLock};
 
 /// The spacing the body's hull meets a finer grid at on the rigid ground
@@ -40,6 +41,10 @@ pub struct HeightMap {
     /// Whether every height lies on one plane, to [`PLANAR_M`].
     planar: bool,
 }
+
+/// How far from vertical a disc's axis must be for the grid under its
+/// face to be looked for (the z of its unit axis: 78 degrees of tilt).
+pub const DISC_FACING: f64 = 0.2;
 
 /// How near one plane every height of a flat grid or a ramp lies (m).
 const PLANAR_M: f64 = 1e-6;
@@ -434,6 +439,118 @@ impl HeightMap {
         (best.1, cells)
     }
 
+    /// The grid's vertex under a disc (the body's base: `centre`, unit
+    /// `axis`, `radius`) that rises nearest it, or furthest into it, if one
+    /// comes nearer than `below` (m): the point of the disc straight above
+    /// it (world) and the height between (negative: into the disc). The
+    /// disc's rim meets the grid at its lowest point ([`Terrain::disc_clearance`]);
+    /// relief under its face (a boulder under the base's centre) only
+    /// here. Descends the pyramid, nearest block first, skipping every
+    /// block whose highest point is no nearer the disc's lowest over it
+    /// than what was found. None for a disc within [`DISC_FACING`] of
+    /// vertical (a lying booster's base), whose lowest points are its rim's.
+    ///
+    /// [`Terrain::disc_clearance`]: super::terrain::Terrain::disc_clearance
+    pub fn under_disc(
+        &self,
+        centre: Vector,
+        axis: Vector,
+        radius: f64,
+        below: f64,
+    ) -> Option<(Vector, f64)> {
+        if axis.z.abs() < DISC_FACING {
+            return None;
+        }
+        let (pyramid, heights) = (&*self.pyramid, self.field.heights());
+        // In parry's frame: up is y.
+        let (c, a) = (self.local(centre), Vector::new(axis.y, axis.z, axis.x));
+        let disc_y = |x: f64, z: f64| c.y - (a.x * (x - c.x) + a.z * (z - c.z)) / a.y;
+        let lowest = c.y - radius * (1.0 - a.y * a.y).max(0.0).sqrt();
+        let half = |t: f64| radius * (1.0 - t * t).max(0.0).sqrt();
+        let (reach_x, reach_z) = (
+            (c.x - half(a.x), c.x + half(a.x)),
+            (c.z - half(a.z), c.z + half(a.z)),
+        );
+        // The least height from a block's points to the disc over them, a
+        // lower bound: the disc's lowest over the block (where the block
+        // meets its footprint) less the block's highest point, and from
+        // level 1 up, where that is not already past `best`, the least of
+        // the disc less the block's slab (both planes: least at a corner)
+        // less its stray. None for a block off the disc's footprint.
+        let bound = |level: usize, i: usize, j: usize, best: f64| {
+            let (at, x, z) = pyramid.footprint(level, i, j);
+            // Off the footprint: a point of the disc is at least as far
+            // from its centre as its projection is.
+            let gap = |v: f64, (from, to): (f64, f64)| (from - v).max(v - to).max(0.0);
+            if gap(c.x, x).powi(2) + gap(c.z, z).powi(2) > radius * radius {
+                return None;
+            }
+            let x = (x.0.max(reach_x.0), x.1.min(reach_x.1));
+            let z = (z.0.max(reach_z.0), z.1.min(reach_z.1));
+            if x.0 > x.1 || z.0 > z.1 {
+                return None;
+            }
+            let corners = [(x.0, z.0), (x.0, z.1), (x.1, z.0), (x.1, z.1)];
+            let low = corners
+                .iter()
+                .map(|&(x, z)| disc_y(x, z))
+                .fold(f64::INFINITY, f64::min);
+            let to_box = low.max(lowest) - pyramid.range(heights, level, i, j).1;
+            if level == 0 || to_box >= best {
+                return Some(to_box);
+            }
+            let slab = pyramid.slab(heights, level, i, j);
+            let to_slab = corners
+                .iter()
+                .map(|&(x, z)| disc_y(x, z) - slab.at(at, x, z))
+                .fold(f64::INFINITY, f64::min)
+                - slab.stray;
+            Some(to_box.max(to_slab))
+        };
+        let mut best: (f64, Option<Vector>) = (below, None);
+        let top = pyramid.top();
+        let mut stack: SmallVec<[(f64, usize, usize, usize); 64]> = SmallVec::new();
+        stack.extend(bound(top, 0, 0, below).map(|b| (b, top, 0, 0)));
+        while let Some((near, level, i, j)) = stack.pop() {
+            if near >= best.0 {
+                continue;
+            }
+            if level == 0 {
+                for (vi, vj) in [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)] {
+                    let (x, z) = (
+                        pyramid.origin.0 + vj as f64 * pyramid.cell.0,
+                        pyramid.origin.1 + vi as f64 * pyramid.cell.1,
+                    );
+                    let on_disc = Vector::new(x, disc_y(x, z), z);
+                    let gap = on_disc.y - heights[(vi, vj)];
+                    if gap < best.0 && (on_disc - c).length() <= radius {
+                        best = (gap, Some(on_disc));
+                    }
+                }
+                continue;
+            }
+            let mut children = [(0.0, 0, 0); 4];
+            let mut n = 0;
+            for (ci, cj) in pyramid.children(level, i, j) {
+                if let Some(b) = bound(level - 1, ci, cj, best.0).filter(|&b| b < best.0) {
+                    children[n] = (b, ci, cj);
+                    n += 1;
+                }
+            }
+            children[..n].sort_by(|a, b| b.0.total_cmp(&a.0));
+            stack.extend(
+                children[..n]
+                    .iter()
+                    .map(|&(b, ci, cj)| (b, level - 1, ci, cj)),
+            );
+        }
+        let at = best.1?;
+        Some((
+            Vector::new(at.z + self.centre[0], at.x + self.centre[1], at.y),
+            best.0,
+        ))
+    }
+
     /// The grid as a collider's shape, and where it sits: parry's frame in
     /// the world's (its x along world y, y along z, z along x, centred).
     pub fn shape(&self) -> (SharedShape, Pose) {
@@ -781,5 +898,75 @@ mod tests {
         let t = flat.touch(Vector::new(0.2, 0.1, -0.7), 0.3, 0.1);
         assert!((t.depth - 1.5).abs() < 1e-12, "{t:?}");
         assert!((t.normal - Vector::Z).length() < 1e-12, "{t:?}");
+    }
+
+    /// The vertex under a disc nearest it (or furthest into it) is the one
+    /// every vertex of the grid, visited one by one, finds: rough ground,
+    /// discs level and tilted to 78 degrees, above the ground and into it.
+    #[test]
+    fn the_vertex_under_a_disc_is_the_nearest_of_all() {
+        let map = square(8.0, 0.25, |x, y| {
+            0.4 * (1.3 * x).sin() * (0.9 * y).cos() + 0.1 * (7.0 * x * y).sin()
+        });
+        let mut seed = 99u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let heights = &map.source.heights_m;
+        let (mut found, mut into) = (0, 0);
+        for _ in 0..400 {
+            let centre = Vector::new(5.0 * next() - 2.5, 5.0 * next() - 2.5, 1.2 * next() - 0.4);
+            let tilt = (78.0 * next()).to_radians();
+            let azimuth = std::f64::consts::TAU * next();
+            let axis = Vector::new(
+                tilt.sin() * azimuth.cos(),
+                tilt.sin() * azimuth.sin(),
+                tilt.cos(),
+            );
+            let radius = 0.3 + 1.2 * next();
+            // Every vertex: the disc's point straight above it, if on the disc.
+            let mut all: Option<(f64, Vector)> = None;
+            for (j, row) in heights.iter().enumerate() {
+                for (i, &h) in row.iter().enumerate() {
+                    let (x, y) = (-4.0 + 0.25 * i as f64, -4.0 + 0.25 * j as f64);
+                    let z = centre.z - (axis.x * (x - centre.x) + axis.y * (y - centre.y)) / axis.z;
+                    let q = Vector::new(x, y, z);
+                    if (q - centre).length() <= radius && all.is_none_or(|(g, _)| z - h < g) {
+                        all = Some((z - h, q));
+                    }
+                }
+            }
+            let ours = map.under_disc(centre, axis, radius, f64::INFINITY);
+            match (ours, all) {
+                (Some((q, gap)), Some((g, p))) => {
+                    found += 1;
+                    into += usize::from(g < 0.0);
+                    assert!(
+                        (gap - g).abs() <= 1e-12,
+                        "{centre:?} {axis:?}: {gap} vs {g}"
+                    );
+                    assert!((q - p).length() <= 1e-9, "{q:?} vs {p:?}");
+                }
+                (None, None) => {}
+                (a, b) => panic!("{centre:?} {axis:?} {radius}: {a:?} vs {b:?}"),
+            }
+            // Asked for less than it is, it finds nothing.
+            if let Some((g, _)) = all {
+                assert!(map.under_disc(centre, axis, radius, g - 1e-9).is_none());
+            }
+        }
+        assert!(
+            found > 390 && into > 50,
+            "{found} found, {into} into the disc"
+        );
+        // Within 12 degrees of vertical, none is looked for.
+        let lying = Vector::new(0.99, 0.0, 0.1).normalize();
+        assert!(
+            map.under_disc(Vector::ZERO, lying, 1.0, f64::INFINITY)
+                .is_none()
+        );
     }
 }

@@ -94,10 +94,22 @@ impl Terrain {
 
     /// How far the lowest point of a disc (the body's base: `centre`, its
     /// `axis`, `radius`) is above the ground (m), along the plane's normal
-    /// or, on a heightfield, straight up from the grid's height under it,
-    /// and clear of every rock (negative: into the ground or a rock); None
-    /// off the grid.
-    pub fn disc_clearance(&self, centre: Vector, axis: Vector, radius: f64) -> Option<f64> {
+    /// or, on a heightfield, straight up from the grid's height under it
+    /// (its rim's lowest point, or a point of its face over relief that
+    /// rises nearer), and clear of every rock (negative: into the ground or
+    /// a rock); None off the grid.
+    ///
+    /// Exact where it is under `at_most`; at or over it, any value no less
+    /// (a caller that takes the least over a landing, or asks whether the
+    /// disc is within a margin, cannot tell): the grid under the face is
+    /// searched only for what could come nearer.
+    pub fn disc_clearance(
+        &self,
+        centre: Vector,
+        axis: Vector,
+        radius: f64,
+        at_most: f64,
+    ) -> Option<f64> {
         let up = match &self.base {
             Base::Plane(p) => p.normal,
             Base::Heightfield(_) => Vector::Z,
@@ -111,7 +123,17 @@ impl Terrain {
         };
         let ground = match &self.base {
             Base::Plane(p) => Some(lowest.dot(p.normal)),
-            Base::Heightfield(h) => h.height_at(lowest.x, lowest.y).map(|z| lowest.z - z),
+            Base::Heightfield(h) => h.height_at(lowest.x, lowest.y).map(|z| {
+                let rim = lowest.z - z;
+                // Relief under the face (a boulder under the base's centre)
+                // can come nearer than the rim's lowest point.
+                match h.is_planar() {
+                    true => rim,
+                    false => h
+                        .under_disc(centre, axis, radius, rim.min(at_most))
+                        .map_or(rim, |(_, gap)| gap),
+                }
+            }),
         };
         let rocks = self
             .rocks
@@ -119,6 +141,44 @@ impl Terrain {
             .map(|r| r.disc_clearance(centre, axis, radius))
             .fold(f64::INFINITY, f64::min);
         ground.map(|g| g.min(rocks))
+    }
+
+    /// The least clearance of `discs` (each `(centre, axis, radius)`, as
+    /// [`disc_clearance`](Self::disc_clearance)), exact; INFINITY with none
+    /// over the ground. Over relief, the grid under a face is searched only
+    /// for discs whose lowest point less the grid's top is under the least
+    /// found so far, lowest first: a landing's samples near its least.
+    pub fn least_disc_clearance(&self, discs: &[(Vector, Vector, f64)]) -> f64 {
+        let rims = |at_most: f64| {
+            move |&(c, a, r): &(Vector, Vector, f64)| self.disc_clearance(c, a, r, at_most)
+        };
+        // The rims and the rocks alone (nothing is nearer than -inf).
+        let mut least = discs
+            .iter()
+            .filter_map(rims(f64::NEG_INFINITY))
+            .fold(f64::INFINITY, f64::min);
+        let Base::Heightfield(grid) = &self.base else {
+            return least;
+        };
+        if grid.is_planar() {
+            return least;
+        }
+        let top = grid.top_m();
+        let mut order: Vec<(f64, usize)> = discs
+            .iter()
+            .enumerate()
+            .map(|(k, &(c, a, r))| (c.z - r * (1.0 - a.z * a.z).max(0.0).sqrt() - top, k))
+            .collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (below, k) in order {
+            if below >= least {
+                break;
+            }
+            if let Some(gap) = rims(least)(&discs[k]) {
+                least = least.min(gap);
+            }
+        }
+        least
     }
 
     /// The ground's parts as colliders' shapes and where each sits, for an

@@ -88,6 +88,10 @@ const HULL_SAMPLE_M: f64 = 0.25;
 const HULL_RELIEF_DEG: f64 = 10.0;
 const HULL_RELIEF_M: f64 = 1e-3;
 
+/// The feature number of a hull disc's face point (its rim's turns are
+/// numbered from 1).
+const FACE_FEATURE: u32 = u32::MAX;
+
 /// How near the ground the body's hull comes before Rapier looks for its
 /// contacts (m): more than it falls in a step.
 const HULL_MARGIN_M: f64 = 1.0;
@@ -880,7 +884,12 @@ impl<'m> RapierLanding<'m> {
         let axis = pose.rotation * Vector::Z;
         let rim = |at: f64| {
             m.terrain
-                .disc_clearance(pose.translation + axis * at, axis, m.body_radius_m)
+                .disc_clearance(
+                    pose.translation + axis * at,
+                    axis,
+                    m.body_radius_m,
+                    HULL_MARGIN_M,
+                )
                 .unwrap_or(0.0)
         };
         let near = rim(0.0).min(rim(m.body_height_m)) < HULL_MARGIN_M;
@@ -954,7 +963,9 @@ impl<'m> RapierLanding<'m> {
     /// not one plane, each disc also looks round the lower half of its rim
     /// for relief that rises into the hull off that line (a ridge against
     /// its side): a point wherever the ground rises above the plane it has
-    /// under the lowest point, and into the rim.
+    /// under the lowest point, and into the rim; the end whose face faces
+    /// down also meets the grid's vertex furthest into that face
+    /// (`HeightMap::under_disc`: a boulder under the base).
     fn hull_grid_contacts(&mut self, before: &mut Vec<PointMemory>) {
         let m = self.model;
         let super::ground::Base::Heightfield(grid) = &m.terrain.base else {
@@ -1032,6 +1043,18 @@ impl<'m> RapierLanding<'m> {
             let plane = |p: Vector| {
                 z - (normal.x * (p.x - point.x) + normal.y * (p.y - point.y)) / normal.z
             };
+            // Relief under the face that faces down (the base's, upright):
+            // the vertex furthest into it, off the plane under the lowest
+            // point (a boulder under the base's centre), pushing along the
+            // face's normal.
+            let facing = if k == 0 { axis.z } else { -axis.z };
+            if (k == 0 || k == discs - 1)
+                && facing > 0.0
+                && let Some((q, gap)) = grid.under_disc(centre, axis, r, 0.0)
+                && q.z - gap - plane(q) > HULL_RELIEF_M
+            {
+                found(k, FACE_FEATURE, q, axis * axis.z.signum(), -gap * facing);
+            }
             for (arc, &(sin, cos)) in (1..).zip(&turns) {
                 let p = centre + (down * cos + across * sin) * r;
                 // Above the grid's highest point, the rim meets nothing.
