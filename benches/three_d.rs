@@ -41,6 +41,30 @@ fn median(mut x: Vec<f64>) -> f64 {
     x[x.len() / 2]
 }
 
+/// One figure's rounds: each round's median, and the least of every
+/// repetition of every round. The shared VM slows in bursts of seconds
+/// (contention only adds time), so the least is the other honest reading
+/// of a CPU time: the table prints both.
+#[derive(Default)]
+struct Rounds {
+    medians: Vec<f64>,
+    least: Option<f64>,
+}
+
+impl Rounds {
+    fn add(&mut self, reps: Vec<f64>) {
+        let least = reps.iter().copied().fold(f64::INFINITY, f64::min);
+        self.least = Some(self.least.map_or(least, |l| l.min(least)));
+        self.medians.push(median(reps));
+    }
+
+    /// The median of the rounds' medians, and the least.
+    fn read(self) -> (f64, f64) {
+        let least = self.least.unwrap_or(f64::NAN);
+        (median(self.medians), least)
+    }
+}
+
 /// The tilted booster over MuJoCo's 3 s (`--duration 3`: not run until
 /// decided, which may end sooner).
 fn tilted() -> Scenario {
@@ -60,27 +84,25 @@ fn on(engine: EngineKind, mut s: Scenario) -> Scenario {
     s
 }
 
-/// Median CPU ms of one `land --legs 4 --tilt 10 --damper mr` landing, on
-/// the booster's own ground or on `ground`.
-fn touchdown_landing_ms(engine: EngineKind, ground: Option<GroundModel>, reps: usize) -> f64 {
+/// CPU ms of each of `reps` `land --legs 4 --tilt 10 --damper mr`
+/// landings, on the booster's own ground or on `ground`.
+fn touchdown_landing_ms(engine: EngineKind, ground: Option<GroundModel>, reps: usize) -> Vec<f64> {
     let booster = Vehicle::load("booster").unwrap();
     let mut scenario = on(engine, tilted());
     scenario.ground_model = ground;
     let model = ThreeDModel::resolved(&booster, &scenario).unwrap();
-    median(
-        (0..reps)
-            .map(|_| {
-                let t0 = thread_cpu_s();
-                black_box(land(black_box(&model), &booster.damper, DamperKind::Mr));
-                (thread_cpu_s() - t0) * 1e3
-            })
-            .collect(),
-    )
+    (0..reps)
+        .map(|_| {
+            let t0 = thread_cpu_s();
+            black_box(land(black_box(&model), &booster.damper, DamperKind::Mr));
+            (thread_cpu_s() - t0) * 1e3
+        })
+        .collect()
 }
 
-/// CPU ms per landing of a 3D campaign (the shipped dispersed S2, both
-/// laws) on one thread.
-fn touchdown_campaign_ms(engine: EngineKind, samples: usize, reps: usize) -> f64 {
+/// CPU ms per landing of each of `reps` 3D campaigns (the shipped
+/// dispersed S2, both laws) on one thread.
+fn touchdown_campaign_ms(engine: EngineKind, samples: usize, reps: usize) -> Vec<f64> {
     let mut shipped = Campaign::load("dispersed-s2").unwrap();
     shipped.campaign.model = ModelKind::ThreeD;
     shipped.campaign.engine = Some(engine);
@@ -91,17 +113,15 @@ fn touchdown_campaign_ms(engine: EngineKind, samples: usize, reps: usize) -> f64
         .num_threads(1)
         .build()
         .unwrap();
-    median(
-        (0..reps)
-            .map(|_| {
-                pool.install(|| {
-                    let t0 = thread_cpu_s();
-                    black_box(campaign::run(&shipped, 0..samples, &|_| {}).unwrap());
-                    (thread_cpu_s() - t0) * 1e3 / landings
-                })
+    (0..reps)
+        .map(|_| {
+            pool.install(|| {
+                let t0 = thread_cpu_s();
+                black_box(campaign::run(&shipped, 0..samples, &|_| {}).unwrap());
+                (thread_cpu_s() - t0) * 1e3 / landings
             })
-            .collect(),
-    )
+        })
+        .collect()
 }
 
 /// How a floor row builds the booster in Rapier.
@@ -223,14 +243,18 @@ fn mujoco_python() -> Option<PathBuf> {
         })
 }
 
-/// MuJoCo's version and median CPU ms per landing, from the shared peer
-/// script.
-fn mujoco_ms(python: &PathBuf) -> Result<(String, f64), String> {
+/// MuJoCo's version and CPU ms per landing of five rollouts after a warm
+/// one, as the shared peer script's `rollout_cpu_ms` times them (its
+/// model, its `run_rollout`), each kept for the least.
+fn mujoco_ms(python: &PathBuf) -> Result<(String, Vec<f64>), String> {
     let peers = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/peers");
     let out = Command::new(python)
         .arg("-c")
         .arg(format!(
-            "import sys; sys.path.insert(0, {:?}); import mujoco_speed as m; print(m.mujoco.__version__, m.rollout_cpu_ms(reps=5))",
+            "import sys; sys.path.insert(0, {:?}); import mujoco_speed as s\n\
+             m = s.mujoco.MjModel.from_xml_string(s.xml('Euler')); d = s.mujoco.MjData(m)\n\
+             s.run_rollout(m, d, 1)\n\
+             print(s.mujoco.__version__, *[s.run_rollout(m, d, 1)[0][1] * 1e3 for _ in range(5)])",
             peers.display().to_string()
         ))
         .output()
@@ -244,13 +268,16 @@ fn mujoco_ms(python: &PathBuf) -> Result<(String, f64), String> {
         .split_once(' ')
         .ok_or_else(|| format!("MuJoCo's figure did not parse: {text}"))?;
     let ms = ms
-        .parse()
+        .split_whitespace()
+        .map(str::parse)
+        .collect::<Result<Vec<f64>, _>>()
         .map_err(|e| format!("MuJoCo's figure did not parse: {e}"))?;
     Ok((version.to_string(), ms))
 }
 
 /// The targets' table: touchdown and MuJoCo, interleaved, medians of five
-/// rounds (the shared VM has bursts of a second or so at two thirds speed).
+/// rounds (the shared VM has bursts of a second or so at two thirds speed),
+/// and beside them the least of every repetition's CPU time, each side's.
 fn versus_mujoco() {
     println!("== 3D speed against MuJoCo (CPU ms per 3 s landing, same run)");
     let python = mujoco_python();
@@ -260,7 +287,7 @@ fn versus_mujoco() {
         (EngineKind::Rapier, 1.0, 0.8),
         (EngineKind::Reduced, 0.5, 0.5),
     ];
-    let mut ours = vec![(vec![], vec![]); engines.len()];
+    let mut ours: Vec<(Rounds, Rounds)> = engines.iter().map(|_| Default::default()).collect();
     // Rapier's floors, the designs beside the engine (guide, speed page).
     let floors = [
         (
@@ -298,24 +325,24 @@ fn versus_mujoco() {
     // Rapier's own contact holding the feet (the series ground: a rigid
     // support, the compliance in the strut), against the compliant
     // ground's law and friction written as forces.
-    let mut native = vec![];
-    let mut theirs = vec![];
+    let mut native = Rounds::default();
+    let mut theirs = Rounds::default();
     let mut version = String::new();
     for _ in 0..5 {
         if let Some(p) = &python {
             match mujoco_ms(p) {
                 Ok((v, ms)) => {
                     version = v;
-                    theirs.push(ms);
+                    theirs.add(ms);
                 }
                 Err(e) => println!("   MuJoCo not measured: {e}"),
             }
         }
         for ((engine, _, _), (land, camp)) in engines.iter().zip(ours.iter_mut()) {
-            land.push(touchdown_landing_ms(*engine, None, 15));
-            camp.push(touchdown_campaign_ms(*engine, 16, 3));
+            land.add(touchdown_landing_ms(*engine, None, 15));
+            camp.add(touchdown_campaign_ms(*engine, 16, 3));
         }
-        native.push(touchdown_landing_ms(
+        native.add(touchdown_landing_ms(
             EngineKind::Rapier,
             Some(GroundModel::Series),
             15,
@@ -324,33 +351,46 @@ fn versus_mujoco() {
             ms.push(rapier_floor_ms(*floor, *landings, *forces, 5));
         }
     }
-    let mj = (!theirs.is_empty()).then(|| median(theirs));
+    let mj = (!theirs.medians.is_empty()).then(|| theirs.read());
     match mj {
-        Some(mj) => {
-            println!("   MuJoCo {version} C rollout (its own contact, Euler, 1 ms): {mj:.2} ms")
-        }
+        Some((mj, least)) => println!(
+            "   MuJoCo {version} C rollout (its own contact, Euler, 1 ms): {mj:.2} ms (least {least:.2})"
+        ),
         None => println!("   MuJoCo not measured: no Python with mujoco (see docs/guide/speed.md)"),
     }
     for ((engine, land_target, camp_target), (land, camp)) in engines.iter().zip(ours) {
-        let (land, camp) = (median(land), median(camp));
-        for (what, ms, target) in [
-            ("land --legs 4 --tilt 10 --damper mr", land, land_target),
-            ("3D campaign, one thread, per landing", camp, camp_target),
+        for (what, (ms, least), target) in [
+            (
+                "land --legs 4 --tilt 10 --damper mr",
+                land.read(),
+                land_target,
+            ),
+            (
+                "3D campaign, one thread, per landing",
+                camp.read(),
+                camp_target,
+            ),
         ] {
-            let ratio = mj.map_or(String::new(), |mj| {
-                format!(" = {:.2}x MuJoCo (target <= {target}x)", ms / mj)
+            let ratio = mj.map_or(String::new(), |(mj, mj_least)| {
+                format!(
+                    " = {:.2}x MuJoCo (target <= {target}x); least {least:.2} ms = {:.2}x",
+                    ms / mj,
+                    least / mj_least
+                )
             });
             println!("   {engine:8} {what:38} {ms:6.2} ms{ratio}");
         }
     }
-    let native = ("Rapier, series ground (Rapier's contact)", median(native));
+    let native = ("Rapier, series ground (Rapier's contact)", native.read().0);
     for (what, ms) in std::iter::once(native).chain(
         floors
             .iter()
             .zip(floor_ms)
             .map(|((what, ..), ms)| (*what, median(ms))),
     ) {
-        let ratio = mj.map_or(String::new(), |mj| format!(" = {:.2}x MuJoCo", ms / mj));
+        let ratio = mj.map_or(String::new(), |(mj, _)| {
+            format!(" = {:.2}x MuJoCo", ms / mj)
+        });
         println!("   {what:47} {ms:6.2} ms{ratio}");
     }
 }
