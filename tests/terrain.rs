@@ -369,6 +369,21 @@ fn raising_or_lowering_the_ground_changes_no_figure() {
     }
 }
 
+/// The vehicle's figures of an MR landing of `s` on `engine`.
+fn vehicle_figures(
+    vehicle: &Vehicle,
+    s: &Scenario,
+    engine: EngineKind,
+) -> touchdown::metrics::VehicleMetrics {
+    let mut s = s.clone();
+    s.sim.engine = engine;
+    let model = ThreeDModel::resolved(vehicle, &s).unwrap();
+    land(&model, &vehicle.damper, DamperKind::Mr)
+        .0
+        .vehicle
+        .unwrap()
+}
+
 /// A boulder in a heightfield under the base's centre, narrower than the
 /// base (a 1 m square block 3.6 m tall; the base comes down from 3.76 m to
 /// 3.40 m on flat ground): the base's clearance looked only at its rim's
@@ -397,15 +412,7 @@ fn a_boulder_under_the_base_shows_in_its_clearance_and_meets_the_hull() {
     };
     let (flat, boulder) = (grid("flat.toml", 0.0), grid("boulder.toml", 3.6));
     for engine in [EngineKind::Reduced, EngineKind::Rapier] {
-        let figures = |s: &Scenario| {
-            let mut s = s.clone();
-            s.sim.engine = engine;
-            let model = ThreeDModel::resolved(&booster, &s).unwrap();
-            land(&model, &booster.damper, DamperKind::Mr)
-                .0
-                .vehicle
-                .unwrap()
-        };
+        let figures = |s: &Scenario| vehicle_figures(&booster, s, engine);
         let (on_flat, on_boulder) = (figures(&flat), figures(&boulder));
         let lowest = on_flat.min_base_clearance_m;
         assert!((3.3..3.5).contains(&lowest), "{engine}: {on_flat:?}");
@@ -457,15 +464,7 @@ fn a_rock_under_the_body_shows_in_its_clearance() {
         height_m: 5.0,
     });
     for engine in [EngineKind::Reduced, EngineKind::Rapier] {
-        let figures = |s: &Scenario| {
-            let mut s = s.clone();
-            s.sim.engine = engine;
-            let model = ThreeDModel::resolved(&booster, &s).unwrap();
-            land(&model, &booster.damper, DamperKind::Mr)
-                .0
-                .vehicle
-                .unwrap()
-        };
+        let figures = |s: &Scenario| vehicle_figures(&booster, s, engine);
         let (on_flat, on_rock) = (figures(&flat), figures(&s));
         assert!(on_flat.min_base_clearance_m > 2.0, "{engine}: {on_flat:?}");
         match engine {

@@ -298,6 +298,33 @@ impl Pyramid {
             .flat_map(move |ci| (2 * j..(2 * j + 2).min(cols)).map(move |cj| (ci, cj)))
     }
 
+    /// Block (i, j)'s children at `level - 1` onto a search's stack with
+    /// their bounds, those `bound` keeps only, the least bound last (taken
+    /// off first).
+    fn push_children(
+        &self,
+        stack: &mut impl Extend<(f64, usize, usize, usize)>,
+        level: usize,
+        i: usize,
+        j: usize,
+        mut bound: impl FnMut(usize, usize) -> Option<f64>,
+    ) {
+        let mut children = [(0.0, 0, 0); 4];
+        let mut n = 0;
+        for (ci, cj) in self.children(level, i, j) {
+            if let Some(b) = bound(ci, cj) {
+                children[n] = (b, ci, cj);
+                n += 1;
+            }
+        }
+        children[..n].sort_by(|a, b| b.0.total_cmp(&a.0));
+        stack.extend(
+            children[..n]
+                .iter()
+                .map(|&(b, ci, cj)| (b, level - 1, ci, cj)),
+        );
+    }
+
     /// Least and most height of block (i, j) at `level`.
     fn range(&self, heights: &Array2<f64>, level: usize, i: usize, j: usize) -> (f64, f64) {
         if level == 0 {
@@ -419,22 +446,9 @@ impl HeightMap {
                 }
                 continue;
             }
-            // The children nearest c last on the stack: visited first.
-            let mut children = [(0.0, 0, 0); 4];
-            let mut n = 0;
-            for (ci, cj) in pyramid.children(level, i, j) {
-                let near = bound(level - 1, ci, cj, best.0);
-                if near <= best.0 {
-                    children[n] = (near, ci, cj);
-                    n += 1;
-                }
-            }
-            children[..n].sort_by(|a, b| b.0.total_cmp(&a.0));
-            stack.extend(
-                children[..n]
-                    .iter()
-                    .map(|&(near, ci, cj)| (near, level - 1, ci, cj)),
-            );
+            pyramid.push_children(&mut stack, level, i, j, |ci, cj| {
+                Some(bound(level - 1, ci, cj, best.0)).filter(|&near| near <= best.0)
+            });
         }
         (best.1, cells)
     }
@@ -529,20 +543,9 @@ impl HeightMap {
                 }
                 continue;
             }
-            let mut children = [(0.0, 0, 0); 4];
-            let mut n = 0;
-            for (ci, cj) in pyramid.children(level, i, j) {
-                if let Some(b) = bound(level - 1, ci, cj, best.0).filter(|&b| b < best.0) {
-                    children[n] = (b, ci, cj);
-                    n += 1;
-                }
-            }
-            children[..n].sort_by(|a, b| b.0.total_cmp(&a.0));
-            stack.extend(
-                children[..n]
-                    .iter()
-                    .map(|&(b, ci, cj)| (b, level - 1, ci, cj)),
-            );
+            pyramid.push_children(&mut stack, level, i, j, |ci, cj| {
+                bound(level - 1, ci, cj, best.0).filter(|&b| b < best.0)
+            });
         }
         let at = best.1?;
         Some((
@@ -706,6 +709,17 @@ pub(super) fn tangents(n: Vector) -> [Vector; 2] {
 mod tests {
     use super::*;
 
+    /// Uniform numbers in [0, 1) from `seed` (a fixed LCG: the same points
+    /// every run).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     /// A grid `side` m square centred on the origin at `spacing`.
     fn square(side: f64, spacing: f64, f: impl Fn(f64, f64) -> f64) -> HeightMap {
         let n = (side / spacing).round() as usize + 1;
@@ -726,13 +740,7 @@ mod tests {
         let map = square(6.0, 0.25, |x, y| {
             0.3 * (1.7 * x).sin() * (1.1 * y).cos() + 0.05 * ((13.0 * x * y).sin())
         });
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(12345u64);
         let mut found = 0;
         for _ in 0..3000 {
             let p = Vector::new(6.4 * next() - 3.2, 6.4 * next() - 3.2, 1.6 * next() - 0.6);
@@ -908,13 +916,7 @@ mod tests {
         let map = square(8.0, 0.25, |x, y| {
             0.4 * (1.3 * x).sin() * (0.9 * y).cos() + 0.1 * (7.0 * x * y).sin()
         });
-        let mut seed = 99u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(99u64);
         let heights = &map.source.heights_m;
         let (mut found, mut into) = (0, 0);
         for _ in 0..400 {
