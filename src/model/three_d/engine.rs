@@ -72,7 +72,7 @@ pub fn run_observed<E: Engine>(
         let frame = engine.frame(step as f64 * dt);
         // Lying on its side, the landing is over; off a heightfield there
         // is no ground: stopped, and reported.
-        let over = (!E::HULL_CONTACT && frame.tilt_deg() > LYING_DEG)
+        let over = (!E::HULL_CONTACT && frame.tilted_past(LYING_DEG))
             || engine.model().leg_off_terrain(&frame).is_some();
         frames.push(frame);
         if over || (until_decided && decider.decided(engine.model(), &frames)) {

@@ -2,7 +2,7 @@
 //! vehicle as a whole.
 
 use super::linkage::Member;
-use super::{Frame, ThreeDModel, stability};
+use super::{Frame, ThreeDModel, stability, tilt_deg_of};
 use crate::damper::DamperKind;
 use crate::metrics::{
     EnergyAudit, LegMetrics, MemberMetrics, SETTLE_RATE_MPS, SETTLE_STROKE_M, VehicleMetrics,
@@ -73,7 +73,7 @@ pub fn figures(
     }));
     let tip_over_s = frames
         .iter()
-        .find(|f| f.tilt_deg() > TIP_OVER_DEG)
+        .find(|f| f.tilted_past(TIP_OVER_DEG))
         .map(|f| f.t_s);
     // A disc on the body's axis `below` its base's centre, per sample.
     let discs = |below: f64, radius: f64| {
@@ -107,7 +107,14 @@ pub fn figures(
     let vehicle = VehicleMetrics {
         peak_decel_g: peak_decel / GRAVITY,
         final_tilt_deg: last.tilt_deg(),
-        max_tilt_deg: max(frames.iter().map(Frame::tilt_deg)),
+        // The arc cosine falls as its argument rises: the greatest tilt is
+        // the least uprightness's.
+        max_tilt_deg: tilt_deg_of(
+            frames
+                .iter()
+                .map(Frame::uprightness)
+                .fold(f64::INFINITY, f64::min),
+        ),
         tipped_over: tip_over_s.is_some(),
         tip_over_s,
         settle_s: rest_from(frames, |f| {

@@ -501,12 +501,24 @@ pub type Legs = smallvec::SmallVec<[LegFrame; 4]>;
 impl Frame {
     /// Angle of the body axis from the vertical (deg).
     pub fn tilt_deg(&self) -> f64 {
-        (self.pose.rotation * Vector::Z)
-            .z
-            .clamp(-1.0, 1.0)
-            .acos()
-            .to_degrees()
+        tilt_deg_of(self.uprightness())
     }
+
+    /// The cosine of the tilt: the body axis's vertical component.
+    pub fn uprightness(&self) -> f64 {
+        (self.pose.rotation * Vector::Z).z
+    }
+
+    /// Whether the body axis is tilted past `deg` from the vertical: its
+    /// cosine compared, no arc cosine (the checks run every step).
+    pub fn tilted_past(&self, deg: f64) -> bool {
+        self.uprightness() < deg.to_radians().cos()
+    }
+}
+
+/// The tilt (deg) whose cosine is `uprightness`.
+pub fn tilt_deg_of(uprightness: f64) -> f64 {
+    uprightness.clamp(-1.0, 1.0).acos().to_degrees()
 }
 
 /// Land `model` with the `kind` law of `dampers` on every strut.

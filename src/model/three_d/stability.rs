@@ -41,7 +41,7 @@ impl Decider {
         let Some(last) = frames.last() else {
             return false;
         };
-        if last.tilt_deg() > TIP_OVER_DEG {
+        if last.tilted_past(TIP_OVER_DEG) {
             return true;
         }
         let every = ((DECIDE_EVERY_S / model.dt_s).round() as usize).max(1);
