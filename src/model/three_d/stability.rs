@@ -150,8 +150,9 @@ fn convex_hull(mut p: Points) -> Points {
     hull
 }
 
-/// Distance from `c` to the segment a-b.
-fn to_segment(c: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+/// Squared distance from `c` to the segment a-b (the root is taken once,
+/// of the nearest edge's: a margin is formed every sample).
+fn to_segment_squared(c: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let length2 = dx * dx + dy * dy;
     let t = if length2 > 0.0 {
@@ -159,7 +160,8 @@ fn to_segment(c: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     } else {
         0.0
     };
-    (c[0] - a[0] - t * dx).hypot(c[1] - a[1] - t * dy)
+    let (x, y) = (c[0] - a[0] - t * dx, c[1] - a[1] - t * dy);
+    x * x + y * y
 }
 
 /// Signed distance from `c` to the edge of a counter-clockwise convex
@@ -168,8 +170,9 @@ fn signed_distance(hull: &[[f64; 2]], c: [f64; 2]) -> f64 {
     let edges = (0..hull.len()).map(|i| (hull[i], hull[(i + 1) % hull.len()]));
     let nearest = edges
         .clone()
-        .map(|(a, b)| to_segment(c, a, b))
-        .fold(f64::INFINITY, f64::min);
+        .map(|(a, b)| to_segment_squared(c, a, b))
+        .fold(f64::INFINITY, f64::min)
+        .sqrt();
     let inside = hull.len() >= 3
         && edges
             .into_iter()
