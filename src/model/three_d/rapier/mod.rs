@@ -1311,34 +1311,35 @@ impl<'m> RapierLanding<'m> {
                 let push = s.spring + s.solved.0 + s.solved.2;
                 (push - s.before, ground - a * ground.dot(a))
             }));
-            for i in 0..struts.len() {
+            // The body's answer at strut i to a push F at a point r (from
+            // the centre of mass) is a_i . F / M + (r_i x a_i) . I^-1 (r x
+            // F), linear in F: so every change's force and moment are
+            // summed once, and each strut's own push taken back out. A
+            // strut's push is -dF a_j at its hip, the ground's across it at
+            // its foot.
+            let own = |j: usize| {
+                let f = -self.kin[j].axis * changes[j].0;
+                (f, (self.kin[j].hip - com).cross(f))
+            };
+            let (mut force, mut moment) = (Vector::ZERO, Vector::ZERO);
+            if sweep == 1 {
+                for (j, &(_, across)) in changes.iter().enumerate() {
+                    let (f, r_x_f) = own(j);
+                    force += f + across;
+                    moment += r_x_f + (self.kin[j].foot - com).cross(across);
+                }
+            }
+            let spin = inverse_inertia(moment);
+            for (i, s) in struts.iter_mut().enumerate() {
                 let kin = &self.kin[i];
                 let at = (kin.hip - com).cross(kin.axis);
                 let others = if sweep == 0 {
                     0.0
                 } else {
-                    // The body's answer at strut i to a push F at a point r
-                    // (from the centre of mass): a_i . F / M + (r_i x a_i) .
-                    // I^-1 (r x F); a strut's push is -dF a_j at its hip.
-                    let answer = |r: Vector, f: Vector| {
-                        kin.axis.dot(f) / m.body_mass_kg + at.dot(inverse_inertia(r.cross(f)))
-                    };
-                    (0..struts.len())
-                        .map(|j| {
-                            let (push, across) = changes[j];
-                            let strut = if j == i {
-                                0.0
-                            } else {
-                                answer(self.kin[j].hip - com, -self.kin[j].axis * push)
-                            };
-                            strut + answer(self.kin[j].foot - com, across)
-                        })
-                        .sum()
+                    let (f, r_x_f) = own(i);
+                    kin.axis.dot(force - f) / m.body_mass_kg + at.dot(spin - inverse_inertia(r_x_f))
                 };
-                let accel = self.body_accel[i];
-                let s = &struts[i];
-                let solved = s.solve(kin, accel, others, &self.points, h);
-                struts[i].solved = solved;
+                s.solved = s.solve(kin, self.body_accel[i], others, &self.points, h);
             }
         }
         for (i, st) in struts.iter().enumerate() {
