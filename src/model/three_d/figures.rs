@@ -76,15 +76,14 @@ pub fn figures(
         .find(|f| f.tilted_past(TIP_OVER_DEG))
         .map(|f| f.t_s);
     // A disc on the body's axis `below` its base's centre, per sample.
-    let discs = |below: f64, radius: f64| {
-        let discs: Vec<_> = frames
+    let discs = |below: f64, radius: f64| -> Vec<_> {
+        frames
             .iter()
             .map(|f| {
                 let axis = f.pose.rotation * crate::model::three_d::Vector::Z;
                 (f.pose.translation - axis * below, axis, radius)
             })
-            .collect();
-        discs
+            .collect()
     };
     let min_base_clearance_m = model
         .terrain

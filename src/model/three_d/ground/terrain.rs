@@ -127,11 +127,11 @@ impl Terrain {
                 let rim = lowest.z - z;
                 // Relief under the face (a boulder under the base's centre)
                 // can come nearer than the rim's lowest point.
-                match h.is_planar() {
-                    true => rim,
-                    false => h
-                        .under_disc(centre, axis, radius, rim.min(at_most))
-                        .map_or(rim, |(_, gap)| gap),
+                if h.is_planar() {
+                    rim
+                } else {
+                    h.under_disc(centre, axis, radius, rim.min(at_most))
+                        .map_or(rim, |(_, gap)| gap)
                 }
             }),
         };
