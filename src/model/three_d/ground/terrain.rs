@@ -252,4 +252,55 @@ mod tests {
         let off = flat.touch(Vector::new(5.1, 0.0, 0.2), 0.3, 0.1);
         assert_eq!(off.depth, -0.1);
     }
+
+    /// A landing's least clearance, searched only under the samples that
+    /// could come nearer, is the least of every sample's exact one: discs
+    /// sinking, rising and tilting over bumps, the least found anywhere in
+    /// the sequence.
+    #[test]
+    fn the_least_clearance_skips_no_sample_that_could_be_it() {
+        let n = 41;
+        let at = |k: usize| -5.0 + 0.25 * k as f64;
+        let grid = terrain::Heightfield {
+            spacing_m: 0.25,
+            origin_m: Some([-5.0, -5.0]),
+            heights_m: (0..n)
+                .map(|j| {
+                    (0..n)
+                        .map(|i| 0.3 * (2.3 * at(i)).sin() * (1.9 * at(j)).cos())
+                        .collect()
+                })
+                .collect(),
+        };
+        let bumps = Terrain {
+            base: Base::Heightfield(Box::new(HeightMap::new(std::sync::Arc::new(grid)))),
+            rocks: Vec::new(),
+        };
+        for phase in [0.0, 1.0, 2.5] {
+            let discs: Vec<(Vector, Vector, f64)> = (0..300)
+                .map(|k| {
+                    let t = k as f64 / 300.0;
+                    let tilt = 0.3 * (7.0 * t + phase).sin();
+                    let axis = Vector::new(tilt.sin(), 0.0, tilt.cos());
+                    let centre =
+                        Vector::new(2.0 * t - 1.0, 0.5, 0.8 - (3.0 * t + phase).sin() * 0.6);
+                    (centre, axis, 1.5)
+                })
+                .collect();
+            let every = discs
+                .iter()
+                .filter_map(|&(c, a, r)| bumps.disc_clearance(c, a, r, f64::INFINITY))
+                .fold(f64::INFINITY, f64::min);
+            let rims = discs
+                .iter()
+                .filter_map(|&(c, a, r)| bumps.disc_clearance(c, a, r, f64::NEG_INFINITY))
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(bumps.least_disc_clearance(&discs), every, "phase {phase}");
+            // The face's relief is what sets it: the rims alone say more.
+            assert!(
+                every < rims - 1e-3,
+                "phase {phase}: {every} against the rims' {rims}"
+            );
+        }
+    }
 }
