@@ -263,6 +263,35 @@ fn land_3d_json() {
         text.contains("tipped over") && text.contains("yes, at"),
         "{text}"
     );
+    // Run on until it lies on its hull: when the hull came down, to the
+    // millisecond, and its peak push.
+    let args = [
+        "land",
+        "--tilt",
+        "40",
+        "--duration",
+        "6",
+        "--damper",
+        "mr",
+        "--no-rrd",
+    ];
+    let text = String::from_utf8(touchdown(&args).stdout).unwrap();
+    let hull = text
+        .lines()
+        .find(|l| l.starts_with("hull on the ground (s)"))
+        .expect("a hull row");
+    let reading = hull.trim_start_matches("hull on the ground (s)").trim();
+    let (at, peak) = reading.split_once(", peak ").expect("time and peak");
+    assert!(
+        at.parse::<f64>().is_ok_and(|t| t > 0.0)
+            && at.split('.').nth(1).is_some_and(|d| d.len() == 3),
+        "{hull}"
+    );
+    assert!(
+        peak.strip_suffix(" kN")
+            .is_some_and(|f| f.parse::<f64>().is_ok_and(|f| f > 0.0)),
+        "{hull}"
+    );
 }
 
 #[test]

@@ -443,7 +443,10 @@ fn land_3d(r: &LandReport) -> String {
             run.vehicle
                 .as_ref()
                 .map_or("-".into(), |v| match v.hull_contact_s {
-                    Some(t) => format!("{t}"),
+                    Some(t) => match v.hull_peak_force_n {
+                        Some(peak) => format!("{t:.3}, peak {:.1} kN", peak / 1e3),
+                        None => format!("{t:.3}"),
+                    },
                     None if v.hull_modelled => "no".into(),
                     None if v.min_base_clearance_m < 0.0 => {
                         format!("not modelled; base {:.2} m in", -v.min_base_clearance_m)
