@@ -111,11 +111,15 @@ impl Slab {
         // c's foot on the plane: c less `across` along the normal
         // (-ax, 1, -az) / norm.
         let (fx, fz) = (c.x + across * ax * cos, c.z + across * az * cos);
-        let gap = |v: f64, (from, to): (f64, f64)| (from - v).max(v - to).max(0.0);
         let (gx, gz) = (gap(fx, x), gap(fz, z));
         let along = ((gx * gx + gz * gz).sqrt() - self.stray * sin * cos).max(0.0);
         gap_across * gap_across + along * along
     }
+}
+
+/// How far `v` lies outside the interval `(from, to)` (0 inside it).
+fn gap(v: f64, (from, to): (f64, f64)) -> f64 {
+    (from - v).max(v - to).max(0.0)
 }
 
 /// A slab's margin over the rounding of its fit (m).
@@ -206,6 +210,14 @@ impl Pyramid {
         ((0.5 * (x.0 + x.1), 0.5 * (z.0 + z.1)), x, z)
     }
 
+    /// Vertex (i, j) of the cells: where it is in parry's x and z.
+    fn vertex(&self, i: usize, j: usize) -> (f64, f64) {
+        (
+            self.origin.0 + j as f64 * self.cell.0,
+            self.origin.1 + i as f64 * self.cell.1,
+        )
+    }
+
     /// Block (i, j)'s slab at `level` (1 and up): level 1's through its
     /// corner heights, straying by the most any of its nine does.
     fn slab(&self, heights: &Array2<f64>, level: usize, i: usize, j: usize) -> Slab {
@@ -215,8 +227,8 @@ impl Pyramid {
         let (i0, i1) = (2 * i, (2 * i + 2).min(self.cells.0));
         let (j0, j1) = (2 * j, (2 * j + 2).min(self.cells.1));
         let (x, z) = (
-            |j: usize| self.origin.0 + j as f64 * self.cell.0,
-            |i: usize| self.origin.1 + i as f64 * self.cell.1,
+            |j: usize| self.vertex(0, j).0,
+            |i: usize| self.vertex(i, 0).1,
         );
         let h = |i: usize, j: usize| heights[(i, j)];
         let slope = (
@@ -415,7 +427,6 @@ impl HeightMap {
         let bound = |level: usize, i: usize, j: usize, reach: f64| {
             let (lo, hi) = pyramid.range(heights, level, i, j);
             let (centre, x, z) = pyramid.footprint(level, i, j);
-            let gap = |v: f64, (from, to): (f64, f64)| (from - v).max(v - to).max(0.0);
             let (dx, dy, dz) = (gap(c.x, x), gap(c.y, (lo, hi)), gap(c.z, z));
             let to_box = dx * dx + dy * dy + dz * dz;
             if level == 0 || to_box > reach {
@@ -479,6 +490,8 @@ impl HeightMap {
         // In parry's frame: up is y.
         let (c, a) = (self.local(centre), Vector::new(axis.y, axis.z, axis.x));
         let disc_y = |x: f64, z: f64| c.y - (a.x * (x - c.x) + a.z * (z - c.z)) / a.y;
+        // The disc's lowest height (`disc_lowest`'s, in closed form: which
+        // of a flat top's equal vertices is met first hangs on its bits).
         let lowest = c.y - radius * (1.0 - a.y * a.y).max(0.0).sqrt();
         let half = |t: f64| radius * (1.0 - t * t).max(0.0).sqrt();
         let (reach_x, reach_z) = (
@@ -495,7 +508,6 @@ impl HeightMap {
             let (at, x, z) = pyramid.footprint(level, i, j);
             // Off the footprint: a point of the disc is at least as far
             // from its centre as its projection is.
-            let gap = |v: f64, (from, to): (f64, f64)| (from - v).max(v - to).max(0.0);
             if gap(c.x, x).powi(2) + gap(c.z, z).powi(2) > radius * radius {
                 return None;
             }
@@ -531,10 +543,7 @@ impl HeightMap {
             }
             if level == 0 {
                 for (vi, vj) in [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)] {
-                    let (x, z) = (
-                        pyramid.origin.0 + vj as f64 * pyramid.cell.0,
-                        pyramid.origin.1 + vi as f64 * pyramid.cell.1,
-                    );
+                    let (x, z) = pyramid.vertex(vi, vj);
                     let on_disc = Vector::new(x, disc_y(x, z), z);
                     let gap = on_disc.y - heights[(vi, vj)];
                     if gap < best.0 && (on_disc - c).length() <= radius {
@@ -547,11 +556,7 @@ impl HeightMap {
                 bound(level - 1, ci, cj, best.0).filter(|&b| b < best.0)
             });
         }
-        let at = best.1?;
-        Some((
-            Vector::new(at.z + self.centre[0], at.x + self.centre[1], at.y),
-            best.0,
-        ))
+        Some((self.world(best.1?), best.0))
     }
 
     /// The grid as a collider's shape, and where it sits: parry's frame in
@@ -599,6 +604,11 @@ impl HeightMap {
 
     fn local(&self, p: Vector) -> Vector {
         Vector::new(p.y - self.centre[1], p.z, p.x - self.centre[0])
+    }
+
+    /// A point of parry's frame in the world's.
+    fn world(&self, l: Vector) -> Vector {
+        Vector::new(l.z + self.centre[0], l.x + self.centre[1], l.y)
     }
 
     /// A direction of parry's frame in the world's.

@@ -35,6 +35,14 @@ pub use terrain::{Base, Terrain};
 use crate::description::{GroundModel, GroundSpec};
 use parry3d_f64::math::Vector;
 
+/// The point of a disc (`centre`, unit `axis`, `radius`: the body's base)
+/// lowest along `down`: on its rim where `down` leaves the disc's plane,
+/// its centre where the disc faces straight down.
+pub fn disc_lowest(centre: Vector, axis: Vector, radius: f64, down: Vector) -> Vector {
+    let across = down - axis * down.dot(axis);
+    centre + across.try_normalize().map_or(Vector::ZERO, |d| d * radius)
+}
+
 /// Where a spherical foot meets the ground.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Touch {

@@ -4,7 +4,7 @@
 //! rock, whichever the foot is furthest into.
 
 use super::heightfield::{HeightMap, clear};
-use super::{Plane, Rock, Touch};
+use super::{Plane, Rock, Touch, disc_lowest};
 use crate::description::terrain;
 use crate::error::Error;
 use parry3d_f64::math::{Pose, Vector};
@@ -114,13 +114,7 @@ impl Terrain {
             Base::Plane(p) => p.normal,
             Base::Heightfield(_) => Vector::Z,
         };
-        // The disc's rim reaches furthest down along -up where -up leaves
-        // the disc's plane.
-        let across = -up - axis * (-up).dot(axis);
-        let lowest = match across.try_normalize() {
-            Some(d) => centre + d * radius,
-            None => centre,
-        };
+        let lowest = disc_lowest(centre, axis, radius, -up);
         let ground = match &self.base {
             Base::Plane(p) => Some(lowest.dot(p.normal)),
             Base::Heightfield(h) => h.height_at(lowest.x, lowest.y).map(|z| {
@@ -167,7 +161,7 @@ impl Terrain {
         let mut order: Vec<(f64, usize)> = discs
             .iter()
             .enumerate()
-            .map(|(k, &(c, a, r))| (c.z - r * (1.0 - a.z * a.z).max(0.0).sqrt() - top, k))
+            .map(|(k, &(c, a, r))| (disc_lowest(c, a, r, -Vector::Z).z - top, k))
             .collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0));
         for (below, k) in order {

@@ -981,8 +981,7 @@ impl<'m> RapierLanding<'m> {
         // The point of the disc at `centre` lowest along -n, and the ground
         // under it: its height and normal.
         let lowest = |centre: Vector, n: Vector| {
-            let across = -n - axis * (-n).dot(axis);
-            let p = centre + across.try_normalize().map_or(Vector::ZERO, |d| d * r);
+            let p = super::ground::disc_lowest(centre, axis, r, -n);
             grid.surface_at(p.x, p.y).map(|(z, normal)| (p, z, normal))
         };
         let discs = (length / HULL_SAMPLE_M).ceil() as usize + 1;
