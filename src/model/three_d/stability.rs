@@ -75,10 +75,53 @@ pub fn margin(model: &ThreeDModel, frame: &Frame) -> Option<f64> {
     if feet.is_empty() {
         return None;
     }
-    Some(signed_distance(
-        &convex_hull(feet),
-        [frame.com.x, frame.com.y],
-    ))
+    let com = [frame.com.x, frame.com.y];
+    // Feet down in leg order are usually already their own hull: the
+    // sort and the chain then only find the same edges again.
+    Some(match in_convex_position(&feet) {
+        Some(true) => signed_distance(&feet, com),
+        Some(false) => {
+            let mut ccw = feet;
+            ccw.reverse();
+            signed_distance(&ccw, com)
+        }
+        None => signed_distance(&convex_hull(feet), com),
+    })
+}
+
+/// Whether three or more points, taken in their order, are the corners of
+/// a convex polygon with every other point strictly inside each edge's
+/// line: counter-clockwise (`Some(true)`) or clockwise (`Some(false)`);
+/// `None` otherwise (fewer points, a point on or past an edge's line, or a
+/// polygon that crosses itself). The hull of such points is the points
+/// themselves, edge for edge, so the margin over them is the chain's (to
+/// the bit, unless three of them are in line to rounding, where the chain
+/// may drop the middle one).
+fn in_convex_position(p: &[[f64; 2]]) -> Option<bool> {
+    let n = p.len();
+    if n < 3 {
+        return None;
+    }
+    let side = |a: [f64; 2], b: [f64; 2], q: [f64; 2]| {
+        (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0])
+    };
+    let (mut left, mut right) = (true, true);
+    for i in 0..n {
+        let j = if i + 1 == n { 0 } else { i + 1 };
+        let (a, b) = (p[i], p[j]);
+        for (k, &q) in p.iter().enumerate() {
+            if k == i || k == j {
+                continue;
+            }
+            let s = side(a, b, q);
+            left &= s > 0.0;
+            right &= s < 0.0;
+        }
+        if !left && !right {
+            return None;
+        }
+    }
+    Some(left)
 }
 
 /// How the landing ended, from its last samples and the margin of the last
@@ -204,5 +247,55 @@ mod tests {
         assert!((signed_distance(&square, [1.5, 0.0]) + 0.5).abs() < 1e-15);
         let pair = convex_hull(vec![[1.0, 0.0], [-1.0, 0.0]].into());
         assert!((signed_distance(&pair, [0.0, 0.25]) + 0.25).abs() < 1e-15);
+    }
+
+    /// Feet in leg order that are their own hull (3 to 8 legs, a splayed
+    /// stance jittered, either way round) give the chain's margin to the
+    /// bit, inside and out; out of order (a bowtie), with a foot inside the
+    /// others, or in line, they are not taken as a hull.
+    #[test]
+    fn feet_in_leg_order_are_their_own_hull_to_the_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(25);
+        let mut taken = 0;
+        for _ in 0..2000 {
+            let n = rng.random_range(3..=8);
+            let turn = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+            let feet: Points = (0..n)
+                .map(|i| {
+                    let a = turn * std::f64::consts::TAU * (i as f64 + rng.random_range(-0.2..0.2))
+                        / n as f64;
+                    let r = rng.random_range(4.0..6.0);
+                    [r * a.cos() + 0.3, r * a.sin() - 0.1]
+                })
+                .collect();
+            let com = [rng.random_range(-7.0..7.0), rng.random_range(-7.0..7.0)];
+            let chain = signed_distance(&convex_hull(feet.clone()), com);
+            let fast = match in_convex_position(&feet) {
+                Some(true) => signed_distance(&feet, com),
+                Some(false) => {
+                    signed_distance(&feet.iter().rev().copied().collect::<Points>(), com)
+                }
+                None => continue,
+            };
+            taken += 1;
+            assert_eq!(fast.to_bits(), chain.to_bits(), "{feet:?} {com:?}");
+            assert_eq!(in_convex_position(&feet), Some(turn > 0.0));
+        }
+        // A jittered stance of three to eight legs is convex most times.
+        assert!(taken > 1500, "{taken}");
+        let bowtie = [[1.0, 1.0], [-1.0, -1.0], [-1.0, 1.0], [1.0, -1.0]];
+        assert_eq!(in_convex_position(&bowtie), None);
+        let inside = [
+            [1.0, 1.0],
+            [-1.0, 1.0],
+            [0.0, 0.5],
+            [-1.0, -1.0],
+            [1.0, -1.0],
+        ];
+        assert_eq!(in_convex_position(&inside), None);
+        let in_line = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]];
+        assert_eq!(in_convex_position(&in_line), None);
+        assert_eq!(in_convex_position(&[[0.0, 0.0], [1.0, 0.0]]), None);
     }
 }
