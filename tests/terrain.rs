@@ -190,11 +190,12 @@ fn ramp_against_plane(ground: Option<GroundModel>, (half, spacing): (f64, f64), 
 
 /// A rock under leg 2: leg 2 touches first, alone, and carries more than
 /// it does on flat ground (its peak ground force and strut force); the
-/// other legs touch later.
+/// other legs touch later. Also a rock taller than its base is wide (its
+/// sphere's centre above the foot's: the booster was set down with every
+/// foot on the ground and leg 2's 1.1 m into the rock, 3.5x its load).
 #[test]
 fn a_rock_under_leg_2_loads_leg_2_first_and_most() {
     let flat = Scenario::nominal();
-    let mut rocky = flat.clone();
     let foot_circle = Vehicle::load("booster")
         .unwrap()
         .gear
@@ -202,13 +203,17 @@ fn a_rock_under_leg_2_loads_leg_2_first_and_most() {
         .as_strut()
         .unwrap()
         .foot_circle_radius_m();
-    rocky.terrain.rocks.push(Rock {
-        x_m: -foot_circle,
-        y_m: 0.0,
-        radius_m: 0.6,
-        height_m: 0.3,
-    });
-    for kind in [DamperKind::Mr, DamperKind::Passive] {
+    for (kind, (radius_m, height_m)) in [DamperKind::Mr, DamperKind::Passive]
+        .into_iter()
+        .flat_map(|k| [(k, (0.6, 0.3)), (k, (1.0, 1.4))])
+    {
+        let mut rocky = flat.clone();
+        rocky.terrain.rocks.push(Rock {
+            x_m: -foot_circle,
+            y_m: 0.0,
+            radius_m,
+            height_m,
+        });
         let (on_flat, _) = booster_landing(&flat, kind);
         let (on_rock, frames) = booster_landing(&rocky, kind);
         assert!(on_rock.problems().is_empty(), "{:?}", on_rock.problems());

@@ -213,12 +213,22 @@ fn touching_origin(terrain: &Terrain, feet: &[Vector], radius: f64) -> Result<Ve
             .fold(f64::INFINITY, f64::min);
         return Ok(Vector::new(0.0, 0.0, (radius - lowest) / plane.normal.z));
     }
+    // Newton starts with every foot above the ground and above every
+    // rock's top, and comes down onto what each meets first: started with
+    // a foot inside a rock taller than its base is wide, below the centre
+    // of the rock's sphere, the rock's normal there points down and Newton
+    // went down with it, burying the foot.
+    let rock_top = terrain
+        .rocks
+        .iter()
+        .map(|r| r.centre.z + r.sphere_radius_m)
+        .fold(f64::NEG_INFINITY, f64::max);
     let mut z = f64::NEG_INFINITY;
     for (i, f) in feet.iter().enumerate() {
         let Some(ground) = terrain.height_at(f.x, f.y) else {
             return Err(terrain.off_grid(&format!("leg {i}'s foot at touchdown"), f.x, f.y));
         };
-        z = z.max(ground + radius - f.z);
+        z = z.max(ground.max(rock_top) + radius - f.z);
     }
     // The nearest ground is within the feet's height range of the terrain.
     let reach = 1e3;
