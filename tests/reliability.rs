@@ -25,6 +25,42 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         &["sweep", "--coefficients", "5e8", "--dt", "0.01"],
         &["--c-passive", "2.5"],
     ),
+    // The same leg in the 1-DOF studies: were NaN reductions and 1e301 kN
+    // points with exit 0.
+    (
+        &["sensitivity", "--masses", "1.5,5000"],
+        &["m = 1.5 kg", "2.5"],
+    ),
+    (
+        &["pareto", "--mass", "20", "--json"],
+        &["c = 120000 N s/m", "its own sweep", "2.5"],
+    ),
+    // Threads past any machine's: was a panic in a worker and a hang; 0
+    // ran on one per core.
+    (
+        &[
+            "batch",
+            "--campaign",
+            "dispersed-s2",
+            "--samples",
+            "2",
+            "--threads",
+            "100000",
+        ],
+        &["'100000' for '--threads", "1 <= N <= 256"],
+    ),
+    (
+        &[
+            "batch",
+            "--campaign",
+            "dispersed-s2",
+            "--samples",
+            "2",
+            "--threads",
+            "0",
+        ],
+        &["'0' for '--threads", "1 <= N <= 256"],
+    ),
     // A 3D strut whose foot mode needs too many steps: was a hang.
     (
         &[
@@ -224,6 +260,56 @@ fn hostile_inputs_are_refused_naming_what_to_change() {
         }
         assert!(out.stdout.is_empty(), "{args:?}: printed a report");
     }
+}
+
+/// A 1-DOF campaign whose draws include a leg RK4 cannot step (a 1 to 2
+/// kg leg on the booster's spring) and the study's figures of a 10 kg leg
+/// are refused, the sample and its draw named, before anything is
+/// written: they printed inf, NaN and 300-digit kN (exit 1 and 0).
+#[test]
+fn a_1dof_study_of_a_leg_rk4_cannot_step_is_refused() {
+    let cwd = tempfile::tempdir().unwrap();
+    std::fs::write(
+        cwd.path().join("light.toml"),
+        "name = \"light\"\nvehicle = \"booster\"\nscenario = \"S2\"\nmodel = \"1dof\"\n\
+         samples = 4\nseed = 1\n[dispersions]\n\
+         mass_kg = { dist = \"uniform\", min = 1.0, max = 2.0 }\n",
+    )
+    .unwrap();
+    let out = common::touchdown_in(
+        cwd.path(),
+        &[
+            "batch",
+            "--campaign",
+            "light.toml",
+            "-q",
+            "--rows",
+            "rows.csv",
+        ],
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    for named in [
+        "sample ",
+        "campaign light",
+        "RK4",
+        "mass_kg = 1.",
+        "dispersion",
+    ] {
+        assert!(err.contains(named), "{err:?} does not name {named}");
+    }
+    let out = common::touchdown_in(cwd.path(), &["plot", "--mass", "10", "--out", "figs"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("c = 35000 N s/m") && err.contains("m = 10 kg"),
+        "{err}"
+    );
+    let left: Vec<_> = std::fs::read_dir(cwd.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, ["light.toml"], "left behind");
 }
 
 /// Just inside the 1-DOF step's limit (dt |lambda| = 2.0) the landing is

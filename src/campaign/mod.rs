@@ -145,9 +145,26 @@ pub fn land_sample(c: &LoadedCampaign, index: usize) -> Result<Vec<LandingRow>, 
     let draw = c.draw(index);
     let (vehicle, scenario) = c.apply(&draw);
     let campaign = &c.campaign;
+    // A draw the model cannot land is the campaign's input error, named by
+    // its sample, as `land` refuses the same leg.
+    let in_sample = |e: Error| match e {
+        Error::Usage(message) => Error::Usage(format!(
+            "sample {index} of campaign {}: {message} (the draw: {}); narrow the dispersion \
+             that drew it, or change the campaign's vehicle or scenario file (batch has no \
+             flags for them)",
+            campaign.name,
+            draw.summary()
+        )),
+        other => other,
+    };
     let runs: Vec<LandingRun> = match campaign.model {
         ModelKind::OneDof => {
             let landing = OneDofLanding::new(&vehicle, &scenario);
+            for &k in &campaign.dampers {
+                landing
+                    .check_stable(&vehicle.damper, k)
+                    .map_err(in_sample)?;
+            }
             campaign
                 .dampers
                 .iter()
@@ -155,7 +172,7 @@ pub fn land_sample(c: &LoadedCampaign, index: usize) -> Result<Vec<LandingRow>, 
                 .collect()
         }
         ModelKind::ThreeD => {
-            let model = ThreeDModel::resolved(&vehicle, &scenario)?;
+            let model = ThreeDModel::resolved(&vehicle, &scenario).map_err(in_sample)?;
             campaign
                 .dampers
                 .iter()

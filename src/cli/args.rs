@@ -639,7 +639,7 @@ pub struct EnvelopeArgs {
 #[derive(Debug, Clone, Default, Args)]
 pub struct Workers {
     /// Worker threads [default: one per core]; results do not depend on it.
-    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole_number)]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = thread_count)]
     pub threads: Option<usize>,
     /// No progress bar and no timing line on stderr.
     #[arg(long, short = 'q')]
@@ -762,6 +762,12 @@ pub(crate) fn whole_number_u64(s: &str) -> Result<u64, String> {
 
 pub(crate) fn whole_number(s: &str) -> Result<usize, String> {
     whole_number_u64(s).and_then(|n| usize::try_from(n).map_err(|_| format!("`{s}` is too large")))
+}
+
+/// `--threads`: a whole number in 1..=[`super::MAX_THREADS`].
+fn thread_count(s: &str) -> Result<usize, String> {
+    let n = whole_number(s)?;
+    super::check_threads(n).map_err(|e| format!("allowed: {}", e.allowed))
 }
 
 /// The scenario and vehicle a landing under `model` flies, with the flags

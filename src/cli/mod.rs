@@ -44,6 +44,27 @@ pub(crate) fn progress_bar_of(n: u64, unit: &str, quiet: bool) -> indicatif::Pro
     bar
 }
 
+/// The most worker threads `--threads` takes.
+pub const MAX_THREADS: usize = 256;
+
+/// A worker-thread count in 1..=[`MAX_THREADS`]: past a few per core
+/// threads only cost memory (100,000 exhausted it and hung), and 0 is no
+/// pool at all.
+pub(crate) fn check_threads(n: usize) -> Result<usize, crate::error::InputError> {
+    if (1..=MAX_THREADS).contains(&n) {
+        return Ok(n);
+    }
+    Err(crate::error::InputError {
+        origin: crate::error::Origin::CommandLine,
+        field: "--threads".into(),
+        problem: format!("is {n}"),
+        allowed: format!(
+            "1 <= N <= {MAX_THREADS} (leave it out for one per core: {} here)",
+            rayon::current_num_threads()
+        ),
+    })
+}
+
 /// Run `work` on `threads` worker threads (rayon's pool of one per core
 /// when None).
 pub(crate) fn in_pool<T: Send>(
@@ -53,7 +74,7 @@ pub(crate) fn in_pool<T: Send>(
     match threads {
         None => Ok(work()),
         Some(n) => Ok(rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
+            .num_threads(check_threads(n)?)
             .build()
             .map_err(|e| Error::Usage(format!("--threads {n}: {e}")))?
             .install(work)),

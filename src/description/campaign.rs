@@ -338,6 +338,18 @@ impl Draw {
             self.slope_azimuth_deg,
         ]
     }
+
+    /// Every input drawn, `key = value`, for a message about this draw.
+    pub fn summary(&self) -> String {
+        ROW_INPUTS
+            .iter()
+            .zip(self.row_inputs())
+            .map(|(k, v)| (*k, v))
+            .chain(self.others.iter().map(|(input, v)| (input.key, *v)))
+            .map(|(k, v)| format!("{k} = {}", crate::field::number(v)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
 }
 
 /// A campaign with its vehicle and base scenario loaded.

@@ -575,6 +575,31 @@ impl OneDofLanding {
         )))
     }
 
+    /// Refuse a study of this leg RK4 cannot step: each of `laws` on
+    /// `dampers`, and the passive law at each of `passive_cs` (N s/m).
+    pub fn check_laws(
+        &self,
+        dampers: &DamperSettings,
+        laws: &[DamperKind],
+        passive_cs: &[f64],
+    ) -> Result<(), Error> {
+        for &kind in laws {
+            self.check_stable(dampers, kind)?;
+        }
+        for &c in passive_cs {
+            let mut d = dampers.clone();
+            d.passive.c_ns_per_m = c;
+            self.check_stable(&d, DamperKind::Passive).map_err(|e| {
+                Error::Usage(format!(
+                    "the study lands the passive damper at c = {} N s/m (its own sweep, whatever \
+                     --c-passive says), and {e}",
+                    number(c)
+                ))
+            })?;
+        }
+        Ok(())
+    }
+
     /// Refuse `landings` traced runs of this landing if their samples
     /// would not fit in the memory free now.
     pub fn check_memory(&self, landings: usize) -> Result<(), Error> {

@@ -1,5 +1,6 @@
 //! `touchdown pareto`: the passive front and every law against it.
 
+use crate::damper::DamperKind;
 use crate::error::Error;
 use crate::model::ModelKind;
 use crate::model::one_dof::OneDofLanding;
@@ -18,6 +19,30 @@ pub fn run(args: &ParetoArgs) -> Result<(), Error> {
         Some(s) => STROKE_LIMIT.check(s, &CLI)?,
         None => vehicle.gear.as_ref().map_or(1.5, |g| g.stroke_limit_m()),
     };
+    // The model first: a leg it cannot land is refused before any folder
+    // is made.
+    enum Model {
+        OneDof(OneDofLanding),
+        ThreeD(Box<ThreeDModel>),
+    }
+    let model = match args.model {
+        ModelKind::OneDof => {
+            let landing = OneDofLanding::new(&vehicle, &scenario);
+            // The front's stiffest passive damper, and the laws on the
+            // leg's spring it lands (the force limits' c is the MR's).
+            landing.check_laws(
+                &vehicle.damper,
+                &[
+                    DamperKind::Mr,
+                    DamperKind::SkyhookContinuous,
+                    DamperKind::PeakMin,
+                ],
+                &[study::pareto::PASSIVE_RANGE.1],
+            )?;
+            Model::OneDof(landing)
+        }
+        ModelKind::ThreeD => Model::ThreeD(Box::new(ThreeDModel::resolved(&vehicle, &scenario)?)),
+    };
     let svg_path = args
         .svg
         .clone()
@@ -30,16 +55,11 @@ pub fn run(args: &ParetoArgs) -> Result<(), Error> {
     }
     sink::check_writable(&svg_path)?;
     let mut scenario_report = ScenarioReport::new(&vehicle, &scenario, changed);
-    let result = match args.model {
-        ModelKind::OneDof => study::pareto::pareto(
-            &OneDofLanding::new(&vehicle, &scenario),
-            &vehicle.damper,
-            stroke_limit,
-        ),
-        ModelKind::ThreeD => {
-            let model = ThreeDModel::resolved(&vehicle, &scenario)?;
-            scenario_report = scenario_report.with_three_d(&model, &scenario);
-            study::pareto::pareto(&model, &vehicle.damper, stroke_limit)
+    let result = match &model {
+        Model::OneDof(landing) => study::pareto::pareto(landing, &vehicle.damper, stroke_limit),
+        Model::ThreeD(model) => {
+            scenario_report = scenario_report.with_three_d(model, &scenario);
+            study::pareto::pareto(model.as_ref(), &vehicle.damper, stroke_limit)
         }
     };
     let report = ParetoReport::new(scenario_report, &result);

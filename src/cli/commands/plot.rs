@@ -49,7 +49,13 @@ fn figures(
         scenario.velocity_mps,
         scenario.ground_stiffness_n_per_m() / 1e3
     );
+    // Every landing the figures draw, as `land` and `table` check them.
+    let both = [DamperKind::Mr, DamperKind::Passive];
+    for s in Scenario::study_scenarios() {
+        OneDofLanding::new(vehicle, &s).check_laws(&vehicle.damper, &both, &[])?;
+    }
     let landing = OneDofLanding::new(vehicle, scenario);
+    landing.check_laws(&vehicle.damper, &both, &study::sweep::STUDY_COEFFICIENTS)?;
     let traces: Vec<(DamperKind, Trace)> = [DamperKind::Mr, DamperKind::Passive]
         .into_iter()
         .map(|k| (k, landing.run_traced(&vehicle.damper, k).1))
