@@ -61,6 +61,34 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         ],
         &["'0' for '--threads", "1 <= N <= 256"],
     ),
+    // Two outputs on one file: the second written replaced the first.
+    (
+        &[
+            "batch",
+            "--campaign",
+            "dispersed-s2",
+            "--samples",
+            "2",
+            "--rows",
+            "x.csv",
+            "--arrow",
+            "x.csv",
+        ],
+        &["--rows and --arrow are the same file"],
+    ),
+    (
+        &[
+            "land",
+            "--duration",
+            "1",
+            "--rrd",
+            "same.out",
+            "--json",
+            "-o",
+            "./same.out",
+        ],
+        &["-o and --rrd are the same file", "give each its own path"],
+    ),
     // A 3D strut whose foot mode needs too many steps: was a hang.
     (
         &[

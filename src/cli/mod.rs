@@ -8,7 +8,9 @@ pub mod commands;
 pub use args::*;
 
 use crate::error::Error;
+use crate::sink;
 use crate::sink::rerun::RecordingTarget;
+use std::path::Path;
 
 /// Tell the user where the recording is and how to open it (on stderr, so
 /// that --json and --csv stay clean).
@@ -81,6 +83,32 @@ pub(crate) fn in_pool<T: Send>(
     }
 }
 
+/// Every file a command writes, by its flag: two on one path would leave
+/// only the one written last, with exit 0.
+fn file_outputs(command: &Command) -> Vec<(&'static str, &Path)> {
+    fn rows(r: &args::RowFiles) -> Vec<(&'static str, Option<&Path>)> {
+        vec![
+            ("--rows", r.rows.as_deref()),
+            ("--arrow", r.arrow.as_deref()),
+        ]
+    }
+    let (summary, others): (&OutputArgs, Vec<(&'static str, Option<&Path>)>) = match command {
+        Command::Plot(_) | Command::Validate(_) => return Vec::new(),
+        Command::Land(a) => (&a.output, vec![("--rrd", a.recording.rrd.as_deref())]),
+        Command::Table(a) => (&a.output, vec![("--rrd", a.rrd.as_deref())]),
+        Command::Sweep(a) => (&a.output, vec![("--rrd", a.rrd.as_deref())]),
+        Command::Sensitivity(a) => (&a.output, Vec::new()),
+        Command::Batch(a) => (&a.output, rows(&a.outputs)),
+        Command::Merge(a) => (&a.output, rows(&a.merged)),
+        Command::Pareto(a) => (&a.output, vec![("--svg", a.svg.as_deref())]),
+        Command::Envelope(a) => (&a.output, vec![("--rows", a.rows.as_deref())]),
+    };
+    std::iter::once(("-o", summary.output.as_deref()))
+        .chain(others)
+        .filter_map(|(flag, path)| path.map(|p| (flag, p)))
+        .collect()
+}
+
 /// Run a parsed command. `Ok(code)` is the exit code of a run that went
 /// through: 0, or 1 when a validation check failed.
 pub fn run(cli: &Cli) -> Result<i32, Error> {
@@ -97,6 +125,7 @@ pub fn run(cli: &Cli) -> Result<i32, Error> {
         Command::Envelope(a) => Some(&a.output),
     };
     output.map_or(Ok(()), OutputArgs::check)?;
+    sink::check_distinct(&file_outputs(&cli.command))?;
     match &cli.command {
         // A run whose figures are not a landing (LandingRun::problems) is
         // reported, and fails like a failed validation.

@@ -136,6 +136,23 @@ pub fn check_writable(path: &Path) -> Result<(), Error> {
     Ok(())
 }
 
+/// Refuse two outputs on one file (`--rows x -o x`): the one written last
+/// would replace the other. Paths are compared made absolute, as written
+/// (a link to the same file is not followed).
+pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<(), Error> {
+    let at = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    for (i, (flag, path)) in outputs.iter().enumerate() {
+        if let Some((other, _)) = outputs[..i].iter().find(|(_, q)| at(q) == at(path)) {
+            return Err(Error::Usage(format!(
+                "{other} and {flag} are the same file, {}: the second would replace the first; \
+                 give each its own path",
+                path.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Where a command's document goes: standard output, or a file.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Destination {
