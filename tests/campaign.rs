@@ -161,6 +161,51 @@ fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap()
 }
 
+/// Shards of one name, seed and size landed from another vehicle or with
+/// other laws are not one run (they merged with exit 0, into one summary
+/// of two vehicles): merge refuses them, naming the setups; the shards of
+/// one run still merge.
+#[test]
+fn shards_of_another_setup_do_not_merge() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let shipped = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/campaigns/dispersed-s2.toml"
+    ))
+    .unwrap();
+    let other = shipped.replace("vehicle = \"booster\"", "vehicle = \"paper-leg\"");
+    assert_ne!(other, shipped);
+    std::fs::write(p("dispersed-s2.toml"), other).unwrap();
+    let shard = |campaign: &str, i: &str, extra: &[&str], rows: &str| {
+        let args = [
+            "batch",
+            "--campaign",
+            campaign,
+            "--samples",
+            "8",
+            "--shard",
+            i,
+            "-q",
+        ];
+        ok(&[&args[..], extra, &["--rows", &p(rows)]].concat());
+    };
+    shard("dispersed-s2", "0/2", &[], "a.csv");
+    shard(&p("dispersed-s2.toml"), "1/2", &[], "other-vehicle.csv");
+    shard("dispersed-s2", "1/2", &["--damper", "mr"], "other-laws.csv");
+    shard("dispersed-s2", "1/2", &[], "b.csv");
+    for odd in ["other-vehicle.csv", "other-laws.csv"] {
+        let out = touchdown(&["merge", &p("a.csv"), &p(odd)]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{odd}: {err}");
+        assert!(
+            err.contains("another setup of campaign `dispersed-s2`"),
+            "{odd}: {err}"
+        );
+    }
+    ok(&["merge", &p("a.csv"), &p("b.csv")]);
+}
+
 /// One thread or two, the same rows; four shards merged (in any order) give
 /// the rows and the summary of the unsharded run, byte for byte.
 #[test]

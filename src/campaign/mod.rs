@@ -98,6 +98,11 @@ pub struct LandingRow {
     /// (N); empty otherwise.
     #[serde(default)]
     pub peak_secondary_n: Option<f64>,
+    /// What the run was landed in ([`LoadedCampaign::setup_digest`]): the
+    /// campaign, vehicle, scenario and ground as resolved; empty in rows
+    /// written before the column.
+    #[serde(default)]
+    pub setup: String,
     /// The sample's other dispersed inputs (beyond the ten columns every
     /// row has), by key: columns of their own after the figures, written
     /// and read by the row sinks.
@@ -137,7 +142,12 @@ pub fn run(
             rows
         })
         .collect::<Result<_, _>>()?;
-    Ok(rows.into_iter().flatten().collect())
+    let setup = c.setup_digest();
+    let mut rows: Vec<LandingRow> = rows.into_iter().flatten().collect();
+    for row in &mut rows {
+        row.setup.clone_from(&setup);
+    }
+    Ok(rows)
 }
 
 /// One sample, landed once with each of the campaign's laws.
@@ -220,6 +230,8 @@ fn row(c: &LoadedCampaign, index: usize, draw: &Draw, run: LandingRun) -> Landin
         max_crushed_m: run.max_crushed_m(),
         min_nozzle_clearance_m: run.min_nozzle_clearance_m(),
         peak_secondary_n: run.peak_secondary_n(),
+        // [`run`] stamps every row of the run with it.
+        setup: String::new(),
         inputs: draw.others.iter().map(|&(i, x)| (i.key, x)).collect(),
     }
 }

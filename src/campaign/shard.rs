@@ -241,6 +241,27 @@ pub fn merge(parts: Vec<(String, Vec<LandingRow>)>) -> Result<Vec<LandingRow>, E
             )));
         }
     }
+    // One run's setup in every row: the same name, seed and size can hold
+    // another vehicle, scenario, dispersion or law set (rows written before
+    // the column carry none, and merge only with their like).
+    for (name, rows) in &parts {
+        if let Some(r) = rows.iter().find(|r| r.setup != first.setup) {
+            let setup = |s: &str| match s.is_empty() {
+                true => "none: written by an earlier touchdown".to_string(),
+                false => s.to_string(),
+            };
+            return Err(Error::Usage(format!(
+                "{name}: sample {} was landed in another setup of campaign `{}` than {} (setup \
+                 {} against {}: its vehicle, scenario, dispersions or laws differ); merge only \
+                 the shards of one run, landed from the same files and flags",
+                r.sample,
+                r.campaign,
+                parts[0].0,
+                setup(&r.setup),
+                setup(&first.setup)
+            )));
+        }
+    }
     // Each file's samples [first, last + 1), to name a missing shard by.
     let ranges: Vec<Range<usize>> = parts
         .iter()

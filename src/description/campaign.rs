@@ -361,6 +361,18 @@ pub struct LoadedCampaign {
     pub origin: Origin,
 }
 
+impl LoadedCampaign {
+    /// What its rows are landed in: the campaign (its laws, size, seed,
+    /// model, engine and dispersions), the vehicle and the scenario as the
+    /// flags left them, and the heightfield's heights.
+    pub fn setup_digest(&self) -> String {
+        super::setup_digest(
+            &(&self.campaign, &self.vehicle, &self.scenario),
+            &self.scenario,
+        )
+    }
+}
+
 impl Campaign {
     fn default_scenario() -> String {
         "S2".into()

@@ -329,3 +329,24 @@ impl ModelKind {
         }
     }
 }
+
+/// What a run's rows were landed in, as 16 hex digits of SHA-256: the
+/// `described` inputs (the campaign or envelope, the vehicle and the
+/// scenario as resolved, flags' changes and engine in them) and the
+/// heightfield's heights (not its path: an edited file is another
+/// ground). Shards merge only with one setup's rows.
+pub fn setup_digest(described: &impl serde::Serialize, scenario: &Scenario) -> String {
+    use sha2::{Digest, Sha256};
+    let mut hash = Sha256::new();
+    hash.update(serde_json::to_vec(described).expect("loaded inputs serialise"));
+    if let Some(grid) = &scenario.terrain.grid {
+        for z in grid.heights_m.iter().flatten() {
+            hash.update(z.to_bits().to_le_bytes());
+        }
+        hash.update(serde_json::to_vec(&(grid.spacing_m, grid.origin_m)).expect("numbers"));
+    }
+    hash.finalize()[..8]
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}

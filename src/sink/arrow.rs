@@ -129,6 +129,7 @@ pub fn campaign_batch(rows: &[LandingRow]) -> Result<RecordBatch, Error> {
                     .collect::<Float64Array>(),
             ),
         ),
+        ("setup", text(|r| &r.setup)),
     ];
     // The other dispersed inputs, a column each, as the CSV has them.
     for (j, &(key, _)) in rows

@@ -154,22 +154,7 @@ pub fn run(
 /// the scenario as resolved (the flags' changes in them, the engine) and
 /// the heightfield's heights. Shards merge only with one setup's rows.
 pub fn setup_digest(e: &LoadedEnvelope) -> String {
-    use sha2::{Digest, Sha256};
-    let mut hash = Sha256::new();
-    let described = serde_json::to_vec(&(&e.envelope, &e.vehicle, &e.scenario))
-        .expect("a loaded envelope serialises");
-    hash.update(described);
-    if let Some(grid) = &e.scenario.terrain.grid {
-        // Its heights, not its path: an edited file is another ground.
-        for z in grid.heights_m.iter().flatten() {
-            hash.update(z.to_bits().to_le_bytes());
-        }
-        hash.update(serde_json::to_vec(&(grid.spacing_m, grid.origin_m)).expect("numbers"));
-    }
-    hash.finalize()[..8]
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    crate::description::setup_digest(&(&e.envelope, &e.vehicle, &e.scenario), &e.scenario)
 }
 
 /// One line with one law: its cells, then each bracket between cells that
