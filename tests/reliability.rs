@@ -61,6 +61,75 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         ],
         &["'0' for '--threads", "1 <= N <= 256"],
     ),
+    // 3D inputs on the 1-DOF leg: accepted, listed as changed, ignored.
+    (
+        &["table", "--engine", "reduced"],
+        &["--engine", "no 3D engine"],
+    ),
+    (
+        &["table", "--soil-unloading-ratio", "3"],
+        &["--soil-unloading-ratio", "not on soil", "leave it out"],
+    ),
+    (
+        &[
+            "batch",
+            "--campaign",
+            "dispersed-s2",
+            "--samples",
+            "2",
+            "--engine",
+            "rapier",
+        ],
+        &["--engine", "no 3D engine", "--model 3d"],
+    ),
+    (
+        &[
+            "land",
+            "--model",
+            "1dof",
+            "--vehicle",
+            "booster",
+            "--legs",
+            "6",
+            "--no-rrd",
+        ],
+        &["legs", "one leg on its own"],
+    ),
+    (
+        &[
+            "land",
+            "--model",
+            "1dof",
+            "--vehicle",
+            "booster",
+            "--set",
+            "gear.splay_deg=10",
+            "--no-rrd",
+        ],
+        &["gear.splay_deg", "one leg on its own"],
+    ),
+    (
+        &[
+            "land",
+            "--model",
+            "1dof",
+            "--set",
+            "ground.mu=0.2",
+            "--no-rrd",
+        ],
+        &["ground.mu", "friction"],
+    ),
+    (
+        &[
+            "land",
+            "--model",
+            "1dof",
+            "--set",
+            "sim.engine=reduced",
+            "--no-rrd",
+        ],
+        &["sim.engine", "3D engine"],
+    ),
     // Two outputs on one file: the second written replaced the first.
     (
         &[

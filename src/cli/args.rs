@@ -928,7 +928,11 @@ impl ThreeDWay {
 /// The 1-DOF leg moves along its own axis only: an input it has no place
 /// for (sideways motion, friction, directions about the vertical, the 3D
 /// engine) is refused, not listed as changed and ignored.
-fn only_1dof_inputs(s: &Scenario, changed: &[String], way: ThreeDWay) -> Result<(), Error> {
+pub(crate) fn only_1dof_inputs(
+    s: &Scenario,
+    changed: &[String],
+    way: ThreeDWay,
+) -> Result<(), Error> {
     let given = |name: &str| changed.iter().any(|c| c == name);
     let sideways = "the 1-DOF leg moves only along its axis, not sideways";
     let unused: [(bool, &str, &str); 7] = [
@@ -964,10 +968,30 @@ fn only_1dof_inputs(s: &Scenario, changed: &[String], way: ThreeDWay) -> Result<
             "the 1-DOF model runs on no 3D engine",
         ),
     ];
-    match unused.into_iter().find(|(set, ..)| *set) {
-        None => Ok(()),
-        Some((_, what, why)) => Err(Error::Usage(format!(
+    if let Some((_, what, why)) = unused.into_iter().find(|(set, ..)| *set) {
+        return Err(Error::Usage(format!(
             "{what}: {why}; {}",
+            way.remedy("land", "leave it out")
+        )));
+    }
+    // The vehicle's 3D parts, changed by a flag or `--set`: the 1-DOF leg
+    // reads its leg, its dampers and its gear's stroke limit, no more.
+    let stroke = ["stroke_limit_m", "primary_stroke_m", "strut_stroke_m"];
+    let three_d = |c: &str| {
+        let (head, key) = c.split_once('.').unwrap_or((c, ""));
+        match head {
+            "legs" | "body" => true,
+            "gear" => !stroke.contains(&key),
+            "ground" => key == "mu",
+            "sim" => key == "engine",
+            _ => false,
+        }
+    };
+    match changed.iter().find(|c| three_d(c)) {
+        None => Ok(()),
+        Some(c) => Err(Error::Usage(format!(
+            "{c}: the 1-DOF leg is one leg on its own (its mass, spring, dampers and stroke), \
+             with no body, gear geometry, friction or 3D engine to change; {}",
             way.remedy("land", "leave it out")
         ))),
     }

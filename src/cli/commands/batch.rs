@@ -63,6 +63,13 @@ pub fn landed(args: &BatchArgs) -> Result<(LoadedCampaign, Shard, Vec<LandingRow
             _ => e.into(),
         })?;
     if c.campaign.model == ModelKind::OneDof {
+        if args.engine.is_some() {
+            return Err(Error::Usage(
+                "--engine: the 1-DOF model runs on no 3D engine; add --model 3d (or model = \
+                 \"3d\" in the campaign), or leave it out"
+                    .into(),
+            ));
+        }
         crate::cli::args::flat_for_1dof(&c.scenario, &c.vehicle, ThreeDWay::ModelFlag)?;
         if c.campaign.dispersions.get("slope_deg").is_some() {
             return Err(Error::Usage(

@@ -10,7 +10,7 @@ use crate::sink::rerun::RecordingTarget;
 use crate::study::{self};
 
 use crate::cli::announce;
-use crate::cli::args::{CLI, TableArgs};
+use crate::cli::args::{CLI, TableArgs, ThreeDWay, only_1dof_inputs};
 use crate::sink::rerun as rerun_sink;
 use crate::sink::style::Series;
 
@@ -32,10 +32,21 @@ pub fn landed(args: &TableArgs) -> Result<(Vehicle, Vec<Scenario>, TableReport),
     let mut changed = Vec::new();
     let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
     let mut scenarios = Scenario::study_scenarios();
+    let mut sim_changed = Vec::new();
     for s in &mut scenarios {
-        args.sim.apply(s, &mut Vec::new());
+        args.sim.apply(s, &mut sim_changed);
         s.sim.validate(&CLI)?;
     }
+    // The 1-DOF leg's inputs only: a 3D one was accepted and ignored.
+    if args.vehicle.soil_unloading_ratio.is_some() {
+        return Err(Error::Usage(
+            "--soil-unloading-ratio: the study's 1-DOF leg stands on its spring ground, not on \
+             soil; `touchdown table` lands the 1-DOF leg only: leave it out"
+                .into(),
+        ));
+    }
+    changed.extend(sim_changed);
+    only_1dof_inputs(&scenarios[0], &changed, ThreeDWay::None("table"))?;
     for s in &scenarios {
         let landing = OneDofLanding::new(&vehicle, s);
         for kind in [DamperKind::Mr, DamperKind::Passive] {
