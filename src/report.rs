@@ -367,8 +367,7 @@ pub struct LandReport {
     pub model: crate::description::ModelKind,
     pub scenario: ScenarioReport,
     pub runs: Vec<RunReport>,
-    /// Present when both laws ran.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// When both laws ran; null otherwise (the key is always there).
     pub reductions: Option<Reductions>,
 }
 

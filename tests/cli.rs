@@ -331,6 +331,14 @@ fn land_json_contract() {
         runs[1]["settle_s"].is_null(),
         "passive does not settle in 3 s"
     );
+    // Stable keys: with one law there are no reductions, and the key says
+    // so (it was left out).
+    let one = json(&[
+        "land", "--model", "1dof", "--damper", "mr", "--json", "--no-rrd",
+    ]);
+    assert!(one.as_object().unwrap().contains_key("reductions"), "{one}");
+    assert!(one["reductions"].is_null());
+    assert!(doc["reductions"].is_object());
 }
 
 #[test]
@@ -596,6 +604,23 @@ fn validate_passes_and_reports_each_check() {
     for c in checks {
         assert!(c["name"].is_string() && c["error"].is_f64() && c["bound"].is_f64());
         assert_eq!(c["pass"], true, "{c}");
+    }
+    // --csv, which its help lists (it was refused): the same checks, a row
+    // each, the JSON's numbers.
+    let out = touchdown(&["validate", "--csv"]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut rows = csv::Reader::from_reader(text.as_bytes());
+    assert_eq!(
+        rows.headers().unwrap().iter().collect::<Vec<_>>(),
+        ["name", "what", "error", "bound", "unit", "pass"]
+    );
+    let records: Vec<_> = rows.records().map(Result::unwrap).collect();
+    assert_eq!(records.len(), checks.len());
+    for (r, c) in records.iter().zip(checks) {
+        assert_eq!(r[0], *c["name"].as_str().unwrap());
+        assert_eq!(r[2].parse::<f64>().unwrap(), c["error"].as_f64().unwrap());
+        assert_eq!(&r[5], "true");
     }
 }
 

@@ -20,6 +20,12 @@ pub fn table(report: &TableReport) -> String {
     super::columns::csv(&super::columns::TABLE_2, &report.scenarios)
 }
 
+/// `validate --csv`: one row per check (name, what, error, bound, unit,
+/// pass), as `--json` lists them.
+pub fn validate(report: &crate::report::ValidateReport) -> String {
+    to_csv(&report.checks)
+}
+
 pub fn sweep(report: &SweepReport) -> String {
     to_csv(&report.points)
 }

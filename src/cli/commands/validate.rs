@@ -10,13 +10,8 @@ use crate::cli::args::ValidateArgs;
 
 pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
     let vehicle = args.vehicle.resolve("study-leg", &mut Vec::new())?;
-    if args.output.csv {
-        return Err(Error::Usage(
-            "validate prints a table or --json; --csv is not offered".into(),
-        ));
-    }
     let report = ValidateReport::new(study::validation::validate(&vehicle, &Scenario::nominal()));
     args.output
-        .emit(&report, sink::terminal::validate, |_| unreachable!())?;
+        .emit(&report, sink::terminal::validate, sink::csv::validate)?;
     Ok(report.pass)
 }
