@@ -93,7 +93,7 @@ const REFUSED: &[(&[&str], &[&str])] = &[
             "6",
             "--no-rrd",
         ],
-        &["legs", "one leg on its own"],
+        &["--legs:", "one leg on its own"],
     ),
     (
         &[
@@ -129,6 +129,32 @@ const REFUSED: &[(&[&str], &[&str])] = &[
             "--no-rrd",
         ],
         &["sim.engine", "3D engine"],
+    ),
+    // Soil's input on the 1-DOF leg: advised a --ground-model sweep refuses.
+    (
+        &["sweep", "--soil-unloading-ratio", "3"],
+        &[
+            "--soil-unloading-ratio",
+            "not on soil",
+            "lands the 1-DOF leg only",
+        ],
+    ),
+    // Inputs of laws the study commands do not land: changed nothing.
+    (
+        &["table", "--force-target", "1e5"],
+        &["--force-target", "force-limit law", "lands mr and passive"],
+    ),
+    (
+        &["sweep", "--c-passive", "20000"],
+        &["--c-passive", "its own coefficients"],
+    ),
+    (
+        &["sensitivity", "--zeta-sky", "0.3"],
+        &["--zeta-sky", "skyhook-continuous law"],
+    ),
+    (
+        &["validate", "--vehicle", "booster", "--legs", "6"],
+        &["--legs", "one leg on its own"],
     ),
     // Two outputs on one file: the second written replaced the first.
     (

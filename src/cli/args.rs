@@ -811,6 +811,15 @@ fn landing_by(
     if model == ModelKind::OneDof {
         flat_for_1dof(&scenario, &vehicle, way)?;
         only_1dof_inputs(&scenario, &changed, way)?;
+        if soil_ratio.is_some() {
+            // Said here, not as soil's own check, which advises a ground
+            // model these commands do not take.
+            return Err(Error::Usage(format!(
+                "--soil-unloading-ratio: the 1-DOF leg stands on its spring ground, not on \
+                 soil; {}",
+                way.remedy("land it on --ground-model soil", "leave it out")
+            )));
+        }
     }
     let vehicle = soil_ratio_on_soil(soil_ratio, &scenario, vehicle, &mut changed)?;
     Ok((scenario, vehicle, changed))
@@ -990,11 +999,68 @@ pub(crate) fn only_1dof_inputs(
     match changed.iter().find(|c| three_d(c)) {
         None => Ok(()),
         Some(c) => Err(Error::Usage(format!(
-            "{c}: the 1-DOF leg is one leg on its own (its mass, spring, dampers and stroke), \
+            "{}: the 1-DOF leg is one leg on its own (its mass, spring, dampers and stroke), \
              with no body, gear geometry, friction or 3D engine to change; {}",
+            as_given(c),
             way.remedy("land", "leave it out")
         ))),
     }
+}
+
+/// A changed input as the user gave it: a flag (`--legs`), or a `--set`
+/// key (`gear.splay_deg`).
+fn as_given(changed: &str) -> String {
+    if changed.contains('.') {
+        changed.to_string()
+    } else {
+        format!("--{changed}")
+    }
+}
+
+/// A command that lands only `laws` (the study's commands: MR and
+/// passive) refuses an input of another law, changed by a flag or `--set`:
+/// it changed nothing. `own_passive`: the command sweeps the passive
+/// coefficient itself (`sweep`), so `--c-passive` changes nothing either.
+pub(crate) fn only_laws_landed(
+    changed: &[String],
+    command: &str,
+    laws: &[DamperKind],
+    own_passive: bool,
+) -> Result<(), Error> {
+    let law_of = |c: &str| match c {
+        "zeta-sky" => Some(DamperKind::SkyhookContinuous),
+        "force-target" => Some(DamperKind::ForceLimit),
+        "c-passive" => Some(DamperKind::Passive),
+        _ => match c.strip_prefix("damper.")?.split_once('.')?.0 {
+            "skyhook_continuous" => Some(DamperKind::SkyhookContinuous),
+            "force_limit" => Some(DamperKind::ForceLimit),
+            "peak_min" => Some(DamperKind::PeakMin),
+            "crush" => Some(DamperKind::Crush),
+            "passive" => Some(DamperKind::Passive),
+            _ => None,
+        },
+    };
+    for c in changed {
+        let Some(law) = law_of(c) else { continue };
+        let c = as_given(c);
+        if law == DamperKind::Passive && own_passive {
+            return Err(Error::Usage(format!(
+                "{c}: `touchdown {command}` lands the passive damper at its own coefficients \
+                 (--coefficients), not at the vehicle's; leave it out"
+            )));
+        }
+        if !laws.contains(&law) {
+            let landed: Vec<&str> = laws.iter().map(|k| k.name()).collect();
+            return Err(Error::Usage(format!(
+                "{c}: an input of the {} law, which `touchdown {command}` does not land (it lands \
+                 {}); `touchdown land --damper {}` does, or leave it out",
+                law.name(),
+                landed.join(" and "),
+                law.name()
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// `--soil-unloading-ratio`: soil's own input, set on the ground the

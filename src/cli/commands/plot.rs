@@ -9,8 +9,14 @@ use crate::sink::plot;
 use crate::cli::args::PlotArgs;
 
 pub fn run(args: &PlotArgs) -> Result<(), Error> {
-    let (scenario, vehicle, _) =
+    let (scenario, vehicle, changed) =
         crate::cli::args::one_dof_landing(&args.scenario, &args.vehicle, "plot")?;
+    crate::cli::args::only_laws_landed(
+        &changed,
+        "plot",
+        &[DamperKind::Mr, DamperKind::Passive],
+        false,
+    )?;
     let rows = args
         .rows
         .as_ref()

@@ -21,6 +21,12 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
     check_list(&coefficients, &COEFFICIENTS)?;
     let (scenario, vehicle, changed) =
         crate::cli::args::one_dof_landing(&args.scenario, &args.vehicle, "sweep")?;
+    crate::cli::args::only_laws_landed(
+        &changed,
+        "sweep",
+        &[DamperKind::Mr, DamperKind::Passive],
+        true,
+    )?;
     let landing = OneDofLanding::new(&vehicle, &scenario);
     landing.check_stable(&vehicle.damper, DamperKind::Mr)?;
     for &c in &coefficients {

@@ -6,10 +6,28 @@ use crate::report::ValidateReport;
 use crate::sink;
 use crate::study::{self};
 
-use crate::cli::args::ValidateArgs;
+use crate::cli::args::{ThreeDWay, ValidateArgs, only_1dof_inputs, only_laws_landed};
+use crate::damper::DamperKind;
 
 pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
-    let vehicle = args.vehicle.resolve("study-leg", &mut Vec::new())?;
+    let mut changed = Vec::new();
+    let vehicle = args.vehicle.resolve("study-leg", &mut changed)?;
+    // The checks land the 1-DOF leg under MR and passive: other inputs
+    // changed nothing.
+    if args.vehicle.soil_unloading_ratio.is_some() {
+        return Err(Error::Usage(
+            "--soil-unloading-ratio: validate checks the 1-DOF leg on its spring ground, not on \
+             soil; leave it out"
+                .into(),
+        ));
+    }
+    only_1dof_inputs(&Scenario::nominal(), &changed, ThreeDWay::None("validate"))?;
+    only_laws_landed(
+        &changed,
+        "validate",
+        &[DamperKind::Mr, DamperKind::Passive],
+        false,
+    )?;
     let report = ValidateReport::new(study::validation::validate(&vehicle, &Scenario::nominal()));
     args.output
         .emit(&report, sink::terminal::validate, sink::csv::validate)?;
