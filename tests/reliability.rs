@@ -130,6 +130,15 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         ],
         &["sim.engine", "3D engine"],
     ),
+    // A direction with nothing to point, in 3D: ignored (1-DOF refused it).
+    (
+        &["land", "--slope-azimuth", "30", "--no-rrd"],
+        &["--slope-azimuth", "no slope to turn", "add --slope"],
+    ),
+    (
+        &["land", "--drift-azimuth", "30", "--no-rrd"],
+        &["--drift-azimuth", "no drift to aim", "add --drift"],
+    ),
     // Soil's input on the 1-DOF leg: advised a --ground-model sweep refuses.
     (
         &["sweep", "--soil-unloading-ratio", "3"],

@@ -821,6 +821,28 @@ fn landing_by(
             )));
         }
     }
+    // A direction with nothing to point: the 3D landing ignored it.
+    let aimless = [
+        (
+            "slope-azimuth",
+            scenario.slope_deg,
+            "no slope to turn (slope_deg = 0)",
+            "--slope",
+        ),
+        (
+            "drift-azimuth",
+            scenario.drift_mps,
+            "no drift to aim (drift_mps = 0)",
+            "--drift",
+        ),
+    ];
+    for (flag, size, why, add) in aimless {
+        if size == 0.0 && changed.iter().any(|c| c == flag) {
+            return Err(Error::Usage(format!(
+                "--{flag}: there is {why}; add {add}, or leave it out"
+            )));
+        }
+    }
     let vehicle = soil_ratio_on_soil(soil_ratio, &scenario, vehicle, &mut changed)?;
     Ok((scenario, vehicle, changed))
 }
