@@ -1039,16 +1039,16 @@ fn as_given(changed: &str) -> String {
     }
 }
 
-/// A command that lands only `laws` (the study's commands: MR and
-/// passive) refuses an input of another law, changed by a flag or `--set`:
-/// it changed nothing. `own_passive`: the command sweeps the passive
-/// coefficient itself (`sweep`), so `--c-passive` changes nothing either.
-pub(crate) fn only_laws_landed(
+/// A study command, which lands the MR and passive laws only, refuses an
+/// input of another law, changed by a flag or `--set`: it changed nothing.
+/// `own_passive`: the command sweeps the passive coefficient itself
+/// (`sweep`), so `--c-passive` changes nothing either.
+pub(crate) fn only_mr_and_passive(
     changed: &[String],
     command: &str,
-    laws: &[DamperKind],
     own_passive: bool,
 ) -> Result<(), Error> {
+    let laws = [DamperKind::Mr, DamperKind::Passive];
     let law_of = |c: &str| match c {
         "zeta-sky" => Some(DamperKind::SkyhookContinuous),
         "force-target" => Some(DamperKind::ForceLimit),

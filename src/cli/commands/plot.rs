@@ -11,12 +11,7 @@ use crate::cli::args::PlotArgs;
 pub fn run(args: &PlotArgs) -> Result<(), Error> {
     let (scenario, vehicle, changed) =
         crate::cli::args::one_dof_landing(&args.scenario, &args.vehicle, "plot")?;
-    crate::cli::args::only_laws_landed(
-        &changed,
-        "plot",
-        &[DamperKind::Mr, DamperKind::Passive],
-        false,
-    )?;
+    crate::cli::args::only_mr_and_passive(&changed, "plot", false)?;
     let rows = args
         .rows
         .as_ref()

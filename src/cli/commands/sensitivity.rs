@@ -22,12 +22,7 @@ pub fn run(args: &SensitivityArgs) -> Result<(), Error> {
     check_list(&stiffnesses, &STIFFNESSES)?;
     let (scenario, vehicle, changed) =
         crate::cli::args::one_dof_landing(&args.scenario, &args.vehicle, "sensitivity")?;
-    crate::cli::args::only_laws_landed(
-        &changed,
-        "sensitivity",
-        &[DamperKind::Mr, DamperKind::Passive],
-        false,
-    )?;
+    crate::cli::args::only_mr_and_passive(&changed, "sensitivity", false)?;
     // Every leg of the study, as `land` checks one.
     let legs = masses
         .iter()

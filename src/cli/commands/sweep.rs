@@ -21,12 +21,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
     check_list(&coefficients, &COEFFICIENTS)?;
     let (scenario, vehicle, changed) =
         crate::cli::args::one_dof_landing(&args.scenario, &args.vehicle, "sweep")?;
-    crate::cli::args::only_laws_landed(
-        &changed,
-        "sweep",
-        &[DamperKind::Mr, DamperKind::Passive],
-        true,
-    )?;
+    crate::cli::args::only_mr_and_passive(&changed, "sweep", true)?;
     let landing = OneDofLanding::new(&vehicle, &scenario);
     landing.check_stable(&vehicle.damper, DamperKind::Mr)?;
     for &c in &coefficients {

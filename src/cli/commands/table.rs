@@ -10,7 +10,7 @@ use crate::sink::rerun::RecordingTarget;
 use crate::study::{self};
 
 use crate::cli::announce;
-use crate::cli::args::{CLI, TableArgs, ThreeDWay, only_1dof_inputs, only_laws_landed};
+use crate::cli::args::{CLI, TableArgs, ThreeDWay, only_1dof_inputs, only_mr_and_passive};
 use crate::sink::rerun as rerun_sink;
 use crate::sink::style::Series;
 
@@ -47,12 +47,7 @@ pub fn landed(args: &TableArgs) -> Result<(Vehicle, Vec<Scenario>, TableReport),
     }
     changed.extend(sim_changed);
     only_1dof_inputs(&scenarios[0], &changed, ThreeDWay::None("table"))?;
-    only_laws_landed(
-        &changed,
-        "table",
-        &[DamperKind::Mr, DamperKind::Passive],
-        false,
-    )?;
+    only_mr_and_passive(&changed, "table", false)?;
     for s in &scenarios {
         let landing = OneDofLanding::new(&vehicle, s);
         for kind in [DamperKind::Mr, DamperKind::Passive] {

@@ -6,8 +6,7 @@ use crate::report::ValidateReport;
 use crate::sink;
 use crate::study::{self};
 
-use crate::cli::args::{ThreeDWay, ValidateArgs, only_1dof_inputs, only_laws_landed};
-use crate::damper::DamperKind;
+use crate::cli::args::{ThreeDWay, ValidateArgs, only_1dof_inputs, only_mr_and_passive};
 
 pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
     let mut changed = Vec::new();
@@ -22,12 +21,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
         ));
     }
     only_1dof_inputs(&Scenario::nominal(), &changed, ThreeDWay::None("validate"))?;
-    only_laws_landed(
-        &changed,
-        "validate",
-        &[DamperKind::Mr, DamperKind::Passive],
-        false,
-    )?;
+    only_mr_and_passive(&changed, "validate", false)?;
     let report = ValidateReport::new(study::validation::validate(&vehicle, &Scenario::nominal()));
     args.output
         .emit(&report, sink::terminal::validate, sink::csv::validate)?;
