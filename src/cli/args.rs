@@ -811,15 +811,7 @@ fn landing_by(
     if model == ModelKind::OneDof {
         flat_for_1dof(&scenario, &vehicle, way)?;
         only_1dof_inputs(&scenario, &changed, way)?;
-        if soil_ratio.is_some() {
-            // Said here, not as soil's own check, which advises a ground
-            // model these commands do not take.
-            return Err(Error::Usage(format!(
-                "--soil-unloading-ratio: the 1-DOF leg stands on its spring ground, not on \
-                 soil; {}",
-                way.remedy("land it on --ground-model soil", "leave it out")
-            )));
-        }
+        no_soil_on_1dof(soil_ratio, way)?;
     }
     // A direction with nothing to point: the 3D landing ignored it.
     let aimless = [
@@ -1025,6 +1017,19 @@ pub(crate) fn only_1dof_inputs(
              with no body, gear geometry, friction or 3D engine to change; {}",
             as_given(c),
             way.remedy("land", "leave it out")
+        ))),
+    }
+}
+
+/// `--soil-unloading-ratio` on the 1-DOF leg, which stands on its spring
+/// ground: refused here, not by soil's own check, which advises a ground
+/// model the 1-DOF commands do not take.
+pub(crate) fn no_soil_on_1dof(ratio: Option<f64>, way: ThreeDWay) -> Result<(), Error> {
+    match ratio {
+        None => Ok(()),
+        Some(_) => Err(Error::Usage(format!(
+            "--soil-unloading-ratio: the 1-DOF leg stands on its spring ground, not on soil; {}",
+            way.remedy("land it on --ground-model soil", "leave it out")
         ))),
     }
 }

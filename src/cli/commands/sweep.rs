@@ -23,12 +23,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
         crate::cli::args::one_dof_landing(&args.scenario, &args.vehicle, "sweep")?;
     crate::cli::args::only_mr_and_passive(&changed, "sweep", true)?;
     let landing = OneDofLanding::new(&vehicle, &scenario);
-    landing.check_stable(&vehicle.damper, DamperKind::Mr)?;
-    for &c in &coefficients {
-        let mut dampers = vehicle.damper.clone();
-        dampers.passive.c_ns_per_m = c;
-        landing.check_stable(&dampers, DamperKind::Passive)?;
-    }
+    landing.check_laws(&vehicle.damper, &[DamperKind::Mr], &coefficients)?;
     let sweep = study::sweep::sweep(&vehicle, &scenario, &coefficients);
     let report = SweepReport::new(ScenarioReport::new(&vehicle, &scenario, changed), &sweep);
     let target = args.rrd.clone().map(RecordingTarget::File);

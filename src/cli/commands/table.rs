@@ -10,7 +10,9 @@ use crate::sink::rerun::RecordingTarget;
 use crate::study::{self};
 
 use crate::cli::announce;
-use crate::cli::args::{CLI, TableArgs, ThreeDWay, only_1dof_inputs, only_mr_and_passive};
+use crate::cli::args::{
+    CLI, TableArgs, ThreeDWay, no_soil_on_1dof, only_1dof_inputs, only_mr_and_passive,
+};
 use crate::sink::rerun as rerun_sink;
 use crate::sink::style::Series;
 
@@ -38,21 +40,16 @@ pub fn landed(args: &TableArgs) -> Result<(Vehicle, Vec<Scenario>, TableReport),
         s.sim.validate(&CLI)?;
     }
     // The 1-DOF leg's inputs only: a 3D one was accepted and ignored.
-    if args.vehicle.soil_unloading_ratio.is_some() {
-        return Err(Error::Usage(
-            "--soil-unloading-ratio: the study's 1-DOF leg stands on its spring ground, not on \
-             soil; `touchdown table` lands the 1-DOF leg only: leave it out"
-                .into(),
-        ));
-    }
+    no_soil_on_1dof(args.vehicle.soil_unloading_ratio, ThreeDWay::None("table"))?;
     changed.extend(sim_changed);
     only_1dof_inputs(&scenarios[0], &changed, ThreeDWay::None("table"))?;
     only_mr_and_passive(&changed, "table", false)?;
     for s in &scenarios {
-        let landing = OneDofLanding::new(&vehicle, s);
-        for kind in [DamperKind::Mr, DamperKind::Passive] {
-            landing.check_stable(&vehicle.damper, kind)?;
-        }
+        OneDofLanding::new(&vehicle, s).check_laws(
+            &vehicle.damper,
+            &[DamperKind::Mr, DamperKind::Passive],
+            &[],
+        )?;
     }
     let rows = study::table::table(&vehicle, &scenarios);
     let report = TableReport::new(&vehicle, &rows);
