@@ -23,6 +23,21 @@ pub fn number(v: f64) -> String {
     }
 }
 
+/// `x` to four significant figures, rounded by `round` (up for a least
+/// value a message advises, down for a most, so that the advice holds).
+pub fn four_figures(x: f64, round: fn(f64) -> f64) -> String {
+    let rounded = |decimals: i32| {
+        let scale = 10f64.powi(decimals);
+        round(x * scale) / scale
+    };
+    let mut decimals = (3 - x.abs().log10().floor() as i32).max(0);
+    // 99.996 rounds to 100.00: one figure too many.
+    if decimals > 0 && rounded(decimals).abs() >= 10f64.powi(4 - decimals) {
+        decimals -= 1;
+    }
+    format!("{:.*}", decimals as usize, rounded(decimals))
+}
+
 /// A numeric input: its TOML key, its flag, its unit and its allowed range.
 #[derive(Debug, Clone, Copy)]
 pub struct Field {
@@ -163,5 +178,15 @@ mod tests {
         );
         assert_eq!(F.check(0.5, &file).unwrap(), 0.5);
         assert!(F.check(0.0, &file).is_err());
+    }
+
+    #[test]
+    fn four_figures_round_the_way_asked() {
+        assert_eq!(four_figures(42723.41, f64::floor), "42723");
+        assert_eq!(four_figures(251.327, f64::floor), "251.3");
+        assert_eq!(four_figures(0.0099479, f64::ceil), "0.009948");
+        assert_eq!(four_figures(1.98996, f64::ceil), "1.990");
+        assert_eq!(four_figures(99.99999, f64::round), "100.0");
+        assert_eq!(four_figures(1414.2136, f64::round), "1414");
     }
 }

@@ -551,6 +551,23 @@ fn sweep_is_u_shaped_in_total_force() {
     // c = 15,000 is the study's passive damper: Table 2's S2 passive figures.
     assert!((spring[2] - 91.1).abs() < 0.06 && (total[2] - 99.8).abs() < 0.06);
     assert!((doc["mr"]["peak_total_kn"].as_f64().unwrap() - 128.2).abs() < 0.06);
+    // The CSV has the same points and the MR law beside them (it left the
+    // MR point out): Table 2's S2 MR figures, c_max the study's 42,723.
+    let out = touchdown(&["sweep", "--csv"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("damper,c_min_ns_per_m,c_max_ns_per_m,peak_spring_kn,peak_total_kn,max_disp_cm")
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 7);
+    assert!(rows[..6].iter().all(|r| r[0] == "passive" && r[1] == r[2]));
+    let mr = &rows[6];
+    let figure = |i: usize| mr[i].parse::<f64>().unwrap();
+    assert_eq!((mr[0], figure(1)), ("mr", 500.0));
+    assert_eq!(figure(2).round(), 42723.0);
+    assert!((figure(3) - 55.1).abs() < 0.06 && (figure(5) - 43.6).abs() < 0.06);
 }
 
 #[test]

@@ -188,6 +188,16 @@ fn same_bytes_for_one_and_two_threads_and_for_merged_shards() {
         report["edge"].as_array().unwrap().len(),
     );
     assert_eq!(cells, 13 * 5 * 2);
+    // The engine at the top, as `land`'s scenario has it (was only in the
+    // cells), and the cells' own.
+    assert_eq!(report["engine"], "rapier");
+    assert!(
+        report["cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c["engine"] == "rapier")
+    );
     // Each cell's problems are a list, as `land`'s JSON has them (was null
     // for a landing, a joined string for the rest): empty here.
     for cell in report["cells"].as_array().unwrap() {

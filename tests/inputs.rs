@@ -113,7 +113,7 @@ fn every_input_is_an_envelope_axis() {
         };
         let scenario = if on_soil { soil.as_str() } else { "S2" };
         let text = format!(
-            "name = \"walk\"\nvehicle = \"booster\"\nscenario = '{scenario}'\ndampers = [\"mr\"]\n\
+            "name = \"walk\"\nvehicle = \"booster\"\nscenario = '{scenario}'\ndampers = [\"mr\", \"passive\"]\n\
              [x]\ninput = \"{}\"\nfrom = {now:?}\nto = {value:?}\nsteps = 2\n\
              [y]\ninput = \"{y}\"\nfrom = 0.5\nto = 2.0\nsteps = 2\n",
             input.key

@@ -372,6 +372,67 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         &["land", "--dt", "0.1", "--duration", "0.06", "--no-rrd"],
         &["--duration", "duration >= dt"],
     ),
+    // A c_min over the c_max zeta sizes: was clamped to c_max = c_min, a
+    // device that never switches landed as the MR law, exit 0. The least
+    // zeta it names is c_min / c_max of the given: 0.85 x 1e5 / 42723.
+    (
+        &["land", "--model", "1dof", "--c-min", "1e5", "--no-rrd"],
+        &[
+            "the mr law runs on the MR device",
+            "= 42723 N s/m",
+            "--zeta) to 1.990",
+            "--c-min",
+        ],
+    ),
+    (
+        &["land", "--c-min", "1e6", "--duration", "0.5", "--no-rrd"],
+        &["= 42723 N s/m", "lower --c-min to 42723"],
+    ),
+    (
+        &[
+            "land", "--model", "1dof", "--zeta", "0.005", "--damper", "all", "--no-rrd",
+        ],
+        &["= 251.3 N s/m", "--zeta) to 0.009948"],
+    ),
+    // The series ground's damping: was listed as changed and ignored.
+    (
+        &[
+            "land",
+            "--ground-model",
+            "series",
+            "--set",
+            "ground.damping_ratio=0.3",
+            "--no-rrd",
+        ],
+        &[
+            "ground.damping_ratio",
+            "`series`",
+            "--ground-model contact or soil",
+        ],
+    ),
+    (
+        &[
+            "land",
+            "--model",
+            "1dof",
+            "--set",
+            "ground.damping_ratio=0.3",
+            "--no-rrd",
+        ],
+        &["ground.damping_ratio", "foot ground"],
+    ),
+    // validate on legs its bounds cannot speak for: the static check's
+    // fixed 40 s failed to settle them, or RK4 at 1 ms ran past where its
+    // fourth-order error describes it, and validate said "FAIL" of the
+    // integrator (exit 1).
+    (
+        &["validate", "--leg-stiffness", "1e10"],
+        &["rate x dt <= 0.1", "1414 /s", "--leg-stiffness"],
+    ),
+    (
+        &["validate", "--c-passive", "0"],
+        &["--c-passive", "never come", "50262 N s/m"],
+    ),
 ];
 
 #[test]
@@ -430,6 +491,34 @@ fn a_1dof_study_of_a_leg_rk4_cannot_step_is_refused() {
     ] {
         assert!(err.contains(named), "{err:?} does not name {named}");
     }
+    // Failures spread over eight chunks of samples: the first is named,
+    // whatever the threads (was whichever a worker found first).
+    std::fs::write(
+        cwd.path().join("spread.toml"),
+        "name = \"spread\"\nvehicle = \"booster\"\nscenario = \"S2\"\nmodel = \"1dof\"\n\
+         samples = 2048\nseed = 7\n[dispersions]\n\
+         mass_kg = { dist = \"uniform\", min = 1.0, max = 1000.0 }\n",
+    )
+    .unwrap();
+    let refusal = |threads: &str| {
+        let out = common::touchdown_in(
+            cwd.path(),
+            &[
+                "batch",
+                "--campaign",
+                "spread.toml",
+                "-q",
+                "--threads",
+                threads,
+            ],
+        );
+        assert_eq!(out.status.code(), Some(2));
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let first = refusal("1");
+    for threads in ["2", "2", "3"] {
+        assert_eq!(refusal(threads), first, "--threads {threads}");
+    }
     let out = common::touchdown_in(cwd.path(), &["plot", "--mass", "10", "--out", "figs"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
@@ -441,7 +530,8 @@ fn a_1dof_study_of_a_leg_rk4_cannot_step_is_refused() {
         .unwrap()
         .map(|e| e.unwrap().file_name())
         .collect();
-    assert_eq!(left, ["light.toml"], "left behind");
+    left.iter()
+        .for_each(|f| assert!(f.to_string_lossy().ends_with(".toml"), "{f:?} left behind"));
 }
 
 /// Just inside the 1-DOF step's limit (dt |lambda| = 2.0) the landing is
@@ -674,10 +764,10 @@ proptest::proptest! {
 }
 
 /// A 1 kg-a-leg body (4 kg on the booster's 50 kg feet), nearly undamped,
-/// on soft legs.
+/// on soft legs (its MR c_min at 1 N s/m, under the 17 its zeta sizes).
 /// On the reduced step: these are its corners (the guard and its report
 /// are the engines' shared loop's).
-const LIGHT_BODY: [&str; 9] = [
+const LIGHT_BODY: [&str; 11] = [
     "land",
     "--engine",
     "reduced",
@@ -687,6 +777,8 @@ const LIGHT_BODY: [&str; 9] = [
     "1",
     "--leg-stiffness",
     "100",
+    "--c-min",
+    "1",
 ];
 
 /// A landing the step cannot resolve (a 4 kg body on 50 kg feet at 88 m/s,
@@ -1215,31 +1307,119 @@ fn the_1dof_leg_lands_straight_down_in_the_vertical_frame() {
 #[test]
 fn an_envelope_axis_no_landing_uses_is_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let file = |name: &str, x: &str, y: &str| {
+    common::write_file(
+        dir.path(),
+        "series.toml",
+        "id = \"S2s\"\nname = \"series\"\nvelocity_mps = 3.0\ntilt_deg = 0.0\n\
+         surface = \"medium\"\nground_model = \"series\"\n[sim]\ndt_s = 0.001\n",
+    );
+    let file = |name: &str, x: &str, y: &str, dampers: &str, scenario: &str| {
         let text = format!(
-            "name = \"unused\"\nvehicle = \"booster\"\ndampers = [\"mr\"]\n\
+            "name = \"unused\"\nvehicle = \"booster\"\nscenario = \"{scenario}\"\n\
+             dampers = [{dampers}]\n\
              [x]\ninput = \"{x}\"\nfrom = 0.0\nto = 60.0\nsteps = 2\n\
              [y]\ninput = \"{y}\"\nfrom = 1.0\nto = 2.0\nsteps = 2\n"
         );
         common::write_file(dir.path(), name, &text)
     };
     use touchdown::description::envelope::Envelope;
-    for (x, y, why) in [
-        ("drift_azimuth_deg", "mu", "the drift is 0 in every cell"),
-        ("tilt_azimuth_deg", "mu", "the tilt is 0 in every cell"),
-        ("slope_azimuth_deg", "mu", "the slope is 0 in every cell"),
-        ("tilt_deg", "soil_unloading_ratio", "the ground is not soil"),
+    let (mr, passive) = ("\"mr\"", "\"passive\"");
+    for (x, y, dampers, scenario, why) in [
+        (
+            "drift_azimuth_deg",
+            "mu",
+            mr,
+            "S2",
+            "the drift is 0 in every cell",
+        ),
+        (
+            "tilt_azimuth_deg",
+            "mu",
+            mr,
+            "S2",
+            "the tilt is 0 in every cell",
+        ),
+        (
+            "slope_azimuth_deg",
+            "mu",
+            mr,
+            "S2",
+            "the slope is 0 in every cell",
+        ),
+        (
+            "tilt_deg",
+            "soil_unloading_ratio",
+            mr,
+            "S2",
+            "the ground is not soil",
+        ),
+        // A law's setting with the law not landed, the series ground's
+        // damping: were grids of identical cells.
+        (
+            "tilt_deg",
+            "damper.mr.zeta",
+            passive,
+            "S2",
+            "no law of the grid runs on the MR device",
+        ),
+        (
+            "tilt_deg",
+            "damper.passive.c_ns_per_m",
+            "\"mr\", \"force-limit\"",
+            "S2",
+            "no law of the grid is the passive damper",
+        ),
+        (
+            "tilt_deg",
+            "ground.damping_ratio",
+            mr,
+            "series.toml",
+            "the series ground",
+        ),
     ] {
-        let path = file(&format!("{x}-{y}.toml"), x, y);
+        let path = file(&format!("{x}-{y}.toml"), x, y, dampers, scenario);
         let err = Envelope::load(&path).err().unwrap().to_string();
+        let unused = if x.ends_with("azimuth_deg") { x } else { y };
         assert!(
-            err.contains(why) && err.contains(x.max(y)),
+            err.contains(why) && err.contains(&format!("is {unused}")),
             "{x}, {y}: {err}"
         );
         let out = touchdown(&["envelope", "--envelope", &path, "-q"]);
         assert_eq!(out.status.code(), Some(2), "{x}, {y}");
     }
-    Envelope::load(&file("drift.toml", "drift_azimuth_deg", "drift_mps")).unwrap();
+    let used = [
+        ("drift_azimuth_deg", "drift_mps", mr),
+        ("tilt_deg", "damper.mr.zeta", "\"passive\", \"force-limit\""),
+        ("tilt_deg", "damper.passive.c_ns_per_m", passive),
+    ];
+    for (x, y, dampers) in used {
+        Envelope::load(&file(&format!("used-{y}.toml"), x, y, dampers, "S2")).unwrap();
+    }
+}
+
+/// A cell whose zeta sizes the MR device's field-on below its field-off is
+/// refused at load, the cell named (was landed as a device that never
+/// switches, under the MR law's name).
+#[test]
+fn an_envelope_cell_with_c_max_below_c_min_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = common::write_file(
+        dir.path(),
+        "zeta.toml",
+        "name = \"zeta\"\nvehicle = \"booster\"\ndampers = [\"passive\", \"mr\"]\n\
+         [x]\ninput = \"damper.mr.zeta\"\nfrom = 0.001\nto = 0.85\nsteps = 3\n\
+         [y]\ninput = \"slope_deg\"\nfrom = 0.0\nto = 5.0\nsteps = 2\n",
+    );
+    let err = touchdown::description::envelope::Envelope::load(&path)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("damper.mr.zeta = 0.001, slope_deg = 0")
+            && err.contains("c_max = zeta 2 sqrt(m k_eff) = 0.001")
+            && err.contains("below its field-off"),
+        "{err}"
+    );
 }
 
 /// An unknown envelope input is answered with every name it could be (was

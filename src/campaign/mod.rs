@@ -20,6 +20,7 @@ use crate::model::{LandingRun, ModelKind};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Samples landed one after another by one task, and counted to the
 /// progress callback together: many for the 1-DOF model (a landing takes
@@ -130,18 +131,31 @@ pub fn run(
         .step_by(size)
         .map(|start| start..(start + size).min(samples.end))
         .collect();
-    let rows: Vec<Vec<LandingRow>> = chunks
+    // The refusal names the first sample that fails, whatever the threads:
+    // a chunk past a failure already found is skipped, every chunk before
+    // it lands, and the chunks' results are read in order.
+    let first_failure = AtomicUsize::new(usize::MAX);
+    let rows: Vec<Option<Result<Vec<LandingRow>, Error>>> = chunks
         .into_par_iter()
         .map(|chunk| {
+            if chunk.start > first_failure.load(Ordering::Relaxed) {
+                return None;
+            }
             let len = chunk.len();
             let rows = chunk
-                .map(|i| land_sample(c, i))
+                .clone()
+                .map(|i| {
+                    land_sample(c, i).inspect_err(|_| {
+                        first_failure.fetch_min(i, Ordering::Relaxed);
+                    })
+                })
                 .collect::<Result<Vec<Vec<_>>, _>>()
                 .map(|r| r.into_iter().flatten().collect());
             progress(len);
-            rows
+            Some(rows)
         })
-        .collect::<Result<_, _>>()?;
+        .collect();
+    let rows: Vec<Vec<LandingRow>> = rows.into_iter().flatten().collect::<Result<_, _>>()?;
     let setup = c.setup_digest();
     let mut rows: Vec<LandingRow> = rows.into_iter().flatten().collect();
     for row in &mut rows {
@@ -183,6 +197,12 @@ pub fn land_sample(c: &LoadedCampaign, index: usize) -> Result<Vec<LandingRow>, 
         }
         ModelKind::ThreeD => {
             let model = ThreeDModel::resolved(&vehicle, &scenario).map_err(in_sample)?;
+            for &k in &campaign.dampers {
+                vehicle
+                    .damper
+                    .check_sized(k, &model.sizing)
+                    .map_err(in_sample)?;
+            }
             campaign
                 .dampers
                 .iter()

@@ -618,10 +618,10 @@ pub struct EnvelopeArgs {
     /// into this folder.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
-    /// The engine that lands the grid: rapier or reduced [default: the envelope's, else rapier].
     /// The laws to land, comma-separated [default: the envelope's `dampers`].
     #[arg(long, value_enum, value_delimiter = ',')]
     pub damper: Vec<DamperChoice>,
+    /// The engine that lands the grid: rapier or reduced [default: the envelope's, else rapier].
     #[arg(long, value_enum)]
     pub engine: Option<EngineKind>,
     #[command(flatten)]
@@ -835,6 +835,16 @@ fn landing_by(
             )));
         }
     }
+    if changed.iter().any(|c| c == "ground.damping_ratio")
+        && vehicle.ground.resolved(&scenario).model() == GroundModel::Series
+    {
+        return Err(Error::Usage(
+            "--set ground.damping_ratio: the ground is `series`, folded into the strut's \
+             spring, which has no damping of its own; damping is the contact and soil grounds' \
+             (add --ground-model contact or soil), or leave it out"
+                .into(),
+        ));
+    }
     let vehicle = soil_ratio_on_soil(soil_ratio, &scenario, vehicle, &mut changed)?;
     Ok((scenario, vehicle, changed))
 }
@@ -1005,7 +1015,9 @@ pub(crate) fn only_1dof_inputs(
         match head {
             "legs" | "body" => true,
             "gear" => !stroke.contains(&key),
-            "ground" => key == "mu",
+            // The vehicle's `[ground]` (the scenario's `ground` is its
+            // surface, the 1-DOF leg's spring ground).
+            "ground" => !key.is_empty(),
             "sim" => key == "engine",
             _ => false,
         }
@@ -1014,7 +1026,7 @@ pub(crate) fn only_1dof_inputs(
         None => Ok(()),
         Some(c) => Err(Error::Usage(format!(
             "{}: the 1-DOF leg is one leg on its own (its mass, spring, dampers and stroke), \
-             with no body, gear geometry, friction or 3D engine to change; {}",
+             with no body, gear geometry, foot ground, friction or 3D engine to change; {}",
             as_given(c),
             way.remedy("land", "leave it out")
         ))),
@@ -1459,5 +1471,31 @@ mod tests {
         ] {
             assert!(longs.contains(&field.flag.to_string()), "{}", field.key);
         }
+    }
+
+    /// Every flag of every command says what it does: a doc comment left on
+    /// the flag above it (as `envelope --engine`'s was) leaves one bare.
+    #[test]
+    fn every_flag_has_its_own_help() {
+        fn walk(cmd: &clap::Command, path: &str, bare: &mut Vec<String>) {
+            for arg in cmd.get_arguments() {
+                let id = arg.get_id().as_str();
+                if arg.is_hide_set() || id == "help" || id == "version" {
+                    continue;
+                }
+                if arg
+                    .get_help()
+                    .is_none_or(|h| h.to_string().trim().is_empty())
+                {
+                    bare.push(format!("{path} {id}"));
+                }
+            }
+            for sub in cmd.get_subcommands() {
+                walk(sub, &format!("{path} {}", sub.get_name()), bare);
+            }
+        }
+        let mut bare = Vec::new();
+        walk(&Cli::command(), "touchdown", &mut bare);
+        assert!(bare.is_empty(), "flags with no help: {bare:?}");
     }
 }

@@ -172,6 +172,12 @@ impl DamperKind {
         self != DamperKind::Crush
     }
 
+    /// Whether the law commands the MR device, within its [c_min, c_max]
+    /// (every law but the passive damper and the crushable absorber).
+    pub fn on_mr_device(self) -> bool {
+        !matches!(self, DamperKind::Passive | DamperKind::Crush)
+    }
+
     /// Every law the command line and the files offer, in the order reports
     /// list them (a custom law comes only from a binding).
     pub const ALL: [DamperKind; 6] = [
@@ -250,6 +256,26 @@ impl DamperSettings {
                  choose one of the built-in laws here"
                     .into(),
             ));
+        }
+        Ok(())
+    }
+
+    /// Whether these settings can build the law of `kind` for `strut`:
+    /// [`Self::offers`], and an MR device whose field-on coefficient, sized
+    /// from zeta on this strut, is not below its field-off one.
+    pub fn check_sized(
+        &self,
+        kind: DamperKind,
+        strut: &StrutSizing,
+    ) -> Result<(), crate::error::Error> {
+        self.offers(kind)?;
+        if kind.on_mr_device() {
+            self.mr.check_range(strut).map_err(|e| {
+                crate::error::Error::Usage(format!(
+                    "the {} law runs on the MR device, and {e}",
+                    kind.name()
+                ))
+            })?;
         }
         Ok(())
     }

@@ -6,7 +6,7 @@
 
 use super::{DamperKind, DamperLaw, StrutSizing, StrutState};
 use crate::error::{InputError, Origin};
-use crate::field::{Bound, Field, conflict};
+use crate::field::{Bound, Field, conflict, four_figures, number};
 use serde::{Deserialize, Serialize};
 
 pub const C_MIN: Field = Field::new("damper.mr.c_min_ns_per_m", "--c-min", "N s/m")
@@ -87,12 +87,50 @@ impl SkyhookSettings {
 
     /// The device's range for a strut: field off and field on (N s/m).
     pub fn bounds(&self, strut: &StrutSizing) -> (f64, f64) {
-        // A c_max below c_min (possible from zeta on a soft strut) would
-        // make field-on softer than field-off: the field can only add damping.
+        // A c_max below c_min (from zeta on a soft strut) would make
+        // field-on softer than field-off; `check_range` refuses it where a
+        // landing starts, and the clamp keeps a law built anyway a damper.
         (
             self.c_min_ns_per_m,
             self.c_max(strut).max(self.c_min_ns_per_m),
         )
+    }
+
+    /// Refuse a field-on coefficient, sized from zeta on this strut, below
+    /// the field-off one: the field can only add damping, and clamping it
+    /// would land a device that never switches under the name of the MR law.
+    /// (An explicit c_max is held against c_min by `validate`.)
+    pub fn check_range(&self, strut: &StrutSizing) -> Result<(), String> {
+        let c_max = self.c_max(strut);
+        if self.c_max_ns_per_m.is_some() || c_max >= self.c_min_ns_per_m {
+            return Ok(());
+        }
+        let (basis, k) = match self.cmax_basis {
+            CmaxBasis::KEff => ("k_eff", strut.effective_stiffness_n_per_m),
+            CmaxBasis::K => ("k", strut.stiffness_n_per_m),
+        };
+        // zeta scales c_max: the least that reaches c_min, if in range.
+        let zeta = self.zeta * self.c_min_ns_per_m / c_max;
+        let raise = if ZETA.check(zeta, &Origin::CommandLine).is_ok() {
+            format!(
+                "raise damper.mr.zeta (--zeta) to {} or more, ",
+                four_figures(zeta, f64::ceil)
+            )
+        } else {
+            String::new()
+        };
+        Err(format!(
+            "its field-on c_max = zeta 2 sqrt(m {basis}) = {} x 2 sqrt({} kg x {} N/m) = {} N s/m \
+             on this leg is below its field-off damper.mr.c_min_ns_per_m (--c-min) = {} N s/m: \
+             the field can only add damping. To land it, {raise}lower --c-min to {} or less, or \
+             give c_max itself (damper.mr.c_max_ns_per_m, --c-max)",
+            self.zeta,
+            four_figures(strut.mass_kg, f64::round),
+            four_figures(k, f64::round),
+            four_figures(c_max, f64::floor),
+            number(self.c_min_ns_per_m),
+            four_figures(c_max, f64::floor),
+        ))
     }
 
     /// The field-on coefficient for a strut (N s/m).

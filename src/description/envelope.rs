@@ -261,7 +261,8 @@ impl Envelope {
     /// An axis over an input no landing of the grid uses is refused, not
     /// drawn as a map of identical cells: a direction (of tilt, drift or
     /// slope) whose magnitude is zero in every cell, the soil's unloading
-    /// ratio on a ground that is not soil.
+    /// ratio on a ground that is not soil, the series ground's damping, a
+    /// law's setting with that law not among the grid's.
     fn check_inputs_used(&self, v: &Vehicle, s: &Scenario, origin: &Origin) -> Result<(), Error> {
         for (name, axis, other) in [("x", &self.x, &self.y), ("y", &self.y, &self.x)] {
             // Somewhere nonzero: in the base scenario, or along the other axis.
@@ -269,18 +270,28 @@ impl Envelope {
                 base != 0.0
                     || (other.input.is(magnitude) && other.values().iter().any(|&x| x != 0.0))
             };
-            let unused =
-                match axis.input.key() {
-                    "tilt_azimuth_deg" => (!somewhere("tilt_deg", s.tilt_deg))
-                        .then_some("the tilt is 0 in every cell"),
-                    "drift_azimuth_deg" => (!somewhere("drift_mps", s.drift_mps))
-                        .then_some("the drift is 0 in every cell"),
-                    "slope_azimuth_deg" => (!somewhere("slope_deg", s.slope_deg))
-                        .then_some("the slope is 0 in every cell"),
-                    "soil_unloading_ratio" => (v.ground.resolved(s).model() != GroundModel::Soil)
-                        .then_some("the ground is not soil"),
-                    _ => None,
-                };
+            let unused = match axis.input.key() {
+                "tilt_azimuth_deg" => {
+                    (!somewhere("tilt_deg", s.tilt_deg)).then_some("the tilt is 0 in every cell")
+                }
+                "drift_azimuth_deg" => {
+                    (!somewhere("drift_mps", s.drift_mps)).then_some("the drift is 0 in every cell")
+                }
+                "slope_azimuth_deg" => {
+                    (!somewhere("slope_deg", s.slope_deg)).then_some("the slope is 0 in every cell")
+                }
+                "soil_unloading_ratio" => (v.ground.resolved(s).model() != GroundModel::Soil)
+                    .then_some("the ground is not soil"),
+                "ground.damping_ratio" => (v.ground.resolved(s).model() == GroundModel::Series)
+                    .then_some("the series ground, folded into the strut's spring, has no damping"),
+                "damper.passive.c_ns_per_m" => (!self.dampers.contains(&DamperKind::Passive))
+                    .then_some("no law of the grid is the passive damper"),
+                key if key.starts_with("damper.mr.") => {
+                    (!self.dampers.iter().any(|d| d.on_mr_device()))
+                        .then_some("no law of the grid runs on the MR device")
+                }
+                _ => None,
+            };
             if let Some(why) = unused {
                 return Err(conflict(
                     origin,
@@ -290,7 +301,8 @@ impl Envelope {
                         axis.input.key()
                     ),
                     "an input the landings use (give its magnitude a value, in the scenario \
-                     or on the other axis, or choose the soil ground)",
+                     or on the other axis, choose the ground that has it, or land the law \
+                     that reads it)",
                 )
                 .into());
             }
@@ -377,21 +389,30 @@ impl Envelope {
 impl LoadedEnvelope {
     /// Every cell's vehicle is checked as `land` checks one: each axis'
     /// values alone may make a gear (splay 0, or hip radius 0) while a
-    /// corner of the two does not (every foot at one point).
+    /// corner of the two does not (every foot at one point), and a low zeta
+    /// may size the MR device's field-on below its field-off.
     fn check_cells(&self, origin: &Origin) -> Result<(), Error> {
         let (x, y) = (&self.envelope.x, &self.envelope.y);
         for a in x.values() {
             for b in y.values() {
-                let (v, _) = self.at(a, b);
-                v.validate(origin).map_err(|e| {
-                    Error::Usage(format!(
-                        "{origin}: the cell {} = {a}, {} = {b} on the grid makes vehicle {} \
-                         impossible: {e}",
-                        x.input.key(),
-                        y.input.key(),
-                        v.name
-                    ))
-                })?;
+                let (v, s) = self.at(a, b);
+                let sizing = v.leg_sizing(&s);
+                v.validate(origin)
+                    .and_then(|()| {
+                        self.envelope
+                            .dampers
+                            .iter()
+                            .try_for_each(|&k| v.damper.check_sized(k, &sizing))
+                    })
+                    .map_err(|e| {
+                        Error::Usage(format!(
+                            "{origin}: the cell {} = {a}, {} = {b} on the grid makes vehicle {} \
+                             impossible: {e}",
+                            x.input.key(),
+                            y.input.key(),
+                            v.name
+                        ))
+                    })?;
             }
         }
         Ok(())

@@ -6,7 +6,7 @@
 use super::ground::GroundSpec;
 use super::linkage::{Cantilever, Tripod};
 use super::{Shipped, parse_toml, resolve};
-use crate::damper::DamperSettings;
+use crate::damper::{DamperSettings, StrutSizing};
 use crate::error::{Error, Origin};
 use crate::field::{Bound, Field, conflict};
 use serde::{Deserialize, Serialize};
@@ -381,6 +381,23 @@ pub struct Leg {
 }
 
 impl Vehicle {
+    /// What sizes a leg's laws, as the 1-DOF leg feels it in `scenario`:
+    /// the leg's mass, its spring and the ground in series with it (the
+    /// study's k_eff), held for one scenario step. The 3D model sizes its
+    /// laws on the same leg, with its own strut spring and physics step.
+    pub fn leg_sizing(&self, scenario: &super::Scenario) -> StrutSizing {
+        let k = self.leg.stiffness_n_per_m;
+        let k_eff = crate::units::series_stiffness(k, scenario.ground_stiffness_n_per_m());
+        StrutSizing {
+            mass_kg: self.leg.mass_kg,
+            stiffness_n_per_m: k,
+            effective_stiffness_n_per_m: k_eff,
+            spring_n_per_m: k_eff,
+            dt_s: scenario.sim.dt_s,
+            gravity_m_per_s2: scenario.gravity_m_per_s2(),
+        }
+    }
+
     /// The study's leg, `vehicles/study-leg.toml`.
     pub fn study_leg() -> Vehicle {
         Vehicle::load("study-leg").expect("the shipped study-leg vehicle is valid")

@@ -2,8 +2,8 @@
 //! and emits samples.
 //!
 //! - [`one_dof`]: the study's 1-DOF leg, integrated with RK4: the reference.
-//! - [`three_d`]: a rigid booster on N prismatic legs, reduced coordinates,
-//!   implicit contact and friction.
+//! - [`three_d`]: a rigid booster on N prismatic legs, stepped by Rapier or
+//!   by touchdown's reduced coordinates (implicit contact and friction).
 
 pub mod estimate;
 pub mod memory;

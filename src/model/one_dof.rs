@@ -21,7 +21,6 @@ use crate::field::number;
 use crate::metrics::LegMetricsAccumulator;
 use crate::model::LandingRun;
 use crate::trace::{LegSample, Observer, Trace};
-use crate::units::series_stiffness;
 
 /// The state the 1-DOF model steps: leg displacement and rate.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,6 +38,17 @@ pub enum Integrator {
     /// RK4 as a precomputed affine map per coefficient.
     #[default]
     StepMap,
+}
+
+/// The fastest rate of m x'' + c x' + k x = 0, the largest |lambda| (1/s):
+/// sqrt(k / m) while underdamped, the fast root when overdamped.
+pub fn fastest_rate(m: f64, k: f64, c: f64) -> f64 {
+    let disc = c * c - 4.0 * m * k;
+    if disc > 0.0 {
+        (c + disc.sqrt()) / (2.0 * m)
+    } else {
+        (k / m).sqrt()
+    }
 }
 
 /// The static 1-DOF model.
@@ -439,12 +449,11 @@ impl OneDofLanding {
     /// x(0) = 0 at first contact, x'(0) = v cos(tilt); the ground in series
     /// with the leg.
     pub fn new(vehicle: &Vehicle, scenario: &Scenario) -> Self {
-        let k = vehicle.leg.stiffness_n_per_m;
-        let k_eff = series_stiffness(k, scenario.ground_stiffness_n_per_m());
+        let sizing = vehicle.leg_sizing(scenario);
         OneDofLanding {
             model: OneDof {
                 mass_kg: vehicle.leg.mass_kg,
-                stiffness_n_per_m: k_eff,
+                stiffness_n_per_m: sizing.effective_stiffness_n_per_m,
                 gravity: scenario.gravity_m_per_s2(),
                 contact_clamp: true,
                 dt_s: scenario.sim.dt_s,
@@ -455,14 +464,7 @@ impl OneDofLanding {
                 x: 0.0,
                 v: scenario.vertical_velocity_mps(),
             },
-            sizing: StrutSizing {
-                mass_kg: vehicle.leg.mass_kg,
-                stiffness_n_per_m: k,
-                effective_stiffness_n_per_m: k_eff,
-                spring_n_per_m: k_eff,
-                dt_s: scenario.sim.dt_s,
-                gravity_m_per_s2: scenario.gravity_m_per_s2(),
-            },
+            sizing,
             stroke_limit_m: vehicle.gear.as_ref().map(|g| g.stroke_limit_m()),
         }
     }
@@ -544,19 +546,14 @@ impl OneDofLanding {
                 kind.name()
             )));
         }
-        dampers.offers(kind)?;
+        dampers.check_sized(kind, &self.sizing)?;
         let (_, c) = dampers.build(kind, &self.sizing).bounds();
         let (m, k, h) = (
             self.model.mass_kg,
             self.model.stiffness_n_per_m,
             self.model.dt_s,
         );
-        let disc = c * c - 4.0 * m * k;
-        let rate = if disc > 0.0 {
-            (c + disc.sqrt()) / (2.0 * m)
-        } else {
-            (k / m).sqrt()
-        };
+        let rate = fastest_rate(m, k, c);
         if h * rate <= RK4_STEP_LIMIT {
             return Ok(());
         }

@@ -3,6 +3,7 @@
 
 use crate::campaign::LandingRow;
 use crate::campaign::summary::CampaignSummary;
+use crate::damper::DamperKind;
 use crate::model::three_d::Frame;
 use crate::report::{ParetoReport, SensitivityReport, SweepReport, TableReport};
 use crate::trace::Trace;
@@ -26,8 +27,37 @@ pub fn validate(report: &crate::report::ValidateReport) -> String {
     to_csv(&report.checks)
 }
 
+/// A sweep's row: a passive point (c_min = c_max = its c) or the MR law.
+#[derive(Serialize)]
+struct SweepCsvRow {
+    damper: DamperKind,
+    c_min_ns_per_m: f64,
+    c_max_ns_per_m: f64,
+    peak_spring_kn: f64,
+    peak_total_kn: f64,
+    max_disp_cm: f64,
+}
+
+/// The passive points, then the MR law the terminal and the JSON give
+/// beside them.
 pub fn sweep(report: &SweepReport) -> String {
-    to_csv(&report.points)
+    let passive = report.points.iter().map(|p| SweepCsvRow {
+        damper: DamperKind::Passive,
+        c_min_ns_per_m: p.c_ns_per_m,
+        c_max_ns_per_m: p.c_ns_per_m,
+        peak_spring_kn: p.peak_spring_kn,
+        peak_total_kn: p.peak_total_kn,
+        max_disp_cm: p.max_disp_cm,
+    });
+    let mr = &report.mr;
+    to_csv(passive.chain(std::iter::once(SweepCsvRow {
+        damper: mr.damper,
+        c_min_ns_per_m: mr.c_min_ns_per_m,
+        c_max_ns_per_m: mr.c_max_ns_per_m,
+        peak_spring_kn: mr.peak_spring_kn,
+        peak_total_kn: mr.peak_total_kn,
+        max_disp_cm: mr.max_disp_cm,
+    })))
 }
 
 #[derive(Serialize)]

@@ -304,6 +304,8 @@ pub struct EnvelopeReport {
     pub description: String,
     pub vehicle: String,
     pub scenario: String,
+    /// The 3D engine every cell landed on (each cell says so too).
+    pub engine: EngineKind,
     pub x: Axis,
     pub y: Axis,
     pub along: Along,
@@ -437,6 +439,7 @@ impl EnvelopeReport {
             description: env.description.clone(),
             vehicle: e.vehicle.name.clone(),
             scenario: e.scenario.id.clone(),
+            engine: e.scenario.sim.engine,
             x: env.x,
             y: env.y,
             along: env.boundary.along,

@@ -75,7 +75,6 @@ pub fn land(args: &LandArgs) -> Result<Landed, Error> {
         ModelKind::OneDof => {
             let landing = OneDofLanding::new(&vehicle, &scenario);
             for &kind in &kinds {
-                vehicle.damper.offers(kind)?;
                 landing.check_stable(&vehicle.damper, kind)?;
             }
             landing.check_memory(kinds.len())?;
@@ -107,7 +106,7 @@ pub fn land(args: &LandArgs) -> Result<Landed, Error> {
         ModelKind::ThreeD => {
             let model = ThreeDModel::resolved(&vehicle, &scenario)?;
             for &kind in &kinds {
-                vehicle.damper.offers(kind)?;
+                vehicle.damper.check_sized(kind, &model.sizing)?;
             }
             model.check_memory(kinds.len())?;
             estimate::say(

@@ -21,6 +21,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
     )?;
     only_1dof_inputs(&Scenario::nominal(), &changed, ThreeDWay::None("validate"))?;
     only_mr_and_passive(&changed, "validate", false)?;
+    study::validation::check_leg(&vehicle, &Scenario::nominal())?;
     let report = ValidateReport::new(study::validation::validate(&vehicle, &Scenario::nominal()));
     args.output
         .emit(&report, sink::terminal::validate, sink::csv::validate)?;

@@ -37,7 +37,6 @@ use crate::description::{
 use crate::error::Error;
 pub use crate::metrics::EnergyAudit;
 use crate::model::LandingRun;
-use crate::units::series_stiffness;
 use ground::{Ground, Plane, Terrain};
 pub use parry3d_f64::math::{Pose, Rotation, Vector};
 pub use rapier::{PadJoints, RapierLanding};
@@ -275,8 +274,6 @@ impl ThreeDModel {
         let n = view.legs;
         let k = vehicle.leg.stiffness_n_per_m;
         let kg = scenario.ground_stiffness_n_per_m();
-        // The study's k_eff sizes the MR law on every ground.
-        let k_eff = series_stiffness(k, kg);
         let on_stage = view.linkage.as_ref().map_or(0.0, |l| l.on_stage_kg);
         let body_mass = n as f64 * vehicle.leg.mass_kg + on_stage;
         let (r, h) = (body.radius_m, body.height_m);
@@ -301,17 +298,20 @@ impl ThreeDModel {
                 let k = secondary.spring.stiffness_n_per_m();
                 // The secondary's law sized for its own spring, on the
                 // leg's share of the mass, held for the model's step.
-                secondary.law = Some(vehicle.damper.build(
-                    kind,
-                    &StrutSizing {
-                        mass_kg: vehicle.leg.mass_kg,
-                        stiffness_n_per_m: k,
-                        effective_stiffness_n_per_m: k,
-                        spring_n_per_m: k,
-                        dt_s: scenario.sim.dt_s,
-                        gravity_m_per_s2: scenario.gravity_m_per_s2(),
-                    },
-                ));
+                let sizing = StrutSizing {
+                    mass_kg: vehicle.leg.mass_kg,
+                    stiffness_n_per_m: k,
+                    effective_stiffness_n_per_m: k,
+                    spring_n_per_m: k,
+                    dt_s: scenario.sim.dt_s,
+                    gravity_m_per_s2: scenario.gravity_m_per_s2(),
+                };
+                vehicle.damper.check_sized(kind, &sizing).map_err(|e| {
+                    Error::Usage(format!(
+                        "gear.secondary.damper: on the secondary's spring, {e}"
+                    ))
+                })?;
+                secondary.law = Some(vehicle.damper.build(kind, &sizing));
             }
         }
 
@@ -371,13 +371,11 @@ impl ThreeDModel {
             substeps,
             steps: scenario.sim.steps_or(DECIDE_BOUND_S),
             until_decided: scenario.sim.duration_s.is_none(),
+            // The study's k_eff sizes the MR law on every ground.
             sizing: StrutSizing {
-                mass_kg: vehicle.leg.mass_kg,
-                stiffness_n_per_m: k,
-                effective_stiffness_n_per_m: k_eff,
                 spring_n_per_m: strut_k,
                 dt_s: scenario.sim.dt_s / substeps as f64,
-                gravity_m_per_s2: scenario.gravity_m_per_s2(),
+                ..vehicle.leg_sizing(scenario)
             },
         })
     }
