@@ -462,13 +462,13 @@ fn hostile_inputs_are_refused_naming_what_to_change() {
 #[test]
 fn a_1dof_study_of_a_leg_rk4_cannot_step_is_refused() {
     let cwd = tempfile::tempdir().unwrap();
-    std::fs::write(
-        cwd.path().join("light.toml"),
+    common::write_file(
+        cwd.path(),
+        "light.toml",
         "name = \"light\"\nvehicle = \"booster\"\nscenario = \"S2\"\nmodel = \"1dof\"\n\
          samples = 4\nseed = 1\n[dispersions]\n\
          mass_kg = { dist = \"uniform\", min = 1.0, max = 2.0 }\n",
-    )
-    .unwrap();
+    );
     let out = common::touchdown_in(
         cwd.path(),
         &[
@@ -493,13 +493,13 @@ fn a_1dof_study_of_a_leg_rk4_cannot_step_is_refused() {
     }
     // Failures spread over eight chunks of samples: the first is named,
     // whatever the threads (was whichever a worker found first).
-    std::fs::write(
-        cwd.path().join("spread.toml"),
+    common::write_file(
+        cwd.path(),
+        "spread.toml",
         "name = \"spread\"\nvehicle = \"booster\"\nscenario = \"S2\"\nmodel = \"1dof\"\n\
          samples = 2048\nseed = 7\n[dispersions]\n\
          mass_kg = { dist = \"uniform\", min = 1.0, max = 1000.0 }\n",
-    )
-    .unwrap();
+    );
     let refusal = |threads: &str| {
         let out = common::touchdown_in(
             cwd.path(),
