@@ -331,7 +331,7 @@ pub enum Outcome {
     Tipping,
     /// Past the tip-over angle.
     Tipped,
-    /// Neither decided at the end.
+    /// Neither decided at the end (also: no foot down, after a bounce).
     Moving,
 }
 

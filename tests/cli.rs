@@ -177,7 +177,7 @@ fn bad_input_exits_2_naming_the_field() {
                 "--legs",
                 "4",
             ],
-            "--legs needs a 3D vehicle",
+            "--legs is a 3D vehicle's leg count",
         ),
         (
             vec!["sweep", "--coefficients", "15000,-1"],

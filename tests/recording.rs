@@ -409,11 +409,12 @@ fn the_recording_shows_the_hull_on_the_ground() {
 
 /// The same command records the same landing (issue 25, item 11): two
 /// `land --rrd` runs hold the same entities, rows, series and statics, and
-/// the same views, read back with Rerun's own decoder, under one recording
-/// id and with no wall-clock `log_time`. Their bytes still differ: Rerun's
-/// chunk and row ids are time-based (TUIDs) and its blueprint's view and
-/// container ids random, which its API does not let a writer fix (the
-/// guide says so).
+/// the same views, read back with Rerun's own decoder, under the same
+/// recording and blueprint ids (the blueprint's was random, each run's
+/// own) and with no wall-clock `log_time`, the blueprint's included (it
+/// had one). Their bytes still differ: Rerun's chunk and row ids are
+/// time-based (TUIDs) and its blueprint's view and container ids random,
+/// which its API does not let a writer fix (the guide says so).
 #[test]
 fn the_same_command_records_the_same_landing() {
     let (_, a) = land_recorded(&["--legs", "3", "--duration", "0.3"]);
@@ -424,6 +425,10 @@ fn the_same_command_records_the_same_landing() {
     assert_eq!(a.series, b.series);
     assert_eq!(a.statics, b.statics);
     assert_eq!(a.views(), b.views());
+    assert_eq!(a.stores, b.stores);
+    assert_eq!(a.stores.len(), 2, "{:?}", a.stores);
+    assert!(!a.timelines.contains("log_time"), "{:?}", a.timelines);
+    assert!(a.timelines.contains("blueprint") && a.timelines.contains("sim_time"));
 }
 
 /// A mechanism gear's recording draws every strut between its two ends

@@ -241,10 +241,21 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         &["--threads", "whole number >= 0"],
     ),
     (&["batch", "--shard", "-1/4"], &["--shard", "0 <= I < N"]),
-    // Past u64: was "not a whole number".
+    // Past u64: was "not a whole number", then "the most is 2^64 - 1",
+    // far over any flag's own range.
     (
         &["batch", "--seed", "18446744073709551616"],
-        &["--seed", "is too large"],
+        &["--seed", "is too large", "--help"],
+    ),
+    (
+        &[
+            "batch",
+            "--campaign",
+            "dispersed-s2",
+            "--samples",
+            "18446744073709551616",
+        ],
+        &["--samples", "is too large"],
     ),
     // Slopes: up to 45 degrees, and only where there are feet to stand on.
     (
@@ -371,6 +382,25 @@ const REFUSED: &[(&[&str], &[&str])] = &[
     (
         &["land", "--dt", "0.1", "--duration", "0.06", "--no-rrd"],
         &["--duration", "duration >= dt"],
+    ),
+    // A direction with nothing to turn: the tilt's (as the slope's and
+    // the drift's were) was accepted, listed as changed and ignored.
+    (
+        &[
+            "land",
+            "--tilt-azimuth",
+            "30",
+            "--duration",
+            "0.5",
+            "--no-rrd",
+        ],
+        &["--tilt-azimuth", "no tilt to aim", "--tilt"],
+    ),
+    // --legs on a 1-DOF-only command: advised --vehicle booster, which the
+    // command then refuses too.
+    (
+        &["sweep", "--legs", "4"],
+        &["--legs", "1-DOF leg", "touchdown land"],
     ),
     // A c_min over the c_max zeta sizes: was clamped to c_max = c_min, a
     // device that never switches landed as the MR law, exit 0. The least
@@ -1543,4 +1573,67 @@ fn grids_say_what_they_land() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("origin_m has 3 numbers"), "{err}");
+}
+
+/// A campaign's dispersed inputs its model does not land: a 3D campaign
+/// turning a direction whose magnitude is 0 in every sample is refused (it
+/// landed every sample alike, the input listed as dispersed); a 1-DOF one
+/// draws the 3D inputs, so that sample i is one draw on both models, and
+/// says which the 1-DOF leg does not read (it listed them as dispersed).
+#[test]
+fn a_campaign_says_what_its_model_does_not_land() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = common::write_file(
+        dir.path(),
+        "turn.toml",
+        "name = \"turn\"\nvehicle = \"booster\"\nscenario = \"S2\"\nmodel = \"3d\"\n\
+         samples = 2\nseed = 1\n[dispersions]\n\
+         slope_azimuth_deg = { dist = \"uniform\", min = 0.0, max = 90.0 }\n",
+    );
+    let out = touchdown(&["batch", "--campaign", &path, "-q"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("dispersions.slope_azimuth_deg")
+            && err.contains("slope_deg is 0 in every sample"),
+        "{err}"
+    );
+    let out = touchdown(&["batch", "--campaign", "dispersed-s2", "--samples", "4"]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains(
+            "not read by the 1-DOF leg: tilt_azimuth_deg, drift_mps, drift_azimuth_deg, mu"
+        ),
+        "{text}"
+    );
+    let out = touchdown(&[
+        "batch",
+        "--campaign",
+        "dispersed-s2",
+        "--samples",
+        "2",
+        "--model",
+        "3d",
+        "--engine",
+        "reduced",
+        "-q",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("not read"));
+    // An output under a file, as if a folder: was "folder ... does not
+    // exist".
+    let file = common::write_file(dir.path(), "afile", "");
+    let out = touchdown(&[
+        "batch",
+        "--campaign",
+        "dispersed-s2",
+        "--samples",
+        "2",
+        "--arrow",
+        &format!("{file}/x.arrow"),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("is a file, not a folder"), "{err}");
 }

@@ -449,37 +449,51 @@ fn a_boulder_under_the_base_shows_in_its_clearance_and_meets_the_hull() {
     }
 }
 
-/// A rock taller than the body's base under its centre (issue 25, item 6:
-/// the landing was bit-identical to flat ground, the rock 1.2 m into the
-/// body, said nowhere). The base's clearance counts the rocks on both
-/// engines: the reduced step, which has no hull, lets the base into the
-/// rock and reports the clearance below -1.2 m (the rock's top 5 m up, the
-/// base 3.76 m at touchdown, lower as the struts give); Rapier's hull
-/// meets the rock.
+/// A rock under the body's centre (issue 25, item 6: the landing was
+/// bit-identical to flat ground, the rock 1.2 m into the body, said
+/// nowhere). One taller than the legs hold the base (5 m against 3.76 m)
+/// would start the body inside it: refused, the depth named. One the
+/// struts' stroke brings the base onto (3.7 m): the base's clearance
+/// counts it on both engines; the reduced step, which has no hull, lets
+/// the base into the rock and says so, and Rapier's hull meets it.
 #[test]
 fn a_rock_under_the_body_shows_in_its_clearance() {
     let booster = Vehicle::load("booster").unwrap();
     let mut s = Scenario::nominal();
     s.sim.duration_s = Some(3.0);
     let flat = s.clone();
-    s.terrain.rocks.push(Rock {
-        x_m: 0.0,
-        y_m: 0.0,
-        radius_m: 2.0,
-        height_m: 5.0,
-    });
+    let rock = |height_m: f64| {
+        let mut s = flat.clone();
+        s.terrain.rocks.push(Rock {
+            x_m: 0.0,
+            y_m: 0.0,
+            radius_m: 2.0,
+            height_m,
+        });
+        s
+    };
     for engine in [EngineKind::Reduced, EngineKind::Rapier] {
+        let mut inside = rock(5.0);
+        inside.sim.engine = engine;
+        let err = ThreeDModel::resolved(&booster, &inside)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            err.contains("base would be 1.236 m inside the terrain") && err.contains("3.764 m"),
+            "{engine}: {err}"
+        );
         let figures = |s: &Scenario| vehicle_figures(&booster, s, engine);
-        let (on_flat, on_rock) = (figures(&flat), figures(&s));
+        let (on_flat, on_rock) = (figures(&flat), figures(&rock(3.7)));
         assert!(on_flat.min_base_clearance_m > 2.0, "{engine}: {on_flat:?}");
         match engine {
             EngineKind::Reduced => {
-                assert!(on_rock.min_base_clearance_m < -1.2, "{on_rock:?}");
+                assert!(on_rock.min_base_clearance_m < -0.2, "{on_rock:?}");
                 assert!(on_rock.hull_contact_s.is_none() && !on_rock.hull_modelled);
             }
             EngineKind::Rapier => {
-                // From its first step (the rock is in it at touchdown).
-                assert!(on_rock.hull_contact_s.unwrap() <= 0.002, "{on_rock:?}");
+                // Once the struts have given the 6 cm.
+                assert!(on_rock.hull_contact_s.unwrap() < 0.1, "{on_rock:?}");
                 assert!(on_rock.hull_peak_force_n.unwrap() > 0.0);
             }
         }

@@ -753,7 +753,8 @@ pub(crate) fn whole_number_u64(s: &str) -> Result<u64, String> {
     s.trim().parse::<u64>().map_err(|_| {
         let what = match s.trim().parse::<i128>() {
             Ok(n) if n < 0 => "is negative".to_string(),
-            Ok(_) => format!("is too large (the most is {})", u64::MAX),
+            // The flag's own range (--help) is far below 2^64: name none.
+            Ok(_) => "is too large for any count or seed (each flag's range: --help)".to_string(),
             Err(_) => "is not a whole number".to_string(),
         };
         format!("`{s}` {what}; allowed: a whole number >= 0")
@@ -815,6 +816,12 @@ fn landing_by(
     }
     // A direction with nothing to point: the 3D landing ignored it.
     let aimless = [
+        (
+            "tilt-azimuth",
+            scenario.tilt_deg,
+            "no tilt to aim (tilt_deg = 0)",
+            "--tilt",
+        ),
         (
             "slope-azimuth",
             scenario.slope_deg,
@@ -1306,7 +1313,8 @@ impl VehicleArgs {
                 }
                 None => {
                     return Err(Error::Usage(format!(
-                        "--legs needs a 3D vehicle; `{}` is a 1-DOF leg (try --vehicle booster)",
+                        "--legs is a 3D vehicle's leg count, and `{}` is a 1-DOF leg: the 3D \
+                         model lands it on one (`touchdown land --vehicle booster --legs 6`)",
                         v.name
                     )));
                 }

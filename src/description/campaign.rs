@@ -362,6 +362,49 @@ pub struct LoadedCampaign {
 }
 
 impl LoadedCampaign {
+    /// The dispersed inputs the 1-DOF leg does not read (drift, friction,
+    /// directions about the vertical, gear geometry): drawn all the same,
+    /// so that sample i is one draw on both models, and said so.
+    pub fn unread_by_1dof(&self) -> Vec<&'static str> {
+        self.campaign
+            .dispersions
+            .iter()
+            .filter(|(input, _)| !input.one_dof_reads())
+            .map(|(input, _)| input.key)
+            .collect()
+    }
+
+    /// A 3D campaign that disperses a direction (of tilt, drift or slope)
+    /// whose magnitude is zero in every sample is refused, as an envelope's
+    /// axis over it is: every sample would land the same.
+    pub fn check_directions(&self) -> Result<(), Error> {
+        let s = &self.scenario;
+        let d = &self.campaign.dispersions;
+        for (direction, magnitude, base) in [
+            ("tilt_azimuth_deg", "tilt_deg", s.tilt_deg),
+            ("drift_azimuth_deg", "drift_mps", s.drift_mps),
+            ("slope_azimuth_deg", "slope_deg", s.slope_deg),
+        ] {
+            if d.get(direction).is_some() && base == 0.0 && d.get(magnitude).is_none() {
+                return Err(conflict(
+                    &self.origin,
+                    &format!("dispersions.{direction}"),
+                    &format!(
+                        "is dispersed, and {magnitude} is 0 in every sample (scenario {} and \
+                         no dispersion of it): the direction turns nothing",
+                        s.id
+                    ),
+                    &format!(
+                        "a {magnitude} to turn (in the scenario, or dispersed), or no \
+                     dispersion of {direction}"
+                    ),
+                )
+                .into());
+            }
+        }
+        Ok(())
+    }
+
     /// What its rows are landed in: the campaign (its laws, size, seed,
     /// model, engine and dispersions), the vehicle and the scenario as the
     /// flags left them, and the heightfield's heights.

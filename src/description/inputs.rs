@@ -80,6 +80,30 @@ impl PartialEq for Input {
 }
 
 /// The input named `name`: by its key or its TOML key.
+/// The inputs the 1-DOF leg reads: its touchdown speed and tilt (v0 = v
+/// cos(tilt)), its ground's stiffness, gravity, its mass, spring, dampers
+/// and stroke limit. The rest are the 3D model's.
+const ONE_DOF_READS: [&str; 11] = [
+    "velocity_mps",
+    "tilt_deg",
+    "ground_stiffness_n_per_m",
+    "gravity_m_per_s2",
+    "mass_kg",
+    "leg_stiffness_n_per_m",
+    "stroke_limit_m",
+    "damper.passive.c_ns_per_m",
+    "damper.mr.c_min_ns_per_m",
+    "damper.mr.zeta",
+    "damper.mr.lag_ms",
+];
+
+impl Input {
+    /// Whether the 1-DOF leg reads this input.
+    pub fn one_dof_reads(&self) -> bool {
+        ONE_DOF_READS.contains(&self.key)
+    }
+}
+
 pub fn find(name: &str) -> Option<&'static Input> {
     INPUTS.iter().find(|i| i.key == name || i.field.key == name)
 }

@@ -30,8 +30,9 @@ fn two_numbers<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]
     let v: Vec<f64> = Vec::deserialize(d)?;
     <[f64; 2]>::try_from(v.as_slice()).map(Some).map_err(|_| {
         serde::de::Error::custom(format!(
-            "origin_m has {} numbers; allowed: two, the (x, y) of heights_m[0][0] (m)",
-            v.len()
+            "origin_m has {} number{}; allowed: two, the (x, y) of heights_m[0][0] (m)",
+            v.len(),
+            if v.len() == 1 { "" } else { "s" }
         ))
     })
 }

@@ -124,6 +124,12 @@ pub fn check_writable(path: &Path) -> Result<(), Error> {
         source: std::io::Error::other(problem),
     };
     let dir = folder(path);
+    if dir.is_file() {
+        return Err(write_err(format!(
+            "{} is a file, not a folder; choose another path",
+            dir.display()
+        )));
+    }
     if !dir.is_dir() {
         return Err(write_err(format!(
             "folder {} does not exist; create it or choose another path",

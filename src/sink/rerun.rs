@@ -659,6 +659,16 @@ fn send_with_legends_top_right(rec: &RecordingStream, blueprint: &Blueprint) -> 
     let (scratch, storage) = RecordingStreamBuilder::new("touchdown")
         .memory()
         .map_err(text)?;
+    // The same command, the same blueprint: one blueprint id (Rerun draws
+    // a random one for each send), and no `log_time` column (its own
+    // stream stamps the wall clock) beside the `blueprint` timeline.
+    let fixed = |store: &rerun::StoreId| {
+        rerun::StoreId::new(
+            rerun::StoreKind::Blueprint,
+            store.application_id().clone(),
+            "touchdown blueprint",
+        )
+    };
     blueprint
         .send(&scratch, BlueprintActivation::default())
         .map_err(text)?;
@@ -668,22 +678,27 @@ fn send_with_legends_top_right(rec: &RecordingStream, blueprint: &Blueprint) -> 
     let mut views = Vec::new();
     for msg in storage.take() {
         match msg {
-            LogMsg::BlueprintActivationCommand(cmd) => activation = Some(cmd),
-            LogMsg::ArrowMsg(ref store, ref arrow)
-                if store.kind() == rerun::StoreKind::Blueprint =>
-            {
-                let chunk = Chunk::from_arrow_msg(arrow).map_err(text)?;
+            LogMsg::BlueprintActivationCommand(mut cmd) => {
+                cmd.blueprint_id = fixed(&cmd.blueprint_id);
+                activation = Some(cmd);
+            }
+            LogMsg::ArrowMsg(store, arrow) if store.kind() == rerun::StoreKind::Blueprint => {
+                let store = fixed(&store);
+                let chunk = Chunk::from_arrow_msg(&arrow)
+                    .map_err(text)?
+                    .timeline_sliced(rerun::time::TimelineName::from_static_str("blueprint"));
                 let entity = chunk.entity_path().to_string();
                 let is_view = entity.starts_with("/view/") && entity.matches('/').count() == 2;
                 if is_view && !views.contains(&(store.clone(), entity.clone())) {
                     views.push((store.clone(), entity));
                 }
-                messages.push(msg);
+                messages.push(LogMsg::ArrowMsg(store, chunk.to_arrow_msg().map_err(text)?));
             }
-            LogMsg::SetStoreInfo(ref info)
+            LogMsg::SetStoreInfo(mut info)
                 if info.info.store_id.kind() == rerun::StoreKind::Blueprint =>
             {
-                messages.push(msg);
+                info.info.store_id = fixed(&info.info.store_id);
+                messages.push(LogMsg::SetStoreInfo(info));
             }
             _ => {}
         }

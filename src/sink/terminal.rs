@@ -725,6 +725,19 @@ pub fn campaign_heading(c: &LoadedCampaign, shard: Shard) -> String {
         } else {
             dispersed.join(", ")
         }
+    ) + &unread_by_1dof(c)
+}
+
+/// The line naming what a 1-DOF campaign draws and does not land.
+fn unread_by_1dof(c: &LoadedCampaign) -> String {
+    let unread = c.unread_by_1dof();
+    if c.campaign.model != ModelKind::OneDof || unread.is_empty() {
+        return String::new();
+    }
+    format!(
+        "not read by the 1-DOF leg: {} (drawn, so that each sample is one draw on both \
+         models; --model 3d lands them)\n",
+        unread.join(", ")
     )
 }
 
@@ -1031,6 +1044,13 @@ pub fn envelope(r: &crate::study::envelope::EnvelopeReport) -> String {
     } else {
         t.render()
     };
+    if r.unresolved_brackets > 0 {
+        out += &format!(
+            "  and {} place(s) where an upright landing neighbours one the step could not \
+             resolve (NOT A LANDING above): no edge is drawn there\n",
+            r.unresolved_brackets
+        );
+    }
     out += "\nupright cells:";
     for u in &r.upright {
         out += &format!(" {} {}/{}", u.damper.name(), u.upright, u.cells);

@@ -175,13 +175,18 @@ pub fn land_line(
     let mut rows = cells.clone();
     for pair in cells.windows(2) {
         let (mut lo, mut hi) = (pair[0].clone(), pair[1].clone());
-        if lo.upright == hi.upright {
+        if !brackets_edge(&lo, &hi) {
             continue;
         }
         for _ in 0..env.boundary.iterations {
             let mid = 0.5 * (lo.along(along) + hi.along(along));
             let probe = land(mid, true)?;
             rows.push(probe.clone());
+            // A probe the step cannot resolve ends the bracket: no edge
+            // is drawn beside it (`edge`).
+            if probe.problems.is_some() {
+                break;
+            }
             if probe.upright == lo.upright {
                 lo = probe;
             } else {
@@ -236,13 +241,36 @@ fn land_at(
     })
 }
 
+/// Whether two neighbouring landings on a line bracket the upright
+/// region's edge: one upright, one tipped, both landings (a run the step
+/// could not resolve is not upright, but no tip-over either).
+fn brackets_edge(a: &EnvelopeRow, b: &EnvelopeRow) -> bool {
+    a.upright != b.upright && a.problems.is_none() && b.problems.is_none()
+}
+
+/// Neighbouring rows on a line of which one is upright and the other is
+/// not a landing: where an edge would be drawn from a run that says
+/// nothing about tipping.
+pub fn unresolved_brackets(rows: &[EnvelopeRow]) -> usize {
+    rows.windows(2)
+        .filter(|p| {
+            let (a, b) = (&p[0], &p[1]);
+            a.line == b.line
+                && a.damper == b.damper
+                && a.upright != b.upright
+                && !brackets_edge(a, b)
+        })
+        .count()
+}
+
 /// The edge, from the rows: in each line and law, between neighbouring
-/// landings (in order along the line) of which one is upright.
+/// landings (in order along the line) of which one is upright and the
+/// other tipped, both landings.
 pub fn edge(rows: &[EnvelopeRow], along: Along, across_axis: &Axis) -> Vec<EdgePoint> {
     let mut points = Vec::new();
     for pair in rows.windows(2) {
         let (a, b) = (&pair[0], &pair[1]);
-        if a.line != b.line || a.damper != b.damper || a.upright == b.upright {
+        if a.line != b.line || a.damper != b.damper || !brackets_edge(a, b) {
             continue;
         }
         let (from, to) = (a.along(along), b.along(along));
@@ -313,6 +341,9 @@ pub struct EnvelopeReport {
     pub dampers: Vec<DamperKind>,
     pub upright: Vec<UprightCount>,
     pub edge: Vec<EdgePoint>,
+    /// Neighbours on a line, one upright and one not a landing: no edge is
+    /// drawn there ([`unresolved_brackets`]).
+    pub unresolved_brackets: usize,
     /// Bisection landings, beside the grid's.
     pub probes: usize,
     /// Every landing, as the rows file has it but for `problems`: a list,
@@ -447,6 +478,7 @@ impl EnvelopeReport {
             dampers: env.dampers.clone(),
             upright,
             edge: edge(rows, env.boundary.along, across_axis),
+            unresolved_brackets: unresolved_brackets(rows),
             probes: rows.len() - cells.len(),
             cells,
             index,
@@ -584,6 +616,55 @@ pub fn merge(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A line's rows at x = 0, 1, 2, 3: upright, upright, not a landing,
+    /// tipped. The edge is drawn only between two landings of which one
+    /// tipped; the upright landing beside the run that is none is counted
+    /// (it drew an edge at 1.5 "below", from a run that says nothing of
+    /// tipping).
+    #[test]
+    fn no_edge_is_drawn_beside_a_run_that_is_not_a_landing() {
+        let row = |x: f64, upright: bool, tipped: bool, problems: Option<&str>| EnvelopeRow {
+            envelope: "e".into(),
+            engine: EngineKind::Rapier,
+            setup: String::new(),
+            damper: DamperKind::Mr,
+            probe: false,
+            line: 0,
+            x,
+            y: 0.0,
+            upright,
+            tipped_over: tipped,
+            bottomed_out: false,
+            outcome: None,
+            max_tilt_deg: 0.0,
+            peak_spring_n: 0.0,
+            peak_total_n: 0.0,
+            peak_decel_g: 0.0,
+            problems: problems.map(str::to_string),
+        };
+        let axis = Axis {
+            input: crate::description::envelope::Input::named("mu").unwrap(),
+            from: 0.0,
+            to: 0.0,
+            steps: 1,
+        };
+        let resolved = [row(0.0, true, false, None), row(1.0, false, true, None)];
+        let drawn = edge(&resolved, Along::X, &axis);
+        assert_eq!(
+            (drawn.len(), drawn[0].at, drawn[0].upright_below),
+            (1, 0.5, true)
+        );
+        assert_eq!(unresolved_brackets(&resolved), 0);
+        let rows = [
+            row(0.0, true, false, None),
+            row(1.0, true, false, None),
+            row(2.0, false, false, Some("a foot left the grid")),
+            row(3.0, false, true, None),
+        ];
+        assert!(edge(&rows, Along::X, &axis).is_empty());
+        assert_eq!(unresolved_brackets(&rows), 1);
+    }
 
     /// The JSON lists a cell's problems, one string each, where the rows
     /// file joins them in one column.

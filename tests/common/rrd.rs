@@ -25,6 +25,10 @@ pub struct Recorded {
     /// Static colours (RGBA as Rerun packs them) and labels, per entity.
     pub colors: BTreeMap<String, Vec<u32>>,
     pub labels: BTreeMap<String, Vec<String>>,
+    /// Every store the file's chunks belong to (the recording's and the
+    /// blueprint's ids), and every timeline of every chunk.
+    pub stores: BTreeSet<String>,
+    pub timelines: BTreeSet<String>,
 }
 
 /// A view of the recording's blueprint.
@@ -126,6 +130,9 @@ pub fn read_rrd(path: &Path) -> Recorded {
             continue;
         };
         let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk decodes");
+        back.stores.insert(store.to_string());
+        back.timelines
+            .extend(chunk.timelines().keys().map(|t| t.as_str().to_string()));
         if store.kind() == rerun::StoreKind::Blueprint {
             let batch = chunk.to_record_batch().expect("a chunk is a record batch");
             let parts = back

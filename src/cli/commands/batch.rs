@@ -79,6 +79,9 @@ pub fn landed(args: &BatchArgs) -> Result<(LoadedCampaign, Shard, Vec<LandingRow
             ));
         }
     }
+    if c.campaign.model == ModelKind::ThreeD {
+        c.check_directions()?;
+    }
     let shard = args.shard.unwrap_or(Shard::ALL);
     let samples = shard.samples(c.campaign.samples);
     if samples.is_empty() {

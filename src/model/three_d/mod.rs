@@ -326,6 +326,20 @@ impl ThreeDModel {
         let feet: Vec<Vector> = struts.iter().map(|s| rotation * s.extended_foot).collect();
         let origin = touching_origin(&terrain, &feet, view.foot_radius_m)?;
         let axis_world = rotation * Vector::Z;
+        // A body set down inside the ground or a rock (a rock under it
+        // taller than the legs hold the base up) is no landing to start.
+        if let Some(gap) = terrain.disc_clearance(origin, axis_world, r, 0.0)
+            && gap < 0.0
+        {
+            return Err(Error::Usage(format!(
+                "at touchdown, with its feet on the ground, the body's base would be {:.3} m \
+                 inside the terrain under it (a rock or relief higher than the legs hold the \
+                 base, {:.3} m over the ground under the feet): move or lower it \
+                 (terrain.rocks, the heightfield), or land elsewhere on it",
+                -gap,
+                feet.iter().map(|f| -f.z).fold(f64::NEG_INFINITY, f64::max) + view.foot_radius_m
+            )));
+        }
         let drift = scenario.drift_azimuth_deg.to_radians();
         let initial_velocity = match scenario.velocity_frame {
             VelocityFrame::Body => -axis_world * scenario.velocity_mps,

@@ -127,8 +127,9 @@ fn in_convex_position(p: &[[f64; 2]]) -> Option<bool> {
 /// How the landing ended, from its last samples and the margin of the last
 /// (`margin`): `tipped` past the tip-over angle; `upright` with the margin
 /// positive and the tilt and sink rates under their bounds; `tipping` with
-/// the margin negative (or no foot down) and the tilt growing; else
-/// `moving`.
+/// the margin negative and the tilt growing; else `moving`, which is also a
+/// body with no foot down (bounced off the ground at 30 m/s, level: its
+/// tilt's drift of a hundredth of a degree was called tipping).
 pub fn outcome(
     model: &ThreeDModel,
     frames: &[Frame],
@@ -154,7 +155,7 @@ pub fn outcome(
         {
             Outcome::Upright
         }
-        m if m.is_none_or(|m| m < 0.0) && tilt_rate > 0.0 => Outcome::Tipping,
+        Some(m) if m < 0.0 && tilt_rate > 0.0 => Outcome::Tipping,
         _ => Outcome::Moving,
     }
 }
