@@ -19,6 +19,7 @@ pub mod damper;
 pub mod description;
 pub mod error;
 pub mod field;
+pub mod memory;
 pub mod metrics;
 pub mod model;
 pub mod report;

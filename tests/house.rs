@@ -10,7 +10,7 @@ use std::path::Path;
 /// models fill, the models, the studies over them, the reports of
 /// everything, the sinks that write reports, and the command line.
 const FLOORS: &[&[&str]] = &[
-    &["error", "units", "field", "rows", "trace"],
+    &["error", "units", "field", "rows", "trace", "memory"],
     &["damper"],
     &["description"],
     &["metrics"],

@@ -1010,6 +1010,59 @@ fn a_landing_past_the_address_space_limit_is_refused() {
     );
 }
 
+/// The same under 400 MB with a recording, whose threads map about 200 MB
+/// the samples' share does not count (a 45 s landing passed the check and
+/// aborted, exit 134, leaving its temporary), and for a heightfield file
+/// whose TOML parse would not fit (a 4096 x 4096 grid's took 4.2 GB, no
+/// check): refused, naming why; without the recording the landing lands.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let bin = env!("CARGO_BIN_EXE_touchdown");
+    let limited = |kib: u32, args: &str| {
+        std::process::Command::new("sh")
+            .current_dir(dir.path())
+            .arg("-c")
+            .arg(format!("ulimit -v {kib} && exec {bin} land {args}"))
+            .output()
+            .unwrap()
+    };
+    let recorded = limited(400_000, "--duration 45 --rrd long.rrd");
+    let err = String::from_utf8_lossy(&recorded.stderr);
+    assert_eq!(recorded.status.code(), Some(2), "{err}");
+    assert!(err.contains("recording's threads: --no-rrd"), "{err}");
+    let unrecorded = limited(400_000, "--duration 20 --no-rrd");
+    assert!(
+        unrecorded.status.success(),
+        "{}",
+        String::from_utf8_lossy(&unrecorded.stderr)
+    );
+    let row = vec!["0.1234"; 1024].join(", ");
+    let rows = vec![format!("[{row}]"); 1024].join(",\n");
+    common::write_file(
+        dir.path(),
+        "grid.heights.toml",
+        &format!("spacing_m = 0.01\nheights_m = [\n{rows}\n]\n"),
+    );
+    common::write_file(
+        dir.path(),
+        "grid.toml",
+        "id = \"grid\"\nname = \"grid\"\nvelocity_mps = 3.0\nsurface = \"medium\"\n\
+         [terrain]\nheightfield = \"grid.heights.toml\"\n[sim]\ndt_s = 0.001\n",
+    );
+    let grid = limited(
+        400_000,
+        "--scenario grid.toml --set gear.splay_deg=25 --duration 0.1 --no-rrd",
+    );
+    let err = String::from_utf8_lossy(&grid.stderr);
+    assert_eq!(grid.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("its 1048575 heights take about 315 MB") && err.contains("ulimit -v"),
+        "{err}"
+    );
+}
+
 /// Long work says how long before it starts, on stderr even with -q
 /// (issue 25, item 9: a 10^8-sample batch started silently); short work
 /// says nothing.

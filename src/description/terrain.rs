@@ -177,7 +177,32 @@ impl Heightfield {
                 }
             }
         })?;
+        Heightfield::check_room(&text, path)?;
         Heightfield::from_toml(&text, &Origin::File(path.to_string()))
+    }
+
+    /// Refuse a heights file whose parse would not fit: TOML's parser holds
+    /// each number with its place in the file, about 260 B of memory and
+    /// up to 350 B of address space a height (measured on 1024 x 1024
+    /// grids: 265 MB resident, 413-500 MB mapped of which 150 MB the
+    /// program's own; a 4096 x 4096 grid took 4.2 GB, and aborted under
+    /// `ulimit -v 3000000`).
+    fn check_room(text: &str, path: &str) -> Result<(), Error> {
+        const RESIDENT_PER_HEIGHT: f64 = 300.0;
+        const MAPPED_PER_HEIGHT: f64 = 100.0;
+        // One comma between two heights, one after each row but the last.
+        let heights = text.bytes().filter(|&b| b == b',').count() as f64;
+        crate::memory::room_for(heights * RESIDENT_PER_HEIGHT, heights * MAPPED_PER_HEIGHT).map_err(
+            |why| {
+                Error::Usage(format!(
+                    "terrain.heightfield = \"{path}\": its {} heights take about {} of memory \
+                     to read (TOML's parser holds each with its place in the file), and {why}: \
+                     a coarser grid (a larger spacing_m over the same ground) or a smaller one",
+                    heights,
+                    crate::memory::bytes(heights * RESIDENT_PER_HEIGHT)
+                ))
+            },
+        )
     }
 
     pub fn from_toml(text: &str, origin: &Origin) -> Result<Heightfield, Error> {

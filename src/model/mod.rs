@@ -6,7 +6,6 @@
 //!   by touchdown's reduced coordinates (implicit contact and friction).
 
 pub mod estimate;
-pub mod memory;
 pub mod one_dof;
 pub mod three_d;
 

@@ -598,12 +598,14 @@ impl OneDofLanding {
     }
 
     /// Refuse `landings` traced runs of this landing if their samples
-    /// would not fit in the memory free now.
-    pub fn check_memory(&self, landings: usize) -> Result<(), Error> {
-        super::memory::check_fits(
+    /// (and a recording of them, if `recorded`) would not fit in the memory
+    /// free now.
+    pub fn check_memory(&self, landings: usize, recorded: bool) -> Result<(), Error> {
+        crate::memory::check_fits(
             self.model.steps + 1,
             landings * std::mem::size_of::<LegSample>(),
-            super::memory::OVERHEAD_1DOF,
+            crate::memory::OVERHEAD_1DOF,
+            recorded,
         )
     }
 

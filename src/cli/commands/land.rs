@@ -77,7 +77,7 @@ pub fn land(args: &LandArgs) -> Result<Landed, Error> {
             for &kind in &kinds {
                 landing.check_stable(&vehicle.damper, kind)?;
             }
-            landing.check_memory(kinds.len())?;
+            landing.check_memory(kinds.len(), !args.recording.no_rrd)?;
             estimate::say(
                 "land",
                 kinds.len(),
@@ -108,7 +108,7 @@ pub fn land(args: &LandArgs) -> Result<Landed, Error> {
             for &kind in &kinds {
                 vehicle.damper.check_sized(kind, &model.sizing)?;
             }
-            model.check_memory(kinds.len())?;
+            model.check_memory(kinds.len(), !args.recording.no_rrd)?;
             estimate::say(
                 "land",
                 kinds.len(),

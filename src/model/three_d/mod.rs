@@ -545,9 +545,10 @@ pub fn tilt_deg_of(uprightness: f64) -> f64 {
 
 /// Land `model` with the `kind` law of `dampers` on every strut.
 impl ThreeDModel {
-    /// Refuse `landings` landings of this model if their frames would not
-    /// fit in the memory free now.
-    pub fn check_memory(&self, landings: usize) -> Result<(), Error> {
+    /// Refuse `landings` landings of this model if their frames (and a
+    /// recording of them, if `recorded`) would not fit in the memory free
+    /// now.
+    pub fn check_memory(&self, landings: usize, recorded: bool) -> Result<(), Error> {
         // Up to four legs live in the sample; more go on the heap, all.
         let spilled = if self.legs() > 4 { self.legs() } else { 0 };
         // A mechanism's struts are on the heap, every sample.
@@ -557,8 +558,8 @@ impl ThreeDModel {
         let frame = std::mem::size_of::<Frame>()
             + spilled * std::mem::size_of::<LegFrame>()
             + struts * std::mem::size_of::<linkage::MemberFrame>();
-        use crate::model::memory::{OVERHEAD_3D, check_fits};
-        check_fits(self.steps + 1, landings * frame, OVERHEAD_3D)
+        use crate::memory::{OVERHEAD_3D, check_fits};
+        check_fits(self.steps + 1, landings * frame, OVERHEAD_3D, recorded)
     }
 }
 

@@ -15,26 +15,61 @@ use crate::error::Error;
 pub const OVERHEAD_3D: f64 = 3.5;
 pub const OVERHEAD_1DOF: f64 = 6.5;
 
+/// The address space a Rerun recording maps beyond its samples' share of
+/// [`OVERHEAD_3D`]: its threads' stacks and allocator arenas (glibc reserves
+/// up to 64 MB an arena). Measured under `ulimit -v 400000` on the
+/// booster: 20 s land recorded and 25 s aborted (exit 134), about 140 MB
+/// mapped at the check; unlimited, a recording adds 430 MB of VmPeak, most
+/// of it reserved and never touched, so it counts against an address-space
+/// limit only, not the free memory.
+pub const RECORDER_ADDRESS_SPACE: f64 = 200e6;
+
 /// Refuse a run of `samples` samples of `bytes_per_sample` each (times
 /// `overhead`) when it would not fit in the memory available now (where the
-/// system says, through sysinfo; elsewhere nothing is refused).
-pub fn check_fits(samples: usize, bytes_per_sample: usize, overhead: f64) -> Result<(), Error> {
+/// system says, through sysinfo; elsewhere nothing is refused); `recorded`
+/// counts a recording's [`RECORDER_ADDRESS_SPACE`] against an address-space
+/// limit.
+pub fn check_fits(
+    samples: usize,
+    bytes_per_sample: usize,
+    overhead: f64,
+    recorded: bool,
+) -> Result<(), Error> {
     let needed = samples as f64 * bytes_per_sample as f64 * overhead;
-    let refuse = |what: String| {
-        Err(Error::Usage(format!(
-            "--duration / sim.duration_s over --dt / sim.dt_s is {samples} samples, which \
-             would need about {} of memory, and {what}: shorten the duration (a landing \
-             settles in seconds) or coarsen the step",
-            bytes(needed)
-        )))
+    let recorder = if recorded {
+        RECORDER_ADDRESS_SPACE
+    } else {
+        0.0
     };
+    room_for(needed, recorder).map_err(|why| {
+        let threads = if recorded {
+            format!(
+                " (with {} for the recording's threads: --no-rrd leaves them out)",
+                bytes(RECORDER_ADDRESS_SPACE)
+            )
+        } else {
+            String::new()
+        };
+        Error::Usage(format!(
+            "--duration / sim.duration_s over --dt / sim.dt_s is {samples} samples, which \
+             would need about {} of memory, and {why}{threads}: shorten the duration (a \
+             landing settles in seconds) or coarsen the step",
+            bytes(needed)
+        ))
+    })
+}
+
+/// Whether `needed` bytes fit in the memory available now, and `needed`
+/// plus `reserved` in what an address-space limit (`ulimit -v`) leaves:
+/// else why not, in words ("this machine has 1.2 GB free").
+pub fn room_for(needed: f64, reserved: f64) -> Result<(), String> {
     if let Some(free) = available_bytes().filter(|&free| needed > free as f64) {
-        return refuse(format!("this machine has {} free", bytes(free as f64)));
+        return Err(format!("this machine has {} free", bytes(free as f64)));
     }
-    // An address-space limit (`ulimit -v`) fails an allocation long before
-    // the machine runs out: the process would abort (exit 134) mid-run.
-    if let Some(left) = address_space_left().filter(|&left| needed > left as f64) {
-        return refuse(format!(
+    // An address-space limit fails an allocation long before the machine
+    // runs out: the process would abort (exit 134) mid-run.
+    if let Some(left) = address_space_left().filter(|&left| needed + reserved > left as f64) {
+        return Err(format!(
             "this process may map only {} more (its address-space limit, ulimit -v)",
             bytes(left as f64)
         ));
@@ -66,7 +101,7 @@ fn address_space_left() -> Option<u64> {
 }
 
 /// A size in GB or MB, as `free` prints it.
-fn bytes(b: f64) -> String {
+pub fn bytes(b: f64) -> String {
     if b >= 1e9 {
         format!("{:.1} GB", b / 1e9)
     } else {
