@@ -24,6 +24,32 @@ pub const OVERHEAD_1DOF: f64 = 6.5;
 /// limit only, not the free memory.
 pub const RECORDER_ADDRESS_SPACE: f64 = 200e6;
 
+/// What a campaign's landing keeps until its rows are written: its row and
+/// its share of the vectors that gather them (measured as the growth of
+/// peak mapped memory from 100,000 to 200,000 samples of dispersed-s2, two
+/// laws: 99 MB for 200,000 landings; resident, 80 MB).
+pub const CAMPAIGN_ROW_BYTES: f64 = 500.0;
+/// The address space threads may still reserve for their allocator arenas
+/// (glibc: up to 64 MB each) after the check: two, the gathering thread's
+/// and a worker's (mapped at the check or not, 151 to 218 MB in all; the
+/// campaign's peak less its rows' is 222 MB).
+pub const THREAD_ARENA_BYTES: f64 = 128e6;
+
+/// Refuse a campaign of `landings` landings whose rows would not fit
+/// (under `ulimit -v 400000` 200,000 samples of dispersed-s2 aborted, exit
+/// 134, growing a vector of rows; 50,000 land).
+pub fn check_rows_fit(landings: usize) -> Result<(), Error> {
+    let needed = landings as f64 * CAMPAIGN_ROW_BYTES;
+    room_for(needed, THREAD_ARENA_BYTES).map_err(|why| {
+        Error::Usage(format!(
+            "{landings} landings' rows would need about {} of memory until they are written, \
+             and {why}: fewer --samples, or land them in shards (--shard I/N) and merge their \
+             rows",
+            bytes(needed)
+        ))
+    })
+}
+
 /// Refuse a run of `samples` samples of `bytes_per_sample` each (times
 /// `overhead`) when it would not fit in the memory available now (where the
 /// system says, through sysinfo; elsewhere nothing is refused); `recorded`

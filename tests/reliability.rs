@@ -245,7 +245,7 @@ const REFUSED: &[(&[&str], &[&str])] = &[
     // far over any flag's own range.
     (
         &["batch", "--seed", "18446744073709551616"],
-        &["--seed", "is too large", "--help"],
+        &["--seed", "is too large: past any count or seed"],
     ),
     (
         &[
@@ -462,6 +462,20 @@ const REFUSED: &[(&[&str], &[&str])] = &[
     (
         &["validate", "--c-passive", "0"],
         &["--c-passive", "never come", "50262 N s/m"],
+    ),
+    // An explicit c_max too fast: advised --zeta, which it overrides.
+    (
+        &["validate", "--c-max", "1e6"],
+        &["the MR c_max on k_eff", "a lower --c-max"],
+    ),
+    // Inputs of laws land does not land here: listed as changed, ignored.
+    (
+        &["land", "--damper", "passive", "--c-min", "1e5", "--no-rrd"],
+        &["--c-min", "the MR device", "lands passive"],
+    ),
+    (
+        &["land", "--damper", "mr", "--c-passive", "2000", "--no-rrd"],
+        &["--c-passive", "passive law", "lands mr"],
     ),
 ];
 
@@ -1032,6 +1046,25 @@ fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
     let err = String::from_utf8_lossy(&recorded.stderr);
     assert_eq!(recorded.status.code(), Some(2), "{err}");
     assert!(err.contains("recording's threads: --no-rrd"), "{err}");
+    // A campaign's rows, gathered until written: 200,000 samples aborted
+    // growing them (exit 134); 50,000 land.
+    let rows = |samples: &str| {
+        std::process::Command::new("sh")
+            .arg("-c")
+            .arg(format!(
+                "ulimit -v 400000 && exec {bin} batch --campaign dispersed-s2 --samples {samples} -q"
+            ))
+            .output()
+            .unwrap()
+    };
+    let many = rows("200000");
+    let err = String::from_utf8_lossy(&many.stderr);
+    assert_eq!(many.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("400000 landings' rows") && err.contains("--shard"),
+        "{err}"
+    );
+    assert!(rows("50000").status.success());
     let unrecorded = limited(400_000, "--duration 20 --no-rrd");
     assert!(
         unrecorded.status.success(),
@@ -1650,6 +1683,44 @@ fn a_campaign_says_what_its_model_does_not_land() {
         err.contains("dispersions.slope_azimuth_deg")
             && err.contains("slope_deg is 0 in every sample"),
         "{err}"
+    );
+    // Its magnitude dispersed over [0, 0] only, and a law's setting no law
+    // of the campaign reads: landed alike, listed as dispersed.
+    for (name, text, why) in [
+        (
+            "zero.toml",
+            "name = \"zero\"\nvehicle = \"booster\"\nscenario = \"S2\"\nmodel = \"3d\"\n\
+             samples = 2\nseed = 1\n[dispersions]\n\
+             tilt_deg = { dist = \"uniform\", min = 0.0, max = 0.0 }\n\
+             tilt_azimuth_deg = { dist = \"uniform\", min = 0.0, max = 90.0 }\n",
+            "tilt_deg is 0 in every sample",
+        ),
+        (
+            "zeta.toml",
+            "name = \"zeta\"\nvehicle = \"booster\"\nscenario = \"S2\"\nmodel = \"1dof\"\n\
+             dampers = [\"passive\"]\nsamples = 2\nseed = 1\n[dispersions]\n\
+             \"damper.mr.zeta\" = { dist = \"uniform\", min = 0.3, max = 0.9 }\n",
+            "no law of the campaign reads it (it lands passive)",
+        ),
+    ] {
+        let path = common::write_file(dir.path(), name, text);
+        let out = touchdown(&["batch", "--campaign", &path, "-q"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(why), "{name}: {err}");
+    }
+    // A 1-DOF vehicle's campaign: --model 3d cannot land what it leaves.
+    let path = common::write_file(
+        dir.path(),
+        "leg.toml",
+        "name = \"leg\"\nvehicle = \"study-leg\"\nscenario = \"S2\"\nmodel = \"1dof\"\n\
+         samples = 2\nseed = 1\n[dispersions]\nmu = { dist = \"uniform\", min = 0.3, max = 0.9 }\n",
+    );
+    let out = touchdown(&["batch", "--campaign", &path]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("not read by the 1-DOF leg: mu") && text.contains("a 3D vehicle lands them"),
+        "{text}"
     );
     let out = touchdown(&["batch", "--campaign", "dispersed-s2", "--samples", "4"]);
     assert_eq!(out.status.code(), Some(0));

@@ -115,20 +115,25 @@ fn the_bounds_are_rk4s_leading_error_on_any_leg() {
 /// the static check settled to 1e-9 m.
 #[test]
 fn validate_passes_on_legs_it_accepts() {
-    for (mass, c) in [
-        (5000.0, 1000.0),
-        (1e6, 15e3),
-        (5000.0, 54772.3),
-        (5000.0, 2e5),
+    // A 100 N/m leg settles 490 m down: its static error is the steps'
+    // rounding at that scale (7e-9 m against the fixed 1e-9).
+    for (mass, c, k) in [
+        (5000.0, 1000.0, 150e3),
+        (1e6, 15e3, 150e3),
+        (5000.0, 54772.3, 150e3),
+        (5000.0, 2e5, 150e3),
+        (5000.0, 15e3, 100.0),
+        (1e6, 15e3, 1e3),
     ] {
         let mut v = Vehicle::study_leg();
         v.leg.mass_kg = mass;
+        v.leg.stiffness_n_per_m = k;
         v.damper.passive.c_ns_per_m = c;
         touchdown::study::validation::check_leg(&v, &Scenario::nominal()).unwrap();
         let failed: Vec<_> = validate(&v, &Scenario::nominal())
             .into_iter()
             .filter(|c| !c.pass)
             .collect();
-        assert!(failed.is_empty(), "m {mass}, c {c}: {failed:?}");
+        assert!(failed.is_empty(), "m {mass}, c {c}, k {k}: {failed:?}");
     }
 }

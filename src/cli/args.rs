@@ -753,8 +753,8 @@ pub(crate) fn whole_number_u64(s: &str) -> Result<u64, String> {
     s.trim().parse::<u64>().map_err(|_| {
         let what = match s.trim().parse::<i128>() {
             Ok(n) if n < 0 => "is negative".to_string(),
-            // The flag's own range (--help) is far below 2^64: name none.
-            Ok(_) => "is too large for any count or seed (each flag's range: --help)".to_string(),
+            // Every flag's own range is far below 2^64.
+            Ok(_) => "is too large: past any count or seed touchdown takes".to_string(),
             Err(_) => "is not a whole number".to_string(),
         };
         format!("`{s}` {what}; allowed: a whole number >= 0")
@@ -1072,23 +1072,57 @@ pub(crate) fn only_mr_and_passive(
     command: &str,
     own_passive: bool,
 ) -> Result<(), Error> {
-    let laws = [DamperKind::Mr, DamperKind::Passive];
-    let law_of = |c: &str| match c {
-        "zeta-sky" => Some(DamperKind::SkyhookContinuous),
-        "force-target" => Some(DamperKind::ForceLimit),
-        "c-passive" => Some(DamperKind::Passive),
-        _ => match c.strip_prefix("damper.")?.split_once('.')?.0 {
-            "skyhook_continuous" => Some(DamperKind::SkyhookContinuous),
-            "force_limit" => Some(DamperKind::ForceLimit),
-            "peak_min" => Some(DamperKind::PeakMin),
-            "crush" => Some(DamperKind::Crush),
-            "passive" => Some(DamperKind::Passive),
-            _ => None,
-        },
+    only_landed_laws(
+        changed,
+        &[DamperKind::Mr, DamperKind::Passive],
+        command,
+        own_passive,
+    )
+}
+
+/// Refuse a changed input of a law (or of the MR device) that none of
+/// `laws`, the ones `command` lands, reads: it was listed as changed and
+/// changed nothing (`land --damper passive --c-min 1e5`). `own_passive`:
+/// the command sweeps its own passive coefficients.
+pub(crate) fn only_landed_laws(
+    changed: &[String],
+    laws: &[DamperKind],
+    command: &str,
+    own_passive: bool,
+) -> Result<(), Error> {
+    // None: the MR device's (its range, lag and model), read by every law
+    // on it.
+    let law_of = |c: &str| -> Option<Option<DamperKind>> {
+        match c {
+            "zeta-sky" => Some(Some(DamperKind::SkyhookContinuous)),
+            "force-target" => Some(Some(DamperKind::ForceLimit)),
+            "c-passive" => Some(Some(DamperKind::Passive)),
+            "c-min" | "zeta" | "c-max" | "mr-lag-ms" | "mr-device" => Some(None),
+            _ => match c.strip_prefix("damper.")?.split_once('.')?.0 {
+                "skyhook_continuous" => Some(Some(DamperKind::SkyhookContinuous)),
+                "force_limit" => Some(Some(DamperKind::ForceLimit)),
+                "peak_min" => Some(Some(DamperKind::PeakMin)),
+                "crush" => Some(Some(DamperKind::Crush)),
+                "passive" => Some(Some(DamperKind::Passive)),
+                "mr" | "device" => Some(None),
+                _ => None,
+            },
+        }
     };
+    let landed: Vec<&str> = laws.iter().map(|k| k.name()).collect();
     for c in changed {
-        let Some(law) = law_of(c) else { continue };
+        let Some(owner) = law_of(c) else { continue };
         let c = as_given(c);
+        let Some(law) = owner else {
+            if !laws.iter().any(|k| k.on_mr_device()) {
+                return Err(Error::Usage(format!(
+                    "{c}: an input of the MR device, and `touchdown {command}` lands no law on \
+                     it here (it lands {}); add an MR law (--damper mr, or all), or leave it out",
+                    landed.join(" and ")
+                )));
+            }
+            continue;
+        };
         if law == DamperKind::Passive && own_passive {
             return Err(Error::Usage(format!(
                 "{c}: `touchdown {command}` lands the passive damper at its own coefficients \
@@ -1096,7 +1130,6 @@ pub(crate) fn only_mr_and_passive(
             )));
         }
         if !laws.contains(&law) {
-            let landed: Vec<&str> = laws.iter().map(|k| k.name()).collect();
             return Err(Error::Usage(format!(
                 "{c}: an input of the {} law, which `touchdown {command}` does not land (it lands \
                  {}); `touchdown land --damper {}` does, or leave it out",

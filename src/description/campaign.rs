@@ -59,6 +59,12 @@ pub enum Distribution {
 }
 
 impl Distribution {
+    /// Whether every draw is 0 (a uniform over [0, 0]: the magnitudes'
+    /// ranges start at 0, so nothing else is).
+    pub fn always_zero(&self) -> bool {
+        matches!(*self, Distribution::Uniform { min, max } if min == 0.0 && max == 0.0)
+    }
+
     /// One value from `rng`, inside `field`'s range.
     pub fn draw(&self, rng: &mut ChaCha8Rng, field: &Field) -> f64 {
         match *self {
@@ -366,6 +372,7 @@ impl LoadedCampaign {
     /// directions about the vertical, gear geometry): drawn all the same,
     /// so that sample i is one draw on both models, and said so.
     pub fn unread_by_1dof(&self) -> Vec<&'static str> {
+        // (`model = "1dof"` only: a 3D campaign lands them all.)
         self.campaign
             .dispersions
             .iter()
@@ -374,24 +381,51 @@ impl LoadedCampaign {
             .collect()
     }
 
-    /// A 3D campaign that disperses a direction (of tilt, drift or slope)
-    /// whose magnitude is zero in every sample is refused, as an envelope's
-    /// axis over it is: every sample would land the same.
-    pub fn check_directions(&self) -> Result<(), Error> {
+    /// A campaign dispersing an input none of its landings reads is
+    /// refused, as an envelope's axis over it is: in 3D a direction (of
+    /// tilt, drift or slope) whose magnitude is zero in every sample; on
+    /// either model a law's setting (or the MR device's) with no law of the
+    /// campaign reading it.
+    pub fn check_inputs_used(&self) -> Result<(), Error> {
         let s = &self.scenario;
         let d = &self.campaign.dispersions;
+        let laws = &self.campaign.dampers;
+        for (input, _) in d.iter() {
+            let unread = match input.key {
+                "damper.passive.c_ns_per_m" => !laws.contains(&DamperKind::Passive),
+                key if key.starts_with("damper.mr.") => !laws.iter().any(|k| k.on_mr_device()),
+                _ => false,
+            };
+            if unread {
+                let names: Vec<&str> = laws.iter().map(|k| k.name()).collect();
+                return Err(conflict(
+                    &self.origin,
+                    &format!("dispersions.{}", input.key),
+                    &format!(
+                        "is dispersed, and no law of the campaign reads it (it lands {})",
+                        names.join(" and ")
+                    ),
+                    "a law that reads it in dampers, or no dispersion of it",
+                )
+                .into());
+            }
+        }
+        if self.campaign.model != ModelKind::ThreeD {
+            return Ok(());
+        }
         for (direction, magnitude, base) in [
             ("tilt_azimuth_deg", "tilt_deg", s.tilt_deg),
             ("drift_azimuth_deg", "drift_mps", s.drift_mps),
             ("slope_azimuth_deg", "slope_deg", s.slope_deg),
         ] {
-            if d.get(direction).is_some() && base == 0.0 && d.get(magnitude).is_none() {
+            let never = d.get(magnitude).is_none_or(|m| m.always_zero());
+            if d.get(direction).is_some() && base == 0.0 && never {
                 return Err(conflict(
                     &self.origin,
                     &format!("dispersions.{direction}"),
                     &format!(
-                        "is dispersed, and {magnitude} is 0 in every sample (scenario {} and \
-                         no dispersion of it): the direction turns nothing",
+                        "is dispersed, and {magnitude} is 0 in every sample (scenario {}, and \
+                         no dispersion of it off 0): the direction turns nothing",
                         s.id
                     ),
                     &format!(

@@ -24,15 +24,19 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::Arc;
 
+/// "1 row", "3 rows".
+fn count(n: usize, what: &str) -> String {
+    format!("{n} {what}{}", if n == 1 { "" } else { "s" })
+}
+
 /// An (x, y) pair, exactly two numbers: serde's fixed-size array would take
 /// the first two of three and drop the rest unsaid.
 fn two_numbers<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
     let v: Vec<f64> = Vec::deserialize(d)?;
     <[f64; 2]>::try_from(v.as_slice()).map(Some).map_err(|_| {
         serde::de::Error::custom(format!(
-            "origin_m has {} number{}; allowed: two, the (x, y) of heights_m[0][0] (m)",
-            v.len(),
-            if v.len() == 1 { "" } else { "s" }
+            "origin_m has {}; allowed: two, the (x, y) of heights_m[0][0] (m)",
+            count(v.len(), "number")
         ))
     })
 }
@@ -251,7 +255,11 @@ impl Heightfield {
             return Err(conflict(
                 origin,
                 HEIGHT.key,
-                &format!("has {ny} rows, the first of {nx} heights"),
+                &format!(
+                    "has {}, the first of {}",
+                    count(ny, "row"),
+                    count(nx, "height")
+                ),
                 &sides,
             )
             .into());
@@ -261,7 +269,7 @@ impl Heightfield {
                 return Err(conflict(
                     origin,
                     &format!("heights_m[{row}]"),
-                    &format!("has {} heights, the first row {nx}", heights.len()),
+                    &format!("has {}, the first row {nx}", count(heights.len(), "height")),
                     "every row as long as the first",
                 )
                 .into());

@@ -734,9 +734,14 @@ fn unread_by_1dof(c: &LoadedCampaign) -> String {
     if c.campaign.model != ModelKind::OneDof || unread.is_empty() {
         return String::new();
     }
+    let lands = if c.vehicle.three_d().is_ok() {
+        "--model 3d lands them"
+    } else {
+        "a 3D vehicle lands them, with --model 3d"
+    };
     format!(
         "not read by the 1-DOF leg: {} (drawn, so that each sample is one draw on both \
-         models; --model 3d lands them)\n",
+         models; {lands})\n",
         unread.join(", ")
     )
 }
@@ -1047,7 +1052,7 @@ pub fn envelope(r: &crate::study::envelope::EnvelopeReport) -> String {
     if r.unresolved_brackets > 0 {
         out += &format!(
             "  and {} place(s) where an upright landing neighbours one the step could not \
-             resolve (NOT A LANDING above): no edge is drawn there\n",
+             resolve (`?` in the map; the JSON's cells say why): no edge is drawn there\n",
             r.unresolved_brackets
         );
     }

@@ -60,22 +60,40 @@ pub fn check_leg(vehicle: &Vehicle, scenario: &Scenario) -> Result<(), Error> {
         .build(DamperKind::Mr, &landing.sizing)
         .bounds();
     let c = vehicle.damper.passive.c_ns_per_m;
-    for (what, rate) in [
-        ("the leg's own spring, sqrt(k / m),", (k / m).sqrt()),
+    let slower_mr = if vehicle.damper.mr.c_max_ns_per_m.is_some() {
+        "a lower --c-max"
+    } else {
+        "a lower --zeta"
+    };
+    let (spring, passive) = (
+        "a lower --leg-stiffness or a higher --mass",
+        "a lower --c-passive",
+    );
+    for (what, rate, slower) in [
+        ("the leg's own spring, sqrt(k / m),", (k / m).sqrt(), spring),
         (
             "the passive damper on the leg's spring",
             fastest_rate(m, k, c),
+            passive,
         ),
-        ("the passive damper on k_eff", fastest_rate(m, k_eff, c)),
-        ("the MR c_max on k_eff", fastest_rate(m, k_eff, c_max)),
+        (
+            "the passive damper on k_eff",
+            fastest_rate(m, k_eff, c),
+            passive,
+        ),
+        (
+            "the MR c_max on k_eff",
+            fastest_rate(m, k_eff, c_max),
+            slower_mr,
+        ),
     ] {
         if rate * STUDY_DT_S > RATE_DT_LIMIT {
             return Err(Error::Usage(format!(
                 "validate holds RK4 to its fourth-order error at the study's 1 ms step, which \
                  describes RK4 while rate x dt <= {RATE_DT_LIMIT} (the study's leg: 5.5e-3); this \
-                 leg's rate under {what} is {} /s, rate x dt = {}: validate a leg with slower \
-                 rates (a lower --leg-stiffness, --c-passive or --zeta, a higher --mass), or \
-                 check this one's convergence with `touchdown land --model 1dof --dt`",
+                 leg's rate under {what} is {} /s, rate x dt = {}: validate a leg with a slower \
+                 rate ({slower}), or check this one's convergence with `touchdown land --model \
+                 1dof --dt`",
                 four_figures(rate, f64::round),
                 four_figures(rate * STUDY_DT_S, f64::round)
             )));
@@ -322,12 +340,16 @@ pub fn static_equilibrium(vehicle: &Vehicle, scenario: &Scenario) -> Check {
         landing.initial,
         &mut crate::model::one_dof::NoObserver,
     );
-    let error = (end.x - landing.model.static_stroke_m()).abs();
+    let settled = landing.model.static_stroke_m();
+    let error = (end.x - settled).abs();
+    // 1e-9 m, or the steps' rounding at the scale of the stroke where that
+    // is more (a 100 N/m leg settles 490 m down over 5 10^6 steps: 7e-9).
+    let rounding = landing.model.steps as f64 * f64::EPSILON * settled.abs();
     Check::new(
         "static",
         "settled x vs m g / k_eff, 40 s passive (more if it needs)",
         error,
-        STATIC_BOUND_M,
+        STATIC_BOUND_M.max(rounding),
         "m",
     )
 }

@@ -79,9 +79,7 @@ pub fn landed(args: &BatchArgs) -> Result<(LoadedCampaign, Shard, Vec<LandingRow
             ));
         }
     }
-    if c.campaign.model == ModelKind::ThreeD {
-        c.check_directions()?;
-    }
+    c.check_inputs_used()?;
     let shard = args.shard.unwrap_or(Shard::ALL);
     let samples = shard.samples(c.campaign.samples);
     if samples.is_empty() {
@@ -106,6 +104,7 @@ pub fn landed(args: &BatchArgs) -> Result<(LoadedCampaign, Shard, Vec<LandingRow
         crate::model::estimate::threads(args.workers.threads),
         "fewer --samples, or --shard over several machines",
     );
+    crate::memory::check_rows_fit(landings)?;
     let bar = progress_bar(samples.len() as u64, args.workers.quiet);
     let started = std::time::Instant::now();
     let tick = |n: usize| bar.inc(n as u64);

@@ -71,6 +71,7 @@ pub fn land(args: &LandArgs) -> Result<Landed, Error> {
         crate::cli::args::landing(&args.scenario, &args.vehicle, args.model)?;
     vehicle.damper.custom = args.custom.as_ref().map(|c| c.settings.clone());
     let kinds = BindingLaw::after(args.custom.as_ref(), DamperChoice::resolve(&args.damper));
+    crate::cli::args::only_landed_laws(&changed, &kinds, "land", false)?;
     match args.model {
         ModelKind::OneDof => {
             let landing = OneDofLanding::new(&vehicle, &scenario);
