@@ -999,15 +999,13 @@ fn an_interrupted_run_leaves_nothing_behind() {
 #[cfg(target_os = "linux")]
 #[test]
 fn a_landing_past_the_address_space_limit_is_refused() {
-    let bin = env!("CARGO_BIN_EXE_touchdown");
+    let dir = tempfile::tempdir().unwrap();
     let limited = |duration: &str| {
-        std::process::Command::new("sh")
-            .arg("-c")
-            .arg(format!(
-                "ulimit -v 1048576 && exec {bin} land --duration {duration} --no-rrd"
-            ))
-            .output()
-            .unwrap()
+        under_limit(
+            dir.path(),
+            1_048_576,
+            &format!("land --duration {duration} --no-rrd"),
+        )
     };
     let long = limited("600");
     let err = String::from_utf8_lossy(&long.stderr);
@@ -1024,6 +1022,18 @@ fn a_landing_past_the_address_space_limit_is_refused() {
     );
 }
 
+/// `touchdown ARGS` in `dir` under an address-space limit of `kib` KiB.
+#[cfg(target_os = "linux")]
+fn under_limit(dir: &std::path::Path, kib: u32, args: &str) -> std::process::Output {
+    let bin = env!("CARGO_BIN_EXE_touchdown");
+    std::process::Command::new("sh")
+        .current_dir(dir)
+        .arg("-c")
+        .arg(format!("ulimit -v {kib} && exec {bin} {args}"))
+        .output()
+        .unwrap()
+}
+
 /// The same under 400 MB with a recording, whose threads map about 200 MB
 /// the samples' share does not count (a 45 s landing passed the check and
 /// aborted, exit 134, leaving its temporary), and for a heightfield file
@@ -1033,15 +1043,7 @@ fn a_landing_past_the_address_space_limit_is_refused() {
 #[test]
 fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let bin = env!("CARGO_BIN_EXE_touchdown");
-    let limited = |kib: u32, args: &str| {
-        std::process::Command::new("sh")
-            .current_dir(dir.path())
-            .arg("-c")
-            .arg(format!("ulimit -v {kib} && exec {bin} land {args}"))
-            .output()
-            .unwrap()
-    };
+    let limited = |kib: u32, args: &str| under_limit(dir.path(), kib, &format!("land {args}"));
     let recorded = limited(400_000, "--duration 45 --rrd long.rrd");
     let err = String::from_utf8_lossy(&recorded.stderr);
     assert_eq!(recorded.status.code(), Some(2), "{err}");
@@ -1049,13 +1051,11 @@ fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
     // A campaign's rows, gathered until written: 200,000 samples aborted
     // growing them (exit 134); 50,000 land.
     let rows = |samples: &str| {
-        std::process::Command::new("sh")
-            .arg("-c")
-            .arg(format!(
-                "ulimit -v 400000 && exec {bin} batch --campaign dispersed-s2 --samples {samples} -q"
-            ))
-            .output()
-            .unwrap()
+        under_limit(
+            dir.path(),
+            400_000,
+            &format!("batch --campaign dispersed-s2 --samples {samples} -q"),
+        )
     };
     let many = rows("200000");
     let err = String::from_utf8_lossy(&many.stderr);

@@ -617,6 +617,29 @@ pub fn merge(
 mod tests {
     use super::*;
 
+    /// A grid cell of law mr on line 0 at (x, y): not upright, no figures.
+    fn cell(x: f64, y: f64) -> EnvelopeRow {
+        EnvelopeRow {
+            envelope: "e".into(),
+            engine: EngineKind::Rapier,
+            setup: String::new(),
+            damper: DamperKind::Mr,
+            probe: false,
+            line: 0,
+            x,
+            y,
+            upright: false,
+            tipped_over: false,
+            bottomed_out: false,
+            outcome: None,
+            max_tilt_deg: 0.0,
+            peak_spring_n: 0.0,
+            peak_total_n: 0.0,
+            peak_decel_g: 0.0,
+            problems: None,
+        }
+    }
+
     /// A line's rows at x = 0, 1, 2, 3: upright, upright, not a landing,
     /// tipped. The edge is drawn only between two landings of which one
     /// tipped; the upright landing beside the run that is none is counted
@@ -625,23 +648,10 @@ mod tests {
     #[test]
     fn no_edge_is_drawn_beside_a_run_that_is_not_a_landing() {
         let row = |x: f64, upright: bool, tipped: bool, problems: Option<&str>| EnvelopeRow {
-            envelope: "e".into(),
-            engine: EngineKind::Rapier,
-            setup: String::new(),
-            damper: DamperKind::Mr,
-            probe: false,
-            line: 0,
-            x,
-            y: 0.0,
             upright,
             tipped_over: tipped,
-            bottomed_out: false,
-            outcome: None,
-            max_tilt_deg: 0.0,
-            peak_spring_n: 0.0,
-            peak_total_n: 0.0,
-            peak_decel_g: 0.0,
             problems: problems.map(str::to_string),
+            ..cell(x, 0.0)
         };
         let axis = Axis {
             input: crate::description::envelope::Input::named("mu").unwrap(),
@@ -671,26 +681,11 @@ mod tests {
     #[test]
     fn a_cells_problems_are_a_list_in_the_json() {
         let mut row = EnvelopeRow {
-            envelope: "e".into(),
-            engine: EngineKind::Rapier,
-            setup: String::new(),
-            damper: DamperKind::Mr,
-            probe: false,
-            line: 0,
-            x: 1.0,
-            y: 2.0,
-            upright: false,
-            tipped_over: false,
-            bottomed_out: false,
-            outcome: None,
-            max_tilt_deg: 0.0,
-            peak_spring_n: 0.0,
-            peak_total_n: 0.0,
-            peak_decel_g: 0.0,
             problems: Some(
                 ["leg 0: stroke is NaN: the landing diverged", "the books"]
                     .join(PROBLEMS_JOINED_BY),
             ),
+            ..cell(1.0, 2.0)
         };
         let json = |r: &EnvelopeRow| serde_json::to_value(JsonCell::from(r)).unwrap();
         assert_eq!(
