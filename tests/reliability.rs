@@ -424,6 +424,19 @@ const REFUSED: &[(&[&str], &[&str])] = &[
         ],
         &["= 251.3 N s/m", "--zeta) to 0.009948"],
     ),
+    // A 3D part set on a 1-DOF leg: was the gear parser's "missing field
+    // `legs`".
+    (
+        &[
+            "land",
+            "--model",
+            "1dof",
+            "--set",
+            "gear.splay_deg=20",
+            "--no-rrd",
+        ],
+        &["--set gear.splay_deg", "has no [gear]", "1-DOF leg"],
+    ),
     // The series ground's damping: was listed as changed and ignored.
     (
         &[

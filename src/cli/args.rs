@@ -909,6 +909,21 @@ fn apply_sets(
             vehicle.validate(&origin)?;
             scenario.validate(&origin)?;
         } else if VEHICLE_KEYS.contains(&path[0]) {
+            // A part the vehicle has not got: its table would be made
+            // from the one key and refused for the keys it lacks.
+            let missing = match path[0] {
+                "gear" => vehicle.gear.is_none(),
+                "body" => vehicle.body.is_none(),
+                _ => false,
+            };
+            if missing && path.len() > 1 {
+                return Err(Error::Usage(format!(
+                    "--set {key}: vehicle `{}` has no [{}]: it is a 1-DOF leg (its mass, \
+                     spring, dampers); a 3D vehicle has one (`touchdown land --vehicle booster \
+                     --set {item}`)",
+                    vehicle.name, path[0]
+                )));
+            }
             let text = with_key(&vehicle, &path, value, key)?;
             vehicle = Vehicle::from_toml(&text, &origin)?;
         } else {
