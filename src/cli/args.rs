@@ -1105,31 +1105,21 @@ pub(crate) fn only_landed_laws(
     command: &str,
     own_passive: bool,
 ) -> Result<(), Error> {
-    // None: the MR device's (its range, lag and model), read by every law
-    // on it.
-    let law_of = |c: &str| -> Option<Option<DamperKind>> {
-        match c {
-            "zeta-sky" => Some(Some(DamperKind::SkyhookContinuous)),
-            "force-target" => Some(Some(DamperKind::ForceLimit)),
-            "c-passive" => Some(Some(DamperKind::Passive)),
-            "c-min" | "zeta" | "c-max" | "mr-lag-ms" | "mr-device" => Some(None),
-            _ => match c.strip_prefix("damper.")?.split_once('.')?.0 {
-                "skyhook_continuous" => Some(Some(DamperKind::SkyhookContinuous)),
-                "force_limit" => Some(Some(DamperKind::ForceLimit)),
-                "peak_min" => Some(Some(DamperKind::PeakMin)),
-                "crush" => Some(Some(DamperKind::Crush)),
-                "passive" => Some(Some(DamperKind::Passive)),
-                "mr" | "device" => Some(None),
-                _ => None,
-            },
-        }
+    use crate::damper::SettingReader;
+    // A flag by its name, a `--set` key by its table.
+    let reader_of = |c: &str| match c {
+        "zeta-sky" => Some(SettingReader::Law(DamperKind::SkyhookContinuous)),
+        "force-target" => Some(SettingReader::Law(DamperKind::ForceLimit)),
+        "c-passive" => Some(SettingReader::Law(DamperKind::Passive)),
+        "c-min" | "zeta" | "c-max" | "mr-lag-ms" | "mr-device" => Some(SettingReader::MrDevice),
+        key => SettingReader::of_key(key),
     };
     let landed: Vec<&str> = laws.iter().map(|k| k.name()).collect();
     for c in changed {
-        let Some(owner) = law_of(c) else { continue };
+        let Some(reader) = reader_of(c) else { continue };
         let c = as_given(c);
-        let Some(law) = owner else {
-            if !laws.iter().any(|k| k.on_mr_device()) {
+        let SettingReader::Law(law) = reader else {
+            if !reader.read_by(laws) {
                 return Err(Error::Usage(format!(
                     "{c}: an input of the MR device, and `touchdown {command}` lands no law on \
                      it here (it lands {}); add an MR law (--damper mr, or all), or leave it out",
@@ -1144,7 +1134,7 @@ pub(crate) fn only_landed_laws(
                  (--coefficients), not at the vehicle's; leave it out"
             )));
         }
-        if !laws.contains(&law) {
+        if !reader.read_by(laws) {
             return Err(Error::Usage(format!(
                 "{c}: an input of the {} law, which `touchdown {command}` does not land (it lands \
                  {}); `touchdown land --damper {}` does, or leave it out",

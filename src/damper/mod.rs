@@ -200,6 +200,49 @@ impl DamperKind {
     ];
 }
 
+/// Who reads a `[damper.*]` setting: one law, or the MR device (every law
+/// on it: its range, lag and model).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SettingReader {
+    Law(DamperKind),
+    MrDevice,
+}
+
+impl SettingReader {
+    /// The reader of the setting keyed `key` (`damper.mr.zeta`); None for
+    /// a key outside `[damper.*]`.
+    pub fn of_key(key: &str) -> Option<SettingReader> {
+        Some(match key.strip_prefix("damper.")?.split_once('.')?.0 {
+            "skyhook_continuous" => SettingReader::Law(DamperKind::SkyhookContinuous),
+            "force_limit" => SettingReader::Law(DamperKind::ForceLimit),
+            "peak_min" => SettingReader::Law(DamperKind::PeakMin),
+            "crush" => SettingReader::Law(DamperKind::Crush),
+            "passive" => SettingReader::Law(DamperKind::Passive),
+            "mr" | "device" => SettingReader::MrDevice,
+            _ => return None,
+        })
+    }
+
+    /// Whether any of `laws` reads it.
+    pub fn read_by(self, laws: &[DamperKind]) -> bool {
+        match self {
+            SettingReader::Law(law) => laws.contains(&law),
+            SettingReader::MrDevice => laws.iter().any(|k| k.on_mr_device()),
+        }
+    }
+
+    /// Why no law of `group` (a grid, a campaign) reads it.
+    pub fn unread_in(self, group: &str) -> String {
+        match self {
+            SettingReader::Law(DamperKind::Passive) => {
+                format!("no law of the {group} is the passive damper")
+            }
+            SettingReader::Law(law) => format!("no law of the {group} is the {} law", law.name()),
+            SettingReader::MrDevice => format!("no law of the {group} runs on the MR device"),
+        }
+    }
+}
+
 /// Every law's settings, as a vehicle file gives them (`[damper.*]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -9,7 +9,7 @@
 use super::inputs::{self, Input};
 use super::{EngineKind, ModelKind};
 use super::{Scenario, Shipped, Vehicle, parse_toml};
-use crate::damper::DamperKind;
+use crate::damper::{DamperKind, SettingReader};
 use crate::error::{Error, InputError, Origin};
 use crate::field::{Field, conflict};
 use rand::{Rng, SeedableRng};
@@ -369,10 +369,10 @@ pub struct LoadedCampaign {
 
 impl LoadedCampaign {
     /// The dispersed inputs the 1-DOF leg does not read (drift, friction,
-    /// directions about the vertical, gear geometry): drawn all the same,
-    /// so that sample i is one draw on both models, and said so.
+    /// directions about the vertical, gear geometry): a 1-DOF campaign
+    /// draws them all the same, so that sample i is one draw on both
+    /// models, and says so.
     pub fn unread_by_1dof(&self) -> Vec<&'static str> {
-        // (`model = "1dof"` only: a 3D campaign lands them all.)
         self.campaign
             .dispersions
             .iter()
@@ -391,11 +391,7 @@ impl LoadedCampaign {
         let d = &self.campaign.dispersions;
         let laws = &self.campaign.dampers;
         for (input, _) in d.iter() {
-            let unread = match input.key {
-                "damper.passive.c_ns_per_m" => !laws.contains(&DamperKind::Passive),
-                key if key.starts_with("damper.mr.") => !laws.iter().any(|k| k.on_mr_device()),
-                _ => false,
-            };
+            let unread = SettingReader::of_key(input.key).is_some_and(|r| !r.read_by(laws));
             if unread {
                 let names: Vec<&str> = laws.iter().map(|k| k.name()).collect();
                 return Err(conflict(

@@ -5,7 +5,7 @@
 
 use super::inputs;
 use super::{EngineKind, GroundModel, Scenario, Shipped, Vehicle, parse_toml};
-use crate::damper::DamperKind;
+use crate::damper::{DamperKind, SettingReader};
 use crate::error::{Error, Origin};
 use crate::field::{Bound, Field, conflict};
 use serde::{Deserialize, Serialize};
@@ -284,14 +284,14 @@ impl Envelope {
                     .then_some("the ground is not soil"),
                 "ground.damping_ratio" => (v.ground.resolved(s).model() == GroundModel::Series)
                     .then_some("the series ground, folded into the strut's spring, has no damping"),
-                "damper.passive.c_ns_per_m" => (!self.dampers.contains(&DamperKind::Passive))
-                    .then_some("no law of the grid is the passive damper"),
-                key if key.starts_with("damper.mr.") => {
-                    (!self.dampers.iter().any(|d| d.on_mr_device()))
-                        .then_some("no law of the grid runs on the MR device")
-                }
                 _ => None,
-            };
+            }
+            .map(str::to_string)
+            .or_else(|| {
+                SettingReader::of_key(axis.input.key())
+                    .filter(|r| !r.read_by(&self.dampers))
+                    .map(|r| r.unread_in("grid"))
+            });
             if let Some(why) = unused {
                 return Err(conflict(
                     origin,

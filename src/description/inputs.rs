@@ -79,7 +79,6 @@ impl PartialEq for Input {
     }
 }
 
-/// The input named `name`: by its key or its TOML key.
 /// The inputs the 1-DOF leg reads: its touchdown speed and tilt (v0 = v
 /// cos(tilt)), its ground's stiffness, gravity, its mass, spring, dampers
 /// and stroke limit. The rest are the 3D model's.
@@ -104,6 +103,7 @@ impl Input {
     }
 }
 
+/// The input named `name`: by its key or its TOML key.
 pub fn find(name: &str) -> Option<&'static Input> {
     INPUTS.iter().find(|i| i.key == name || i.field.key == name)
 }
