@@ -6,6 +6,14 @@ mod common;
 
 use common::touchdown;
 
+/// The message of a refusal: `out` exited 2 (the test fails otherwise,
+/// saying what it printed), its stderr.
+fn refused(out: &std::process::Output) -> String {
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    err
+}
+
 /// (arguments, what the message must name).
 const REFUSED: &[(&[&str], &[&str])] = &[
     // 1-DOF RK4 past its stability limit: was 2.9e302 kN, exit 0.
@@ -537,8 +545,7 @@ fn a_1dof_study_of_a_leg_rk4_cannot_step_is_refused() {
             "rows.csv",
         ],
     );
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = refused(&out);
     for named in [
         "sample ",
         "campaign light",
@@ -577,8 +584,7 @@ fn a_1dof_study_of_a_leg_rk4_cannot_step_is_refused() {
         assert_eq!(refusal(threads), first, "--threads {threads}");
     }
     let out = common::touchdown_in(cwd.path(), &["plot", "--mass", "10", "--out", "figs"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = refused(&out);
     assert!(
         err.contains("c = 35000 N s/m") && err.contains("m = 10 kg"),
         "{err}"
@@ -916,8 +922,7 @@ fn a_file_named_out_is_explained() {
     let cwd = tempfile::tempdir().unwrap();
     std::fs::write(cwd.path().join("out"), b"mine").unwrap();
     let out = common::touchdown_in(cwd.path(), &["land", "--model", "1dof"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = refused(&out);
     assert!(
         err.contains("it is a file") && err.contains("--rrd PATH") && err.contains("--no-rrd"),
         "{err}"
@@ -954,8 +959,7 @@ fn merge_says_what_is_wrong_with_a_file() {
         (&dir.path().to_path_buf(), "it is a folder"),
     ] {
         let out = touchdown(&["merge", path.to_str().unwrap()]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{err}");
+        let err = refused(&out);
         assert!(err.contains(named), "{err}");
     }
 }
@@ -1021,8 +1025,7 @@ fn a_landing_past_the_address_space_limit_is_refused() {
         )
     };
     let long = limited("600");
-    let err = String::from_utf8_lossy(&long.stderr);
-    assert_eq!(long.status.code(), Some(2), "{err}");
+    let err = refused(&long);
     assert!(
         err.contains("address-space limit, ulimit -v") && err.contains("--duration"),
         "{err}"
@@ -1058,8 +1061,7 @@ fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let limited = |kib: u32, args: &str| under_limit(dir.path(), kib, &format!("land {args}"));
     let recorded = limited(400_000, "--duration 45 --rrd long.rrd");
-    let err = String::from_utf8_lossy(&recorded.stderr);
-    assert_eq!(recorded.status.code(), Some(2), "{err}");
+    let err = refused(&recorded);
     assert!(err.contains("recording's threads: --no-rrd"), "{err}");
     // A campaign's rows, gathered until written: 200,000 samples aborted
     // growing them (exit 134); 50,000 land.
@@ -1071,8 +1073,7 @@ fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
         )
     };
     let many = rows("200000");
-    let err = String::from_utf8_lossy(&many.stderr);
-    assert_eq!(many.status.code(), Some(2), "{err}");
+    let err = refused(&many);
     assert!(
         err.contains("400000 landings' rows") && err.contains("--shard"),
         "{err}"
@@ -1101,8 +1102,7 @@ fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
         400_000,
         "--scenario grid.toml --set gear.splay_deg=25 --duration 0.1 --no-rrd",
     );
-    let err = String::from_utf8_lossy(&grid.stderr);
-    assert_eq!(grid.status.code(), Some(2), "{err}");
+    let err = refused(&grid);
     assert!(
         err.contains("its 1048575 heights take about 315 MB") && err.contains("ulimit -v"),
         "{err}"
@@ -1270,8 +1270,7 @@ fn a_full_disk_says_so_and_leaves_nothing() {
     let left = std::fs::read_dir(&disk).unwrap().count();
     let _ = std::process::Command::new("umount").arg(&disk).status();
     for out in runs {
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{err}");
+        let err = refused(&out);
         assert!(err.contains("No space left on device"), "{err}");
     }
     assert_eq!(left, 0, "left files on the full disk");
@@ -1283,8 +1282,7 @@ fn a_full_disk_says_so_and_leaves_nothing() {
 #[test]
 fn a_landing_too_long_for_memory_is_refused() {
     let out = touchdown(&["land", "--dt", "1e-4", "--duration", "3600", "--no-rrd"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = refused(&out);
     assert!(
         err.contains("36000001 samples") && err.contains("GB of memory") && err.contains("free"),
         "{err}"
@@ -1585,8 +1583,7 @@ fn an_unknown_envelope_input_lists_every_allowed_name() {
         );
         let path = common::write_file(dir.path(), "typo.toml", &text);
         let out = touchdown(&["envelope", "--envelope", &path, "-q"]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{err}");
+        let err = refused(&out);
         assert!(err.contains(quoted) && err.len() < 2000, "{err}");
         for input in every {
             assert!(err.contains(&format!("`{input}`")), "{err} lacks {input}");
@@ -1610,8 +1607,7 @@ fn an_envelope_cell_land_would_refuse_is_refused() {
         common::write_file(dir.path(), &format!("stance-{hip_from}.toml"), &text)
     };
     let out = touchdown(&["envelope", "--envelope", &file(0.0), "-q"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = refused(&out);
     assert!(
         err.contains("splay_deg = 0, hip_radius_m = 0") && err.contains("feet overlap"),
         "{err}"
@@ -1669,8 +1665,7 @@ fn grids_say_what_they_land() {
                    [terrain]\nheightfield = \"grid.toml\"\n";
     let scenario = common::write_file(dir.path(), "on-grid.toml", on_grid);
     let out = touchdown(&["land", "--scenario", &scenario, "--no-rrd"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = refused(&out);
     assert!(err.contains("origin_m has 3 numbers"), "{err}");
 }
 
@@ -1690,8 +1685,7 @@ fn a_campaign_says_what_its_model_does_not_land() {
          slope_azimuth_deg = { dist = \"uniform\", min = 0.0, max = 90.0 }\n",
     );
     let out = touchdown(&["batch", "--campaign", &path, "-q"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = refused(&out);
     assert!(
         err.contains("dispersions.slope_azimuth_deg")
             && err.contains("slope_deg is 0 in every sample"),
@@ -1770,7 +1764,6 @@ fn a_campaign_says_what_its_model_does_not_land() {
         "--arrow",
         &format!("{file}/x.arrow"),
     ]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = refused(&out);
     assert!(err.contains("is a file, not a folder"), "{err}");
 }
