@@ -1064,12 +1064,13 @@ fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
     let err = refused(&recorded);
     assert!(err.contains("recording's threads: --no-rrd"), "{err}");
     // A campaign's rows, gathered until written: 200,000 samples aborted
-    // growing them (exit 134); 50,000 land.
+    // growing them (exit 134; past about 160,000 on two threads); 50,000
+    // land. Two threads named, as the check counts each thread's arena.
     let rows = |samples: &str| {
         under_limit(
             dir.path(),
             400_000,
-            &format!("batch --campaign dispersed-s2 --samples {samples} -q"),
+            &format!("batch --campaign dispersed-s2 --samples {samples} --threads 2 -q"),
         )
     };
     let many = rows("200000");
@@ -1079,6 +1080,15 @@ fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
         "{err}"
     );
     assert!(rows("50000").status.success());
+    // Each thread maps its own allocator arena: on eight threads 50,000
+    // samples aborted (exit 134), and are refused, naming the threads.
+    let threaded = under_limit(
+        dir.path(),
+        400_000,
+        "batch --campaign dispersed-s2 --samples 50000 --threads 8 -q",
+    );
+    let err = refused(&threaded);
+    assert!(err.contains("fewer --threads"), "{err}");
     let unrecorded = limited(400_000, "--duration 20 --no-rrd");
     assert!(
         unrecorded.status.success(),

@@ -194,19 +194,22 @@ impl Heightfield {
     fn check_room(text: &str, path: &str) -> Result<(), Error> {
         const RESIDENT_PER_HEIGHT: f64 = 300.0;
         const MAPPED_PER_HEIGHT: f64 = 100.0;
+        const PROGRAM_MAPPED: f64 = 150e6;
         // One comma between two heights, one after each row but the last.
         let heights = text.bytes().filter(|&b| b == b',').count() as f64;
-        crate::memory::room_for(heights * RESIDENT_PER_HEIGHT, heights * MAPPED_PER_HEIGHT).map_err(
-            |why| {
-                Error::Usage(format!(
-                    "terrain.heightfield = \"{path}\": its {} heights take about {} of memory \
+        crate::memory::room_for(
+            heights * RESIDENT_PER_HEIGHT,
+            PROGRAM_MAPPED + heights * MAPPED_PER_HEIGHT,
+        )
+        .map_err(|why| {
+            Error::Usage(format!(
+                "terrain.heightfield = \"{path}\": its {} heights take about {} of memory \
                      to read (TOML's parser holds each with its place in the file), and {why}: \
                      a coarser grid (a larger spacing_m over the same ground) or a smaller one",
-                    heights,
-                    crate::memory::bytes(heights * RESIDENT_PER_HEIGHT)
-                ))
-            },
-        )
+                heights,
+                crate::memory::bytes(heights * RESIDENT_PER_HEIGHT)
+            ))
+        })
     }
 
     pub fn from_toml(text: &str, origin: &Origin) -> Result<Heightfield, Error> {
