@@ -317,6 +317,13 @@ fn bad_campaigns_exit_2_naming_the_field() {
             "no vehicle named",
         ),
         ("[\"mr\", \"passive\"]", "[\"mr\", \"mr\"]", "dampers"),
+        // A dotted input name unquoted is tables inside tables to TOML
+        // (serde said "missing field `dist`" of `damper`).
+        (
+            "mu = { dist",
+            "damper.mr.zeta = { dist = \"uniform\", min = 0.2, max = 0.4 }\nmu = { dist",
+            "quote the input's name: \"damper.mr.zeta\" = { dist",
+        ),
     ];
     for (from, to, says) in cases {
         assert!(shipped.contains(from), "{from}");

@@ -1114,7 +1114,7 @@ fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
     );
     let err = refused(&grid);
     assert!(
-        err.contains("its 1048575 heights take about 315 MB") && err.contains("ulimit -v"),
+        err.contains("its 1048576 heights take about 315 MB") && err.contains("ulimit -v"),
         "{err}"
     );
 }

@@ -446,6 +446,37 @@ impl LoadedCampaign {
     }
 }
 
+/// A dispersion keyed by an input's dotted name left unquoted
+/// (`gear.splay_deg = { dist = ... }`): TOML reads it as nested tables and
+/// serde's own complaint is a "missing field `dist`" on `gear`. Named, with
+/// the quoting that fixes it, when the dotted path is an input's name.
+fn unquoted_dotted_input(text: &str, origin: &Origin) -> Option<Error> {
+    fn dotted(path: String, value: &toml::Value) -> Option<String> {
+        let table = value.as_table()?;
+        if table.contains_key("dist") {
+            return inputs::find(&path).map(|_| path);
+        }
+        table
+            .iter()
+            .find_map(|(key, value)| dotted(format!("{path}.{key}"), value))
+    }
+    let file: toml::Table = toml::from_str(text).ok()?;
+    let dispersions = file.get("dispersions")?.as_table()?;
+    let name = dispersions.iter().find_map(|(key, value)| {
+        let table = value.as_table()?;
+        (!table.contains_key("dist"))
+            .then(|| dotted(key.clone(), value))
+            .flatten()
+    })?;
+    Some(Error::Parse {
+        origin: origin.clone(),
+        message: format!(
+            "dispersions.{name}: TOML reads an unquoted dotted name as tables inside tables; \
+             quote the input's name: \"{name}\" = {{ dist = ... }} (or [dispersions.\"{name}\"])"
+        ),
+    })
+}
+
 impl Campaign {
     fn default_scenario() -> String {
         "S2".into()
@@ -455,7 +486,8 @@ impl Campaign {
     /// its vehicle and scenario.
     pub fn load(spec: &str) -> Result<LoadedCampaign, Error> {
         let (text, origin) = super::resolve(spec, SHIPPED, "campaign")?;
-        let campaign: Campaign = parse_toml(&text, &origin)?;
+        let campaign: Campaign = parse_toml(&text, &origin)
+            .map_err(|e| unquoted_dotted_input(&text, &origin).unwrap_or(e))?;
         campaign.validate(&origin)?;
         let shipped = SHIPPED.iter().any(|s| s.name.eq_ignore_ascii_case(spec));
         let (vehicle, mut scenario) =

@@ -195,8 +195,9 @@ impl Heightfield {
         const RESIDENT_PER_HEIGHT: f64 = 300.0;
         const MAPPED_PER_HEIGHT: f64 = 100.0;
         const PROGRAM_MAPPED: f64 = 150e6;
-        // One comma between two heights, one after each row but the last.
-        let heights = text.bytes().filter(|&b| b == b',').count() as f64;
+        // One comma between two heights and one after each row but the
+        // last: one fewer than the heights (a trailing comma counts one more).
+        let heights = (text.bytes().filter(|&b| b == b',').count() + 1) as f64;
         crate::memory::room_for(
             heights * RESIDENT_PER_HEIGHT,
             PROGRAM_MAPPED + heights * MAPPED_PER_HEIGHT,
