@@ -628,3 +628,37 @@ fn a_3d_campaign_counts_its_outcomes() {
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(doc["dampers"][0]["p_upright"].is_null(), "{doc}");
 }
+
+/// A zeta dispersion reaching below the least zeta that sizes the MR
+/// device's field-on over its field-off (0.009948 on the booster's leg, as
+/// `land` says) is refused whatever the samples draw: three samples of
+/// [0.005, 0.5] draw none under it (and landed, exit 0), 3000 would. Its
+/// min at 0.01 lands.
+#[test]
+fn a_dispersion_reaching_a_leg_land_refuses_is_refused_at_any_sample_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let campaign = |min: f64| {
+        common::write_file(
+            dir.path(),
+            "zeta.toml",
+            &format!(
+                "name = \"zeta\"\nvehicle = \"booster\"\nscenario = \"S2\"\n\
+                 dampers = [\"mr\"]\nsamples = 3\nseed = 7\n[dispersions]\n\
+                 \"damper.mr.zeta\" = {{ dist = \"uniform\", min = {min:?}, max = 0.5 }}\n"
+            ),
+        )
+    };
+    for model in ["1dof", "3d"] {
+        let low = campaign(0.005);
+        let out = touchdown(&["batch", "--campaign", &low, "--model", model, "-q"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{model}: {err}");
+        assert!(
+            err.contains("damper.mr.zeta = 0.005 (each at an end of its draws)")
+                && err.contains("to 0.009948 or more"),
+            "{model}: {err}"
+        );
+        let enough = campaign(0.01);
+        ok(&["batch", "--campaign", &enough, "--model", model, "-q"]);
+    }
+}

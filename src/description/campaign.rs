@@ -84,6 +84,18 @@ impl Distribution {
         }
     }
 
+    /// The least and the most it draws: a normal's mean -+ 6 sd (what its
+    /// validation holds inside the input's range; past it, under 2 draws in
+    /// a billion).
+    pub fn ends(&self) -> [f64; 2] {
+        match *self {
+            Distribution::Uniform { min, max } | Distribution::TruncatedNormal { min, max, .. } => {
+                [min, max]
+            }
+            Distribution::Normal { mean, sd } => [mean - 6.0 * sd, mean + 6.0 * sd],
+        }
+    }
+
     fn name(&self) -> &'static str {
         match self {
             Distribution::Uniform { .. } => "uniform",
@@ -431,6 +443,62 @@ impl LoadedCampaign {
                 )
                 .into());
             }
+        }
+        Ok(())
+    }
+
+    /// Every corner of the dispersions that size the MR device (the leg's
+    /// mass, its spring and the ground's, the law's zeta and c_min) is
+    /// checked as `land` checks a leg: refused at its first sample drawing
+    /// too low a zeta, a campaign would land or not by how many it draws.
+    pub fn check_sizing_corners(&self) -> Result<(), Error> {
+        let laws = &self.campaign.dampers;
+        if !laws.iter().any(|k| k.on_mr_device()) {
+            return Ok(());
+        }
+        let sized = |v: &Vehicle, s: &Scenario| (v.leg_sizing(s), v.damper.mr.clone());
+        let at = |values: &[(&Input, f64)]| {
+            let (mut v, mut s) = (self.vehicle.clone(), self.scenario.clone());
+            for &(input, x) in values {
+                input.set(&mut v, &mut s, x);
+            }
+            (v, s)
+        };
+        let base = sized(&self.vehicle, &self.scenario);
+        let sizing: Vec<(&Input, [f64; 2])> = self
+            .campaign
+            .dispersions
+            .iter()
+            .map(|(input, d)| (input, d.ends()))
+            .filter(|&(input, ends)| {
+                ends.iter().any(|&x| {
+                    let (v, s) = at(&[(input, x)]);
+                    sized(&v, &s) != base
+                })
+            })
+            .collect();
+        for corner in 0..1usize << sizing.len() {
+            let values: Vec<(&Input, f64)> = sizing
+                .iter()
+                .enumerate()
+                .map(|(bit, &(input, ends))| (input, ends[corner >> bit & 1]))
+                .collect();
+            let (v, s) = at(&values);
+            let leg = v.leg_sizing(&s);
+            laws.iter()
+                .try_for_each(|&k| v.damper.check_sized(k, &leg))
+                .map_err(|e| {
+                    let corner: Vec<String> = values
+                        .iter()
+                        .map(|(i, x)| format!("{} = {x}", i.key))
+                        .collect();
+                    Error::Usage(format!(
+                        "{}: the dispersions reach {} (each at an end of its draws), where {e}; \
+                         narrow the dispersions there, or change the vehicle's damper",
+                        self.origin,
+                        corner.join(", ")
+                    ))
+                })?;
         }
         Ok(())
     }

@@ -80,6 +80,7 @@ pub fn landed(args: &BatchArgs) -> Result<(LoadedCampaign, Shard, Vec<LandingRow
         }
     }
     c.check_inputs_used()?;
+    c.check_sizing_corners()?;
     let shard = args.shard.unwrap_or(Shard::ALL);
     let samples = shard.samples(c.campaign.samples);
     if samples.is_empty() {
