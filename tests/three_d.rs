@@ -930,9 +930,12 @@ fn a_landing_given_no_duration_stops_once_upright() {
 /// A strut that reaches its end stop has bottomed out, however near the
 /// limit the stop holds it: at 30 m/s every strut of the booster lands on
 /// its stop (the stops take energy), and every leg says so on both engines, as the 1-DOF twin with the
-/// gear's limit does; at 3 m/s no stop is touched and no leg says so. The
-/// stop halts a strut up to a step's travel short of the limit, more than
-/// the 1 mm a stroke needed to count before.
+/// gear's limit does; at 3 and 20 m/s, and tilted or drifting, no stroke
+/// comes within 25 cm of the limit and no leg says so (the reduced step's
+/// extension stop letting go at touchdown read as bottoming: legs at 19
+/// to 29 cm of 150 said "yes"). The stop halts a strut up to a step's
+/// travel short of the limit, more than the 1 mm a stroke needed to count
+/// before.
 #[test]
 fn a_strut_on_its_end_stop_has_bottomed_out() {
     use touchdown::metrics::END_STOP_REACH_M;
@@ -940,29 +943,45 @@ fn a_strut_on_its_end_stop_has_bottomed_out() {
     let limit = v.gear.as_ref().unwrap().stroke_limit_m();
     let mut short_of_reach = false;
     for engine in EngineKind::ALL {
-        for (speed, bottoms) in [(30.0, true), (3.0, false)] {
+        for (speed, tilt, drift, bottoms) in [
+            (30.0, 0.0, 0.0, true),
+            (3.0, 0.0, 0.0, false),
+            (3.0, 1.0, 1.0, false),
+            (10.0, 0.0, 0.0, false),
+            (20.0, 0.0, 0.0, false),
+        ] {
             let mut s = on(engine, &Scenario::nominal());
             s.velocity_mps = speed;
+            (s.tilt_deg, s.drift_mps) = (tilt, drift);
             s.sim.duration_s = Some(1.0);
             let (r, frames) = run(&v, &s, v.ground.model(), DamperKind::Mr);
-            let context = format!("{engine} at {speed} m/s");
-            let stops_j = r.vehicle.unwrap().energy.end_stop_j;
-            assert_eq!(stops_j > 0.0, bottoms, "{context}: stops took {stops_j} J");
+            let context = format!("{engine} at {speed} m/s, tilt {tilt}, drift {drift}");
+            if speed == 3.0 || speed == 30.0 {
+                let stops_j = r.vehicle.unwrap().energy.end_stop_j;
+                assert_eq!(stops_j > 1e-3, bottoms, "{context}: stops took {stops_j} J");
+            }
             for (i, l) in r.legs.iter().enumerate() {
                 assert_eq!(l.bottomed_out, Some(bottoms), "{context}, leg {i}");
+                // The truth: where its stroke went, independent of the stop's force.
+                assert_eq!(l.max_stroke_m > limit - 0.25, bottoms, "{context}, leg {i}");
                 short_of_reach |= bottoms && l.max_stroke_m < limit - END_STOP_REACH_M;
-                let on_stop = frames
-                    .iter()
-                    .map(|f| f.legs[i].force)
-                    .find(|f| f.end_stop_n > 0.0);
+                let on_stop = frames.iter().find(|f| {
+                    f.legs[i]
+                        .force
+                        .on_compression_stop(f.legs[i].state.stroke, limit)
+                });
                 assert_eq!(on_stop.is_some(), bottoms, "{context}, leg {i}");
             }
-            let twin = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::Mr);
-            assert_eq!(
-                twin.legs[0].bottomed_out,
-                Some(bottoms),
-                "1-DOF at {speed} m/s"
-            );
+            // The 1-DOF leg carries a quarter of the mass on the study's
+            // k_eff: it bottoms by 20 m/s, so it is held to the far cases.
+            if speed == 3.0 || speed == 30.0 {
+                let twin = OneDofLanding::new(&v, &s).run(&v.damper, DamperKind::Mr);
+                assert_eq!(
+                    twin.legs[0].bottomed_out,
+                    Some(bottoms),
+                    "1-DOF at {speed} m/s"
+                );
+            }
         }
     }
     assert!(

@@ -58,8 +58,11 @@ pub fn figures(
                 peak_ground_normal_n: Some(max(frames.iter().map(|f| leg(f).ground_normal_n))),
                 // On its stop at any sample, or at the limit between two.
                 bottomed_out: Some(
-                    frames.iter().any(|f| leg(f).force.on_compression_stop())
-                        || reached_end_stop(max_stroke, model.stroke_limit_m),
+                    frames.iter().any(|f| {
+                        leg(f)
+                            .force
+                            .on_compression_stop(leg(f).state.stroke, model.stroke_limit_m)
+                    }) || reached_end_stop(max_stroke, model.stroke_limit_m),
                 ),
                 crushed_m: last.legs[i].crushed_m,
                 // The engine's law knows its table: [`super::land`] fills it.

@@ -50,9 +50,12 @@ impl StrutForce {
         self.total_n() + self.end_stop_n
     }
 
-    /// Whether the strut is on its compression stop: bottomed.
-    pub fn on_compression_stop(&self) -> bool {
-        self.end_stop_n > 0.0
+    /// Whether the strut is on its compression stop, at `stroke_m` of its
+    /// `limit_m`: bottomed. A push apart near full extension is the
+    /// extension stop letting go (the reduced step reads its force at the
+    /// step's end velocity, a pull in the step it lets go), not this stop.
+    pub fn on_compression_stop(&self, stroke_m: f64, limit_m: f64) -> bool {
+        self.end_stop_n > 0.0 && stroke_m > 0.5 * limit_m
     }
 }
 
