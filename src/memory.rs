@@ -8,30 +8,43 @@
 use crate::error::Error;
 
 /// What a `land` holds at its peak over its samples' own bytes, with a
-/// recording and a `--csv` table built from them (measured as peak resident
-/// memory: 3D at `--duration 120`, 2.5 kB a landing's sample for 736 B of
-/// frame; 1-DOF at `--duration 1200`, 300 B for 48 B of sample, most of it
-/// the recording's columns).
-pub const OVERHEAD_3D: f64 = 3.5;
-pub const OVERHEAD_1DOF: f64 = 6.5;
+/// recording and a `--csv` table built from them: `resident` measured as
+/// peak resident memory (3D at `--duration 120`, 2.5 kB a landing's sample
+/// for 736 B of frame; 1-DOF at `--duration 1200`, 300 B for 48 B of
+/// sample, most of it the recording's columns), `mapped` what it maps of
+/// address space under a limit, with one allocator arena
+/// ([`one_arena_under_a_limit`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Overhead {
+    pub resident: f64,
+    pub mapped: f64,
+}
 
-/// The address space a `land` maps beside its samples, at its check and
-/// after: the program, its libraries and the allocator arenas of threads
-/// started before it (measured at the check: 22 MB, or 89 MB when a
-/// thread's 64 MB arena is mapped by then). The most of the two, so the
-/// same command gets the same answer whichever way the threads raced.
-pub const LAND_BESIDE: f64 = 90e6;
+/// 3D: mapped fitted to where unrecorded landings stop fitting under
+/// `ulimit -v 400000` with the check off (past 200 s; this lets 120 s
+/// through). A recorded one counts its resident figure instead: the
+/// recording's buffers hold what its writer thread has not yet drained, so
+/// its peak is a race (one law landed 120 s twice, then aborted at 105 s;
+/// five laws abort at 40 s), and this lets 54 s through.
+pub const OVERHEAD_3D: Overhead = Overhead {
+    resident: 3.5,
+    mapped: 1.7,
+};
+/// 1-DOF: its resident figure for its mapped one too (not measured at a
+/// limit: its samples are 48 B, a limit is met past hours of landing).
+pub const OVERHEAD_1DOF: Overhead = Overhead {
+    resident: 6.5,
+    mapped: 6.5,
+};
 
-/// The address space a Rerun recording maps beyond its samples' share of
-/// [`OVERHEAD_3D`]: its threads' stacks and allocator arenas (glibc reserves
-/// up to 64 MB an arena). Measured on the booster under `ulimit -v 400000`
-/// with the check off: 20 s recorded every time (132 MB of samples by the
-/// overheads above), 22 s (145 MB) aborted two runs in three (exit 134),
-/// 25 s could not start the recorder's threads and 30 s always aborted; so
-/// 18 s is the longest let through. Unlimited, a recording adds 430 MB of VmPeak, most
-/// of it reserved and never touched, so it counts against an address-space
-/// limit only, not the free memory.
-pub const RECORDER_ADDRESS_SPACE: f64 = 200e6;
+/// The address space a `land` maps beside its samples: the program and its
+/// libraries (19 MB of peak mapped memory for a 1 s landing, one arena).
+pub const LAND_BESIDE: f64 = 25e6;
+
+/// The address space a Rerun recording maps beyond its samples' share:
+/// its threads' stacks and buffers (a 1 s recorded landing peaks at 39 MB
+/// mapped, 20 MB more than unrecorded, one arena).
+pub const RECORDER_ADDRESS_SPACE: f64 = 30e6;
 
 /// What a campaign's landing keeps until its rows are written: its row and
 /// its share of the vectors that gather them (measured as the growth of
@@ -39,33 +52,22 @@ pub const RECORDER_ADDRESS_SPACE: f64 = 200e6;
 /// laws: 99 MB for 200,000 landings; resident, 80 MB).
 pub const CAMPAIGN_ROW_BYTES: f64 = 500.0;
 
-/// The address space a campaign maps beside its rows on `threads` worker
-/// threads: the program and a 64 MB allocator arena (and a stack) for each
-/// thread that lands. Fitted to where dispersed-s2 stops fitting under
-/// `ulimit -v` with the check off: 2 threads at 300, 400 and 600 MB of
-/// limit (60-70k, 150-170k and 370-400k samples: 230-250 MB beside the
-/// rows), 1, 4 and 8 threads at 400 MB (past 230k, 50-70k and 10-30k
-/// samples). Conservative where arenas stop being made for want of room
-/// (8 threads under 400 MB), exact to about 10% elsewhere.
-pub fn campaign_beside(threads: usize) -> f64 {
-    150e6 + 50e6 * threads as f64
-}
+/// The address space a campaign maps beside its rows, with one allocator
+/// arena: fitted to where dispersed-s2 stops fitting under `ulimit -v
+/// 400000` with the check off, the same on 2 and 8 threads (240,000
+/// samples land, 270,000 abort; this lets 230,000 through).
+pub const CAMPAIGN_BESIDE: f64 = 180e6;
 
-/// Refuse a campaign of `landings` landings on `threads` threads whose rows
-/// would not fit (under `ulimit -v 400000` 200,000 samples of dispersed-s2
-/// aborted, exit 134, growing a vector of rows; 50,000 land).
-pub fn check_rows_fit(landings: usize, threads: usize) -> Result<(), Error> {
+/// Refuse a campaign of `landings` landings whose rows would not fit
+/// (under `ulimit -v 400000` 270,000 samples of dispersed-s2 aborted, exit
+/// 134, growing a vector of rows; 240,000 land).
+pub fn check_rows_fit(landings: usize) -> Result<(), Error> {
     let needed = landings as f64 * CAMPAIGN_ROW_BYTES;
-    room_for(needed, campaign_beside(threads)).map_err(|why| {
-        let fewer_threads = if threads > 1 {
-            format!(" (its {threads} threads map about 50 MB each: fewer --threads leave room)")
-        } else {
-            String::new()
-        };
+    room_for(needed, needed, CAMPAIGN_BESIDE).map_err(|why| {
         Error::Usage(format!(
             "{landings} landings' rows would need about {} of memory until they are written, \
-             and {why}{fewer_threads}: fewer --samples, or land them in shards (--shard I/N) \
-             and merge their rows",
+             and {why}: fewer --samples, or land them in shards (--shard I/N) and merge their \
+             rows",
             bytes(needed)
         ))
     })
@@ -73,55 +75,54 @@ pub fn check_rows_fit(landings: usize, threads: usize) -> Result<(), Error> {
 
 /// Refuse a run of `samples` samples of `bytes_per_sample` each (times
 /// `overhead`) when it would not fit in the memory available now (where the
-/// system says, through sysinfo; elsewhere nothing is refused); `recorded`
-/// counts a recording's [`RECORDER_ADDRESS_SPACE`] against an address-space
-/// limit.
+/// system says, through sysinfo; elsewhere nothing is refused), or under
+/// an address-space limit; `recorded` counts a recording's
+/// [`RECORDER_ADDRESS_SPACE`] against the limit.
 pub fn check_fits(
     samples: usize,
     bytes_per_sample: usize,
-    overhead: f64,
+    overhead: Overhead,
     recorded: bool,
 ) -> Result<(), Error> {
-    let needed = samples as f64 * bytes_per_sample as f64 * overhead;
+    let bytes_kept = samples as f64 * bytes_per_sample as f64;
+    let needed = bytes_kept * overhead.resident;
     let recorder = if recorded {
         RECORDER_ADDRESS_SPACE
     } else {
         0.0
     };
-    room_for(needed, LAND_BESIDE + recorder).map_err(|why| {
-        let threads = if recorded {
-            format!(
-                " (with {} for the recording's threads: --no-rrd leaves them out)",
-                bytes(RECORDER_ADDRESS_SPACE)
-            )
+    let mapped = bytes_kept
+        * if recorded {
+            overhead.resident
         } else {
-            String::new()
+            overhead.mapped
         };
+    room_for(needed, mapped, LAND_BESIDE + recorder).map_err(|why| {
         Error::Usage(format!(
             "--duration / sim.duration_s over --dt / sim.dt_s is {samples} samples, which \
-             would need about {} of memory, and {why}{threads}: shorten the duration (a \
-             landing settles in seconds) or coarsen the step",
+             would need about {} of memory, and {why}: shorten the duration (a landing \
+             settles in seconds) or coarsen the step",
             bytes(needed)
         ))
     })
 }
 
-/// Whether `needed` bytes fit in the memory available now, and under an
-/// address-space limit (`ulimit -v`) with `beside`, the rest of the
-/// process's address space at the work's peak (a measured constant, or
-/// what is mapped now if more: a library inside a larger program): else
-/// why not, in words ("this machine has 1.2 GB free"). A constant rather
-/// than what is mapped at the check, because threads map their arenas
-/// when they first allocate and the check would answer by their race.
-pub fn room_for(needed: f64, beside: f64) -> Result<(), String> {
-    if let Some(free) = available_bytes().filter(|&free| needed > free as f64) {
+/// Whether `resident` bytes fit in the memory available now, and `mapped`
+/// bytes under an address-space limit (`ulimit -v`) beside `beside`, the
+/// rest of the process's address space at the work's peak (a measured
+/// constant, or what is mapped now if more: a library inside a larger
+/// program): else why not, in words ("this machine has 1.2 GB free"). A
+/// constant rather than what is mapped at the check, so that the same
+/// command gets the same answer.
+pub fn room_for(resident: f64, mapped: f64, beside: f64) -> Result<(), String> {
+    if let Some(free) = available_bytes().filter(|&free| resident > free as f64) {
         return Err(format!("this machine has {} free", bytes(free as f64)));
     }
     // An address-space limit fails an allocation long before the machine
     // runs out: the process would abort (exit 134) mid-run.
-    if let Some((limit, mapped)) = address_space() {
-        let beside = beside.max(mapped as f64);
-        if needed + beside > limit as f64 {
+    if let Some((limit, now)) = address_space() {
+        let beside = beside.max(now as f64);
+        if mapped + beside > limit as f64 {
             return Err(format!(
                 "this process may map only {} in all (its address-space limit, ulimit -v), \
                  about {} of it beside this",
@@ -131,6 +132,25 @@ pub fn room_for(needed: f64, beside: f64) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// Under an address-space limit, one allocator arena for every thread.
+/// glibc reserves 64 MB of address space for the arena of each thread
+/// that allocates, mapped or not: under `ulimit -v` those reservations,
+/// not the memory in use, decided whether a run fit, and by how its
+/// threads raced (under 400 MB a 16 s recorded landing aborted one run in
+/// three and 20 s landed; with one arena 120 s lands). Threads then share
+/// the one arena's lock: only where a limit makes address space the scarce
+/// thing. Call before any thread starts; without a limit, nothing changes.
+pub fn one_arena_under_a_limit() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    if address_space().is_some() {
+        // SAFETY: mallopt only sets a tunable of glibc's allocator; it is
+        // called before any other thread exists.
+        unsafe {
+            libc::mallopt(libc::M_ARENA_MAX, 1);
+        }
+    }
 }
 
 /// The address-space limit (RLIMIT_AS, `ulimit -v`, the soft one) and

@@ -1050,51 +1050,57 @@ fn under_limit(dir: &std::path::Path, kib: u32, args: &str) -> std::process::Out
         .unwrap()
 }
 
-/// The same under 400 MB with a recording, whose threads map about 200 MB
-/// the samples' share does not count (a 45 s landing passed the check and
-/// aborted, exit 134, leaving its temporary), and for a heightfield file
-/// whose TOML parse would not fit (a 4096 x 4096 grid's took 4.2 GB, no
-/// check): refused, naming why; without the recording the landing lands.
+/// Under 400 MB of address space (`ulimit -v 400000`): what would abort
+/// (exit 134, measured with the checks off) is refused, naming what to
+/// change, and what fits lands. Each thread's allocator arena reserved 64
+/// MB, so landings far inside the limit aborted by how their threads raced
+/// (a 2 s landing of every law recorded, every time; a 16 s one of one law
+/// in three runs; a campaign on 8 threads past 30,000 samples): under a
+/// limit there is now one arena, and those land. A heightfield file whose
+/// TOML parse would not fit (a 4096 x 4096 grid's took 4.2 GB, no check) is
+/// refused too.
 #[cfg(target_os = "linux")]
 #[test]
 fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let limited = |kib: u32, args: &str| under_limit(dir.path(), kib, &format!("land {args}"));
-    let recorded = limited(400_000, "--duration 45 --rrd long.rrd");
-    let err = refused(&recorded);
-    assert!(err.contains("recording's threads: --no-rrd"), "{err}");
-    // A campaign's rows, gathered until written: 200,000 samples aborted
-    // growing them (exit 134; past about 160,000 on two threads); 50,000
-    // land. Two threads named, as the check counts each thread's arena.
-    let rows = |samples: &str| {
+    let lands = |out: std::process::Output| {
+        assert!(
+            out.status.success(),
+            "{:?}: {}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        )
+    };
+    // One law recorded aborts at 160 s with the check off, lands 120 s.
+    let err = refused(&limited(400_000, "--duration 160 --rrd long.rrd"));
+    assert!(
+        err.contains("160001 samples") && err.contains("ulimit -v"),
+        "{err}"
+    );
+    lands(limited(400_000, "--duration 45 --rrd long.rrd"));
+    lands(limited(400_000, "--damper all --duration 2 --rrd all.rrd"));
+    // A campaign's rows, gathered until written: 300,000 samples abort
+    // growing them, on 2 threads or 8; 50,000 land on 8.
+    let rows = |samples: &str, threads: &str| {
         under_limit(
             dir.path(),
             400_000,
-            &format!("batch --campaign dispersed-s2 --samples {samples} --threads 2 -q"),
+            &format!("batch --campaign dispersed-s2 --samples {samples} --threads {threads} -q"),
         )
     };
-    let many = rows("200000");
-    let err = refused(&many);
+    let err = refused(&rows("300000", "2"));
     assert!(
-        err.contains("400000 landings' rows") && err.contains("--shard"),
+        err.contains("600000 landings' rows") && err.contains("--shard"),
         "{err}"
     );
-    assert!(rows("50000").status.success());
-    // Each thread maps its own allocator arena: on eight threads 50,000
-    // samples aborted (exit 134), and are refused, naming the threads.
-    let threaded = under_limit(
-        dir.path(),
-        400_000,
-        "batch --campaign dispersed-s2 --samples 50000 --threads 8 -q",
-    );
-    let err = refused(&threaded);
-    assert!(err.contains("fewer --threads"), "{err}");
-    let unrecorded = limited(400_000, "--duration 20 --no-rrd");
-    assert!(
-        unrecorded.status.success(),
-        "{}",
-        String::from_utf8_lossy(&unrecorded.stderr)
-    );
+    lands(rows("50000", "8"));
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|name| name.ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
     let row = vec!["0.1234"; 1024].join(", ");
     let rows = vec![format!("[{row}]"); 1024].join(",\n");
     common::write_file(

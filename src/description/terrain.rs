@@ -200,7 +200,8 @@ impl Heightfield {
         let heights = (text.bytes().filter(|&b| b == b',').count() + 1) as f64;
         crate::memory::room_for(
             heights * RESIDENT_PER_HEIGHT,
-            PROGRAM_MAPPED + heights * MAPPED_PER_HEIGHT,
+            heights * (RESIDENT_PER_HEIGHT + MAPPED_PER_HEIGHT),
+            PROGRAM_MAPPED,
         )
         .map_err(|why| {
             Error::Usage(format!(

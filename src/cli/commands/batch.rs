@@ -98,15 +98,14 @@ pub fn landed(args: &BatchArgs) -> Result<(LoadedCampaign, Shard, Vec<LandingRow
             crate::model::estimate::three_d(&ThreeDModel::resolved(&c.vehicle, &c.scenario)?)
         }
     };
-    let threads = crate::model::estimate::threads(args.workers.threads);
     crate::model::estimate::say(
         &format!("batch {}", c.campaign.name),
         landings,
         each,
-        threads,
+        crate::model::estimate::threads(args.workers.threads),
         "fewer --samples, or --shard over several machines",
     );
-    crate::memory::check_rows_fit(landings, threads)?;
+    crate::memory::check_rows_fit(landings)?;
     let bar = progress_bar(samples.len() as u64, args.workers.quiet);
     let started = std::time::Instant::now();
     let tick = |n: usize| bar.inc(n as u64);
