@@ -261,6 +261,17 @@ fn shards_merge_to_the_unsharded_run_byte_for_byte() {
     let twice = touchdown(&["merge", &p("s0.csv"), &p("s0.csv"), &p("s1.csv")]);
     assert_eq!(twice.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&twice.stderr).contains("twice"));
+    // One row repeated is a repeat of one of the two laws, not a third.
+    let mut lines: Vec<&str> = rows.lines().collect();
+    lines.insert(2, lines[1]);
+    std::fs::write(dir.path().join("repeated.csv"), lines.join("\n") + "\n").unwrap();
+    let repeated = touchdown(&["merge", &p("repeated.csv")]);
+    let err = String::from_utf8_lossy(&repeated.stderr);
+    assert_eq!(repeated.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("sample 0 comes more than once (3 rows for 2 laws)"),
+        "{err}"
+    );
     // Another seed's shard does not belong.
     ok(&[
         &base[..6],

@@ -279,7 +279,14 @@ pub fn merge(parts: Vec<(String, Vec<LandingRow>)>) -> Result<Vec<LandingRow>, E
     // Stable on (sample, position read): a sample's laws keep their order.
     rows.sort_by_key(|(i, r)| (r.sample, *i));
     let rows: Vec<LandingRow> = rows.into_iter().map(|(_, r)| r).collect();
-    let per_sample = rows.iter().filter(|r| r.sample == first.sample).count();
+    // Its laws, each once: a duplicated row is a repeat, not another law.
+    let mut first_laws: Vec<DamperKind> = Vec::new();
+    for r in rows.iter().filter(|r| r.sample == first.sample) {
+        if !first_laws.contains(&r.damper) {
+            first_laws.push(r.damper);
+        }
+    }
+    let per_sample = first_laws.len();
     let reference_laws: Vec<DamperKind> = rows
         .iter()
         .take_while(|r| r.sample == rows[0].sample)
