@@ -237,16 +237,16 @@ const REFUSED: &[(&[&str], &[&str])] = &[
     // Negative counts: were "unexpected argument '-1'".
     (
         &["land", "--legs", "-1", "--no-rrd"],
-        &["--legs", "whole number >= 0"],
+        &["--legs", "is negative", "3 <= --legs <= 16"],
     ),
     (
         &["batch", "--samples", "-1"],
-        &["--samples", "whole number >= 0"],
+        &["--samples", "is negative", "1 <= --samples <= 100000000"],
     ),
     (&["batch", "--seed", "-1"], &["--seed", "whole number >= 0"]),
     (
         &["batch", "--threads", "-1"],
-        &["--threads", "whole number >= 0"],
+        &["--threads", "is negative", "1 <= N <= 256"],
     ),
     (&["batch", "--shard", "-1/4"], &["--shard", "0 <= I < N"]),
     // Past u64: was "not a whole number", then "the most is 2^64 - 1",
@@ -263,7 +263,7 @@ const REFUSED: &[(&[&str], &[&str])] = &[
             "--samples",
             "18446744073709551616",
         ],
-        &["--samples", "is too large"],
+        &["--samples", "is too large", "1 <= --samples <= 100000000"],
     ),
     // Slopes: up to 45 degrees, and only where there are feet to stand on.
     (
@@ -497,6 +497,38 @@ const REFUSED: &[(&[&str], &[&str])] = &[
     (
         &["land", "--damper", "mr", "--c-passive", "2000", "--no-rrd"],
         &["--c-passive", "passive law", "lands mr"],
+    ),
+    // An input the landing has not got was "unknown field" of the
+    // scenario's TOML; an unknown key listed the scenario's keys only.
+    (
+        &["land", "--set", "soil_unloading_ratio=3", "--no-rrd"],
+        &[
+            "--set soil_unloading_ratio",
+            "has no soil_unloading_ratio",
+            "--ground-model soil",
+        ],
+    ),
+    (
+        &["land", "--set", "nosuch.key=1", "--no-rrd"],
+        &[
+            "unknown field `nosuch`",
+            "under leg., body., gear., ground., damper.",
+        ],
+    ),
+    // Past 2^64 a count named "a whole number >= 0", not its flag's range.
+    (
+        &[
+            "batch",
+            "--campaign",
+            "dispersed-s2",
+            "--threads",
+            "18446744073709551616",
+        ],
+        &["is too large", "1 <= N <= 256"],
+    ),
+    (
+        &["land", "--legs", "99999999999999999999", "--no-rrd"],
+        &["is too large", "3 <= --legs <= 16"],
     ),
 ];
 

@@ -256,7 +256,7 @@ pub struct VehicleArgs {
     #[arg(long, value_name = "NAME|FILE")]
     pub vehicle: Option<String>,
     /// Number of legs, overriding the vehicle's (3..16).
-    #[arg(long, value_name = "N", help_heading = "3D", allow_negative_numbers = true, value_parser = whole_number)]
+    #[arg(long, value_name = "N", help_heading = "3D", allow_negative_numbers = true, value_parser = leg_count)]
     pub legs: Option<usize>,
     /// Mass carried by one leg (kg).
     #[arg(long, value_name = "KG", allow_negative_numbers = true)]
@@ -564,7 +564,7 @@ pub struct BatchArgs {
     #[arg(long, value_name = "NAME|FILE")]
     pub campaign: String,
     /// Number of samples [default: the campaign's].
-    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole_number)]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = sample_count)]
     pub samples: Option<usize>,
     /// Random seed [default: the campaign's]; the same seed gives the same landings.
     #[arg(long, value_name = "S", allow_negative_numbers = true, value_parser = whole_number_u64)]
@@ -765,10 +765,35 @@ pub(crate) fn whole_number(s: &str) -> Result<usize, String> {
     whole_number_u64(s).and_then(|n| usize::try_from(n).map_err(|_| format!("`{s}` is too large")))
 }
 
+/// A whole number for a flag whose range is `allowed`: what is wrong with
+/// `s`, then that range (not "a whole number >= 0", which is the parse's).
+fn whole_number_allowed(s: &str, allowed: &str) -> Result<usize, String> {
+    whole_number(s).map_err(|e| {
+        let what = e
+            .split_once("; allowed:")
+            .map_or(e.as_str(), |(what, _)| what);
+        format!("{what}; allowed: {allowed}")
+    })
+}
+
 /// `--threads`: a whole number in 1..=[`super::MAX_THREADS`].
 fn thread_count(s: &str) -> Result<usize, String> {
-    let n = whole_number(s)?;
-    super::check_threads(n).map_err(|e| format!("allowed: {}", e.allowed))
+    let allowed = |n| super::check_threads(n).map_err(|e| e.allowed);
+    let n = whole_number_allowed(s, &allowed(0).expect_err("0 threads is refused"))?;
+    allowed(n).map_err(|allowed| format!("allowed: {allowed}"))
+}
+
+/// `--samples`: a whole number in 1..=[`crate::description::campaign::MAX_SAMPLES`]
+/// (the campaign checks the range of one that parses).
+fn sample_count(s: &str) -> Result<usize, String> {
+    use crate::description::campaign::MAX_SAMPLES;
+    whole_number_allowed(s, &format!("1 <= --samples <= {MAX_SAMPLES}"))
+}
+
+/// `--legs`: a whole number (the vehicle checks its range).
+fn leg_count(s: &str) -> Result<usize, String> {
+    use crate::description::vehicle::LEG_COUNT;
+    whole_number_allowed(s, &LEG_COUNT.allowed(&Origin::CommandLine))
 }
 
 /// The scenario and vehicle a landing under `model` flies, with the flags
@@ -926,9 +951,34 @@ fn apply_sets(
             }
             let text = with_key(&vehicle, &path, value, key)?;
             vehicle = Vehicle::from_toml(&text, &origin)?;
+        } else if let Some(input) = crate::description::inputs::find(key)
+            .filter(|i| number.is_some() && i.get(&vehicle, &scenario).is_none())
+        {
+            // An input of a part this landing has not got: the scenario's
+            // TOML would call its key unknown, which it is not.
+            return Err(Error::Usage(format!(
+                "--set {key}: this landing has no {} (vehicle `{}` on scenario {}): it is an \
+                 input of a strut gear's geometry, or of a soil ground's (--ground-model \
+                 soil); land a vehicle or ground that has one, or leave it out",
+                input.key, vehicle.name, scenario.id
+            )));
         } else {
             let text = with_key(&scenario, &path, value, key)?;
-            scenario = Scenario::from_toml(&text, &origin)?;
+            scenario = Scenario::from_toml(&text, &origin).map_err(|e| match e {
+                // Not the scenario's: say where else a key can be.
+                Error::Parse { origin, message } if message.contains("unknown field") => {
+                    Error::Parse {
+                        origin,
+                        message: format!(
+                            "{message}\n  (a scenario key, as above; a vehicle's is name, \
+                             description or under {}.; an input's name is on the inputs page, \
+                             docs/guide/inputs-and-json.md)",
+                            VEHICLE_KEYS[2..].join("., ")
+                        ),
+                    }
+                }
+                e => e,
+            })?;
         }
         changed.push(key.to_string());
     }
