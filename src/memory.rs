@@ -46,24 +46,24 @@ pub const LAND_BESIDE: f64 = 25e6;
 /// mapped, 20 MB more than unrecorded, one arena).
 pub const RECORDER_ADDRESS_SPACE: f64 = 30e6;
 
-/// What a campaign's landing keeps until its rows are written: its row and
-/// its share of the vectors that gather them (measured as the growth of
-/// peak mapped memory from 100,000 to 200,000 samples of dispersed-s2, two
-/// laws: 99 MB for 200,000 landings; resident, 80 MB).
-pub const CAMPAIGN_ROW_BYTES: f64 = 500.0;
-
-/// The address space a campaign maps beside its rows, with one allocator
-/// arena: fitted to where dispersed-s2 stops fitting under `ulimit -v
-/// 400000` with the check off, the same on 2 and 8 threads (240,000
-/// samples land, 270,000 abort; this lets 230,000 through).
-pub const CAMPAIGN_BESIDE: f64 = 180e6;
+/// What a campaign's landing keeps until its rows are written, gathered
+/// with one arena ([`one_arena_under_a_limit`]): its row in its chunk and
+/// its copy in the one vector they are gathered into (peak mapped memory
+/// 314 MB for 200,000 samples of dispersed-s2, two laws, 601 MB for
+/// 400,000: 716 B a landing and 28 MB beside; resident, 550 B a landing).
+/// With some margin: under `ulimit -v 400000` this lets 230,000 samples
+/// through, under `ulimit -v 1000000` 610,000.
+pub const CAMPAIGN_ROW_MAPPED: f64 = 800.0;
+pub const CAMPAIGN_ROW_RESIDENT: f64 = 600.0;
+pub const CAMPAIGN_BESIDE: f64 = 40e6;
 
 /// Refuse a campaign of `landings` landings whose rows would not fit
-/// (under `ulimit -v 400000` 270,000 samples of dispersed-s2 aborted, exit
-/// 134, growing a vector of rows; 240,000 land).
+/// (under `ulimit -v 1000000` 700,000 samples of dispersed-s2 aborted, exit
+/// 134, gathering its rows).
 pub fn check_rows_fit(landings: usize) -> Result<(), Error> {
-    let needed = landings as f64 * CAMPAIGN_ROW_BYTES;
-    room_for(needed, needed, CAMPAIGN_BESIDE).map_err(|why| {
+    let needed = landings as f64 * CAMPAIGN_ROW_RESIDENT;
+    let mapped = landings as f64 * CAMPAIGN_ROW_MAPPED;
+    room_for(needed, mapped, CAMPAIGN_BESIDE).map_err(|why| {
         Error::Usage(format!(
             "{landings} landings' rows would need about {} of memory until they are written, \
              and {why}: fewer --samples, or land them in shards (--shard I/N) and merge their \

@@ -1113,7 +1113,7 @@ fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
     lands(limited(400_000, "--duration 45 --rrd long.rrd"));
     lands(limited(400_000, "--damper all --duration 2 --rrd all.rrd"));
     // A campaign's rows, gathered until written: 300,000 samples abort
-    // growing them, on 2 threads or 8; 50,000 land on 8.
+    // gathering them, on 2 threads or 8; 50,000 land on 8.
     let rows = |samples: &str, threads: &str| {
         under_limit(
             dir.path(),
@@ -1127,6 +1127,14 @@ fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
         "{err}"
     );
     lands(rows("50000", "8"));
+    // Under 1 GB, 700,000 samples aborted gathering their rows (exit 134;
+    // the check took 500 B a landing, fitted under 400 MB only).
+    let err = refused(&under_limit(
+        dir.path(),
+        1_000_000,
+        "batch --campaign dispersed-s2 --samples 700000 -q",
+    ));
+    assert!(err.contains("1400000 landings' rows"), "{err}");
     let leftovers: Vec<_> = std::fs::read_dir(dir.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())

@@ -155,11 +155,18 @@ pub fn run(
             Some(rows)
         })
         .collect();
-    let rows: Vec<Vec<LandingRow>> = rows.into_iter().flatten().collect::<Result<_, _>>()?;
+    let chunks: Vec<Vec<LandingRow>> = rows.into_iter().flatten().collect::<Result<_, _>>()?;
+    // Into one vector of the rows' own length, each chunk freed as it is
+    // moved: a flattening collect doubles its buffer past the rows (a
+    // 637 MB buffer for 1.4 million rows aborted under `ulimit -v 1000000`
+    // beside the chunks still held).
     let setup = c.setup_digest();
-    let mut rows: Vec<LandingRow> = rows.into_iter().flatten().collect();
-    for row in &mut rows {
-        row.setup.clone_from(&setup);
+    let mut rows = Vec::with_capacity(chunks.iter().map(Vec::len).sum());
+    for chunk in chunks {
+        rows.extend(chunk.into_iter().map(|mut row| {
+            row.setup.clone_from(&setup);
+            row
+        }));
     }
     Ok(rows)
 }
