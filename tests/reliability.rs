@@ -237,13 +237,16 @@ const REFUSED: &[(&[&str], &[&str])] = &[
     // Negative counts: were "unexpected argument '-1'".
     (
         &["land", "--legs", "-1", "--no-rrd"],
-        &["--legs", "is negative", "3 <= --legs <= 16"],
+        &["--legs", "is negative; allowed: 3 <= --legs <= 16"],
     ),
     (
         &["batch", "--samples", "-1"],
         &["--samples", "is negative", "1 <= --samples <= 100000000"],
     ),
-    (&["batch", "--seed", "-1"], &["--seed", "whole number >= 0"]),
+    (
+        &["batch", "--seed", "-1"],
+        &["--seed", "is negative", "0 <= --seed"],
+    ),
     (
         &["batch", "--threads", "-1"],
         &["--threads", "is negative", "1 <= N <= 256"],
@@ -253,7 +256,11 @@ const REFUSED: &[(&[&str], &[&str])] = &[
     // far over any flag's own range.
     (
         &["batch", "--seed", "18446744073709551616"],
-        &["--seed", "is too large: past any count or seed"],
+        &[
+            "--seed",
+            "is too large",
+            "0 <= --seed <= 18446744073709551615",
+        ],
     ),
     (
         &[

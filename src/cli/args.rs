@@ -567,7 +567,7 @@ pub struct BatchArgs {
     #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = sample_count)]
     pub samples: Option<usize>,
     /// Random seed [default: the campaign's]; the same seed gives the same landings.
-    #[arg(long, value_name = "S", allow_negative_numbers = true, value_parser = whole_number_u64)]
+    #[arg(long, value_name = "S", allow_negative_numbers = true, value_parser = seed)]
     pub seed: Option<u64>,
     /// The model to land with [default: the campaign's].
     #[arg(long, value_enum)]
@@ -768,12 +768,20 @@ pub(crate) fn whole_number(s: &str) -> Result<usize, String> {
 /// A whole number for a flag whose range is `allowed`: what is wrong with
 /// `s`, then that range (not "a whole number >= 0", which is the parse's).
 fn whole_number_allowed(s: &str, allowed: &str) -> Result<usize, String> {
-    whole_number(s).map_err(|e| {
-        let what = e
-            .split_once("; allowed:")
-            .map_or(e.as_str(), |(what, _)| what);
-        format!("{what}; allowed: {allowed}")
-    })
+    whole_number(s).map_err(|e| with_allowed(&e, allowed))
+}
+
+/// A parse's message with its "allowed" part replaced by `allowed`.
+fn with_allowed(message: &str, allowed: &str) -> String {
+    let what = message
+        .split_once("; allowed:")
+        .map_or(message, |(what, _)| what);
+    format!("{what}; allowed: {allowed}")
+}
+
+/// `--seed`: any whole number a u64 holds.
+fn seed(s: &str) -> Result<u64, String> {
+    whole_number_u64(s).map_err(|e| with_allowed(&e, &format!("0 <= --seed <= {}", u64::MAX)))
 }
 
 /// `--threads`: a whole number in 1..=[`super::MAX_THREADS`].
@@ -793,7 +801,9 @@ fn sample_count(s: &str) -> Result<usize, String> {
 /// `--legs`: a whole number (the vehicle checks its range).
 fn leg_count(s: &str) -> Result<usize, String> {
     use crate::description::vehicle::LEG_COUNT;
-    whole_number_allowed(s, &LEG_COUNT.allowed(&Origin::CommandLine))
+    // A count is finite once it parses: the range alone.
+    let allowed = LEG_COUNT.allowed(&Origin::CommandLine);
+    whole_number_allowed(s, allowed.trim_start_matches("finite number, "))
 }
 
 /// The scenario and vehicle a landing under `model` flies, with the flags
