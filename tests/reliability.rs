@@ -1205,6 +1205,22 @@ fn long_work_says_how_long_first() {
             && line.contains("--shard"),
         "{line}"
     );
+    // A long landing past its touchdown: its steps at rest cost about
+    // twice a landing's (600 s of both laws took 11.5 to 20 s, and said
+    // nothing).
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(["land", "--duration", "600", "--no-rrd"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufReader::new(child.stderr.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(line.starts_with("land: 2 landings, about "), "{line}");
     let short = touchdown(&[
         "batch",
         "--campaign",

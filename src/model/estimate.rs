@@ -19,6 +19,14 @@ const ONE_DOF_STEP_S: f64 = 1e-8;
 /// legs: the reduced step's 8 ms and Rapier's 23 ms a 3 s landing.
 const REDUCED_STEP_S: f64 = 3e-6;
 const RAPIER_STEP_S: f64 = 8e-6;
+/// A step past the landing, the vehicle at rest on its feet, against a
+/// landing's: about 17 us on Rapier and 7 us on the reduced step (60 s
+/// and 300 s landings of the booster, both laws; 600 s took 11.5 to 20 s),
+/// 1.2 to 2.4 times a landing's. A run until decided stops at rest: its
+/// steps are a landing's.
+const RESTING_FACTOR: f64 = 2.0;
+/// How long a landing lasts before it rests, for [`RESTING_FACTOR`] (s).
+const LANDING_S: f64 = 3.0;
 /// A foot's heightfield query through the grid's pyramid (every ground on
 /// both engines: on Rapier's series ground it places the foot's pad), per
 /// cell it looks into: a few on flat ground at any spacing, 0.6 / spacing
@@ -60,8 +68,14 @@ pub fn three_d(model: &ThreeDModel) -> Estimate {
         Base::Plane(_) => 0.0,
     };
     let physics_steps = model.steps as f64 * model.substeps as f64;
+    let landing_steps = if model.until_decided {
+        physics_steps
+    } else {
+        physics_steps.min(LANDING_S / model.dt_s * model.substeps as f64)
+    };
+    let resting_steps = physics_steps - landing_steps;
     Estimate {
-        cpu_s: physics_steps * (step + legs * query),
+        cpu_s: (landing_steps + RESTING_FACTOR * resting_steps) * (step + legs * query),
         at_most: model.until_decided,
     }
 }
