@@ -1172,22 +1172,12 @@ fn a_recording_or_a_heightfield_past_the_address_space_limit_is_refused() {
     );
 }
 
-/// Long work says how long before it starts, on stderr even with -q
-/// (issue 25, item 9: a 10^8-sample batch started silently); short work
-/// says nothing.
-#[test]
-fn long_work_says_how_long_first() {
+/// The first line `touchdown ARGS` writes on stderr, the run then stopped
+/// (long work says how long before it starts).
+fn first_stderr_line(args: &[&str]) -> String {
     use std::io::BufRead;
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_touchdown"))
-        .args([
-            "batch",
-            "--campaign",
-            "dispersed-s2",
-            "--samples",
-            "100000000",
-            "-q",
-        ])
-        .args(["--rows", "/dev/null", "--threads", "2"])
+        .args(args)
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -1198,6 +1188,26 @@ fn long_work_says_how_long_first() {
         .unwrap();
     child.kill().unwrap();
     child.wait().unwrap();
+    line
+}
+
+/// Long work says how long before it starts, on stderr even with -q
+/// (issue 25, item 9: a 10^8-sample batch started silently); short work
+/// says nothing.
+#[test]
+fn long_work_says_how_long_first() {
+    let line = first_stderr_line(&[
+        "batch",
+        "--campaign",
+        "dispersed-s2",
+        "--samples",
+        "100000000",
+        "-q",
+        "--rows",
+        "/dev/null",
+        "--threads",
+        "2",
+    ]);
     // 2 x 10^8 landings of 3,000 steps at ~10 ns: about 50 min on 2.
     assert!(
         line.starts_with("batch dispersed-s2: 200000000 landings, about ")
@@ -1208,18 +1218,7 @@ fn long_work_says_how_long_first() {
     // A long landing past its touchdown: its steps at rest cost about
     // twice a landing's (600 s of both laws took 11.5 to 20 s, and said
     // nothing).
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_touchdown"))
-        .args(["land", "--duration", "600", "--no-rrd"])
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    std::io::BufReader::new(child.stderr.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    child.kill().unwrap();
-    child.wait().unwrap();
+    let line = first_stderr_line(&["land", "--duration", "600", "--no-rrd"]);
     assert!(line.starts_with("land: 2 landings, about "), "{line}");
     let short = touchdown(&[
         "batch",
